@@ -1,0 +1,17 @@
+# ECU node: estimator and control laws. Doubles are written with a decimal point.
+ecu_node:
+  ros__parameters:
+    controller: smc_pwm       # smc_pwm | p1r4 | off; can be changed while running
+    ecu:
+      wheel_radius_m: 0.215   # the bike's tyre (Table 1)
+      abs_min_speed_kmh: 5.0  # paper: ABS does not act below 5 km/h
+      rear_gain: 0.05         # rear encoder pulls the accelerometer integral back gently
+      rear_gate_mps: 0.7      # a lifted rear wheel runs away from the estimate: ignore it then
+      accel_filter_s: 0.02    # smooths the encoder-difference wheel acceleration for P1R4
+    smc_pwm:
+      target_slip: 0.2        # paper: S* = 0.2
+      lambda_s: 0.01          # tuned: weight of dE/dt on the sliding surface
+      boundary: 0.1           # tuned: boundary-layer width of the PWM decision
+    p1r4:
+      k1_mps2: 20.0           # tuned: wheel decel beyond what the road can give the bike
+      min_slip: 0.05          # tuned: needs real slip before releasing

@@ -1,0 +1,83 @@
+# Plant node: the motorcycle of Lu & Shih (2004), Table 1, plus every value the
+# paper leaves out (each with the reason it was chosen). Doubles are written
+# with a decimal point, as ROS 2 parameters require.
+plant_node:
+  ros__parameters:
+    scenario:
+      surface: asphalt        # dry asphalt (Table 2 left column); or slippery
+      v0_kmh: 65.0            # the paper's asphalt tests start at about 65 km/h
+      lever: moderate         # Table 4's ABS rows use a moderate lever
+      seed: 1                 # sensor noise is seeded so runs repeat
+      noise: true             # false gives exact (still quantised) readings
+    bike:
+      mass_kg: 160.0          # Table 1: bike and one rider
+      wheel_radius_m: 0.215   # Table 1
+      cg_height_m: 0.58       # Table 1: HG
+      wheelbase_m: 1.2        # Table 1: L
+      cg_to_rear_m: 0.5       # Table 1: Lb
+      wind_coeff_n_per_m2s2: 0.15   # paper: Fw = 0.15 Vv^2 from rho, cw, Aw of Table 1
+      wind_height_m: 0.8      # not given: centre of the rider's frontal area, above the CG
+      front_inertia_kgm2: 0.3 # not given: 12-13 in scooter wheel with disc and tyre, 0.2-0.5 range
+      brake_gain_nm_per_pa: 8.0e-5  # not given: 2 * 0.4 pad mu * 9.8 cm^2 twin pistons * 0.1 m radius
+      rear_spin_down_radps2: 5.0    # not given: bearing and air drag of a lifted rear wheel
+    modulator:
+      cam_travel_rad: 3.14159 # not given: half a cam turn from idle to full lift
+      cam_lift_m: 0.004       # not given: 4 mm lift; with the spool area this can drop ~5 MPa
+      spool_area_m2: 5.0e-5   # not given: 8 mm spool
+      caliper_compliance_m3_per_pa: 4.0e-14  # not given: 0.2 cm^3 of fluid per 5 MPa (caliper, hose)
+      valve_open_lift_m: 0.0002 # not given: the spool reconnects master and caliper in the last 5 % of lift
+      valve_time_const_s: 0.003 # not given: a short brake line and an open spool port
+      orifice_coeff_m3_per_s_sqrt_pa: 5.0e-11  # not given: refills ~3 MPa in about a second (fail-safe path)
+      cam_no_load_speed_radps: 60.0   # not given: full lift in ~50 ms, the pace of an ABS cycle
+      cam_stall_torque_nm: 2.0  # not given: about 4x the cam torque at 5 MPa (eq. 3)
+      motor_time_const_s: 0.004 # not given: small geared DC motor
+      member_mass_kg: 0.05    # not given: spool and follower (mc of eq. 1)
+      member_damping_ns_per_m: 50.0  # not given: seal friction as viscous damping (cc of eq. 1)
+    sensors:
+      encoder_ppr: 2048       # not given: optical rotary encoder; 0.31 rad/s resolution at 10 ms
+      accel_noise_mps2: 0.05  # not given: MEMS accelerometer at 100 Hz
+      accel_bias_mps2: 0.02   # not given: residual bias after calibration
+      pressure_noise_pa: 5000.0     # not given: 0.05 % of a 10 MPa transmitter
+      pressure_range_pa: 1.0e7      # not given: 100 bar transmitters
+    integration:
+      tick_s: 0.01            # paper: sensors and controller at 10 ms
+      step_s: 0.001           # 10 sub-steps per tick; halving it moves the stop by < 0.2 %
+      slip_speed_floor_mps: 0.1     # slip uses max(Vv, this) near standstill
+    tyre:
+      asphalt:
+        mu_max: 1.3           # fitted (see README): Table 4 locked and ABS rows
+        mu_s: 1.273           # fitted: locked-wheel row
+        slip_peak: 0.3        # fitted
+        slip_stiffness: 12.0  # fitted
+        c1: 0.008476          # Table 2
+        c2: 0.00071
+        c3: -0.001736
+        c4: 0.242983
+        c5: 5.605701
+        c6: 0.453304
+        c7: -0.0075
+      slippery:
+        mu_max: 0.93          # fitted (see README)
+        mu_s: 0.9095          # fitted
+        slip_peak: 0.2        # fitted
+        slip_stiffness: 12.0  # fitted
+        c1: 0.007385          # Table 2
+        c2: 0.00038
+        c3: -0.002
+        c4: 0.15537
+        c5: 2.793245
+        c6: 0.425224
+        c7: -0.009061
+    lever:
+      low:
+        plateau_pa: 3.5e6     # fitted: Table 4 "none, low lever"
+        ramp_s: 0.3
+      moderate:
+        plateau_pa: 7.0e6     # fitted: Table 3 moderate rows and Table 4 ABS rows
+        ramp_s: 0.15
+      high:
+        plateau_pa: 8.0e6     # fitted: Table 3 high rows
+        ramp_s: 0.1
+      locked:
+        plateau_pa: 2.0e7     # a step far above lock pressure: Table 4 "wheel locked"
+        ramp_s: 0.0

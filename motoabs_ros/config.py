@@ -1,0 +1,169 @@
+"""Typed parameter sets read from ROS 2 parameter files.
+
+Every physical constant, gain and scenario value lives in ``config/*.yaml``
+in the ROS 2 parameter-file format (``node: ros__parameters: ...``). This
+module turns the flat parameter names (``bike.mass_kg``) into frozen
+dataclasses and validates them. Each dataclass field carries its
+description and range (:func:`param`), which the ROS nodes reuse for their
+``ParameterDescriptor``\\ s, so a parameter is described in one place only.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import re
+import typing
+from dataclasses import field
+from pathlib import Path
+from typing import Any, Mapping, TypeVar
+
+import yaml
+
+from .errors import ConfigError
+
+T = TypeVar("T")
+
+CONFIG_DIR = Path(__file__).resolve().parent.parent / "config"
+
+
+def param(description: str, lo: float | None = None, hi: float | None = None,
+          choices: tuple[str, ...] | None = None, default: Any = dataclasses.MISSING) -> Any:
+    """A dataclass field with the description and range a parameter is declared with."""
+    meta = {"description": description, "lo": lo, "hi": hi, "choices": choices}
+    if default is dataclasses.MISSING:
+        return field(metadata=meta)
+    return field(default=default, metadata=meta)
+
+
+class _ParamLoader(yaml.SafeLoader):
+    """YAML loader that reads ``1.0e7`` as a double, as the ROS 2 parameter parser does."""
+
+
+_ParamLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+    |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
+    |\.[0-9_]+(?:[eE][-+][0-9]+)?
+    |[-+]?\.(?:inf|Inf|INF)
+    |\.(?:nan|NaN|NAN))$""", re.X),
+    list("-+0123456789."))
+
+
+def config_dir() -> Path:
+    """The folder of the shipped parameter files (source tree or installed share/)."""
+    if CONFIG_DIR.is_dir():
+        return CONFIG_DIR
+    try:  # installed by colcon: share/motoabs_ros/config
+        from ament_index_python.packages import get_package_share_directory
+        return Path(get_package_share_directory("motoabs_ros")) / "config"
+    except Exception:  # noqa: BLE001 - ament index absent or package not indexed
+        return CONFIG_DIR
+
+
+def flatten(tree: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    """Nested mapping -> {'a.b.c': value}, the way ROS 2 names nested parameters."""
+    out: dict[str, Any] = {}
+    for key, value in tree.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, Mapping):
+            out.update(flatten(value, name + "."))
+        else:
+            out[name] = value
+    return out
+
+
+def load_param_file(path: str | Path, node: str) -> dict[str, Any]:
+    """Read the ``ros__parameters`` of ``node`` from a ROS 2 parameter file, flattened."""
+    path = Path(path)
+    try:
+        doc = yaml.load(path.read_text(), Loader=_ParamLoader)  # noqa: S506 - safe loader subclass
+    except FileNotFoundError:
+        raise ConfigError(f"{path}: no such parameter file; pass an existing --params-file") from None
+    except yaml.YAMLError as exc:
+        line = getattr(getattr(exc, "problem_mark", None), "line", None)
+        where = f" (line {line + 1})" if line is not None else ""
+        raise ConfigError(f"{path}{where}: not valid YAML; fix the syntax") from None
+    if not isinstance(doc, Mapping):
+        raise ConfigError(f"{path}: expected '{node}: ros__parameters: ...' at the top")
+    section = doc.get(node, doc.get("/**"))
+    if not isinstance(section, Mapping) or not isinstance(section.get("ros__parameters"), Mapping):
+        raise ConfigError(f"{path}: no '{node}: ros__parameters:' section; add it")
+    return flatten(section["ros__parameters"])
+
+
+def _check_value(name: str, value: Any, typ: Any, meta: Mapping[str, Any]) -> Any:
+    """Check one value against its declared type and range; return it or raise ConfigError."""
+    if typ is float:
+        if isinstance(value, bool) or not isinstance(value, float):
+            hint = f" (write {float(value)!r})" if isinstance(value, int) and not isinstance(value, bool) else ""
+            raise ConfigError(f"{name}: expected a double{hint}, got {type(value).__name__} {value!r}")
+        if not math.isfinite(value):
+            raise ConfigError(f"{name}: expected a finite number, got {value!r}")
+    elif typ is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ConfigError(f"{name}: expected an integer, got {type(value).__name__} {value!r}")
+    elif typ is bool:
+        if not isinstance(value, bool):
+            raise ConfigError(f"{name}: expected true or false, got {value!r}")
+    elif typ is str:
+        if not isinstance(value, str):
+            raise ConfigError(f"{name}: expected a string, got {type(value).__name__} {value!r}")
+    lo, hi, choices = meta.get("lo"), meta.get("hi"), meta.get("choices")
+    if lo is not None and value < lo or hi is not None and value > hi:
+        raise ConfigError(f"{name}: {value!r} is out of range; accepted {lo} to {hi}")
+    if choices is not None and value not in choices:
+        raise ConfigError(f"{name}: unknown value {value!r}; accepted: {', '.join(choices)}")
+    return value
+
+
+def field_specs(cls: type, prefix: str = "") -> list[tuple[str, Any, Mapping[str, Any]]]:
+    """(flat name, type, metadata) of every leaf field of a parameter dataclass."""
+    hints = typing.get_type_hints(cls)
+    out = []
+    for f in dataclasses.fields(cls):
+        typ = hints[f.name]
+        name = f"{prefix}{f.name}"
+        if dataclasses.is_dataclass(typ):
+            out.extend(field_specs(typ, name + "."))
+        else:
+            out.append((name, typ, f.metadata))
+    return out
+
+
+def build(cls: type[T], flat: Mapping[str, Any], prefix: str = "", where: str = "") -> T:
+    """Make the dataclass ``cls`` from flat parameters under ``prefix``; raise ConfigError if any is off."""
+    hints = typing.get_type_hints(cls)
+    kwargs: dict[str, Any] = {}
+    for f in dataclasses.fields(cls):
+        typ = hints[f.name]
+        name = f"{prefix}{f.name}"
+        if dataclasses.is_dataclass(typ):
+            kwargs[f.name] = build(typ, flat, name + ".", where)
+            continue
+        if name not in flat:
+            if f.default is not dataclasses.MISSING:
+                kwargs[f.name] = f.default
+                continue
+            raise ConfigError(f"{where}{name}: missing; add it ({f.metadata.get('description', '')})")
+        kwargs[f.name] = _check_value(where + name, flat[name], typ, f.metadata)
+    obj = cls(**kwargs)
+    check = getattr(obj, "validate", None)
+    if check is not None:
+        check(where + prefix)
+    return obj
+
+
+def build_map(cls: type[T], flat: Mapping[str, Any], prefix: str, where: str = "") -> dict[str, T]:
+    """Build one ``cls`` per name found under ``prefix`` (``tyre.asphalt.*`` -> {'asphalt': ...})."""
+    names = sorted({key[len(prefix):].split(".", 1)[0] for key in flat if key.startswith(prefix)})
+    if not names:
+        raise ConfigError(f"{where}{prefix}*: missing; add at least one entry")
+    return {n: build(cls, flat, f"{prefix}{n}.", where) for n in names}
+
+
+def choose(kind: str, value: str, accepted: Mapping[str, Any] | tuple[str, ...]) -> str:
+    """Check a name against the accepted ones; raise a one-line ConfigError naming them."""
+    if value not in accepted:
+        raise ConfigError(f"{kind}: unknown value {value!r}; accepted: {', '.join(accepted)}")
+    return value

@@ -1,0 +1,146 @@
+"""ABS control laws behind one interface, found by name in :data:`CONTROLLERS`.
+
+Adding a controller: write a class with a ``Gains`` dataclass and a ``command``
+method, then add one line to :data:`CONTROLLERS`. Commands follow the motor sign
+convention: +1 compress (pressure up), -1 decompress (pressure down).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, ClassVar, Mapping, Protocol
+
+from ..config import build, choose, param
+
+
+@dataclass(frozen=True)
+class ControlInputs:
+    """What a control law may use at one tick (all estimated from sensors)."""
+
+    dt_s: float
+    slip: float
+    speed_mps: float
+    wheel_accel_mps2: float  # filtered R * d(omega)/dt of the front wheel (negative when slowing)
+
+
+class Controller(Protocol):
+    """One ABS law: a command in [-1, 1] per tick while ABS is active."""
+
+    name: ClassVar[str]
+    sliding: float
+
+    def reset(self) -> None:
+        """Forget history (called when ABS becomes active)."""
+
+    def command(self, x: ControlInputs) -> float:
+        """U0 for this tick."""
+
+
+@dataclass(frozen=True)
+class SmcGains:
+    """Sliding-mode PWM slip control, eqs. 9-10 with a boundary layer."""
+
+    target_slip: float = param("target slip S*", 0.01, 0.9)
+    lambda_s: float = param("sliding-surface weight lambda on dE/dt, s", 0.0, 1.0)
+    boundary: float = param("boundary-layer width Phi: U0 = sat(S_slide / Phi)", 1e-4, 10.0)
+
+
+class SmcPwm:
+    """S_slide = E + lambda dE/dt, E = S* - S; U0 = sat(S_slide / Phi)."""
+
+    name: ClassVar[str] = "smc_pwm"
+    Gains = SmcGains
+
+    def __init__(self, gains: SmcGains) -> None:
+        self.gains = gains
+        self.sliding = math.nan
+        self._last_error: float | None = None
+
+    def reset(self) -> None:
+        """Forget the previous error (its difference would span the inactive time)."""
+        self._last_error = None
+        self.sliding = math.nan
+
+    def command(self, x: ControlInputs) -> float:
+        """Eq. 9 with eq. 10's backward difference, saturated over the boundary layer."""
+        g = self.gains
+        error = g.target_slip - x.slip
+        d_error = 0.0 if self._last_error is None else (error - self._last_error) / x.dt_s
+        self._last_error = error
+        self.sliding = error + g.lambda_s * d_error
+        return max(-1.0, min(1.0, self.sliding / g.boundary))
+
+
+@dataclass(frozen=True)
+class P1R4Gains:
+    """Wheel-deceleration rules after Guntur and Ouwerkerk."""
+
+    k1_mps2: float = param("P1: release when the wheel's circumferential deceleration exceeds this", 0.1, 200.0)
+    min_slip: float = param("P1 also needs at least this slip (keeps encoder noise from releasing)", 0.0, 1.0)
+
+
+class P1R4:
+    """P1: -domega/dt * R > k1 -> decrease pressure; R4: d2omega/dt2 < 0 -> increase.
+
+    Between the two events the last decision holds, so the law cycles: apply until the
+    wheel decelerates too hard, release until its re-acceleration peaks, apply again.
+    """
+
+    name: ClassVar[str] = "p1r4"
+    Gains = P1R4Gains
+
+    def __init__(self, gains: P1R4Gains) -> None:
+        self.gains = gains
+        self.sliding = math.nan
+        self.releasing = False
+        self._last_accel: float | None = None
+
+    def reset(self) -> None:
+        """Start in the apply phase."""
+        self.releasing = False
+        self._last_accel = None
+
+    def command(self, x: ControlInputs) -> float:
+        """-1 while releasing, +1 while applying."""
+        g = self.gains
+        accel = x.wheel_accel_mps2
+        falling = self._last_accel is not None and accel < self._last_accel  # d2omega/dt2 < 0
+        self._last_accel = accel
+        if not self.releasing:
+            self.releasing = -accel > g.k1_mps2 and x.slip > g.min_slip
+        elif accel > 0.0 and falling:
+            self.releasing = False
+        return -1.0 if self.releasing else 1.0
+
+
+@dataclass(frozen=True)
+class OffGains:
+    """No ABS: nothing to tune."""
+
+
+class Off:
+    """No ABS: the motor stays idle and the lever acts on the caliper directly."""
+
+    name: ClassVar[str] = "off"
+    Gains = OffGains
+
+    def __init__(self, gains: OffGains) -> None:
+        self.gains = gains
+        self.sliding = math.nan
+
+    def reset(self) -> None:
+        """Nothing to forget."""
+
+    def command(self, x: ControlInputs) -> float:
+        """Always idle."""
+        return 0.0
+
+
+CONTROLLERS: dict[str, Any] = {cls.name: cls for cls in (SmcPwm, P1R4, Off)}
+
+
+def make_controller(name: str, flat: Mapping[str, Any], where: str = "") -> Controller:
+    """Build the controller ``name`` with its gains read from ``<name>.*`` parameters."""
+    cls = CONTROLLERS[choose("controller", name, CONTROLLERS)]
+    return cls(build(cls.Gains, flat, f"{name}.", where))

@@ -1,0 +1,136 @@
+"""The ABS ECU: estimates speed and slip from the sensors, runs the selected control law.
+
+It sees only :class:`~motoabs_ros.signals.SensorSample` (never ground truth) and
+answers each with one :class:`~motoabs_ros.signals.EcuOutput`. The controller can be
+swapped between samples (:meth:`Ecu.select`); the estimator carries on untouched.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Mapping
+
+from ..config import build, choose, config_dir, load_param_file, param
+from ..errors import ConfigError
+from ..signals import EcuOutput, SensorSample
+from .controllers import CONTROLLERS, Controller, ControlInputs, make_controller
+
+ECU_NODE = "ecu_node"
+
+
+@dataclass(frozen=True)
+class EcuParams:
+    """ECU settings that do not depend on the control law."""
+
+    wheel_radius_m: float = param("tyre rolling radius the ECU is calibrated for", 0.05, 1.0)
+    abs_min_speed_kmh: float = param("ABS does not act below this estimated speed", 0.0, 100.0)
+    rear_gain: float = param("share of the rear-wheel speed error corrected per tick", 0.0, 1.0)
+    rear_gate_mps: float = param("rear-wheel readings further than this from the estimate are ignored", 0.01, 50.0)
+    accel_filter_s: float = param("time constant of the front-wheel acceleration filter", 0.0, 1.0)
+
+
+class SpeedEstimator:
+    """Vehicle speed from accelerometer integration, pulled toward the rear encoder when it agrees.
+
+    A lifted rear wheel spins on and reads too fast: the gate rejects it, and the
+    estimate then rests on the accelerometer alone.
+    """
+
+    def __init__(self, p: EcuParams) -> None:
+        self.p = p
+        self.speed_mps: float | None = None
+
+    def update(self, s: SensorSample, dt_s: float) -> float:
+        """New speed estimate, m/s, after one sample."""
+        rear_mps = s.rear_wheel_radps * self.p.wheel_radius_m
+        if self.speed_mps is None:
+            self.speed_mps = rear_mps
+            return rear_mps
+        predicted = self.speed_mps + s.accel_x_mps2 * dt_s
+        if abs(rear_mps - predicted) < self.p.rear_gate_mps:
+            predicted += self.p.rear_gain * (rear_mps - predicted)
+        self.speed_mps = max(0.0, predicted)
+        return self.speed_mps
+
+
+class Ecu:
+    """One ECU: estimator, wheel-acceleration filter and the active control law."""
+
+    def __init__(self, p: EcuParams, controller: Controller) -> None:
+        self.p = p
+        self.controller = controller
+        self.estimator = SpeedEstimator(p)
+        self._last_stamp: float | None = None
+        self._last_wheel: float | None = None
+        self._wheel_accel = 0.0
+        self._active = False
+
+    def select(self, controller: Controller) -> None:
+        """Swap the control law; the next sample is answered by it."""
+        controller.reset()
+        self.controller = controller
+
+    def step(self, s: SensorSample) -> EcuOutput:
+        """Answer one sample with a motor command."""
+        p = self.p
+        dt = 0.0 if self._last_stamp is None else s.stamp_s - self._last_stamp
+        self._last_stamp = s.stamp_s
+        speed = self.estimator.update(s, dt)
+        wheel_mps = s.front_wheel_radps * p.wheel_radius_m
+        slip = (speed - wheel_mps) / speed if speed > 0.1 else 0.0
+        if self._last_wheel is not None and dt > 0.0:
+            raw = (wheel_mps - self._last_wheel) / dt
+            alpha = 1.0 if p.accel_filter_s <= 0.0 else 1.0 - math.exp(-dt / p.accel_filter_s)
+            self._wheel_accel += alpha * (raw - self._wheel_accel)
+        self._last_wheel = wheel_mps
+        active = self.controller.name != "off" and speed * 3.6 >= p.abs_min_speed_kmh
+        if active and not self._active:
+            self.controller.reset()
+        self._active = active
+        if active and dt > 0.0:
+            command = self.controller.command(ControlInputs(dt, slip, speed, self._wheel_accel))
+        else:
+            # Not acting: the motor returns the cam to idle so the rider's lever acts directly.
+            command = 0.0 if self.controller.name == "off" else 1.0
+        return EcuOutput(s.stamp_s, command, speed, slip, self.controller.sliding if active else math.nan,
+                         active, self.controller.name)
+
+
+@dataclass(frozen=True)
+class EcuConfig:
+    """The ECU's parameters as read from its parameter file."""
+
+    params: EcuParams
+    controller: str
+    flat: Mapping[str, Any]
+    source: str = ""
+
+    def make(self, controller: str | None = None) -> Ecu:
+        """A fresh ECU with ``controller`` (or the configured one)."""
+        return Ecu(self.params, self.make_controller(controller or self.controller))
+
+    def make_controller(self, name: str) -> Controller:
+        """Controller ``name`` with the gains of this configuration."""
+        where = f"{self.source}: " if self.source else ""
+        return make_controller(name, self.flat, where)
+
+
+def ecu_config_from_params(flat: Mapping[str, Any], source: str = "") -> EcuConfig:
+    """Build and check an EcuConfig (every controller's gains included) from flat parameters."""
+    where = f"{source}: " if source else ""
+    name = flat.get("controller")
+    if not isinstance(name, str):
+        raise ConfigError(f"{where}controller: missing or not a string; accepted: {', '.join(CONTROLLERS)}")
+    cfg = EcuConfig(build(EcuParams, flat, "ecu.", where), choose(f"{where}controller", name, CONTROLLERS),
+                    dict(flat), source)
+    for n in CONTROLLERS:
+        cfg.make_controller(n)
+    return cfg
+
+
+def load_ecu_config(path: str | Path | None = None) -> EcuConfig:
+    """Read ``config/ecu.yaml`` (or ``path``) into a checked EcuConfig."""
+    path = Path(path) if path is not None else config_dir() / "ecu.yaml"
+    return ecu_config_from_params(load_param_file(path, ECU_NODE), str(path))

@@ -1,0 +1,63 @@
+"""Longitudinal motorcycle body: eq. 4 load transfer with wind, front-only braking (MODEL.md s. 4)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+from ..config import param
+from ..errors import ConfigError
+
+GRAVITY_MPS2 = 9.81
+
+
+@dataclass(frozen=True)
+class BikeParams:
+    """Table 1 plus the values the paper leaves out (chosen in config/plant.yaml)."""
+
+    mass_kg: float = param("mass of bike and rider M", 1.0, 2000.0)
+    wheel_radius_m: float = param("rolling radius R of both wheels", 0.05, 1.0)
+    cg_height_m: float = param("height HG of the centre of gravity", 0.0, 3.0)
+    wheelbase_m: float = param("wheelbase L", 0.2, 5.0)
+    cg_to_rear_m: float = param("distance Lb from the CG to the rear axle", 0.0, 5.0)
+    wind_coeff_n_per_m2s2: float = param("wind load Fw = k*Vv^2 (0.5*rho*cw*Aw)", 0.0, 10.0)
+    wind_height_m: float = param("height Hw where the wind load acts", 0.0, 3.0)
+    front_inertia_kgm2: float = param("front wheel spin inertia Iw", 0.01, 10.0)
+    brake_gain_nm_per_pa: float = param("brake torque gain Kb: Tb = Kb*Ps", 1e-7, 1e-2)
+    rear_spin_down_radps2: float = param("rear wheel spin-down while lifted (bearing drag)", 0.0, 100.0)
+
+    def validate(self, where: str) -> None:
+        """The CG must lie between the axles."""
+        if self.cg_to_rear_m > self.wheelbase_m:
+            raise ConfigError(f"{where}cg_to_rear_m: {self.cg_to_rear_m} exceeds wheelbase_m "
+                              f"{self.wheelbase_m}; the CG must lie between the axles")
+
+
+class Loads(NamedTuple):
+    """Normal loads and the resulting body deceleration at one instant."""
+
+    front_n: float
+    rear_n: float
+    decel_mps2: float
+    lifted: bool
+
+
+def loads(p: BikeParams, speed_mps: float, mu_front: float, mu_rear: float) -> Loads:
+    """Solve eq. 4 with M*a = Fw + Fxf + Fxr for a (instantaneous load transfer).
+
+    ``a`` is the deceleration (positive when braking). Nf depends on a and a on Nf, which
+    is linear and solved in closed form. Nr is clamped at 0: the rear lifts off and the
+    whole weight rests on the front.
+    """
+    m, g, big_l = p.mass_kg, GRAVITY_MPS2, p.wheelbase_m
+    fw = p.wind_coeff_n_per_m2s2 * speed_mps * speed_mps
+    n0 = (m * g * p.cg_to_rear_m - fw * p.wind_height_m) / big_l
+    k = m * p.cg_height_m / big_l
+    weight = m * g
+    den = m - (mu_front - mu_rear) * k
+    if den > 0.0:
+        a = (fw + mu_rear * weight + (mu_front - mu_rear) * n0) / den
+        nf = n0 + k * a
+        if nf < weight:
+            return Loads(nf, weight - nf, a, False)
+    return Loads(weight, 0.0, (fw + mu_front * weight) / m, True)

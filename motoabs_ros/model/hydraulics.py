@@ -1,0 +1,116 @@
+"""Brake hydraulics: the rider's lever, the motor-and-cam modulator and the check-valve orifice.
+
+Sign of the motor command U0 (MODEL.md s. 6): +1 turns the motor in the compression
+direction (cam returns, caliper pressure rises back toward the master pressure), -1 in
+the decompression direction (cam lifts the piston, the caliper-side volume grows and
+the pressure falls). PWM: the motor is driven for |U0| of the sample period.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ..config import param
+from ..errors import ConfigError
+
+
+@dataclass(frozen=True)
+class LeverLevel:
+    """Master-cylinder pressure the rider applies: a linear ramp to a plateau."""
+
+    plateau_pa: float = param("master-cylinder pressure held once the lever is squeezed", 0.0, 3e7)
+    ramp_s: float = param("time from first touch to the plateau (0 = a step)", 0.0, 5.0)
+
+    def pressure_pa(self, t_s: float) -> float:
+        """Master pressure at time ``t_s`` after the rider starts to brake."""
+        if t_s <= 0.0:
+            return 0.0
+        if t_s >= self.ramp_s:
+            return self.plateau_pa
+        return self.plateau_pa * t_s / self.ramp_s
+
+
+@dataclass(frozen=True)
+class ModulatorParams:
+    """DC motor, plate cam, spool and the two master-to-caliper paths."""
+
+    cam_travel_rad: float = param("cam angle from idle to full lift", 0.1, 2 * math.pi)
+    cam_lift_m: float = param("cam lift h at full travel (harmonic cam law)", 1e-4, 0.05)
+    spool_area_m2: float = param("spool/piston area Ah", 1e-6, 1e-2)
+    caliper_compliance_m3_per_pa: float = param("caliper-side fluid volume per pascal", 1e-16, 1e-10)
+    valve_open_lift_m: float = param("lift below which the spool connects master and caliper", 0.0, 0.05)
+    valve_time_const_s: float = param("caliper pressure follows master with this lag when connected", 1e-4, 1.0)
+    orifice_coeff_m3_per_s_sqrt_pa: float = param("check-valve orifice flow q = k*sqrt(Pm - Ps)", 0.0, 1e-6)
+    cam_no_load_speed_radps: float = param("cam speed of the unloaded motor (after the gearbox)", 1.0, 1000.0)
+    cam_stall_torque_nm: float = param("motor stall torque referred to the cam", 0.01, 1000.0)
+    motor_time_const_s: float = param("motor speed lag", 1e-4, 1.0)
+    member_mass_kg: float = param("driven member (spool and follower) mass mc", 0.0, 10.0)
+    member_damping_ns_per_m: float = param("driven member viscous damping cc", 0.0, 1e5)
+
+    def validate(self, where: str) -> None:
+        """The spool must reconnect before the cam reaches full lift."""
+        if self.valve_open_lift_m >= self.cam_lift_m:
+            raise ConfigError(f"{where}valve_open_lift_m: {self.valve_open_lift_m} must be below "
+                              f"cam_lift_m {self.cam_lift_m}")
+
+
+class Modulator:
+    """State of the modulator: cam angle, cam speed and the fluid held on the caliper side."""
+
+    def __init__(self, p: ModulatorParams) -> None:
+        self.p = p
+        self.cam_rad = 0.0
+        self.cam_radps = 0.0
+        self.fluid_m3 = 0.0  # above the zero-pressure volume with the piston at idle
+        self.caliper_pa = 0.0
+        self.cam_torque_nm = 0.0
+        self._k_lift = p.cam_lift_m * 0.5
+        self._k_angle = math.pi / p.cam_travel_rad
+
+    def lift_m(self) -> float:
+        """Cam lift h(theta): harmonic law, zero slope at both ends."""
+        return self._k_lift * (1.0 - math.cos(self._k_angle * self.cam_rad))
+
+    def state_name(self) -> str:
+        """idle (connected to master), decompress or compress, as in MODEL.md s. 1."""
+        if self.cam_radps > 1e-6:
+            return "decompress"
+        if self.cam_radps < -1e-6:
+            return "compress"
+        return "idle" if self.lift_m() <= self.p.valve_open_lift_m else "hold"
+
+    def step(self, drive: float, master_pa: float, dt_s: float) -> float:
+        """Advance by ``dt_s`` with motor drive in [-1, 1] (sign of U0); return caliper pressure, Pa."""
+        p = self.p
+        # Eq. 1-3 without the inertia term: force on the driven member and the torque it takes at the cam.
+        dlift = self._k_lift * self._k_angle * math.sin(self._k_angle * self.cam_rad)
+        member_mps = dlift * self.cam_radps
+        force_n = p.member_mass_kg * 9.81 + p.member_damping_ns_per_m * member_mps + self.caliper_pa * p.spool_area_m2
+        self.cam_torque_nm = force_n * dlift
+        # DC motor: lifting (drive < 0) works against the load, returning is helped by it; the
+        # gearbox is not back-drivable, so an idle motor holds the cam.
+        direction = -drive
+        load = self.cam_torque_nm / p.cam_stall_torque_nm
+        assist = -load if direction > 0.0 else load
+        target = direction * p.cam_no_load_speed_radps * min(1.5, max(0.0, 1.0 + assist))
+        self.cam_radps += (target - self.cam_radps) * (1.0 - math.exp(-dt_s / p.motor_time_const_s))
+        self.cam_rad += self.cam_radps * dt_s
+        if self.cam_rad <= 0.0:
+            self.cam_rad, self.cam_radps = 0.0, max(self.cam_radps, 0.0)
+        elif self.cam_rad >= p.cam_travel_rad:
+            self.cam_rad, self.cam_radps = p.cam_travel_rad, min(self.cam_radps, 0.0)
+        displaced = p.spool_area_m2 * self.lift_m()
+        c = p.caliper_compliance_m3_per_pa
+        # Check-valve orifice: master -> caliper only, always open (the fail-safe path).
+        gap = master_pa - self.caliper_pa
+        if gap > 0.0:
+            self.fluid_m3 += p.orifice_coeff_m3_per_s_sqrt_pa * math.sqrt(gap) * dt_s
+        if self.lift_m() <= p.valve_open_lift_m:
+            # Connected through the spool: exact first-order relaxation toward master pressure.
+            target_fluid = master_pa * c + displaced
+            self.fluid_m3 = target_fluid + (self.fluid_m3 - target_fluid) * math.exp(-dt_s / p.valve_time_const_s)
+        # The spool relieves back to the master cylinder: the caliper never exceeds master pressure.
+        self.fluid_m3 = min(self.fluid_m3, master_pa * c + displaced)
+        self.caliper_pa = max(0.0, (self.fluid_m3 - displaced) / c)
+        return self.caliper_pa

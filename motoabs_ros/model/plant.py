@@ -1,0 +1,235 @@
+"""The motorcycle as the ECU sees it: stepped once per tick with a motor command.
+
+Usage, the same in-process and in the plant node::
+
+    plant = Plant(config, scenario)
+    while not plant.stopped:
+        sample = plant.sample()        # sensors at tick k
+        command = ecu.step(sample)     # answer to sample k
+        plant.advance(command.command) # integrate k -> k+1 under that command
+
+Inside a tick the plant takes fixed sub-steps. The front wheel's spin is integrated
+linearly implicitly (its slip dynamics are stiff at low speed: the time constant
+shrinks with speed), with Coulomb friction in the brake handled by clamping at
+lock; body, hydraulics and rear wheel are explicit or exact.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping
+
+from ..config import build, build_map, choose, config_dir, load_param_file, param
+from ..errors import ConfigError
+from ..signals import SensorSample, Truth
+from .bike import BikeParams, loads
+from .hydraulics import LeverLevel, Modulator, ModulatorParams
+from .sensors import SensorParams, SensorSuite
+from .tyre import TyreParams, adhesion_and_slope, coefficients
+
+PLANT_NODE = "plant_node"
+
+
+@dataclass(frozen=True)
+class IntegrationParams:
+    """Time base of the plant."""
+
+    tick_s: float = param("sample period of the sensors and the ECU (10 ms in the paper)", 1e-4, 1.0)
+    step_s: float = param("internal integration step (a divisor of tick_s)", 1e-6, 1.0)
+    slip_speed_floor_mps: float = param("slip denominator floor near standstill", 1e-3, 5.0)
+
+    def validate(self, where: str) -> None:
+        """tick_s must be a whole number of steps."""
+        n = self.tick_s / self.step_s
+        if abs(n - round(n)) > 1e-6 or round(n) < 1:
+            raise ConfigError(f"{where}step_s: {self.step_s} does not divide tick_s {self.tick_s}; "
+                              "pick a divisor")
+
+
+@dataclass(frozen=True)
+class PlantParams:
+    """Everything about the bike that does not change between scenarios."""
+
+    bike: BikeParams
+    modulator: ModulatorParams
+    sensors: SensorParams
+    integration: IntegrationParams
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One braking test: surface, speed when the lever is gripped, lever level, noise seed."""
+
+    surface: str = param("road surface, a key of tyre.*", choices=None)
+    v0_kmh: float = param("vehicle speed when the rider starts braking, km/h", 0.0, 300.0)
+    lever: str = param("lever level, a key of lever.*", choices=None)
+    seed: int = param("seed of the sensor noise", 0, 2**31 - 1)
+    noise: bool = param("add sensor noise (false: exact readings, still quantised)")
+
+
+@dataclass(frozen=True)
+class PlantConfig:
+    """Plant parameters plus the named surfaces and lever levels a scenario picks from."""
+
+    params: PlantParams
+    surfaces: dict[str, TyreParams]
+    levers: dict[str, LeverLevel]
+    scenario: Scenario
+    source: str = ""
+
+    def with_scenario(self, **changes: Any) -> "PlantConfig":
+        """A copy with scenario fields replaced, checked like the file's values."""
+        flat = {f"scenario.{k}": getattr(self.scenario, k) for k in Scenario.__dataclass_fields__}
+        flat.update({f"scenario.{k}": v for k, v in changes.items() if v is not None})
+        cfg = PlantConfig(self.params, self.surfaces, self.levers, build(Scenario, flat, "scenario."), self.source)
+        cfg.check_scenario()
+        return cfg
+
+    def check_scenario(self) -> None:
+        """Surface and lever must name configured entries."""
+        choose("surface", self.scenario.surface, self.surfaces)
+        choose("lever", self.scenario.lever, self.levers)
+
+
+def plant_config_from_params(flat: Mapping[str, Any], source: str = "") -> PlantConfig:
+    """Build and check a PlantConfig from flat ROS parameter names."""
+    where = f"{source}: " if source else ""
+    cfg = PlantConfig(
+        params=build(PlantParams, flat, "", where),
+        surfaces=build_map(TyreParams, flat, "tyre.", where),
+        levers=build_map(LeverLevel, flat, "lever.", where),
+        scenario=build(Scenario, flat, "scenario.", where),
+        source=source,
+    )
+    try:
+        cfg.check_scenario()
+    except ConfigError as exc:
+        raise ConfigError(f"{where}scenario.{exc}") from None
+    return cfg
+
+
+def load_plant_config(path: str | Path | None = None) -> PlantConfig:
+    """Read ``config/plant.yaml`` (or ``path``) into a checked PlantConfig."""
+    path = Path(path) if path is not None else config_dir() / "plant.yaml"
+    return plant_config_from_params(load_param_file(path, PLANT_NODE), str(path))
+
+
+@dataclass
+class Event:
+    """Something worth reporting during a stop."""
+
+    stamp_s: float
+    name: str  # rear_lift_off, rear_touch_down, stopped
+
+
+@dataclass
+class Plant:
+    """Bike, tyre, hydraulics and sensors, advanced one tick at a time."""
+
+    config: PlantConfig
+    events: list[Event] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        cfg = self.config
+        p = cfg.params
+        self.tyre = cfg.surfaces[cfg.scenario.surface]
+        self.lever = cfg.levers[cfg.scenario.lever]
+        self.bike = p.bike
+        self.modulator = Modulator(p.modulator)
+        self.sensors = SensorSuite(p.sensors, cfg.scenario.seed, cfg.scenario.noise)
+        self.tick_s = p.integration.tick_s
+        self.n_steps = int(round(p.integration.tick_s / p.integration.step_s))
+        self.step_s = self.tick_s / self.n_steps
+        self.tick = 0
+        self.time_s = 0.0
+        self.speed_mps = cfg.scenario.v0_kmh / 3.6
+        self.distance_m = 0.0
+        self.front_radps = self.speed_mps / p.bike.wheel_radius_m
+        self.rear_radps = self.front_radps
+        # The bike was rolling before the lever: the encoders' first window already counts.
+        self.front_angle_rad = self.front_radps * self.tick_s
+        self.rear_angle_rad = self.rear_radps * self.tick_s
+        self.stop_time_s: float | None = None if self.speed_mps > 0.0 else 0.0
+        self._decel_mps2 = 0.0
+        self._tick_start_speed = self.speed_mps
+        self._loads = loads(p.bike, self.speed_mps, 0.0, 0.0)
+        self.lifted = False
+
+    @property
+    def stopped(self) -> bool:
+        """True once the vehicle is at rest."""
+        return self.stop_time_s is not None
+
+    def sample(self) -> SensorSample:
+        """Read the sensors at the current tick (call once per tick: encoders count per window)."""
+        front, rear, acc, pm, pc = self.sensors.read(
+            self.front_angle_rad, self.rear_angle_rad, self.tick_s, -self._decel_mps2,
+            self.lever.pressure_pa(self.time_s), self.modulator.caliper_pa)
+        return SensorSample(self.time_s, front, rear, acc, pm, pc)
+
+    def truth(self) -> Truth:
+        """Ground truth at the current tick."""
+        r = self.bike.wheel_radius_m
+        v = self.speed_mps
+        slip = (v - self.front_radps * r) / max(v, self.config.params.integration.slip_speed_floor_mps)
+        ld = self._loads
+        return Truth(self.time_s, self.distance_m, v, self._decel_mps2, self.front_radps, slip if v > 0 else 0.0,
+                     ld.front_n, ld.rear_n, self.lifted, self.lever.pressure_pa(self.time_s),
+                     self.modulator.caliper_pa, self.modulator.cam_rad, self.stopped)
+
+    def advance(self, command: float) -> None:
+        """Integrate one tick with the motor driven for |command| of it, direction by sign."""
+        if not -1.0 <= command <= 1.0 or math.isnan(command):
+            raise ValueError(f"motor command {command!r} is outside [-1, 1]")
+        h = self.step_s
+        on_s = abs(command) * self.tick_s
+        sign = 1.0 if command > 0 else -1.0
+        start_speed = self.speed_mps
+        for i in range(self.n_steps):
+            drive = sign * min(1.0, max(0.0, (on_s - i * h) / h))
+            t_end = self.time_s + (i + 1) * h
+            caliper_pa = self.modulator.step(drive, self.lever.pressure_pa(t_end), h)
+            if self.stop_time_s is None:
+                self._step_motion(caliper_pa, h, self.time_s + i * h)
+        self.tick += 1
+        self.time_s = self.tick * self.tick_s
+        self._decel_mps2 = (start_speed - self.speed_mps) / self.tick_s
+
+    def _step_motion(self, caliper_pa: float, h: float, t_s: float) -> None:
+        """One sub-step of body, front wheel (implicit) and rear wheel."""
+        b, tyre = self.bike, self.tyre
+        r = b.wheel_radius_m
+        v, w = self.speed_mps, self.front_radps
+        vs = max(v, self.config.params.integration.slip_speed_floor_mps)
+        coeffs = coefficients(tyre, v)
+        mu, dmu = adhesion_and_slope((v - w * r) / vs, coeffs)
+        rolling = tyre.c1 + tyre.c2 * v
+        ld = loads(b, v, mu, rolling)
+        self._loads = ld
+        if ld.lifted != self.lifted:
+            self.lifted = ld.lifted
+            self.events.append(Event(t_s, "rear_lift_off" if ld.lifted else "rear_touch_down"))
+        # Front wheel: Iw dw/dt = Fx R - Kb Ps, linearised in w (dS/dw = -R/V); the unstable
+        # branch past the peak (positive Jacobian) is taken explicitly.
+        rate = (ld.front_n * mu * r - b.brake_gain_nm_per_pa * caliper_pa) / b.front_inertia_kgm2
+        jac = min(0.0, -ld.front_n * r * r * dmu / (b.front_inertia_kgm2 * vs))
+        w_new = max(0.0, w + h * rate / (1.0 - h * jac))
+        v_new = v - ld.decel_mps2 * h
+        if v_new <= 0.0:
+            frac = v / (ld.decel_mps2 * h)
+            self.distance_m += 0.5 * v * frac * h
+            self.front_angle_rad += 0.5 * w * frac * h
+            self.speed_mps = self.front_radps = self.rear_radps = 0.0
+            self.stop_time_s = t_s + frac * h
+            self.events.append(Event(self.stop_time_s, "stopped"))
+            return
+        self.distance_m += 0.5 * (v + v_new) * h
+        self.front_angle_rad += 0.5 * (w + w_new) * h
+        self.speed_mps, self.front_radps = v_new, w_new
+        if ld.lifted:
+            self.rear_radps = max(0.0, self.rear_radps - b.rear_spin_down_radps2 * h)
+        else:
+            self.rear_radps = v_new / r
+        self.rear_angle_rad += self.rear_radps * h

@@ -1,0 +1,91 @@
+"""Pacejka magic-formula adhesion with speed-dependent parameters (MODEL.md eq. 7, Table 2).
+
+One formula serves two callers: the plant steps it on plain floats (``math``
+functions, fast per call) and plots/identification evaluate it on numpy
+arrays. :data:`SCALAR` and :data:`VECTOR` are the two function sets it is
+written against, so there is a single copy of the equations.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from types import SimpleNamespace
+from typing import Any
+
+import numpy as np
+
+from ..config import param
+from ..errors import ConfigError
+
+SCALAR = SimpleNamespace(sin=math.sin, cos=math.cos, atan=math.atan, asin=math.asin, tan=math.tan,
+                         log1p=math.log1p, minimum=min, maximum=max)
+VECTOR = SimpleNamespace(sin=np.sin, cos=np.cos, atan=np.arctan, asin=np.arcsin, tan=np.tan,
+                         log1p=np.log1p, minimum=np.minimum, maximum=np.maximum)
+
+#: mu_s / D is clipped here: asin(1) would put C at 1, where tan(pi / 2C) has no finite value.
+MAX_RATIO = 0.995
+#: The shape factor E is kept at or below 1; above it the curve turns negative at large slip.
+MAX_E = 1.0
+
+
+@dataclass(frozen=True)
+class TyreParams:
+    """Magic-formula parameters of one surface; Vv in m/s throughout."""
+
+    mu_max: float = param("peak adhesion at standstill (D at Vv = 0)", 0.05, 3.0)
+    mu_s: float = param("adhesion at large slip at standstill", 0.01, 3.0)
+    slip_peak: float = param("slip Sm at the adhesion peak", 0.01, 0.9)
+    slip_stiffness: float = param("normalised slip stiffness cs = B*C*D at Vv = 0", 0.5, 200.0)
+    c1: float = param("rolling resistance f = c1 + c2*Vv: constant part", -1.0, 1.0)
+    c2: float = param("rolling resistance: per m/s", -1.0, 1.0)
+    c3: float = param("D = mu_max + c3*Vv: per m/s", -1.0, 1.0)
+    c4: float = param("C: gain of the ln(1 + Vv/c5) term", -5.0, 5.0)
+    c5: float = param("C: speed scale of the log term, m/s", 1e-3, 1000.0)
+    c6: float = param("B: per m/s", -10.0, 10.0)
+    c7: float = param("E: per m/s", -1.0, 1.0)
+
+    def validate(self, where: str) -> None:
+        """Cross-field checks that ranges alone cannot express."""
+        if self.mu_s > self.mu_max:
+            raise ConfigError(f"{where}mu_s: {self.mu_s} exceeds mu_max {self.mu_max}; "
+                              "the large-slip adhesion must not exceed the peak")
+
+
+def coefficients(p: TyreParams, speed_mps: Any, xp: SimpleNamespace = SCALAR) -> tuple[Any, Any, Any, Any, Any]:
+    """(D, C, B, E, SH) of eq. 7 at vehicle speed ``speed_mps`` (float with SCALAR, array with VECTOR)."""
+    v = speed_mps
+    f = p.c1 + p.c2 * v
+    d = p.mu_max + p.c3 * v
+    ratio = xp.minimum(p.mu_s / d, MAX_RATIO)
+    c = 2.0 - (2.0 / math.pi) * xp.asin(ratio) + p.c4 * xp.log1p(v / p.c5)
+    sh = f / p.slip_stiffness
+    b = p.slip_stiffness / (c * d) + p.c6 * v
+    bsm = b * (p.slip_peak + sh)
+    e = (bsm - xp.tan(math.pi / (2.0 * c))) / (bsm - xp.atan(bsm)) + p.c7 * v
+    return d, c, b, xp.minimum(e, MAX_E), sh
+
+
+def adhesion_and_slope(slip: float, coeffs: tuple[float, float, float, float, float]) -> tuple[float, float]:
+    """mu_x and d(mu_x)/dS at one slip ratio, for the plant's implicit wheel step."""
+    d, c, b, e, sh = coeffs
+    s = slip + sh
+    bs = b * s
+    phi = bs - e * (bs - math.atan(bs))
+    ang = c * math.atan(phi)
+    dphi = b - e * (b - b / (1.0 + bs * bs))
+    return d * math.sin(ang), d * math.cos(ang) * c / (1.0 + phi * phi) * dphi
+
+
+def adhesion(p: TyreParams, slip: Any, speed_mps: Any) -> Any:
+    """mu_x(S, Vv) of eq. 7, broadcast over numpy arrays of slip and speed.
+
+    Positive mu_x acts backward (braking). Odd in s = S + SH, so a driven wheel gets the
+    opposite sign.
+    """
+    slip = np.asarray(slip, dtype=float)
+    speed = np.asarray(speed_mps, dtype=float)
+    d, c, b, e, sh = coefficients(p, speed, VECTOR)
+    s = slip + sh
+    bs = b * s
+    return d * np.sin(c * np.arctan(bs - e * (bs - np.arctan(bs))))

@@ -1,0 +1,52 @@
+"""In-process closed loop: one plant, one ECU, the same objects the ROS nodes wrap."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..ecu.ecu import Ecu
+from ..model.plant import Event, Plant, PlantConfig
+from ..signals import EcuOutput, SensorSample, Truth
+
+#: A stop that has not ended after this long is cut off (a bike rolling with no brake).
+MAX_DURATION_S = 30.0
+
+
+@dataclass
+class Run:
+    """Time histories of one stop: what the ECU read, answered, and what really happened."""
+
+    samples: list[SensorSample] = field(default_factory=list)
+    outputs: list[EcuOutput] = field(default_factory=list)
+    truths: list[Truth] = field(default_factory=list)
+    events: list[Event] = field(default_factory=list)
+    stop_time_s: float | None = None
+    distance_m: float = 0.0
+    v0_mps: float = 0.0
+    wheel_radius_m: float = 0.0
+
+    def array(self, source: str, name: str) -> np.ndarray:
+        """One field of ``samples``, ``outputs`` or ``truths`` as an array."""
+        return np.array([getattr(x, name) for x in getattr(self, source)], dtype=float)
+
+
+def run_stop(plant_cfg: PlantConfig, ecu: Ecu, max_duration_s: float = MAX_DURATION_S, record: bool = True) -> Run:
+    """Brake from the scenario's speed to rest (or ``max_duration_s``) in lockstep."""
+    plant = Plant(plant_cfg)
+    run = Run(v0_mps=plant.speed_mps, wheel_radius_m=plant.bike.wheel_radius_m)
+    while not plant.stopped and plant.time_s < max_duration_s:
+        sample = plant.sample()
+        out = ecu.step(sample)
+        if record:
+            run.truths.append(plant.truth())
+            run.samples.append(sample)
+            run.outputs.append(out)
+        plant.advance(out.command)
+    if record:
+        run.truths.append(plant.truth())
+    run.stop_time_s = plant.stop_time_s
+    run.distance_m = plant.distance_m
+    run.events = list(plant.events)
+    return run
