@@ -10,8 +10,10 @@ ecu_node:
       accel_filter_s: 0.02    # smooths the encoder-difference wheel acceleration for P1R4
     smc_pwm:
       target_slip: 0.2        # paper: S* = 0.2
-      lambda_s: 0.01          # tuned: weight of dE/dt on the sliding surface
-      boundary: 0.1           # tuned: boundary-layer width of the PWM decision
+      lambda_s: 0.05          # tuned: weight of dE/dt on the sliding surface
+      boundary: 0.3           # tuned: boundary-layer width of the PWM decision
     p1r4:
-      k1_mps2: 20.0           # tuned: wheel decel beyond what the road can give the bike
+      k1_mps2: 15.0           # tuned: wheel decel beyond what the road can give the bike
       min_slip: 0.05          # tuned: needs real slip before releasing
+      release_duty: 1.0       # tuned: PWM duty while decreasing pressure
+      apply_duty: 1.0         # tuned: PWM duty while increasing pressure

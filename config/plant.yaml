@@ -22,14 +22,14 @@ plant_node:
       rear_spin_down_radps2: 5.0    # not given: bearing and air drag of a lifted rear wheel
     modulator:
       cam_travel_rad: 3.14159 # not given: half a cam turn from idle to full lift
-      cam_lift_m: 0.004       # not given: 4 mm lift; with the spool area this can drop ~5 MPa
-      spool_area_m2: 5.0e-5   # not given: 8 mm spool
+      cam_lift_m: 0.006       # not given: 6 mm lift; with the spool area a full lift drops ~12 MPa
+      spool_area_m2: 8.0e-5   # not given: 10 mm spool
       caliper_compliance_m3_per_pa: 4.0e-14  # not given: 0.2 cm^3 of fluid per 5 MPa (caliper, hose)
-      valve_open_lift_m: 0.0002 # not given: the spool reconnects master and caliper in the last 5 % of lift
+      valve_open_lift_m: 0.0003 # not given: the spool reconnects master and caliper in the last 5 % of lift
       valve_time_const_s: 0.003 # not given: a short brake line and an open spool port
       orifice_coeff_m3_per_s_sqrt_pa: 5.0e-11  # not given: refills ~3 MPa in about a second (fail-safe path)
-      cam_no_load_speed_radps: 60.0   # not given: full lift in ~50 ms, the pace of an ABS cycle
-      cam_stall_torque_nm: 2.0  # not given: about 4x the cam torque at 5 MPa (eq. 3)
+      cam_no_load_speed_radps: 15.0   # not given: full lift in ~0.2 s; faster cams made the slip loop ring
+      cam_stall_torque_nm: 4.0  # not given: about 3x the peak cam torque at 7 MPa (eq. 3)
       motor_time_const_s: 0.004 # not given: small geared DC motor
       member_mass_kg: 0.05    # not given: spool and follower (mc of eq. 1)
       member_damping_ns_per_m: 50.0  # not given: seal friction as viscous damping (cc of eq. 1)
@@ -45,9 +45,9 @@ plant_node:
       slip_speed_floor_mps: 0.1     # slip uses max(Vv, this) near standstill
     tyre:
       asphalt:
-        mu_max: 1.3           # fitted (see README): Table 4 locked and ABS rows
-        mu_s: 1.273           # fitted: locked-wheel row
-        slip_peak: 0.3        # fitted
+        mu_max: 1.4           # fitted (see README): Table 4 locked and ABS rows
+        mu_s: 1.339           # fitted: locked-wheel row
+        slip_peak: 0.2        # fitted
         slip_stiffness: 12.0  # fitted
         c1: 0.008476          # Table 2
         c2: 0.00071
@@ -57,8 +57,8 @@ plant_node:
         c6: 0.453304
         c7: -0.0075
       slippery:
-        mu_max: 0.93          # fitted (see README)
-        mu_s: 0.9095          # fitted
+        mu_max: 1.0           # fitted (see README)
+        mu_s: 0.923           # fitted
         slip_peak: 0.2        # fitted
         slip_stiffness: 12.0  # fitted
         c1: 0.007385          # Table 2

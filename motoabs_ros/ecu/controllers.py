@@ -78,6 +78,8 @@ class P1R4Gains:
 
     k1_mps2: float = param("P1: release when the wheel's circumferential deceleration exceeds this", 0.1, 200.0)
     min_slip: float = param("P1 also needs at least this slip (keeps encoder noise from releasing)", 0.0, 1.0)
+    release_duty: float = param("PWM duty of the decrease command (U0 = -duty)", 0.0, 1.0)
+    apply_duty: float = param("PWM duty of the increase command (U0 = +duty)", 0.0, 1.0)
 
 
 class P1R4:
@@ -102,7 +104,7 @@ class P1R4:
         self._last_accel = None
 
     def command(self, x: ControlInputs) -> float:
-        """-1 while releasing, +1 while applying."""
+        """-release_duty while releasing, +apply_duty while applying."""
         g = self.gains
         accel = x.wheel_accel_mps2
         falling = self._last_accel is not None and accel < self._last_accel  # d2omega/dt2 < 0
@@ -111,7 +113,7 @@ class P1R4:
             self.releasing = -accel > g.k1_mps2 and x.slip > g.min_slip
         elif accel > 0.0 and falling:
             self.releasing = False
-        return -1.0 if self.releasing else 1.0
+        return -g.release_duty if self.releasing else g.apply_duty
 
 
 @dataclass(frozen=True)

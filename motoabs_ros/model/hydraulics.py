@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 from ..config import param
 from ..errors import ConfigError
+from .bike import GRAVITY_MPS2
 
 
 @dataclass(frozen=True)
@@ -86,7 +87,7 @@ class Modulator:
         # Eq. 1-3 without the inertia term: force on the driven member and the torque it takes at the cam.
         dlift = self._k_lift * self._k_angle * math.sin(self._k_angle * self.cam_rad)
         member_mps = dlift * self.cam_radps
-        force_n = p.member_mass_kg * 9.81 + p.member_damping_ns_per_m * member_mps + self.caliper_pa * p.spool_area_m2
+        force_n = p.member_mass_kg * GRAVITY_MPS2 + p.member_damping_ns_per_m * member_mps + self.caliper_pa * p.spool_area_m2
         self.cam_torque_nm = force_n * dlift
         # DC motor: lifting (drive < 0) works against the load, returning is helped by it; the
         # gearbox is not back-drivable, so an idle motor holds the cam.

@@ -24,12 +24,14 @@ from typing import Any, Mapping
 from ..config import build, build_map, choose, config_dir, load_param_file, param
 from ..errors import ConfigError
 from ..signals import SensorSample, Truth
-from .bike import BikeParams, loads
+from .bike import GRAVITY_MPS2, BikeParams, loads
 from .hydraulics import LeverLevel, Modulator, ModulatorParams
 from .sensors import SensorParams, SensorSuite
 from .tyre import TyreParams, adhesion_and_slope, coefficients
 
 PLANT_NODE = "plant_node"
+#: Share of the weight the rear must carry again before a lift-off counts as over.
+TOUCH_DOWN_SHARE = 0.02
 
 
 @dataclass(frozen=True)
@@ -208,9 +210,11 @@ class Plant:
         rolling = tyre.c1 + tyre.c2 * v
         ld = loads(b, v, mu, rolling)
         self._loads = ld
-        if ld.lifted != self.lifted:
-            self.lifted = ld.lifted
-            self.events.append(Event(t_s, "rear_lift_off" if ld.lifted else "rear_touch_down"))
+        # Lift-off is reported with hysteresis: touch-down needs the rear to carry a real load,
+        # so a wheel skimming the road at the edge does not flood the events.
+        if ld.lifted and not self.lifted or self.lifted and ld.rear_n > TOUCH_DOWN_SHARE * b.mass_kg * GRAVITY_MPS2:
+            self.lifted = not self.lifted
+            self.events.append(Event(t_s, "rear_lift_off" if self.lifted else "rear_touch_down"))
         # Front wheel: Iw dw/dt = Fx R - Kb Ps, linearised in w (dS/dw = -R/V); the unstable
         # branch past the peak (positive Jacobian) is taken explicitly.
         rate = (ld.front_n * mu * r - b.brake_gain_nm_per_pa * caliper_pa) / b.front_inertia_kgm2

@@ -1,0 +1,55 @@
+"""Figures of merit of one stop, the same whether it ran in-process or through the ROS graph."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from .closedloop import Run
+
+GOOD_SLIP_BAND = (0.08, 0.30)
+
+
+@dataclass(frozen=True)
+class StopSummary:
+    """What a braking test reports (MODEL.md Table 4 columns plus slip and estimation quality)."""
+
+    time_s: float
+    distance_m: float
+    decel_mps2: float
+    stopped: bool
+    abs_active_share: float
+    slip_in_band_share: float
+    slip_mean_abs: float
+    lift_off_events: int
+    speed_est_err_max_mps: float
+    speed_est_err_rms_mps: float
+
+    def as_dict(self) -> dict[str, float | int | bool]:
+        """Plain dict for JSON output."""
+        return {k: (round(v, 6) if isinstance(v, float) else v) for k, v in asdict(self).items()}
+
+
+def summarise(run: Run) -> StopSummary:
+    """Braking time, distance, mean deceleration, slip statistics of the ABS phase, lift-offs."""
+    stopped = run.stop_time_s is not None
+    t = run.stop_time_s if stopped else (run.truths[-1].stamp_s if run.truths else 0.0)
+    active = run.array("outputs", "abs_active").astype(bool)
+    slip = run.array("truths", "slip")[: len(active)]
+    in_abs = slip[active]
+    band = (in_abs >= GOOD_SLIP_BAND[0]) & (in_abs <= GOOD_SLIP_BAND[1])
+    err = run.array("outputs", "speed_est_mps") - run.array("truths", "speed_mps")[: len(active)]
+    return StopSummary(
+        time_s=t,
+        distance_m=run.distance_m,
+        decel_mps2=run.v0_mps / t if t > 0 else 0.0,
+        stopped=stopped,
+        abs_active_share=float(active.mean()) if active.size else 0.0,
+        slip_in_band_share=float(band.mean()) if in_abs.size else math.nan,
+        slip_mean_abs=float(in_abs.mean()) if in_abs.size else math.nan,
+        lift_off_events=sum(e.name == "rear_lift_off" for e in run.events),
+        speed_est_err_max_mps=float(np.abs(err).max()) if err.size else 0.0,
+        speed_est_err_rms_mps=float(np.sqrt(np.mean(err ** 2))) if err.size else 0.0,
+    )

@@ -1,0 +1,30 @@
+"""ament_python package setup: colcon builds it for ROS 2; pip installs it into a venv."""
+
+from glob import glob
+
+from setuptools import find_packages, setup
+
+PACKAGE = "motoabs_ros"
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    packages=find_packages(exclude=["test"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
+        (f"share/{PACKAGE}", ["package.xml"]),
+        (f"share/{PACKAGE}/config", glob("config/*.yaml")),
+    ],
+    install_requires=["setuptools", "numpy>=1.26,<3", "PyYAML>=6,<7", "matplotlib>=3.7,<4"],
+    extras_require={"test": ["pytest>=8,<10"]},
+    zip_safe=True,
+    maintainer="motoabs_ros maintainers",
+    maintainer_email="maintainers@motoabs.invalid",
+    description="Motorcycle ABS (ECU and bike) after Lu and Shih (2004) as ROS 2 nodes",
+    license="Apache-2.0",
+    entry_points={
+        "console_scripts": [
+            "motoabs = motoabs_ros.cli:main",
+        ],
+    },
+)
