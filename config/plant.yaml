@@ -28,8 +28,8 @@ plant_node:
       valve_open_lift_m: 0.0003 # not given: the spool reconnects master and caliper in the last 5 % of lift
       valve_time_const_s: 0.003 # not given: a short brake line and an open spool port
       orifice_coeff_m3_per_s_sqrt_pa: 5.0e-11  # not given: refills ~3 MPa in about a second (fail-safe path)
-      cam_no_load_speed_radps: 15.0   # not given: full lift in ~0.2 s; faster cams made the slip loop ring
-      cam_stall_torque_nm: 4.0  # not given: about 3x the peak cam torque at 7 MPa (eq. 3)
+      cam_no_load_speed_radps: 8.3   # fitted (ABS rows): full lift in ~0.4 s, ~40 MPa/s; faster cams made the slip loop ring
+      cam_stall_torque_nm: 4.0  # not given: about 2x the peak cam torque at 7 MPa (eq. 3)
       motor_time_const_s: 0.004 # not given: small geared DC motor
       member_mass_kg: 0.05    # not given: spool and follower (mc of eq. 1)
       member_damping_ns_per_m: 50.0  # not given: seal friction as viscous damping (cc of eq. 1)
@@ -45,10 +45,10 @@ plant_node:
       slip_speed_floor_mps: 0.1     # slip uses max(Vv, this) near standstill
     tyre:
       asphalt:
-        mu_max: 1.4           # fitted (see README): Table 4 locked and ABS rows
-        mu_s: 1.339           # fitted: locked-wheel row
-        slip_peak: 0.2        # fitted
-        slip_stiffness: 12.0  # fitted
+        mu_max: 1.402         # fitted (README): peak adhesion, set by the ABS rows of Table 4
+        mu_s: 1.018           # fitted: large-slip adhesion, set by the locked-wheel row
+        slip_peak: 0.266      # fitted: Sm, with the ABS rows
+        slip_stiffness: 21.33 # fitted: cs, with the low-lever row
         c1: 0.008476          # Table 2
         c2: 0.00071
         c3: -0.001736
@@ -57,10 +57,10 @@ plant_node:
         c6: 0.453304
         c7: -0.0075
       slippery:
-        mu_max: 1.0           # fitted (see README)
-        mu_s: 0.923           # fitted
-        slip_peak: 0.2        # fitted
-        slip_stiffness: 12.0  # fitted
+        mu_max: 1.069         # fitted (README): peak adhesion, set by the ABS rows of Table 4
+        mu_s: 0.812           # fitted: large-slip adhesion, set by the locked-wheel row
+        slip_peak: 0.209      # fitted: Sm, with the ABS rows
+        slip_stiffness: 12.67 # fitted: cs, with the ABS rows
         c1: 0.007385          # Table 2
         c2: 0.00038
         c3: -0.002
@@ -70,14 +70,14 @@ plant_node:
         c7: -0.009061
     lever:
       low:
-        plateau_pa: 3.5e6     # fitted: Table 4 "none, low lever"
-        ramp_s: 0.3
+        plateau_pa: 4.688e+6  # fitted to Table 4 "none, low lever" on asphalt (brakes, does not lock)
+        ramp_s: 0.005         # fitted: a quick squeeze to a light plateau
       moderate:
-        plateau_pa: 7.0e6     # fitted: Table 3 moderate rows and Table 4 ABS rows
-        ramp_s: 0.15
+        plateau_pa: 6.766e+6  # fitted with the ABS rows of Table 4 and Table 3's moderate rows
+        ramp_s: 0.071         # fitted together with the plateau
       high:
-        plateau_pa: 8.0e6     # fitted: Table 3 high rows
-        ramp_s: 0.1
+        plateau_pa: 9.0e+6    # chosen above moderate; locks the wheel on both surfaces
+        ramp_s: 0.3           # fitted to Table 3 "asphalt, 65 km/h, high" (14.89 m)
       locked:
         plateau_pa: 2.0e7     # a step far above lock pressure: Table 4 "wheel locked"
         ramp_s: 0.0

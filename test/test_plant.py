@@ -68,20 +68,39 @@ def test_full_stop_ends_at_rest_with_the_distance_its_speed_integrates_to(plant_
     assert run.distance_m == pytest.approx(distance, rel=0.01)
 
 
+def _ecu_off():
+    """An ECU with no ABS, so the comparison sees the plant alone."""
+    from motoabs_ros.ecu.ecu import load_ecu_config
+    return load_ecu_config().make("off")
+
+
 def _halved(cfg):
     p = cfg.params
     integ = dataclasses.replace(p.integration, step_s=p.integration.step_s / 2)
     return dataclasses.replace(cfg, params=dataclasses.replace(p, integration=integ))
 
 
-@pytest.mark.parametrize("surface,lever,controller", [
-    ("asphalt", "locked", "off"), ("slippery", "low", "off"),
-    ("asphalt", "moderate", "smc_pwm"), ("slippery", "moderate", "smc_pwm")])
-def test_halving_the_step_moves_the_stop_by_less_than_0_2_percent(plant_cfg, ecu_cfg, surface, lever, controller):
-    cfg = plant_cfg.with_scenario(surface=surface, lever=lever, noise=False)
-    a = run_stop(cfg, ecu_cfg.make(controller), record=False)
-    b = run_stop(_halved(cfg), ecu_cfg.make(controller), record=False)
-    assert abs(b.distance_m / a.distance_m - 1.0) < 0.002
+def _scripted_stop(cfg):
+    """Brake to rest under a fixed ABS-like command pattern (release 8 ticks, apply 8)."""
+    plant = Plant(cfg)
+    k = 0
+    while not plant.stopped:
+        plant.sample()
+        plant.advance(-1.0 if (k // 8) % 2 else 1.0)
+        k += 1
+    return plant.distance_m
+
+
+@pytest.mark.parametrize("surface", ["asphalt", "slippery"])
+@pytest.mark.parametrize("lever", ["locked", "low", "moderate", "high", "cycling"])
+def test_halving_the_step_moves_the_stop_by_less_than_0_2_percent(plant_cfg, surface, lever):
+    cfg = plant_cfg.with_scenario(surface=surface, lever="moderate" if lever == "cycling" else lever, noise=False)
+    if lever == "cycling":
+        a, b = _scripted_stop(cfg), _scripted_stop(_halved(cfg))
+    else:
+        a = run_stop(cfg, _ecu_off(), record=False).distance_m
+        b = run_stop(_halved(cfg), _ecu_off(), record=False).distance_m
+    assert abs(b / a - 1.0) < 0.002
 
 
 @pytest.mark.parametrize("surface,lever", [("asphalt", "low"), ("slippery", "low"), ("asphalt", "moderate")])
@@ -118,13 +137,13 @@ def test_modulator_decompresses_compresses_and_stays_between_zero_and_master(pla
     _drive(plant, [0.0] * 10)
     full = plant.truth().caliper_pressure_pa
     trace = []
-    for u in [-1.0] * 15 + [0.0] * 5 + [1.0] * 30:
+    for u in [-1.0] * 40 + [0.0] * 5 + [1.0] * 60:
         plant.sample()
         plant.advance(u)
         tr = plant.truth()
         trace.append(tr.caliper_pressure_pa)
         assert 0.0 <= tr.caliper_pressure_pa <= tr.master_pressure_pa + 1e-6
-    assert min(trace[:15]) < 0.5 * full            # decompression drops it
+    assert min(trace[:40]) < 0.5 * full            # decompression drops it
     assert trace[-1] == pytest.approx(full, rel=0.02)  # compression brings it back to master
 
 

@@ -17,8 +17,9 @@ def test_peak_sits_at_sm_with_height_d_at_low_speed(plant_cfg, surface):
     mu = adhesion(p, slip, 0.0)
     assert slip[np.argmax(mu)] == pytest.approx(p.slip_peak, abs=0.01)
     assert mu.max() == pytest.approx(p.mu_max, rel=1e-3)
-    # large slip tends to mu_s at standstill (the curve's asymptote for E < 1)
-    assert adhesion(p, 1.0, 0.0) == pytest.approx(p.mu_s, abs=0.05)
+    # large slip tends to mu_s at standstill (the curve's asymptote, E < 1)
+    assert adhesion(p, 1e6, 0.0) == pytest.approx(p.mu_s, rel=1e-3)
+    assert p.mu_s < adhesion(p, 1.0, 0.0) < p.mu_max
 
 
 @pytest.mark.parametrize("surface", ["asphalt", "slippery"])

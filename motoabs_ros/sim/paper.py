@@ -55,38 +55,38 @@ TABLE4 = (
 ROWS = TABLE3 + TABLE4
 
 
-def _locked_reference(row: PaperRow) -> PaperRow:
-    """The paper's own locked-wheel stop on the row's surface (Table 4)."""
-    return next(r for r in TABLE4 if r.surface == row.surface and r.lever == "locked")
+def _scaled(ref: PaperRow, v0_kmh: float) -> float:
+    """The paper's distance ``ref`` scaled to another initial speed at the same mean deceleration."""
+    return ref.distance_m * (v0_kmh / ref.v0_kmh) ** 2
 
 
-def inconsistency(row: PaperRow, ours: dict[str, float]) -> str | None:
-    """Why a no-ABS row that misses the bound contradicts the paper's other rows, or None.
+def inconsistency(row: PaperRow, ours_distance_m: float, ours_locks: bool) -> str | None:
+    """Why a no-ABS row that misses the bound contradicts the paper's own other rows, or None.
 
-    The argument: without ABS, a lever at least as hard as the one that locks the wheel
-    locks it sooner, so the stop cannot be much longer than the paper's own locked-wheel
-    stop scaled to the same initial speed (distance ~ v0^2 at the same mean deceleration).
+    Two arguments, each in the paper's own numbers:
+    - a lever that locks the wheel cannot give a stop much longer than the paper's own
+      locked-wheel stop scaled to the same speed (a harder or earlier lock only shortens it);
+    - with the same lever and surface, a faster stop cannot have a higher mean deceleration
+      than a slower one when peak adhesion falls with speed (c3 < 0 in Table 2).
     """
-    if row.control != "off" or row.lever == "locked":
+    if row.control != "off" or row.lever == "locked" or abs(ours_distance_m / row.distance_m - 1.0) <= DISTANCE_TOL:
         return None
-    if abs(ours["distance_m"] / row.distance_m - 1.0) <= DISTANCE_TOL:
-        return None
-    ref = _locked_reference(row)
-    scaled = ref.distance_m * (row.v0_kmh / ref.v0_kmh) ** 2
-    excess = row.distance_m / scaled - 1.0
-    if ours["locks"] and excess > DISTANCE_TOL:
-        return (f"the {row.lever} lever locks the wheel here, and the paper's own locked-wheel stop "
-                f"scaled to {row.v0_kmh:.0f} km/h is {scaled:.2f} m; the paper's {row.distance_m:.2f} m is "
-                f"{100 * excess:.0f}% longer, more than the lever ramp can add (ours: {ours['distance_m']:.2f} m)")
-    if not ours["locks"]:
-        same = [r for r in ROWS if r.lever == row.lever and r.surface != row.surface and r.control == "off"]
-        if same:
-            o = same[0]
-            return (f"without lock the stop is set by brake torque, the same on both surfaces for one "
-                    f"lever level; the paper's {row.surface} {row.distance_m:.2f} m from {row.v0_kmh:.0f} km/h "
-                    f"and {o.surface} {o.distance_m:.2f} m from {o.v0_kmh:.0f} km/h with the same lever "
-                    f"imply different mean decelerations ({(row.v0_kmh / 3.6) ** 2 / (2 * row.distance_m):.2f} "
-                    f"vs {(o.v0_kmh / 3.6) ** 2 / (2 * o.distance_m):.2f} m/s^2)")
+    locked = next(r for r in TABLE4 if r.surface == row.surface and r.lever == "locked")
+    scaled = _scaled(locked, row.v0_kmh)
+    if ours_locks and row.distance_m > scaled * (1.0 + DISTANCE_TOL):
+        return (f"the {row.lever} lever locks the wheel on {row.surface}; the paper's own locked-wheel stop "
+                f"(Table 4, {locked.distance_m:.2f} m from {locked.v0_kmh:.0f} km/h) scales to {scaled:.2f} m, "
+                f"and its {row.distance_m:.2f} m is {100 * (row.distance_m / scaled - 1):.0f}% longer than that; "
+                f"ours: {ours_distance_m:.2f} m")
+    slower = [r for r in ROWS if r.surface == row.surface and r.lever == row.lever and r.control == row.control
+              and r.v0_kmh < row.v0_kmh]
+    for ref in slower:
+        scaled = _scaled(ref, row.v0_kmh)
+        if row.distance_m < scaled * (1.0 - DISTANCE_TOL):
+            return (f"the paper's same-lever stop from {ref.v0_kmh:.0f} km/h ({ref.distance_m:.2f} m) scales to "
+                    f"{scaled:.2f} m at {row.v0_kmh:.0f} km/h; its {row.distance_m:.2f} m needs a "
+                    f"{100 * (scaled / row.distance_m - 1):.0f}% higher mean deceleration at the higher speed, "
+                    f"while Table 2's c3 < 0 lowers the peak adhesion with speed; ours: {ours_distance_m:.2f} m")
     return None
 
 
@@ -111,7 +111,7 @@ def compare_row(row: PaperRow, plant: PlantConfig, ecu: EcuConfig) -> dict[str, 
         "time_err_s": None if row.time_s is None else round(ours["time_s"] - row.time_s, 4),
         "within_bounds": ok,
     }
-    why = inconsistency(row, {"distance_m": s.distance_m, "locks": bool((slips > 0.99).any())})
+    why = inconsistency(row, s.distance_m, bool((slips > 0.99).any()))
     if why is not None:
         out["inconsistent"] = True
         out["why"] = why

@@ -1,0 +1,81 @@
+"""ECU: estimation from sensors only, the three control laws, ABS cut-off below 5 km/h."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from motoabs_ros.ecu.controllers import CONTROLLERS
+from motoabs_ros.errors import ConfigError
+from motoabs_ros.model.plant import Plant
+from motoabs_ros.sim.closedloop import run_stop
+from motoabs_ros.sim.metrics import summarise
+
+
+@pytest.mark.parametrize("surface,v0", [("asphalt", 65.0), ("slippery", 45.0)])
+def test_smc_pwm_holds_the_slip_band_on_both_surfaces(plant_cfg, ecu_cfg, surface, v0):
+    run = run_stop(plant_cfg.with_scenario(surface=surface, v0_kmh=v0, lever="moderate"), ecu_cfg.make("smc_pwm"))
+    s = summarise(run)
+    assert s.abs_active_share > 0.8
+    assert s.slip_in_band_share > 0.7
+    # and it is really controlling: the same lever without ABS locks the wheel for much of the stop
+    off = run_stop(plant_cfg.with_scenario(surface=surface, v0_kmh=v0, lever="moderate"), ecu_cfg.make("off"))
+    assert np.mean(off.array("truths", "slip") > 0.9) > 0.5
+    assert np.mean(run.array("truths", "slip") > 0.9) < 0.05
+
+
+@pytest.mark.parametrize("surface,v0", [("asphalt", 65.0), ("slippery", 45.0)])
+def test_p1r4_cycles_between_release_and_apply(plant_cfg, ecu_cfg, surface, v0):
+    run = run_stop(plant_cfg.with_scenario(surface=surface, v0_kmh=v0, lever="moderate"), ecu_cfg.make("p1r4"))
+    u = run.array("outputs", "command")[run.array("outputs", "abs_active").astype(bool)]
+    releases = int(np.sum((u[1:] < 0) & (u[:-1] > 0)))
+    assert releases >= 3
+    assert run.stop_time_s is not None
+
+
+def test_off_never_drives_the_motor_and_the_caliper_follows_the_lever(plant_cfg, ecu_cfg):
+    run = run_stop(plant_cfg.with_scenario(lever="low"), ecu_cfg.make("off"))
+    assert np.all(run.array("outputs", "command") == 0.0)
+    assert not run.array("outputs", "abs_active").any()
+    pm, pc = run.array("truths", "master_pressure_pa"), run.array("truths", "caliper_pressure_pa")
+    assert np.max(np.abs(pm - pc)) < 0.1 * pm.max()
+
+
+@pytest.mark.parametrize("name", ["smc_pwm", "p1r4"])
+def test_abs_stays_off_below_5_kmh(plant_cfg, ecu_cfg, name):
+    run = run_stop(plant_cfg.with_scenario(surface="slippery", v0_kmh=45.0), ecu_cfg.make(name))
+    est = run.array("outputs", "speed_est_mps")
+    active = run.array("outputs", "abs_active").astype(bool)
+    slow = est * 3.6 < ecu_cfg.params.abs_min_speed_kmh
+    assert slow.any() and active.any()
+    assert not active[slow].any()
+    assert np.all(run.array("outputs", "command")[slow] == 1.0)  # cam home: the lever acts directly
+    # a stop that starts below 5 km/h never sees ABS at all
+    slow_run = run_stop(plant_cfg.with_scenario(v0_kmh=4.0), ecu_cfg.make(name))
+    assert not slow_run.array("outputs", "abs_active").any()
+
+
+def test_speed_estimate_uses_sensors_only_and_its_error_is_reported(plant_cfg, ecu_cfg):
+    run = run_stop(plant_cfg, ecu_cfg.make("smc_pwm"))
+    s = summarise(run)
+    assert 0.0 < s.speed_est_err_max_mps < 1.0
+    assert s.speed_est_err_rms_mps < 0.5
+    # the ECU's inputs are SensorSamples: no field of ground truth reaches it
+    assert set(vars(run.samples[0])) == {"stamp_s", "front_wheel_radps", "rear_wheel_radps", "accel_x_mps2",
+                                         "master_pressure_pa", "caliper_pressure_pa"}
+
+
+def test_controller_swap_between_samples_takes_effect_at_once(plant_cfg, ecu_cfg):
+    ecu = ecu_cfg.make("off")
+    plant = Plant(plant_cfg)
+    for _ in range(30):
+        plant.advance(ecu.step(plant.sample()).command)
+    ecu.select(ecu_cfg.make_controller("smc_pwm"))
+    out = ecu.step(plant.sample())
+    assert out.controller == "smc_pwm" and out.abs_active
+
+
+def test_registry_names_the_accepted_controllers(ecu_cfg):
+    assert set(CONTROLLERS) >= {"smc_pwm", "p1r4", "off"}
+    with pytest.raises(ConfigError, match="accepted: smc_pwm, p1r4, off"):
+        ecu_cfg.make_controller("pid")
