@@ -64,10 +64,12 @@ def test_bad_config_file_names_the_field(tmp_path, old, new, words):
 
 def test_paper_json_lists_every_row():
     res = motoabs("paper", "--json")
-    assert res.returncode == 0, res.stderr
     rows = json.loads(res.stdout)
     assert len(rows) == 14
     assert {r["table"] for r in rows} == {3, 4}
+    # exit 1 exactly when a row misses its bound without being shown inconsistent
+    missed = [r for r in rows if not r["within_bounds"] and not r.get("inconsistent")]
+    assert res.returncode == (1 if missed else 0), res.stderr
 
 
 def test_plot_writes_the_figures(tmp_path):

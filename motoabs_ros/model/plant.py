@@ -204,9 +204,10 @@ class Plant:
         b, tyre = self.bike, self.tyre
         r = b.wheel_radius_m
         v, w = self.speed_mps, self.front_radps
-        vs = max(v, self.config.params.integration.slip_speed_floor_mps)
+        floor = self.config.params.integration.slip_speed_floor_mps
+        vs = max(v, floor)
         coeffs = coefficients(tyre, v)
-        mu, dmu = adhesion_and_slope((v - w * r) / vs, coeffs)
+        mu, _ = adhesion_and_slope((v - w * r) / vs, coeffs)
         rolling = tyre.c1 + tyre.c2 * v
         ld = loads(b, v, mu, rolling)
         self._loads = ld
@@ -215,12 +216,15 @@ class Plant:
         if ld.lifted and not self.lifted or self.lifted and ld.rear_n > TOUCH_DOWN_SHARE * b.mass_kg * GRAVITY_MPS2:
             self.lifted = not self.lifted
             self.events.append(Event(t_s, "rear_lift_off" if self.lifted else "rear_touch_down"))
-        # Front wheel: Iw dw/dt = Fx R - Kb Ps, linearised in w (dS/dw = -R/V); the unstable
-        # branch past the peak (positive Jacobian) is taken explicitly.
-        rate = (ld.front_n * mu * r - b.brake_gain_nm_per_pa * caliper_pa) / b.front_inertia_kgm2
-        jac = min(0.0, -ld.front_n * r * r * dmu / (b.front_inertia_kgm2 * vs))
-        w_new = max(0.0, w + h * rate / (1.0 - h * jac))
         v_new = v - ld.decel_mps2 * h
+        # Front wheel: Iw dw/dt = Fx R - Kb Ps, implicit in w and taken against the speed at the
+        # step's end (slip is relative to it), linearised in w (dS/dw = -R/V). The unstable
+        # branch past the peak (positive Jacobian) is taken explicitly.
+        vs_end = max(v_new, floor)
+        mu_w, dmu_w = adhesion_and_slope((v_new - w * r) / vs_end, coeffs)
+        rate = (ld.front_n * mu_w * r - b.brake_gain_nm_per_pa * caliper_pa) / b.front_inertia_kgm2
+        jac = min(0.0, -ld.front_n * r * r * dmu_w / (b.front_inertia_kgm2 * vs_end))
+        w_new = max(0.0, w + h * rate / (1.0 - h * jac))
         if v_new <= 0.0:
             frac = v / (ld.decel_mps2 * h)
             self.distance_m += 0.5 * v * frac * h
