@@ -15,7 +15,7 @@ setup(
         (f"share/{PACKAGE}", ["package.xml"]),
         (f"share/{PACKAGE}/config", glob("config/*.yaml")),
     ],
-    install_requires=["setuptools", "numpy>=1.26,<3", "PyYAML>=6,<7", "matplotlib>=3.7,<4"],
+    install_requires=["setuptools", "numpy>=2.0,<3", "PyYAML>=6,<7", "matplotlib>=3.7,<4"],
     extras_require={"test": ["pytest>=8,<10"]},
     zip_safe=True,
     maintainer="motoabs_ros maintainers",

@@ -1,7 +1,7 @@
 """``motoabs``: run stops in-process, compare with the paper, draw the figures.
 
 Exit status: 0 on success, 2 on bad input (one line on stderr naming the field and
-what is accepted), 1 when a comparison is outside its bounds.
+what is accepted), 1 when ``paper --check`` finds a row outside its bounds.
 """
 
 from __future__ import annotations
@@ -75,7 +75,9 @@ def cmd_paper(args: argparse.Namespace) -> int:
     else:
         print(format_table(results))
     bad = [r for r in results if not r["within_bounds"] and not r.get("inconsistent")]
-    return 1 if bad else 0
+    if bad and not args.json:
+        print(f"{len(bad)} row(s) outside the bounds (3 % distance, 0.05 s time) and not shown inconsistent")
+    return 1 if bad and args.check else 0
 
 
 def cmd_plot(args: argparse.Namespace) -> int:
@@ -107,6 +109,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_simulate)
     p = sub.add_parser("paper", help="Tables 3 and 4 of the paper beside ours")
     p.add_argument("--json", action="store_true", help="print a JSON list of rows")
+    p.add_argument("--check", action="store_true",
+                   help="exit 1 if a row misses its bound without a stated inconsistency")
     p.set_defaults(func=cmd_paper)
     p = sub.add_parser("plot", help="adhesion curves and one stop's time history (PNG)")
     _add_scenario(p)

@@ -63,7 +63,7 @@ def test_bad_config_file_names_the_field(tmp_path, old, new, words):
 
 
 def test_paper_json_lists_every_row():
-    res = motoabs("paper", "--json")
+    res = motoabs("paper", "--json", "--check")
     rows = json.loads(res.stdout)
     assert len(rows) == 14
     assert {r["table"] for r in rows} == {3, 4}
