@@ -28,12 +28,10 @@ CONFIG_DIR = Path(__file__).resolve().parent.parent / "config"
 
 
 def param(description: str, lo: float | None = None, hi: float | None = None,
-          choices: tuple[str, ...] | None = None, default: Any = dataclasses.MISSING) -> Any:
-    """A dataclass field with the description and range a parameter is declared with."""
-    meta = {"description": description, "lo": lo, "hi": hi, "choices": choices}
-    if default is dataclasses.MISSING:
-        return field(metadata=meta)
-    return field(default=default, metadata=meta)
+          choices: tuple[str, ...] | None = None) -> Any:
+    """A dataclass field with the description and range a parameter is declared with (no default:
+    every value comes from a parameter file)."""
+    return field(metadata={"description": description, "lo": lo, "hi": hi, "choices": choices})
 
 
 class _ParamLoader(yaml.SafeLoader):
@@ -142,9 +140,6 @@ def build(cls: type[T], flat: Mapping[str, Any], prefix: str = "", where: str = 
             kwargs[f.name] = build(typ, flat, name + ".", where)
             continue
         if name not in flat:
-            if f.default is not dataclasses.MISSING:
-                kwargs[f.name] = f.default
-                continue
             raise ConfigError(f"{where}{name}: missing; add it ({f.metadata.get('description', '')})")
         kwargs[f.name] = _check_value(where + name, flat[name], typ, f.metadata)
     obj = cls(**kwargs)

@@ -28,6 +28,7 @@ class Controller(Protocol):
     """One ABS law: a command in [-1, 1] per tick while ABS is active."""
 
     name: ClassVar[str]
+    passive: ClassVar[bool]  # True: no ABS at all (the motor stays idle, ECU never activates)
     sliding: float
 
     def reset(self) -> None:
@@ -50,6 +51,7 @@ class SmcPwm:
     """S_slide = E + lambda dE/dt, E = S* - S; U0 = sat(S_slide / Phi)."""
 
     name: ClassVar[str] = "smc_pwm"
+    passive: ClassVar[bool] = False
     Gains = SmcGains
 
     def __init__(self, gains: SmcGains) -> None:
@@ -90,6 +92,7 @@ class P1R4:
     """
 
     name: ClassVar[str] = "p1r4"
+    passive: ClassVar[bool] = False
     Gains = P1R4Gains
 
     def __init__(self, gains: P1R4Gains) -> None:
@@ -125,6 +128,7 @@ class Off:
     """No ABS: the motor stays idle and the lever acts on the caliper directly."""
 
     name: ClassVar[str] = "off"
+    passive: ClassVar[bool] = True
     Gains = OffGains
 
     def __init__(self, gains: OffGains) -> None:

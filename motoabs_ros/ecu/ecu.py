@@ -85,7 +85,7 @@ class Ecu:
             alpha = 1.0 if p.accel_filter_s <= 0.0 else 1.0 - math.exp(-dt / p.accel_filter_s)
             self._wheel_accel += alpha * (raw - self._wheel_accel)
         self._last_wheel = wheel_mps
-        active = self.controller.name != "off" and speed * 3.6 >= p.abs_min_speed_kmh
+        active = not self.controller.passive and speed * 3.6 >= p.abs_min_speed_kmh
         if active and not self._active:
             self.controller.reset()
         self._active = active
@@ -93,7 +93,7 @@ class Ecu:
             command = self.controller.command(ControlInputs(dt, slip, speed, self._wheel_accel))
         else:
             # Not acting: the motor returns the cam to idle so the rider's lever acts directly.
-            command = 0.0 if self.controller.name == "off" else 1.0
+            command = 0.0 if self.controller.passive else 1.0
         return EcuOutput(s.stamp_s, command, speed, slip, self.controller.sliding if active else math.nan,
                          active, self.controller.name)
 

@@ -101,13 +101,14 @@ class Modulator:
             self.cam_rad, self.cam_radps = 0.0, max(self.cam_radps, 0.0)
         elif self.cam_rad >= p.cam_travel_rad:
             self.cam_rad, self.cam_radps = p.cam_travel_rad, min(self.cam_radps, 0.0)
-        displaced = p.spool_area_m2 * self.lift_m()
+        lift = self.lift_m()
+        displaced = p.spool_area_m2 * lift
         c = p.caliper_compliance_m3_per_pa
         # Check-valve orifice: master -> caliper only, always open (the fail-safe path).
         gap = master_pa - self.caliper_pa
         if gap > 0.0:
             self.fluid_m3 += p.orifice_coeff_m3_per_s_sqrt_pa * math.sqrt(gap) * dt_s
-        if self.lift_m() <= p.valve_open_lift_m:
+        if lift <= p.valve_open_lift_m:
             # Connected through the spool: exact first-order relaxation toward master pressure.
             target_fluid = master_pa * c + displaced
             self.fluid_m3 = target_fluid + (self.fluid_m3 - target_fluid) * math.exp(-dt_s / p.valve_time_const_s)

@@ -64,9 +64,9 @@ class PlantParams:
 class Scenario:
     """One braking test: surface, speed when the lever is gripped, lever level, noise seed."""
 
-    surface: str = param("road surface, a key of tyre.*", choices=None)
+    surface: str = param("road surface, a key of tyre.*")
     v0_kmh: float = param("vehicle speed when the rider starts braking, km/h", 0.0, 300.0)
-    lever: str = param("lever level, a key of lever.*", choices=None)
+    lever: str = param("lever level, a key of lever.*")
     seed: int = param("seed of the sensor noise", 0, 2**31 - 1)
     noise: bool = param("add sensor noise (false: exact readings, still quantised)")
 
