@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 from typing import Sequence
@@ -96,6 +97,45 @@ def cmd_plot(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_run(args: argparse.Namespace) -> int:
+    """The main job: one stop through the ROS graph, recorded, summarised from the bag."""
+    from .launcher import default_bag, run_graph, summary_lines
+    from .sim.metrics import summarise
+    plant, ecu_cfg = _configs(args)  # bad options end here, before anything starts
+    controller = args.controller or ecu_cfg.controller
+    ecu_cfg.make_controller(controller)
+    sc = plant.scenario
+    plant_overrides = {"scenario.surface": sc.surface, "scenario.v0_kmh": repr(float(sc.v0_kmh)),
+                       "scenario.lever": sc.lever, "scenario.seed": str(sc.seed),
+                       "scenario.noise": "true" if sc.noise else "false"}
+    bag = Path(args.bag) if args.bag else default_bag(sc.surface, controller)
+    title = f"{sc.surface}, {sc.v0_kmh:.1f} km/h, {sc.lever} lever, controller {controller}, {args.clock} clock"
+    print(f"motoabs run: {title}\n  bag {bag}", flush=True)
+    try:
+        graph = run_graph(plant_overrides=plant_overrides, ecu_overrides={"controller": controller},
+                          clock=args.clock, bag=bag, domain_id=args.domain_id,
+                          plant_config=args.plant_config and Path(args.plant_config),
+                          ecu_config=args.ecu_config and Path(args.ecu_config), timeout_s=args.timeout)
+    except KeyboardInterrupt:
+        print(f"motoabs run: interrupted; nodes ended, bag finished in {bag}", file=sys.stderr)
+        return 130
+    from .nodes.bagrun import read_run
+    recorded = read_run(graph.bag, plant)
+    s = summarise(recorded.run).as_dict()
+    misses = int(recorded.plant_report.get("misses", "0"))
+    print("\n".join(summary_lines(s, misses)))
+    out = {"surface": sc.surface, "v0_kmh": sc.v0_kmh, "lever": sc.lever, "controller": controller,
+           "clock": args.clock, "bag": str(graph.bag), "misses": misses, **s,
+           "published": graph.published(), "recorded": recorded.counts}
+    graph.bag.with_suffix(".json").write_text(json.dumps(out, indent=1))
+    if not args.no_plot:
+        from .sim.plots import plot_run
+        print(f"  figure {plot_run(recorded.run, graph.bag.with_suffix('.png'), title)}")
+    if args.json:
+        print(json.dumps(out))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The ``motoabs`` argument parser."""
     parser = argparse.ArgumentParser(prog="motoabs", description=__doc__.splitlines()[0])
@@ -107,6 +147,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", metavar="PNG", help="also draw the stop's time history")
     p.set_defaults(func=cmd_simulate)
+    p = sub.add_parser("run", help="the main job: one stop through the ROS 2 graph, recorded to a bag")
+    _add_scenario(p)
+    p.add_argument("--clock", choices=("lockstep", "realtime"), default="lockstep",
+                   help="lockstep: simulated time, deterministic, fast (default); realtime: 100 Hz wall clock")
+    p.add_argument("--bag", help="bag folder to write (default: a new folder under bags/)")
+    p.add_argument("--domain-id", type=int, default=int(os.environ.get("ROS_DOMAIN_ID", "0")),
+                   help="ROS_DOMAIN_ID of the graph (default: $ROS_DOMAIN_ID or 0)")
+    p.add_argument("--timeout", type=float, default=120.0, help="give up if no stop within this many seconds")
+    p.add_argument("--no-plot", action="store_true", help="skip the PNG beside the bag")
+    p.add_argument("--json", action="store_true", help="also print the summary as one JSON object")
+    p.set_defaults(func=cmd_run)
     p = sub.add_parser("paper", help="Tables 3 and 4 of the paper beside ours")
     p.add_argument("--json", action="store_true", help="print a JSON list of rows")
     p.add_argument("--check", action="store_true",

@@ -90,7 +90,7 @@ def load_param_file(path: str | Path, node: str) -> dict[str, Any]:
     return flatten(section["ros__parameters"])
 
 
-def _check_value(name: str, value: Any, typ: Any, meta: Mapping[str, Any]) -> Any:
+def check_value(name: str, value: Any, typ: Any, meta: Mapping[str, Any]) -> Any:
     """Check one value against its declared type and range; return it or raise ConfigError."""
     if typ is float:
         if isinstance(value, bool) or not isinstance(value, float):
@@ -129,6 +129,23 @@ def field_specs(cls: type, prefix: str = "") -> list[tuple[str, Any, Mapping[str
     return out
 
 
+#: Where each parameter dataclass sits in a node's flat names: ``("tyre.*.", TyreParams)``,
+#: ``*`` standing for one name segment (a surface, a lever level).
+Layout = tuple[tuple[str, type], ...]
+
+
+def lookup_spec(name: str, layout: Layout) -> tuple[Any, Mapping[str, Any]] | None:
+    """(type, metadata) of the flat parameter ``name`` under ``layout``, or None if it has no place."""
+    for prefix, cls in layout:
+        m = re.match(re.escape(prefix).replace(r"\*", r"[^.]+"), name)
+        if m is None:
+            continue
+        for leaf, typ, meta in field_specs(cls):
+            if leaf == name[m.end():]:
+                return typ, meta
+    return None
+
+
 def build(cls: type[T], flat: Mapping[str, Any], prefix: str = "", where: str = "") -> T:
     """Make the dataclass ``cls`` from flat parameters under ``prefix``; raise ConfigError if any is off."""
     hints = typing.get_type_hints(cls)
@@ -141,7 +158,7 @@ def build(cls: type[T], flat: Mapping[str, Any], prefix: str = "", where: str = 
             continue
         if name not in flat:
             raise ConfigError(f"{where}{name}: missing; add it ({f.metadata.get('description', '')})")
-        kwargs[f.name] = _check_value(where + name, flat[name], typ, f.metadata)
+        kwargs[f.name] = check_value(where + name, flat[name], typ, f.metadata)
     obj = cls(**kwargs)
     check = getattr(obj, "validate", None)
     if check is not None:

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping
 
-from ..config import build, choose, config_dir, load_param_file, param
+from ..config import Layout, build, choose, config_dir, load_param_file, param
 from ..errors import ConfigError
 from ..signals import EcuOutput, SensorSample
 from .controllers import CONTROLLERS, Controller, ControlInputs, make_controller
@@ -67,6 +67,11 @@ class Ecu:
         self._wheel_accel = 0.0
         self._active = False
 
+    def retune(self, p: EcuParams) -> None:
+        """Take new estimator settings; the estimate and filters carry on from their state."""
+        self.p = p
+        self.estimator.p = p
+
     def select(self, controller: Controller) -> None:
         """Swap the control law; the next sample is answered by it."""
         controller.reset()
@@ -96,6 +101,18 @@ class Ecu:
             command = 0.0 if self.controller.passive else 1.0
         return EcuOutput(s.stamp_s, command, speed, slip, self.controller.sliding if active else math.nan,
                          active, self.controller.name)
+
+
+@dataclass(frozen=True)
+class Selection:
+    """Which control law answers the samples."""
+
+    controller: str = param("active control law; can be changed while running", choices=tuple(CONTROLLERS))
+
+
+#: Where each ECU parameter lives in the ECU node's flat parameter names.
+ECU_LAYOUT: Layout = (("", Selection), ("ecu.", EcuParams),
+                      *((f"{name}.", cls.Gains) for name, cls in CONTROLLERS.items()))
 
 
 @dataclass(frozen=True)

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping
 
-from ..config import build, build_map, choose, config_dir, load_param_file, param
+from ..config import Layout, build, build_map, choose, config_dir, load_param_file, param
 from ..errors import ConfigError
 from ..signals import SensorSample, Truth
 from .bike import GRAVITY_MPS2, BikeParams, loads
@@ -95,6 +95,10 @@ class PlantConfig:
         choose("lever", self.scenario.lever, self.levers)
 
 
+#: Where each plant parameter lives in the plant node's flat parameter names.
+PLANT_LAYOUT: Layout = (("", PlantParams), ("tyre.*.", TyreParams), ("lever.*.", LeverLevel), ("scenario.", Scenario))
+
+
 def plant_config_from_params(flat: Mapping[str, Any], source: str = "") -> PlantConfig:
     """Build and check a PlantConfig from flat ROS parameter names."""
     where = f"{source}: " if source else ""
@@ -116,6 +120,13 @@ def load_plant_config(path: str | Path | None = None) -> PlantConfig:
     """Read ``config/plant.yaml`` (or ``path``) into a checked PlantConfig."""
     path = Path(path) if path is not None else config_dir() / "plant.yaml"
     return plant_config_from_params(load_param_file(path, PLANT_NODE), str(path))
+
+
+def true_slip(speed_mps: float, wheel_radps: float, radius_m: float, floor_mps: float) -> float:
+    """Longitudinal slip (V - w R) / max(V, floor) of the front wheel; 0 at rest."""
+    if speed_mps <= 0.0:
+        return 0.0
+    return (speed_mps - wheel_radps * radius_m) / max(speed_mps, floor_mps)
 
 
 @dataclass
@@ -173,11 +184,11 @@ class Plant:
 
     def truth(self) -> Truth:
         """Ground truth at the current tick."""
-        r = self.bike.wheel_radius_m
         v = self.speed_mps
-        slip = (v - self.front_radps * r) / max(v, self.config.params.integration.slip_speed_floor_mps)
+        slip = true_slip(v, self.front_radps, self.bike.wheel_radius_m,
+                         self.config.params.integration.slip_speed_floor_mps)
         ld = self._loads
-        return Truth(self.time_s, self.distance_m, v, self._decel_mps2, self.front_radps, slip if v > 0 else 0.0,
+        return Truth(self.time_s, self.distance_m, v, self._decel_mps2, self.front_radps, slip,
                      ld.front_n, ld.rear_n, self.lifted, self.lever.pressure_pa(self.time_s),
                      self.modulator.caliper_pa, self.modulator.cam_rad, self.stopped)
 

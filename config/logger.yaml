@@ -1,0 +1,15 @@
+# Logger node: what to record and where. The launcher passes bag_path.
+logger_node:
+  ros__parameters:
+    topics:                   # the graph's topics (DESIGN.md); add '*' to record any other topic too
+      - /bike/wheel_speeds
+      - /bike/imu
+      - /bike/brake/master_pressure
+      - /bike/brake/caliper_pressure
+      - /bike/ground_truth
+      - /abs/motor_command
+      - /abs/estimate
+      - /abs/controller
+      - /diagnostics
+      - /clock
+    progress_every: 5         # motor commands between two /logger/progress messages (the plant paces on it)

@@ -1,0 +1,179 @@
+"""``motoabs run``: start plant, ECU and logger as processes, wait for the stop, summarise from the bag.
+
+The nodes run as separate processes (``python -m motoabs_ros.nodes.<node> --ros-args
+--params-file ...``), each in its own session so that a Ctrl-C reaches the launcher only,
+which then ends them in order: plant, ECU, logger last (so the bag holds everything).
+Each node's output goes to ``<bag>.logs/<node>.log``. A node that dies or never comes up
+stops the run: the others are ended, the bag finished, the node and its last error line
+named, and the exit status is 1.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import IO
+
+from .config import config_dir
+from .errors import MotoabsError
+from .nodes.common import COUNTS_PREFIX
+
+#: Lines the plant logs when the stop is over.
+STOP_MARKERS = ("] [plant_node]: stopped after", "] [plant_node]: cut off after")
+#: How long a node may take to end after SIGINT before SIGTERM, then SIGKILL.
+END_GRACE_S = 10.0
+PACE_WINDOW_TICKS = 10
+
+
+class LaunchError(MotoabsError):
+    """A node of the graph failed; the message names it and its last error line."""
+
+
+@dataclass
+class Proc:
+    """One node process and its log file."""
+
+    name: str
+    popen: subprocess.Popen
+    log_path: Path
+    log: IO[bytes]
+
+    def lines(self) -> list[str]:
+        """What the node has printed so far."""
+        return self.log_path.read_text(errors="replace").splitlines()
+
+    def last_error(self) -> str:
+        """The most telling line of its output: the last error/exception line, else the last line."""
+        lines = [ln for ln in self.lines() if ln.strip() and not ln.startswith(COUNTS_PREFIX)]
+        for ln in reversed(lines):
+            if "error" in ln.lower() or "exception" in ln.lower() or "Traceback" in ln:
+                return ln.strip()
+        return lines[-1].strip() if lines else "(no output)"
+
+    def published(self) -> dict[str, int]:
+        """The counts the node printed on exit ({} if it printed none)."""
+        for ln in reversed(self.lines()):
+            if ln.startswith(COUNTS_PREFIX):
+                return json.loads(ln[len(COUNTS_PREFIX):])
+        return {}
+
+
+@dataclass
+class GraphRun:
+    """Where a run's files went and how it ended."""
+
+    bag: Path
+    logs: Path
+    procs: list[Proc] = field(default_factory=list)
+
+    def published(self) -> dict[str, dict[str, int]]:
+        """Per node, the messages it published per topic."""
+        return {p.name: p.published() for p in self.procs}
+
+
+def default_bag(surface: str, controller: str) -> Path:
+    """A new folder under ``bags/`` named by time, surface and controller."""
+    root = Path.cwd() / "bags"
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    path = root / f"{stamp}_{surface}_{controller}"
+    n = 1
+    while path.exists():
+        n += 1
+        path = root / f"{stamp}_{surface}_{controller}_{n}"
+    return path
+
+
+def _start(name: str, module: str, params_file: Path | None, overrides: dict[str, str], logs: Path,
+           env: dict[str, str]) -> Proc:
+    cmd = [sys.executable, "-u", "-m", module, "--ros-args"]
+    if params_file is not None:
+        cmd += ["--params-file", str(params_file)]
+    for k, v in overrides.items():
+        cmd += ["-p", f"{k}:={v}"]
+    log_path = logs / f"{name}.log"
+    log = open(log_path, "wb")  # noqa: SIM115 - closed by the launcher when the node ends
+    popen = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True)
+    return Proc(name, popen, log_path, log)
+
+
+def _end(p: Proc) -> None:
+    """SIGINT, then SIGTERM, then SIGKILL, each after a grace period."""
+    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
+        if p.popen.poll() is not None:
+            break
+        p.popen.send_signal(sig)
+        try:
+            p.popen.wait(END_GRACE_S)
+        except subprocess.TimeoutExpired:
+            continue
+    p.log.close()
+
+
+def run_graph(*, plant_overrides: dict[str, str], ecu_overrides: dict[str, str], clock: str, bag: Path,
+              domain_id: int, plant_config: Path | None = None, ecu_config: Path | None = None,
+              logger_config: Path | None = None, timeout_s: float = 120.0) -> GraphRun:
+    """Run one stop through the ROS graph; raise LaunchError if a node fails.
+
+    Returns once the plant has reported the stop and every node has ended (bag finished).
+    KeyboardInterrupt propagates after the nodes have been ended in order.
+    """
+    cfg = config_dir()
+    lockstep = clock == "lockstep"
+    bag = bag.resolve()
+    if bag.exists() and any(bag.iterdir()):
+        raise LaunchError(f"bag folder {bag} exists and is not empty; pick a new --bag folder")
+    logs = bag.with_name(bag.name + ".logs")
+    logs.mkdir(parents=True, exist_ok=True)
+    env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), PYTHONUNBUFFERED="1")
+    sim = {"use_sim_time": "true" if lockstep else "false"}
+    graph = GraphRun(bag, logs)
+    plant_params = {**sim, **plant_overrides, "run.clock": clock,
+                    "run.pace_window_ticks": str(PACE_WINDOW_TICKS if lockstep else 0)}
+    try:
+        graph.procs.append(_start("ecu_node", "motoabs_ros.nodes.ecu_node", ecu_config or cfg / "ecu.yaml",
+                                  {**sim, **ecu_overrides}, logs, env))
+        graph.procs.append(_start("logger_node", "motoabs_ros.nodes.logger_node",
+                                  logger_config or cfg / "logger.yaml", {**sim, "bag_path": str(bag)}, logs, env))
+        graph.procs.append(_start("plant_node", "motoabs_ros.nodes.plant_node",
+                                  plant_config or cfg / "plant.yaml", plant_params, logs, env))
+        plant = graph.procs[-1]
+        deadline = time.monotonic() + timeout_s
+        while True:
+            for p in graph.procs:
+                code = p.popen.poll()
+                if code is not None:
+                    raise LaunchError(f"{p.name} exited with status {code}: {p.last_error()} "
+                                      f"(log: {p.log_path})")
+            if any(any(m in ln for m in STOP_MARKERS) for ln in plant.lines()):
+                break
+            if time.monotonic() > deadline:
+                raise LaunchError(f"plant_node did not report a stop within {timeout_s:.0f} s: "
+                                  f"{plant.last_error()} (log: {plant.log_path})")
+            time.sleep(0.05)
+    finally:
+        for p in sorted(graph.procs, key=lambda q: ["plant_node", "ecu_node", "logger_node"].index(q.name)):
+            _end(p)
+    logger = next(p for p in graph.procs if p.name == "logger_node")
+    if logger.popen.returncode not in (0, -signal.SIGINT):
+        raise LaunchError(f"logger_node ended with status {logger.popen.returncode}: {logger.last_error()}")
+    return graph
+
+
+def summary_lines(s: dict, misses: int) -> list[str]:
+    """The run summary the launcher prints."""
+    return [
+        f"  braking time       {s['time_s']:8.3f} s" + ("" if s["stopped"] else "  (did not stop)"),
+        f"  stopping distance  {s['distance_m']:8.3f} m",
+        f"  mean deceleration  {s['decel_mps2']:8.3f} m/s^2",
+        f"  ABS active         {100 * s['abs_active_share']:8.1f} % of the stop",
+        f"  slip in 0.08-0.30  {100 * s['slip_in_band_share']:8.1f} % of the ABS phase",
+        f"  rear lift-offs     {s['lift_off_events']:8d}",
+        f"  missed commands    {misses:8d}",
+    ]
+

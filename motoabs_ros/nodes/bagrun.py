@@ -1,0 +1,90 @@
+"""A recorded stop read back from its bag as a :class:`~motoabs_ros.sim.closedloop.Run`.
+
+The summary and the figure of a graph run come from here, so they show what the bag
+holds, computed by the same code as an in-process run.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import defaultdict
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from rclpy.serialization import deserialize_message
+
+from ..bag.reader import read_messages
+from ..errors import BagError
+from ..model.plant import Event, PlantConfig, true_slip
+from ..sim.closedloop import Run
+from . import topics as T
+from .convert import output_from_msgs, sample_from_msgs, stamp_ns, truth_from_odometry
+from .plant_node import STATUS_NAME as PLANT_STATUS
+
+
+@dataclass
+class BagRun:
+    """The stop a bag recorded, and what the plant reported at its end."""
+
+    run: Run
+    plant_report: dict[str, str] = field(default_factory=dict)
+    counts: dict[str, int] = field(default_factory=dict)
+
+
+def _last_plant_report(msg: Any) -> dict[str, str] | None:
+    for status in msg.status:
+        if status.name == PLANT_STATUS:
+            return {kv.key: kv.value for kv in status.values}
+    return None
+
+
+def read_run(bag: str | Path, plant_cfg: PlantConfig) -> BagRun:
+    """Rebuild samples, ECU outputs and ground truth of the stop in ``bag``."""
+    sensors: dict[int, list[Any]] = defaultdict(lambda: [None] * 4)
+    commands: dict[int, Any] = {}
+    estimates: dict[int, Any] = {}
+    truths: list[Any] = []
+    controller = ""
+    report: dict[str, str] = {}
+    counts: dict[str, int] = defaultdict(int)
+    slot = {t.name: i for i, t in enumerate(T.SENSOR_TOPICS)}
+    for m in read_messages(bag):
+        counts[m.topic] += 1
+        if m.topic not in T.BY_NAME:
+            continue
+        msg = deserialize_message(m.data, T.message_class(m.msgtype))
+        if m.topic in slot:
+            sensors[stamp_ns(msg.header.stamp)][slot[m.topic]] = msg
+        elif m.topic == T.MOTOR_COMMAND.name:
+            commands[stamp_ns(msg.header.stamp)] = msg
+        elif m.topic == T.ESTIMATE.name:
+            estimates[stamp_ns(msg.header.stamp)] = msg
+        elif m.topic == T.GROUND_TRUTH.name:
+            truths.append(msg)
+        elif m.topic == T.CONTROLLER.name:
+            controller = msg.data
+        elif m.topic == T.DIAGNOSTICS.name:
+            report = _last_plant_report(msg) or report
+    if not report:
+        raise BagError(f"{bag}: no plant diagnostics; was the plant recorded?")
+    run = Run(v0_mps=float(report["v0_mps"]), wheel_radius_m=plant_cfg.params.bike.wheel_radius_m)
+    stamps = sorted(k for k, parts in sensors.items() if all(p is not None for p in parts))
+    run.samples = [sample_from_msgs(*sensors[k]) for k in stamps]
+    run.outputs = [output_from_msgs(commands[k], estimates[k], controller) for k in stamps
+                   if k in commands and k in estimates]
+    by_stamp = dict(zip(stamps, run.samples))
+    floor = plant_cfg.params.integration.slip_speed_floor_mps
+    for msg in truths:
+        k = stamp_ns(msg.header.stamp)
+        s = by_stamp.get(k)
+        slip = true_slip(msg.twist.twist.linear.x, msg.twist.twist.angular.y, run.wheel_radius_m, floor)
+        run.truths.append(truth_from_odometry(msg, slip, s.master_pressure_pa if s else math.nan,
+                                              s.caliper_pressure_pa if s else math.nan))
+    run.distance_m = float(report["distance_m"])
+    run.stop_time_s = float(report["stop_time_s"]) if report.get("stopped") == "True" else None
+    for item in filter(None, report.get("events", "").split(";")):
+        name, _, at = item.partition("@")
+        run.events.append(Event(float(at), name))
+    return BagRun(run, report, dict(counts))
+

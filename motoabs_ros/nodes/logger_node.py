@@ -1,0 +1,137 @@
+"""``logger_node``: records the graph's topics as raw CDR into a rosbag2 MCAP bag.
+
+Messages are written as received (never re-encoded), log time = receive time on the
+node's clock (simulated in lockstep). The bag is finished on SIGINT, SIGTERM and normal
+exit. Every ``progress_every`` motor commands it publishes ``/logger/progress`` (the stamp
+of the last command written); a lockstep plant paces on it, so the queues stay short and
+nothing is dropped however fast the graph runs.
+"""
+
+from __future__ import annotations
+
+import struct
+import sys
+import time
+from collections import Counter
+from pathlib import Path
+from typing import Any
+
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from rclpy.qos import QoSProfile
+from rcl_interfaces.msg import ParameterDescriptor
+from std_msgs.msg import Header
+
+from ..bag.writer import BagWriter
+from ..errors import ConfigError
+from . import topics as T
+from .common import CountingPublisher, main_for
+
+LOGGER_NODE = "logger_node"
+#: A CDR header then builtin_interfaces/Time: the stamp of any message that starts with a Header.
+_STAMP = struct.Struct("<iI")
+
+
+def qos_dict(q: QoSProfile) -> dict[str, Any]:
+    """A QoS profile as rosbag2 writes it in ``offered_qos_profiles``."""
+    def dur(d: Any) -> dict[str, int]:
+        ns = d.nanoseconds
+        return {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000}
+    return {"history": int(q.history), "depth": q.depth, "reliability": int(q.reliability),
+            "durability": int(q.durability), "deadline": dur(q.deadline), "lifespan": dur(q.lifespan),
+            "liveliness": int(q.liveliness), "liveliness_lease_duration": dur(q.liveliness_lease_duration),
+            "avoid_ros_namespace_conventions": q.avoid_ros_namespace_conventions}
+
+
+class LoggerNode(Node):
+    """Subscribes each configured topic raw and writes what arrives."""
+
+    def __init__(self) -> None:
+        super().__init__(LOGGER_NODE)
+        self.published: Counter[str] = Counter()
+        self.received: Counter[str] = Counter()
+        bag = self.declare_parameter("bag_path", "", ParameterDescriptor(
+            description="folder of the bag to write (must not exist or be empty)", read_only=True)).value
+        names = self.declare_parameter("topics", [t.name for t in T.RECORDED], ParameterDescriptor(
+            description="topics to record; '*' adds every other topic that appears", read_only=True)).value
+        self.every = self.declare_parameter("progress_every", 5, ParameterDescriptor(
+            description="motor commands between two /logger/progress messages", read_only=True)).value
+        if not bag:
+            raise ConfigError("bag_path: missing; pass -p bag_path:=<new folder>")
+        if self.every < 1:
+            raise ConfigError(f"progress_every: {self.every} is out of range; accepted 1 or more")
+        self.bag = BagWriter(Path(bag))
+        self.pub_progress = CountingPublisher(self, Header, T.LOGGER_PROGRESS, self.published)
+        self.wildcard = "*" in names
+        self.wanted = [n for n in names if n != "*"]
+        self.subs: dict[str, Any] = {}
+        self.commands = 0
+        self.ready = False
+        for name in self.wanted:
+            if name in T.BY_NAME:
+                self._record(T.BY_NAME[name])
+        wall = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(0.05, self._check_graph, clock=wall)
+        self.get_logger().info(f"recording to {bag}")
+
+    def _record(self, topic: T.Topic) -> None:
+        """Subscribe one topic raw and register it in the bag."""
+        q = T.qos(topic)
+        self.bag.add_topic(topic.name, topic.msgtype, [qos_dict(q)])
+        is_command = topic.name == T.MOTOR_COMMAND.name
+        self.subs[topic.name] = self.create_subscription(
+            T.message_class(topic.msgtype), topic.name,
+            lambda data, info, n=topic.name, c=is_command: self._on_message(n, data, info, c), q, raw=True)
+
+    def _on_message(self, name: str, data: bytes, info: Any, is_command: bool) -> None:
+        now = self.get_clock().now().nanoseconds
+        self.bag.write(name, data, now, info.get("source_timestamp", now))
+        self.received[name] += 1
+        if is_command:
+            self.commands += 1
+            if self.commands % self.every == 0:
+                sec, nanosec = _STAMP.unpack_from(data, 4)
+                msg = Header(frame_id="written")
+                msg.stamp.sec, msg.stamp.nanosec = sec, nanosec
+                self.pub_progress.publish(msg)
+
+    def _check_graph(self) -> None:
+        """Pick up topics that appear later; say ready once every recorded topic has its publishers."""
+        known = dict(self.get_topic_names_and_types())
+        for name, types in known.items():
+            if name in self.subs or name == T.LOGGER_PROGRESS.name or not types:
+                continue
+            if name in self.wanted or self.wildcard and not name.startswith("/rosout") and \
+                    not name.startswith("/parameter_events"):
+                self._record(T.Topic(name, types[0], 1))
+        if not self.ready and all(
+                n in self.subs and self.subs[n].get_publisher_count() >= T.BY_NAME.get(n, T.Topic(n, "", 1)).publishers
+                for n in self.wanted):
+            self.ready = True
+            self.pub_progress.publish(Header(frame_id="ready"))
+            self.get_logger().info("ready: every recorded topic has its publishers")
+
+    def run(self) -> None:
+        """Record until shutdown."""
+        import rclpy
+        rclpy.spin(self)
+
+    def close(self) -> None:
+        """Finish the bag (summary and metadata.yaml)."""
+        self.bag.close()
+        counts = ", ".join(f"{k} {v}" for k, v in sorted(self.bag_counts().items()))
+        print(f"{LOGGER_NODE}: bag {self.bag.path} finished at {time.strftime('%H:%M:%S')}: {counts}",
+              flush=True)
+
+    def bag_counts(self) -> dict[str, int]:
+        """Messages written per topic."""
+        return {t.name: t.count for t in self.bag.topics.values()}
+
+
+def main(args: list[str] | None = None) -> int:
+    """Console script ``logger_node``."""
+    return main_for(LOGGER_NODE, LoggerNode, args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

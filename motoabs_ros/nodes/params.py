@@ -1,0 +1,120 @@
+"""Node parameters declared from the core's parameter dataclasses, validated on every change.
+
+A parameter is described once, on its dataclass field (:func:`motoabs_ros.config.param`);
+here that becomes a ``ParameterDescriptor`` with its range. The set-parameters callback is
+registered before anything is declared. A change is checked against its own type and range,
+then against the whole configuration it would produce; if either fails, the change is
+refused with the reason and the node keeps its old value.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Callable, Generic, Mapping, TypeVar
+
+from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor, ParameterType,
+                                SetParametersResult)
+from rclpy.exceptions import InvalidParameterTypeException, ParameterUninitializedException
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+
+from ..config import Layout, check_value, lookup_spec
+from ..errors import ConfigError
+
+C = TypeVar("C")
+
+_PTYPES = {float: ParameterType.PARAMETER_DOUBLE, int: ParameterType.PARAMETER_INTEGER,
+           bool: ParameterType.PARAMETER_BOOL, str: ParameterType.PARAMETER_STRING}
+_RCLPY_TYPES = {float: Parameter.Type.DOUBLE, int: Parameter.Type.INTEGER, bool: Parameter.Type.BOOL,
+                str: Parameter.Type.STRING}
+_TYPE_WORDS = {float: "a double (write it with a decimal point)", int: "an integer", bool: "true or false",
+               str: "a string"}
+
+
+def descriptor(name: str, typ: type, meta: Mapping[str, Any], read_only: bool = False) -> ParameterDescriptor:
+    """The ParameterDescriptor of one field: description, type, range or accepted values."""
+    d = ParameterDescriptor(name=name, type=_PTYPES[typ], description=meta.get("description", ""),
+                            read_only=read_only)
+    lo, hi, choices = meta.get("lo"), meta.get("hi"), meta.get("choices")
+    if typ is float and (lo is not None or hi is not None):
+        d.floating_point_range = [FloatingPointRange(from_value=-math.inf if lo is None else float(lo),
+                                                     to_value=math.inf if hi is None else float(hi), step=0.0)]
+    elif typ is int and (lo is not None or hi is not None):
+        d.integer_range = [IntegerRange(from_value=-2**63 if lo is None else int(lo),
+                                        to_value=2**63 - 1 if hi is None else int(hi), step=0)]
+    if choices:
+        d.additional_constraints = f"one of: {', '.join(choices)}"
+    return d
+
+
+class NodeParams(Generic[C]):
+    """The parameters of one node: declared from ``layout``, validated as a whole by ``build``.
+
+    ``build(flat)`` turns the flat values into the node's configuration object (raising
+    ConfigError); ``apply(config, changed)`` hands an accepted change to the node.
+    """
+
+    def __init__(self, node: Node, layout: Layout, defaults: Mapping[str, Any], build: Callable[[dict], C],
+                 apply: Callable[[C, set[str]], None] | None = None) -> None:
+        self.node = node
+        self.layout = layout
+        self._build = build
+        self._apply = apply
+        self._declaring = True
+        self._pending: C | None = None
+        self.values: dict[str, Any] = {}
+        node.add_on_set_parameters_callback(self._on_set)
+        node.add_post_set_parameters_callback(self._on_post_set)
+        overrides = set(getattr(node, "_parameter_overrides", {}))
+        unknown = sorted(n for n in overrides if lookup_spec(n, layout) is None and not node.has_parameter(n))
+        if unknown:
+            node.get_logger().warning(f"ignoring unknown parameters: {', '.join(unknown)}")
+        names = sorted((set(defaults) | overrides) - set(unknown))
+        for name in names:
+            if node.has_parameter(name):
+                continue
+            typ, meta = lookup_spec(name, layout)  # type: ignore[misc] - unknown names were removed
+            default = defaults.get(name, _RCLPY_TYPES[typ])
+            try:
+                node.declare_parameter(name, default, descriptor(name, typ, meta, apply is None))
+            except InvalidParameterTypeException:
+                got = node._parameter_overrides[name].value  # noqa: SLF001 - the offending file value
+                raise ConfigError(f"{name}: expected {_TYPE_WORDS[typ]}, got {type(got).__name__} {got!r}") from None
+        self._declaring = False
+        for name in names:
+            try:
+                self.values[name] = node.get_parameter(name).value
+            except ParameterUninitializedException:
+                raise ConfigError(f"{name}: missing; set it in the parameter file") from None
+        self.config: C = build(dict(self.values))
+
+    def _on_set(self, params: list[Parameter]) -> SetParametersResult:
+        """Refuse a value that is off in itself or that makes the configuration invalid."""
+        candidate = dict(self.values)
+        for p in params:
+            spec = lookup_spec(p.name, self.layout)
+            if spec is None:
+                continue  # rclpy's own (use_sim_time, ...)
+            try:
+                candidate[p.name] = check_value(p.name, p.value, *spec)
+            except ConfigError as exc:
+                return SetParametersResult(successful=False, reason=str(exc))
+        if self._declaring:
+            return SetParametersResult(successful=True)
+        try:
+            self._pending = self._build(candidate)
+        except ConfigError as exc:
+            return SetParametersResult(successful=False, reason=str(exc))
+        return SetParametersResult(successful=True)
+
+    def _on_post_set(self, params: list[Parameter]) -> None:
+        """Take an accepted change."""
+        if self._declaring or self._pending is None:
+            return
+        changed = {p.name for p in params if lookup_spec(p.name, self.layout) is not None}
+        for p in params:
+            if p.name in changed:
+                self.values[p.name] = p.value
+        self.config, self._pending = self._pending, None
+        if self._apply is not None:
+            self._apply(self.config, changed)

@@ -1,0 +1,284 @@
+"""``plant_node``: the motorcycle. Publishes one sensor sample per tick, applies the motor commands.
+
+Two clocks (``run.clock``):
+
+- ``lockstep``: simulated time. The node publishes ``/clock`` and sample k, then waits for
+  the command that answers k (``run.command_timeout_s``: past it the previous command is
+  used and a miss counted) before integrating to k+1. With ``run.pace_window_ticks`` > 0
+  it also never runs more than that many ticks ahead of what the logger has written, so
+  the recording loses nothing at full speed.
+- ``realtime``: a 100 Hz wall-clock timer; each tick applies the latest command.
+
+When the bike is at rest it reports the stop on ``/diagnostics`` and stays up until ended.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from collections import Counter
+from dataclasses import dataclass
+
+import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from nav_msgs.msg import Odometry
+from rclpy.clock import Clock, ClockType
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock as ClockMsg
+from sensor_msgs.msg import FluidPressure, Imu, JointState
+from std_msgs.msg import Header
+
+from ..config import Layout, load_param_file, param
+from ..errors import ConfigError
+from ..model.plant import PLANT_LAYOUT, PLANT_NODE, Plant, PlantConfig, plant_config_from_params
+from ..config import config_dir
+from . import topics as T
+from .common import CountingPublisher, main_for
+from .convert import NS, command_value, odometry, sample_msgs, stamp_ns, time_msg
+from .params import NodeParams
+
+CLOCKS = ("lockstep", "realtime")
+STATUS_NAME = "plant_node: bike"
+
+
+@dataclass(frozen=True)
+class RunParams:
+    """How the plant node runs (not physics)."""
+
+    clock: str = param("lockstep (simulated time, waits for each command) or realtime (100 Hz wall clock)",
+                       choices=CLOCKS)
+    command_timeout_s: float = param("lockstep: wall time to wait for a command before counting a miss", 0.001, 60.0)
+    pace_window_ticks: int = param("lockstep: ticks the plant may run ahead of the logger (0: do not wait)", 0, 10000)
+    start_timeout_s: float = param("wall time to wait for the ECU (and logger) before giving up", 0.1, 600.0)
+    max_duration_s: float = param("simulated time after which an unfinished stop is cut off", 0.1, 3600.0)
+    diagnostics_period_s: float = param("simulated time between routine diagnostics", 0.01, 60.0)
+
+
+LAYOUT: Layout = (*PLANT_LAYOUT, ("run.", RunParams))
+
+
+@dataclass(frozen=True)
+class NodeConfig:
+    """Everything the plant node reads from its parameters."""
+
+    plant: PlantConfig
+    run: RunParams
+
+
+def build_config(flat: dict) -> NodeConfig:
+    """Check the plant node's parameters as a whole."""
+    from ..config import build
+    return NodeConfig(plant_config_from_params(flat), build(RunParams, flat, "run."))
+
+
+def percentiles_ms(values_s: list[float]) -> dict[str, float]:
+    """p50, p99 and max of a list of durations, in ms."""
+    if not values_s:
+        return {"p50_ms": math.nan, "p99_ms": math.nan, "max_ms": math.nan}
+    a = np.asarray(values_s) * 1e3
+    return {"p50_ms": float(np.percentile(a, 50)), "p99_ms": float(np.percentile(a, 99)), "max_ms": float(a.max())}
+
+
+class PlantNode(Node):
+    """Owns one :class:`~motoabs_ros.model.plant.Plant` and runs it on one of the two clocks."""
+
+    def __init__(self) -> None:
+        super().__init__(PLANT_NODE)
+        self.published: Counter[str] = Counter()
+        self.params = NodeParams(self, LAYOUT, load_param_file(config_dir() / "plant.yaml", PLANT_NODE), build_config)
+        cfg = self.params.config
+        self.run_params = cfg.run
+        self.plant = Plant(cfg.plant)
+        self.tick_ns = int(round(cfg.plant.params.integration.tick_s * NS))
+        self.lockstep = cfg.run.clock == "lockstep"
+        self.t0_ns = 0 if self.lockstep else self.get_clock().now().nanoseconds
+        pub = lambda typ, topic: CountingPublisher(self, typ, topic, self.published)  # noqa: E731
+        self.pub_clock = pub(ClockMsg, T.CLOCK)
+        self.pub_wheels = pub(JointState, T.WHEEL_SPEEDS)
+        self.pub_imu = pub(Imu, T.IMU)
+        self.pub_master = pub(FluidPressure, T.MASTER_PRESSURE)
+        self.pub_caliper = pub(FluidPressure, T.CALIPER_PRESSURE)
+        self.pub_truth = pub(Odometry, T.GROUND_TRUTH)
+        self.pub_diag = pub(DiagnosticArray, T.DIAGNOSTICS)
+        self.create_subscription(JointState, T.MOTOR_COMMAND.name, self._on_command, T.qos(T.MOTOR_COMMAND))
+        self.create_subscription(Header, T.LOGGER_PROGRESS.name, self._on_progress, T.qos(T.LOGGER_PROGRESS))
+        self.commands: dict[int, float] = {}
+        self.command = 0.0
+        self.misses = 0
+        self.logger_tick: int | None = None  # last tick the logger has written (-1: ready, nothing yet)
+        self.sent_wall: dict[int, float] = {}
+        self.latency_s: list[float] = []
+        self.tick_wall: list[float] = []
+        self.executor_ = SingleThreadedExecutor()
+        self.executor_.add_node(self)
+        self.stop_reported = False
+        self.next_diag_tick = 0
+        sc = cfg.plant.scenario
+        self.get_logger().info(f"{sc.surface}, {sc.v0_kmh} km/h, {sc.lever} lever, clock {cfg.run.clock}")
+
+    # --- callbacks -------------------------------------------------------------------------
+    def _on_command(self, msg: JointState) -> None:
+        tick = (stamp_ns(msg.header.stamp) - self.t0_ns) // self.tick_ns
+        if tick in self.sent_wall:
+            self.latency_s.append(time.perf_counter() - self.sent_wall.pop(tick))
+        self.commands[tick] = command_value(msg)
+
+    def _on_progress(self, msg: Header) -> None:
+        self.logger_tick = -1 if msg.frame_id == "ready" else (stamp_ns(msg.stamp) - self.t0_ns) // self.tick_ns
+
+    # --- publishing ------------------------------------------------------------------------
+    def _stamp(self, tick: int) -> int:
+        return self.t0_ns + tick * self.tick_ns
+
+    def publish_tick(self, with_sample: bool = True) -> None:
+        """``/clock`` (lockstep), the sensor sample and the ground truth of the current tick."""
+        plant, k = self.plant, self.plant.tick
+        stamp = time_msg(self._stamp(k))
+        if self.lockstep:
+            self.pub_clock.publish(ClockMsg(clock=stamp))
+        if with_sample:
+            wheels, imu, master, caliper = sample_msgs(plant.sample(), stamp)
+            self.sent_wall[k] = time.perf_counter()
+            for p, m in ((self.pub_wheels, wheels), (self.pub_imu, imu), (self.pub_master, master),
+                         (self.pub_caliper, caliper)):
+                p.publish(m)
+        self.pub_truth.publish(odometry(plant.truth(), stamp))
+        if k >= self.next_diag_tick or plant.events and plant.events[-1].stamp_s >= plant.time_s - plant.tick_s:
+            self.next_diag_tick = k + max(1, round(self.run_params.diagnostics_period_s / plant.tick_s))
+            self.publish_diagnostics("braking")
+
+    def report(self) -> dict[str, str]:
+        """The figures the plant reports on ``/diagnostics``."""
+        p = self.plant
+        lat = percentiles_ms(self.latency_s)
+        periods = list(np.diff(self.tick_wall)) if len(self.tick_wall) > 1 else []
+        jitter = percentiles_ms([abs(x - p.tick_s) for x in periods])
+        values = {
+            "tick": p.tick, "time_s": p.time_s, "speed_mps": p.speed_mps, "distance_m": p.distance_m,
+            "stopped": p.stopped, "stop_time_s": p.stop_time_s if p.stopped else "", "misses": self.misses,
+            "lifted": p.lifted, "lift_off_events": sum(e.name == "rear_lift_off" for e in p.events),
+            "events": ";".join(f"{e.name}@{e.stamp_s!r}" for e in p.events),
+            "clock": self.run_params.clock, "v0_mps": self.plant.config.scenario.v0_kmh / 3.6,
+            **{f"latency_{k}": v for k, v in lat.items()}, **{f"jitter_{k}": v for k, v in jitter.items()},
+        }
+        return {k: repr(v) if isinstance(v, float) else str(v) for k, v in values.items()}
+
+    def publish_diagnostics(self, message: str) -> None:
+        """One status of the bike: OK, WARN while the rear wheel is lifted."""
+        level = DiagnosticStatus.WARN if self.plant.lifted else DiagnosticStatus.OK
+        status = DiagnosticStatus(level=level, name=STATUS_NAME, message=message, hardware_id="motoabs_bike",
+                                  values=[KeyValue(key=k, value=v) for k, v in self.report().items()])
+        arr = DiagnosticArray(status=[status])
+        arr.header.stamp = time_msg(self._stamp(self.plant.tick))
+        self.pub_diag.publish(arr)
+
+    # --- running ---------------------------------------------------------------------------
+    def spin_for(self, timeout_s: float) -> None:
+        """Handle whatever arrives within ``timeout_s``."""
+        self.executor_.spin_once(timeout_sec=timeout_s)
+
+    def wait_until(self, ready: "callable", timeout_s: float) -> bool:
+        """Spin until ``ready()`` or the wall-clock timeout; True if ready."""
+        deadline = time.monotonic() + timeout_s
+        while not ready():
+            left = deadline - time.monotonic()
+            if left <= 0.0:
+                return False
+            self.spin_for(min(left, 0.05))
+        return True
+
+    def wait_for_graph(self) -> None:
+        """Hold tick 0 until the ECU (and the logger, when pacing) listen: no sample is lost."""
+        pacing = self.lockstep and self.run_params.pace_window_ticks > 0
+        need = 2 if pacing else 1
+
+        def ready() -> bool:
+            subs = all(p.get_subscription_count() >= need for p in
+                       (self.pub_wheels, self.pub_imu, self.pub_master, self.pub_caliper))
+            return subs and (not pacing or self.logger_tick is not None)
+
+        if not self.wait_until(ready, self.run_params.start_timeout_s):
+            missing = "the logger (no ready on /logger/progress)" if pacing and self.logger_tick is None \
+                else "ecu_node (no subscriber on the sensor topics)"
+            raise ConfigError(f"waited {self.run_params.start_timeout_s} s for {missing}; start it, "
+                              "or check ROS_DOMAIN_ID")
+        self.publish_diagnostics("ready")
+
+    def run(self) -> None:
+        """Wait for the graph, then brake to rest on the configured clock; stay up afterwards."""
+        self.wait_for_graph()
+        if self.lockstep:
+            self.run_lockstep()
+        else:
+            self.run_realtime()
+        self.report_stop()
+        while True:  # at rest: report now and then until told to end
+            deadline = time.monotonic() + 1.0
+            while time.monotonic() < deadline:
+                self.spin_for(0.1)
+            self.publish_diagnostics("stopped" if self.plant.stopped else "cut off")
+
+    def _done(self) -> bool:
+        return self.plant.stopped or self.plant.time_s >= self.run_params.max_duration_s
+
+    def run_lockstep(self) -> None:
+        """Sample k, wait for its command, integrate to k+1; as fast as the graph answers."""
+        window = self.run_params.pace_window_ticks
+        timeout = self.run_params.command_timeout_s
+        while not self._done():
+            k = self.plant.tick
+            if window > 0:
+                self.wait_until(lambda: self.logger_tick is not None and k - self.logger_tick <= window, timeout)
+            self.publish_tick()
+            if self.wait_until(lambda: k in self.commands, timeout):
+                self.command = self.commands.pop(k)
+            else:
+                self.misses += 1
+            self.plant.advance(self.command)
+        self.publish_tick(with_sample=False)
+
+    def run_realtime(self) -> None:
+        """A wall-clock timer at the tick rate; each tick applies the latest command received."""
+        wall = Clock(clock_type=ClockType.STEADY_TIME)
+        timer = self.create_timer(self.plant.tick_s, self._realtime_tick, clock=wall)
+        while not self._done():
+            self.spin_for(0.1)
+        timer.cancel()
+        self.publish_tick(with_sample=False)
+
+    def _realtime_tick(self) -> None:
+        if self._done():
+            return
+        self.tick_wall.append(time.perf_counter())
+        k = self.plant.tick
+        if k > 0:
+            if k - 1 in self.commands:
+                self.command = self.commands.pop(k - 1)
+            else:
+                self.misses += 1
+            self.plant.advance(self.command)
+            for old in [t for t in self.commands if t < k]:
+                del self.commands[old]
+        if not self._done():
+            self.publish_tick()
+
+    def report_stop(self) -> None:
+        """The stop's diagnostics (once) and one log line."""
+        self.publish_diagnostics("stopped" if self.plant.stopped else "cut off")
+        p = self.plant
+        self.get_logger().info(f"{'stopped' if p.stopped else 'cut off'} after {p.time_s:.2f} s, "
+                               f"{p.distance_m:.3f} m, misses {self.misses}")
+
+    def close(self) -> None:
+        """Nothing to flush: the counts are printed by main."""
+
+
+def main(args: list[str] | None = None) -> int:
+    """Console script ``plant_node``."""
+    return main_for(PLANT_NODE, PlantNode, args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,58 @@
+"""The graph's topics, their types and who publishes them: the DESIGN.md contract in one place."""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass
+from typing import Any
+
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+
+@dataclass(frozen=True)
+class Topic:
+    """One topic of the graph."""
+
+    name: str
+    msgtype: str  # pkg/msg/Name
+    publishers: int  # how many nodes publish it in the full graph
+    latched: bool = False  # transient local: late joiners get the last value
+
+
+WHEEL_SPEEDS = Topic("/bike/wheel_speeds", "sensor_msgs/msg/JointState", 1)
+IMU = Topic("/bike/imu", "sensor_msgs/msg/Imu", 1)
+MASTER_PRESSURE = Topic("/bike/brake/master_pressure", "sensor_msgs/msg/FluidPressure", 1)
+CALIPER_PRESSURE = Topic("/bike/brake/caliper_pressure", "sensor_msgs/msg/FluidPressure", 1)
+GROUND_TRUTH = Topic("/bike/ground_truth", "nav_msgs/msg/Odometry", 1)
+MOTOR_COMMAND = Topic("/abs/motor_command", "sensor_msgs/msg/JointState", 1)
+ESTIMATE = Topic("/abs/estimate", "sensor_msgs/msg/JointState", 1)
+CONTROLLER = Topic("/abs/controller", "std_msgs/msg/String", 1, latched=True)
+DIAGNOSTICS = Topic("/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", 2)
+CLOCK = Topic("/clock", "rosgraph_msgs/msg/Clock", 1)
+#: The logger's progress: the stamp of the last motor command it wrote (the plant paces on it).
+LOGGER_PROGRESS = Topic("/logger/progress", "std_msgs/msg/Header", 1)
+
+SENSOR_TOPICS = (WHEEL_SPEEDS, IMU, MASTER_PRESSURE, CALIPER_PRESSURE)
+#: What the logger records by default: every topic of DESIGN.md.
+RECORDED = (*SENSOR_TOPICS, GROUND_TRUTH, MOTOR_COMMAND, ESTIMATE, CONTROLLER, DIAGNOSTICS, CLOCK)
+BY_NAME = {t.name: t for t in (*RECORDED, LOGGER_PROGRESS)}
+
+#: Deep enough for a logger that falls a few hundred ticks behind; the plant's pacing keeps it far shorter.
+DEPTH = 1000
+
+
+def qos(topic: Topic) -> QoSProfile:
+    """Reliable, deep KEEP_LAST; transient local for latched topics."""
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1 if topic.latched else DEPTH,
+                      reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL if topic.latched else DurabilityPolicy.VOLATILE)
+
+
+def message_class(msgtype: str) -> Any:
+    """The Python class of ``pkg/msg/Name`` (the installed message package must be importable)."""
+    pkg, _, name = msgtype.split("/")
+    try:
+        return getattr(importlib.import_module(f"{pkg}.msg"), name)
+    except (ImportError, AttributeError):
+        from ..errors import ConfigError
+        raise ConfigError(f"message type {msgtype} is not installed; install its package") from None
