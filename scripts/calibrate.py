@@ -30,7 +30,7 @@ SPACE = {
     "tyre.slippery.slip_peak": (0.1, 0.35, True), "tyre.slippery.slip_stiffness": (5.0, 30.0, True),
     "lever.low.plateau_pa": (2e6, 6e6, True), "lever.low.ramp_s": (0.0, 0.6, True),
     "lever.moderate.plateau_pa": (4e6, 9e6, True), "lever.moderate.ramp_s": (0.0, 0.3, True),
-    "modulator.cam_no_load_speed_radps": (8.0, 40.0, True),
+    "modulator.cam_no_load_speed_radps": (12.0, 40.0, True),
     "smc_pwm.lambda_s": (0.0, 0.1, False), "smc_pwm.boundary": (0.05, 1.0, False),
     "p1r4.k1_mps2": (5.0, 40.0, False), "p1r4.min_slip": (0.0, 0.35, False),
     "p1r4.release_duty": (0.1, 1.0, False), "p1r4.apply_duty": (0.1, 1.0, False),
@@ -76,7 +76,7 @@ def main() -> None:
     plant_flat = load_param_file("config/plant.yaml", PLANT_NODE)
     ecu_flat = load_param_file("config/ecu.yaml", ECU_NODE)
     rng = random.Random(args.seed)
-    x = {k: (plant_flat if SPACE[k][2] else ecu_flat)[k] for k in SPACE}
+    x = {k: min(SPACE[k][1], max(SPACE[k][0], (plant_flat if SPACE[k][2] else ecu_flat)[k])) for k in SPACE}
     best = evaluate(x, plant_flat, ecu_flat)
     for i in range(args.iterations):
         y = dict(x)
