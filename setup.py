@@ -15,8 +15,9 @@ setup(
         (f"share/{PACKAGE}", ["package.xml"]),
         (f"share/{PACKAGE}/config", glob("config/*.yaml")),
     ],
-    install_requires=["setuptools", "numpy>=2.0,<3", "PyYAML>=6,<7", "matplotlib>=3.7,<4"],
-    extras_require={"test": ["pytest>=8,<10"]},
+    install_requires=["setuptools", "numpy>=2.0,<3", "PyYAML>=6,<7", "matplotlib>=3.7,<4", "mcap>=1.2,<2"],
+    # rosbags: an independent bag reader for the tests; colcon: the build test of the ROS package.
+    extras_require={"test": ["pytest>=8,<10", "rosbags>=0.10,<0.12", "colcon-common-extensions>=0.3,<0.4"]},
     zip_safe=True,
     maintainer="motoabs_ros maintainers",
     maintainer_email="maintainers@motoabs.invalid",
@@ -25,6 +26,9 @@ setup(
     entry_points={
         "console_scripts": [
             "motoabs = motoabs_ros.cli:main",
+            "plant_node = motoabs_ros.nodes.plant_node:main",
+            "ecu_node = motoabs_ros.nodes.ecu_node:main",
+            "logger_node = motoabs_ros.nodes.logger_node:main",
         ],
     },
 )

@@ -105,9 +105,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     controller = args.controller or ecu_cfg.controller
     ecu_cfg.make_controller(controller)
     sc = plant.scenario
-    plant_overrides = {"scenario.surface": sc.surface, "scenario.v0_kmh": repr(float(sc.v0_kmh)),
-                       "scenario.lever": sc.lever, "scenario.seed": str(sc.seed),
-                       "scenario.noise": "true" if sc.noise else "false"}
+    plant_overrides = {f"scenario.{k}": getattr(sc, k) for k in sc.__dataclass_fields__}
     bag = Path(args.bag) if args.bag else default_bag(sc.surface, controller)
     title = f"{sc.surface}, {sc.v0_kmh:.1f} km/h, {sc.lever} lever, controller {controller}, {args.clock} clock"
     print(f"motoabs run: {title}\n  bag {bag}", flush=True)
@@ -124,15 +122,27 @@ def cmd_run(args: argparse.Namespace) -> int:
     s = summarise(recorded.run).as_dict()
     misses = int(recorded.plant_report.get("misses", "0"))
     print("\n".join(summary_lines(s, misses)))
+    timing = graph.timing()
+    print(f"  graph speed        {timing.get('realtime_factor', float('nan')):8.1f} x real time "
+          f"({timing.get('ticks_per_s', float('nan')):.0f} ticks/s)")
     out = {"surface": sc.surface, "v0_kmh": sc.v0_kmh, "lever": sc.lever, "controller": controller,
            "clock": args.clock, "bag": str(graph.bag), "misses": misses, **s,
-           "published": graph.published(), "recorded": recorded.counts}
+           "published": graph.published(), "recorded": recorded.counts, "timing": graph.timing()}
     graph.bag.with_suffix(".json").write_text(json.dumps(out, indent=1))
     if not args.no_plot:
         from .sim.plots import plot_run
         print(f"  figure {plot_run(recorded.run, graph.bag.with_suffix('.png'), title)}")
     if args.json:
         print(json.dumps(out))
+    return 0
+
+
+def cmd_bag(args: argparse.Namespace) -> int:
+    """Bag tools: rebuild the metadata of a bag whose logger was killed."""
+    from .bag.reader import recover
+    meta = recover(args.path)
+    print(f"{args.path}: metadata.yaml rebuilt, {meta['message_count']} messages on "
+          f"{len(meta['topics_with_message_count'])} topics")
     return 0
 
 
@@ -158,6 +168,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-plot", action="store_true", help="skip the PNG beside the bag")
     p.add_argument("--json", action="store_true", help="also print the summary as one JSON object")
     p.set_defaults(func=cmd_run)
+    p = sub.add_parser("bag", help="bag tools")
+    p.add_argument("action", choices=("recover",), help="recover: rebuild metadata.yaml from the .mcap")
+    p.add_argument("path", help="bag folder")
+    p.set_defaults(func=cmd_bag)
     p = sub.add_parser("paper", help="Tables 3 and 4 of the paper beside ours")
     p.add_argument("--json", action="store_true", help="print a JSON list of rows")
     p.add_argument("--check", action="store_true",

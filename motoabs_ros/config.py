@@ -106,7 +106,8 @@ def check_value(name: str, value: Any, typ: Any, meta: Mapping[str, Any]) -> Any
             raise ConfigError(f"{name}: expected true or false, got {value!r}")
     elif typ is str:
         if not isinstance(value, str):
-            raise ConfigError(f"{name}: expected a string, got {type(value).__name__} {value!r}")
+            hint = " (YAML reads on/off/yes/no as booleans: quote it)" if isinstance(value, bool) else ""
+            raise ConfigError(f"{name}: expected a string{hint}, got {type(value).__name__} {value!r}")
     lo, hi, choices = meta.get("lo"), meta.get("hi"), meta.get("choices")
     if lo is not None and value < lo or hi is not None and value > hi:
         raise ConfigError(f"{name}: {value!r} is out of range; accepted {lo} to {hi}")

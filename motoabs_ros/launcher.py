@@ -23,6 +23,7 @@ from typing import IO
 from .config import config_dir
 from .errors import MotoabsError
 from .nodes.common import COUNTS_PREFIX
+from .nodes.plant_node import TIMING_PREFIX
 
 #: Lines the plant logs when the stop is over.
 STOP_MARKERS = ("] [plant_node]: stopped after", "] [plant_node]: cut off after")
@@ -50,17 +51,17 @@ class Proc:
 
     def last_error(self) -> str:
         """The most telling line of its output: the last error/exception line, else the last line."""
-        lines = [ln for ln in self.lines() if ln.strip() and not ln.startswith(COUNTS_PREFIX)]
+        lines = [ln for ln in self.lines() if ln.strip() and not ln.startswith((COUNTS_PREFIX, TIMING_PREFIX))]
         for ln in reversed(lines):
             if "error" in ln.lower() or "exception" in ln.lower() or "Traceback" in ln:
                 return ln.strip()
         return lines[-1].strip() if lines else "(no output)"
 
-    def published(self) -> dict[str, int]:
-        """The counts the node printed on exit ({} if it printed none)."""
+    def tagged(self, prefix: str) -> dict:
+        """The JSON the node printed last on a line starting with ``prefix`` ({} if none)."""
         for ln in reversed(self.lines()):
-            if ln.startswith(COUNTS_PREFIX):
-                return json.loads(ln[len(COUNTS_PREFIX):])
+            if ln.startswith(prefix):
+                return json.loads(ln[len(prefix):])
         return {}
 
 
@@ -74,7 +75,11 @@ class GraphRun:
 
     def published(self) -> dict[str, dict[str, int]]:
         """Per node, the messages it published per topic."""
-        return {p.name: p.published() for p in self.procs}
+        return {p.name: p.tagged(COUNTS_PREFIX) for p in self.procs}
+
+    def timing(self) -> dict[str, float]:
+        """The plant's wall-clock figures (rate, latency, jitter)."""
+        return next(p.tagged(TIMING_PREFIX) for p in self.procs if p.name == "plant_node")
 
 
 def default_bag(surface: str, controller: str) -> Path:
@@ -89,13 +94,27 @@ def default_bag(surface: str, controller: str) -> Path:
     return path
 
 
-def _start(name: str, module: str, params_file: Path | None, overrides: dict[str, str], logs: Path,
+def ros_arg_value(value: object) -> str:
+    """A value for ``-p name:=value`` that the ROS 2 YAML parser reads back with its type.
+
+    Strings are quoted, so that ``off`` stays the controller's name and is not read as false.
+    """
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return repr(value)
+    if isinstance(value, int):
+        return str(value)
+    return json.dumps(str(value))
+
+
+def _start(name: str, module: str, params_file: Path | None, overrides: dict[str, object], logs: Path,
            env: dict[str, str]) -> Proc:
     cmd = [sys.executable, "-u", "-m", module, "--ros-args"]
     if params_file is not None:
         cmd += ["--params-file", str(params_file)]
     for k, v in overrides.items():
-        cmd += ["-p", f"{k}:={v}"]
+        cmd += ["-p", f"{k}:={ros_arg_value(v)}"]
     log_path = logs / f"{name}.log"
     log = open(log_path, "wb")  # noqa: SIM115 - closed by the launcher when the node ends
     popen = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True)
@@ -115,7 +134,7 @@ def _end(p: Proc) -> None:
     p.log.close()
 
 
-def run_graph(*, plant_overrides: dict[str, str], ecu_overrides: dict[str, str], clock: str, bag: Path,
+def run_graph(*, plant_overrides: dict[str, object], ecu_overrides: dict[str, object], clock: str, bag: Path,
               domain_id: int, plant_config: Path | None = None, ecu_config: Path | None = None,
               logger_config: Path | None = None, timeout_s: float = 120.0) -> GraphRun:
     """Run one stop through the ROS graph; raise LaunchError if a node fails.
@@ -131,10 +150,10 @@ def run_graph(*, plant_overrides: dict[str, str], ecu_overrides: dict[str, str],
     logs = bag.with_name(bag.name + ".logs")
     logs.mkdir(parents=True, exist_ok=True)
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), PYTHONUNBUFFERED="1")
-    sim = {"use_sim_time": "true" if lockstep else "false"}
+    sim: dict[str, object] = {"use_sim_time": lockstep}
     graph = GraphRun(bag, logs)
-    plant_params = {**sim, **plant_overrides, "run.clock": clock,
-                    "run.pace_window_ticks": str(PACE_WINDOW_TICKS if lockstep else 0)}
+    plant_params = {**sim, **plant_overrides, "run.clock": clock, "run.wait_for_logger": True,
+                    "run.pace_window_ticks": PACE_WINDOW_TICKS if lockstep else 0}
     try:
         graph.procs.append(_start("ecu_node", "motoabs_ros.nodes.ecu_node", ecu_config or cfg / "ecu.yaml",
                                   {**sim, **ecu_overrides}, logs, env))
@@ -155,7 +174,7 @@ def run_graph(*, plant_overrides: dict[str, str], ecu_overrides: dict[str, str],
             if time.monotonic() > deadline:
                 raise LaunchError(f"plant_node did not report a stop within {timeout_s:.0f} s: "
                                   f"{plant.last_error()} (log: {plant.log_path})")
-            time.sleep(0.05)
+            time.sleep(0.1)
     finally:
         for p in sorted(graph.procs, key=lambda q: ["plant_node", "ecu_node", "logger_node"].index(q.name)):
             _end(p)

@@ -16,3 +16,13 @@ def plant_cfg() -> PlantConfig:
 @pytest.fixture(scope="session")
 def ecu_cfg() -> EcuConfig:
     return load_ecu_config()
+
+
+_DOMAINS = iter(range(1000))
+
+
+@pytest.fixture
+def domain_id() -> int:
+    """A ROS_DOMAIN_ID of this test alone (0-101 is the safe range on Linux; 0 and 1 are left to users)."""
+    import os
+    return 2 + (os.getpid() * 13 + next(_DOMAINS)) % 99

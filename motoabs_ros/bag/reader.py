@@ -6,6 +6,7 @@ MCAP records are read in file order up to the last complete one.
 
 from __future__ import annotations
 
+import struct
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterator
@@ -58,7 +59,7 @@ def read_messages(bag: str | Path, topics: set[str] | None = None) -> Iterator[R
                     if topics is None or ch.topic in topics:
                         yield RawMessage(ch.topic, schemas[ch.schema_id].name, record.data,
                                          record.log_time, record.publish_time)
-        except (McapError, EOFError, ValueError):
+        except (McapError, EOFError, ValueError, struct.error):
             return  # a cut-off file: everything up to the last complete record has been read
 
 
@@ -84,7 +85,7 @@ def recover(bag: str | Path) -> dict:
             for record in StreamReader(f, skip_magic=False, emit_chunks=False).records:
                 if isinstance(record, Channel):
                     qos[record.topic] = record.metadata.get("offered_qos_profiles", "")
-        except (McapError, EOFError, ValueError):
+        except (McapError, EOFError, ValueError, struct.error):
             pass
     for m in read_messages(bag):
         counts[(m.topic, m.msgtype)] = counts.get((m.topic, m.msgtype), 0) + 1

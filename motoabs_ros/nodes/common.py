@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import gc
 import json
+import signal
 import sys
 from collections import Counter
 from typing import Any, Callable, Protocol, Sequence
 
 import rclpy
+import rclpy.signals
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
@@ -48,13 +51,36 @@ class CountingPublisher:
         return self._pub.get_subscription_count()
 
 
-def main_for(name: str, make: Callable[[], Any], args: Sequence[str] | None = None) -> int:
-    """Run one node the Jazzy way; bad parameters end it with one line and status 2."""
-    rclpy.init(args=args)
+class StopFlag:
+    """Set by SIGINT/SIGTERM for a node that finishes its work itself before the context goes down."""
+
+    def __init__(self) -> None:
+        self.set = False
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(sig, self._handle)
+
+    def _handle(self, signum: int, frame: Any) -> None:
+        self.set = True
+
+
+def main_for(name: str, make: Callable[..., Any], args: Sequence[str] | None = None,
+             own_signals: bool = False) -> int:
+    """Run one node the Jazzy way; bad parameters end it with one line and status 2.
+
+    ``own_signals``: the node is built as ``make(stop_flag)`` and watches the flag itself, so
+    that on SIGINT/SIGTERM it can still take what is queued (the logger) before rclpy shuts down.
+    """
     node = None
     status = 0
+    if own_signals:
+        rclpy.init(args=args, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+    else:
+        rclpy.init(args=args)
     try:
-        node = make()
+        node = make(StopFlag()) if own_signals else make()
+        # Everything built so far lives as long as the node: keep it out of the collector's full
+        # passes, which otherwise stall a tick by tens of milliseconds now and then.
+        gc.freeze()
         node.run()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass

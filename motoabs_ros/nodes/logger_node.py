@@ -18,18 +18,21 @@ from typing import Any
 
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.qos import QoSProfile
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rcl_interfaces.msg import ParameterDescriptor
 from std_msgs.msg import Header
 
 from ..bag.writer import BagWriter
 from ..errors import ConfigError
 from . import topics as T
-from .common import CountingPublisher, main_for
+from .common import CountingPublisher, StopFlag, main_for
 
 LOGGER_NODE = "logger_node"
 #: A CDR header then builtin_interfaces/Time: the stamp of any message that starts with a Header.
 _STAMP = struct.Struct("<iI")
+#: On SIGINT/SIGTERM: keep taking queued messages until none came for this long (at most DRAIN_MAX_S).
+DRAIN_QUIET_S = 0.3
+DRAIN_MAX_S = 5.0
 
 
 def qos_dict(q: QoSProfile) -> dict[str, Any]:
@@ -46,8 +49,10 @@ def qos_dict(q: QoSProfile) -> dict[str, Any]:
 class LoggerNode(Node):
     """Subscribes each configured topic raw and writes what arrives."""
 
-    def __init__(self) -> None:
+    def __init__(self, stop: StopFlag) -> None:
         super().__init__(LOGGER_NODE)
+        self.stop = stop
+        self.last_rx = time.monotonic()
         self.published: Counter[str] = Counter()
         self.received: Counter[str] = Counter()
         bag = self.declare_parameter("bag_path", "", ParameterDescriptor(
@@ -74,9 +79,9 @@ class LoggerNode(Node):
         self.create_timer(0.05, self._check_graph, clock=wall)
         self.get_logger().info(f"recording to {bag}")
 
-    def _record(self, topic: T.Topic) -> None:
-        """Subscribe one topic raw and register it in the bag."""
-        q = T.qos(topic)
+    def _record(self, topic: T.Topic, q: QoSProfile | None = None) -> None:
+        """Subscribe one topic raw (with the graph's QoS unless given) and register it in the bag."""
+        q = q or T.qos(topic)
         self.bag.add_topic(topic.name, topic.msgtype, [qos_dict(q)])
         is_command = topic.name == T.MOTOR_COMMAND.name
         self.subs[topic.name] = self.create_subscription(
@@ -87,6 +92,7 @@ class LoggerNode(Node):
         now = self.get_clock().now().nanoseconds
         self.bag.write(name, data, now, info.get("source_timestamp", now))
         self.received[name] += 1
+        self.last_rx = time.monotonic()
         if is_command:
             self.commands += 1
             if self.commands % self.every == 0:
@@ -95,15 +101,27 @@ class LoggerNode(Node):
                 msg.stamp.sec, msg.stamp.nanosec = sec, nanosec
                 self.pub_progress.publish(msg)
 
+    def _matching_qos(self, name: str) -> QoSProfile:
+        """A reader QoS every current publisher of a foreign topic is compatible with."""
+        offered = [i.qos_profile for i in self.get_publishers_info_by_topic(name)]
+        q = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=T.DEPTH)
+        reliable = all(o.reliability == ReliabilityPolicy.RELIABLE for o in offered)
+        latched = all(o.durability == DurabilityPolicy.TRANSIENT_LOCAL for o in offered)
+        q.reliability = ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT
+        q.durability = DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE
+        return q
+
     def _check_graph(self) -> None:
         """Pick up topics that appear later; say ready once every recorded topic has its publishers."""
+        if self.ready and not self.wildcard and len(self.subs) == len(self.wanted):
+            return  # nothing left to look for: spare the CPU the graph query costs
         known = dict(self.get_topic_names_and_types())
         for name, types in known.items():
             if name in self.subs or name == T.LOGGER_PROGRESS.name or not types:
                 continue
             if name in self.wanted or self.wildcard and not name.startswith("/rosout") and \
                     not name.startswith("/parameter_events"):
-                self._record(T.Topic(name, types[0], 1))
+                self._record(T.Topic(name, types[0], 1), self._matching_qos(name))
         if not self.ready and all(
                 n in self.subs and self.subs[n].get_publisher_count() >= T.BY_NAME.get(n, T.Topic(n, "", 1)).publishers
                 for n in self.wanted):
@@ -112,9 +130,15 @@ class LoggerNode(Node):
             self.get_logger().info("ready: every recorded topic has its publishers")
 
     def run(self) -> None:
-        """Record until shutdown."""
-        import rclpy
-        rclpy.spin(self)
+        """Record until SIGINT/SIGTERM, then take what is still queued."""
+        from rclpy.executors import SingleThreadedExecutor
+        executor = SingleThreadedExecutor()
+        executor.add_node(self)
+        while not self.stop.set:
+            executor.spin_once(timeout_sec=0.1)
+        deadline = time.monotonic() + DRAIN_MAX_S
+        while time.monotonic() - self.last_rx < DRAIN_QUIET_S and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.02)
 
     def close(self) -> None:
         """Finish the bag (summary and metadata.yaml)."""
@@ -130,7 +154,7 @@ class LoggerNode(Node):
 
 def main(args: list[str] | None = None) -> int:
     """Console script ``logger_node``."""
-    return main_for(LOGGER_NODE, LoggerNode, args)
+    return main_for(LOGGER_NODE, LoggerNode, args, own_signals=True)
 
 
 if __name__ == "__main__":

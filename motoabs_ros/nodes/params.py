@@ -14,7 +14,8 @@ from typing import Any, Callable, Generic, Mapping, TypeVar
 
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor, ParameterType,
                                 SetParametersResult)
-from rclpy.exceptions import InvalidParameterTypeException, ParameterUninitializedException
+from rclpy.exceptions import (InvalidParameterTypeException, InvalidParameterValueException,
+                              ParameterUninitializedException)
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
@@ -62,6 +63,7 @@ class NodeParams(Generic[C]):
         self._apply = apply
         self._declaring = True
         self._pending: C | None = None
+        self._refused = ""  # the reason of the last refusal
         self.values: dict[str, Any] = {}
         node.add_on_set_parameters_callback(self._on_set)
         node.add_post_set_parameters_callback(self._on_post_set)
@@ -80,6 +82,8 @@ class NodeParams(Generic[C]):
             except InvalidParameterTypeException:
                 got = node._parameter_overrides[name].value  # noqa: SLF001 - the offending file value
                 raise ConfigError(f"{name}: expected {_TYPE_WORDS[typ]}, got {type(got).__name__} {got!r}") from None
+            except InvalidParameterValueException:
+                raise ConfigError(self._refused or f"{name}: refused") from None
         self._declaring = False
         for name in names:
             try:
@@ -98,13 +102,15 @@ class NodeParams(Generic[C]):
             try:
                 candidate[p.name] = check_value(p.name, p.value, *spec)
             except ConfigError as exc:
-                return SetParametersResult(successful=False, reason=str(exc))
+                self._refused = str(exc)
+                return SetParametersResult(successful=False, reason=self._refused)
         if self._declaring:
             return SetParametersResult(successful=True)
         try:
             self._pending = self._build(candidate)
         except ConfigError as exc:
-            return SetParametersResult(successful=False, reason=str(exc))
+            self._refused = str(exc)
+            return SetParametersResult(successful=False, reason=self._refused)
         return SetParametersResult(successful=True)
 
     def _on_post_set(self, params: list[Parameter]) -> None:

@@ -14,6 +14,7 @@ When the bike is at rest it reports the stop on ``/diagnostics`` and stays up un
 
 from __future__ import annotations
 
+import json
 import math
 import sys
 import time
@@ -41,6 +42,8 @@ from .params import NodeParams
 
 CLOCKS = ("lockstep", "realtime")
 STATUS_NAME = "plant_node: bike"
+#: The line the plant prints at the stop with its wall-clock figures (JSON), for the launcher.
+TIMING_PREFIX = "motoabs-timing "
 
 
 @dataclass(frozen=True)
@@ -51,6 +54,7 @@ class RunParams:
                        choices=CLOCKS)
     command_timeout_s: float = param("lockstep: wall time to wait for a command before counting a miss", 0.001, 60.0)
     pace_window_ticks: int = param("lockstep: ticks the plant may run ahead of the logger (0: do not wait)", 0, 10000)
+    wait_for_logger: bool = param("hold tick 0 until the logger reports ready on /logger/progress")
     start_timeout_s: float = param("wall time to wait for the ECU (and logger) before giving up", 0.1, 600.0)
     max_duration_s: float = param("simulated time after which an unfinished stop is cut off", 0.1, 3600.0)
     diagnostics_period_s: float = param("simulated time between routine diagnostics", 0.01, 60.0)
@@ -149,27 +153,37 @@ class PlantNode(Node):
             self.next_diag_tick = k + max(1, round(self.run_params.diagnostics_period_s / plant.tick_s))
             self.publish_diagnostics("braking")
 
-    def report(self) -> dict[str, str]:
-        """The figures the plant reports on ``/diagnostics``."""
+    def report(self, final: bool = False) -> dict[str, str]:
+        """The figures the plant reports on ``/diagnostics`` (``final``: with the wall-clock statistics)."""
         p = self.plant
-        lat = percentiles_ms(self.latency_s)
-        periods = list(np.diff(self.tick_wall)) if len(self.tick_wall) > 1 else []
-        jitter = percentiles_ms([abs(x - p.tick_s) for x in periods])
-        values = {
+        values: dict[str, object] = {
             "tick": p.tick, "time_s": p.time_s, "speed_mps": p.speed_mps, "distance_m": p.distance_m,
             "stopped": p.stopped, "stop_time_s": p.stop_time_s if p.stopped else "", "misses": self.misses,
             "lifted": p.lifted, "lift_off_events": sum(e.name == "rear_lift_off" for e in p.events),
             "events": ";".join(f"{e.name}@{e.stamp_s!r}" for e in p.events),
             "clock": self.run_params.clock, "v0_mps": self.plant.config.scenario.v0_kmh / 3.6,
-            **{f"latency_{k}": v for k, v in lat.items()}, **{f"jitter_{k}": v for k, v in jitter.items()},
         }
+        if final and not self.lockstep:  # lockstep payloads must repeat exactly: no wall-clock figures there
+            values.update(self.timing())
         return {k: repr(v) if isinstance(v, float) else str(v) for k, v in values.items()}
+
+    def timing(self) -> dict[str, float]:
+        """Wall-clock figures of the run so far: rate, sample-to-command latency, tick period jitter."""
+        wall = self.tick_wall[-1] - self.tick_wall[0] if len(self.tick_wall) > 1 else math.nan
+        periods = np.diff(self.tick_wall) if len(self.tick_wall) > 1 else np.array([])
+        out = {"wall_s": wall, "ticks": float(self.plant.tick), "ticks_per_s": self.plant.tick / wall,
+               "realtime_factor": self.plant.time_s / wall}
+        out.update({f"latency_{k}": v for k, v in percentiles_ms(self.latency_s).items()})
+        if not self.lockstep:
+            out.update({f"jitter_{k}": v for k, v in percentiles_ms(list(np.abs(periods - self.plant.tick_s))).items()})
+        return out
 
     def publish_diagnostics(self, message: str) -> None:
         """One status of the bike: OK, WARN while the rear wheel is lifted."""
         level = DiagnosticStatus.WARN if self.plant.lifted else DiagnosticStatus.OK
         status = DiagnosticStatus(level=level, name=STATUS_NAME, message=message, hardware_id="motoabs_bike",
-                                  values=[KeyValue(key=k, value=v) for k, v in self.report().items()])
+                                  values=[KeyValue(key=k, value=v) for k, v in
+                                          self.report(final=message != "braking").items()])
         arr = DiagnosticArray(status=[status])
         arr.header.stamp = time_msg(self._stamp(self.plant.tick))
         self.pub_diag.publish(arr)
@@ -191,20 +205,26 @@ class PlantNode(Node):
 
     def wait_for_graph(self) -> None:
         """Hold tick 0 until the ECU (and the logger, when pacing) listen: no sample is lost."""
-        pacing = self.lockstep and self.run_params.pace_window_ticks > 0
-        need = 2 if pacing else 1
+        logger = self.run_params.wait_for_logger
+        need = 2 if logger else 1
+        timeout = self.run_params.start_timeout_s
 
         def ready() -> bool:
             subs = all(p.get_subscription_count() >= need for p in
                        (self.pub_wheels, self.pub_imu, self.pub_master, self.pub_caliper))
-            return subs and (not pacing or self.logger_tick is not None)
+            return subs and (not logger or self.logger_tick is not None)
 
-        if not self.wait_until(ready, self.run_params.start_timeout_s):
-            missing = "the logger (no ready on /logger/progress)" if pacing and self.logger_tick is None \
+        if not self.wait_until(ready, timeout):
+            missing = "the logger (no ready on /logger/progress)" if logger and self.logger_tick is None \
                 else "ecu_node (no subscriber on the sensor topics)"
-            raise ConfigError(f"waited {self.run_params.start_timeout_s} s for {missing}; start it, "
-                              "or check ROS_DOMAIN_ID")
+            raise ConfigError(f"waited {timeout} s for {missing}; start it, or check ROS_DOMAIN_ID")
         self.publish_diagnostics("ready")
+        # Sample 0 goes out now and its answer is awaited: the whole loop is connected before the
+        # clock starts (discovery is not symmetric: the ECU may not yet know this node's reader).
+        self.publish_tick()
+        if not self.wait_until(lambda: 0 in self.commands, timeout):
+            raise ConfigError(f"waited {timeout} s for the command answering sample 0; is ecu_node running?")
+        self.tick_wall.append(time.perf_counter())
 
     def run(self) -> None:
         """Wait for the graph, then brake to rest on the configured clock; stay up afterwards."""
@@ -214,11 +234,14 @@ class PlantNode(Node):
         else:
             self.run_realtime()
         self.report_stop()
-        while True:  # at rest: report now and then until told to end
-            deadline = time.monotonic() + 1.0
-            while time.monotonic() < deadline:
-                self.spin_for(0.1)
-            self.publish_diagnostics("stopped" if self.plant.stopped else "cut off")
+        while True:  # at rest: stay up (the stop has been reported) until told to end
+            self.spin_for(1.0)
+
+    def _miss(self, tick: int) -> None:
+        """No command for ``tick`` in time: keep the previous one, count it, say so."""
+        self.misses += 1
+        self.get_logger().warning(f"no command for tick {tick} in time; applying the previous one "
+                                  f"({self.misses} missed so far)")
 
     def _done(self) -> bool:
         return self.plant.stopped or self.plant.time_s >= self.run_params.max_duration_s
@@ -229,13 +252,16 @@ class PlantNode(Node):
         timeout = self.run_params.command_timeout_s
         while not self._done():
             k = self.plant.tick
-            if window > 0:
-                self.wait_until(lambda: self.logger_tick is not None and k - self.logger_tick <= window, timeout)
-            self.publish_tick()
+            if k > 0:  # sample 0 went out with the start-up handshake
+                if window > 0:
+                    self.wait_until(lambda: self.logger_tick is not None and k - self.logger_tick <= window,
+                                    timeout)
+                self.publish_tick()
+            self.tick_wall.append(time.perf_counter())
             if self.wait_until(lambda: k in self.commands, timeout):
                 self.command = self.commands.pop(k)
             else:
-                self.misses += 1
+                self._miss(k)
             self.plant.advance(self.command)
         self.publish_tick(with_sample=False)
 
@@ -249,18 +275,18 @@ class PlantNode(Node):
         self.publish_tick(with_sample=False)
 
     def _realtime_tick(self) -> None:
+        """Apply the command that answered the previous sample (or the latest one: a miss), publish the next."""
         if self._done():
             return
         self.tick_wall.append(time.perf_counter())
-        k = self.plant.tick
-        if k > 0:
-            if k - 1 in self.commands:
-                self.command = self.commands.pop(k - 1)
-            else:
-                self.misses += 1
-            self.plant.advance(self.command)
-            for old in [t for t in self.commands if t < k]:
-                del self.commands[old]
+        k = self.plant.tick  # sample k went out last tick (sample 0 with the handshake)
+        if k in self.commands:
+            self.command = self.commands.pop(k)
+        else:
+            self._miss(k)
+        self.plant.advance(self.command)
+        for old in [t for t in self.commands if t <= k]:
+            del self.commands[old]
         if not self._done():
             self.publish_tick()
 
@@ -268,8 +294,11 @@ class PlantNode(Node):
         """The stop's diagnostics (once) and one log line."""
         self.publish_diagnostics("stopped" if self.plant.stopped else "cut off")
         p = self.plant
+        timing = self.timing()
+        print(TIMING_PREFIX + json.dumps(timing), flush=True)
         self.get_logger().info(f"{'stopped' if p.stopped else 'cut off'} after {p.time_s:.2f} s, "
-                               f"{p.distance_m:.3f} m, misses {self.misses}")
+                               f"{p.distance_m:.3f} m, misses {self.misses}, "
+                               f"{timing['realtime_factor']:.1f}x real time")
 
     def close(self) -> None:
         """Nothing to flush: the counts are printed by main."""

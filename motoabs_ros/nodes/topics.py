@@ -42,10 +42,14 @@ DEPTH = 1000
 
 
 def qos(topic: Topic) -> QoSProfile:
-    """Reliable, deep KEEP_LAST; transient local for latched topics."""
+    """Reliable, transient local, deep KEEP_LAST (latched topics: the last value only).
+
+    Transient local closes the start-up gap: discovery is not symmetric, so a writer may
+    not yet know a reader that already knows it, and what it publishes meanwhile would not
+    reach that reader. Kept in the writer's history, it is delivered once the match completes.
+    """
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1 if topic.latched else DEPTH,
-                      reliability=ReliabilityPolicy.RELIABLE,
-                      durability=DurabilityPolicy.TRANSIENT_LOCAL if topic.latched else DurabilityPolicy.VOLATILE)
+                      reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 def message_class(msgtype: str) -> Any:

@@ -28,8 +28,8 @@ class StopSummary:
     speed_est_err_rms_mps: float
 
     def as_dict(self) -> dict[str, float | int | bool]:
-        """Plain dict for JSON output."""
-        return {k: (round(v, 6) if isinstance(v, float) else v) for k, v in asdict(self).items()}
+        """Plain dict for JSON output (full precision: runs are compared to 1e-9)."""
+        return asdict(self)
 
 
 def summarise(run: Run) -> StopSummary:

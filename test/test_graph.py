@@ -1,0 +1,186 @@
+"""The ROS 2 graph with real processes and real DDS: launcher, bag contents, determinism, clocks.
+
+Each test has its own ROS_DOMAIN_ID. The bags are read back with rosbags, a reader
+independent of the project's own.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from collections import Counter, defaultdict
+from pathlib import Path
+
+import pytest
+from rosbags.highlevel import AnyReader
+
+from motoabs_ros.nodes import topics as T
+from motoabs_ros.sim.closedloop import run_stop
+from motoabs_ros.sim.metrics import summarise
+
+REPO = Path(__file__).resolve().parent.parent
+STAMPED_PER_TICK = [t.name for t in (*T.SENSOR_TOPICS, T.GROUND_TRUTH, T.MOTOR_COMMAND, T.ESTIMATE)]
+
+
+def launch(bag: Path, domain: int, *args: str, timeout: float = 180.0) -> subprocess.CompletedProcess:
+    """``motoabs run`` as a user starts it."""
+    return subprocess.run([sys.executable, "-m", "motoabs_ros.cli", "run", "--bag", str(bag), "--domain-id",
+                           str(domain), "--json", "--no-plot", *args], capture_output=True, text=True,
+                          cwd=REPO, timeout=timeout)
+
+
+def read_bag(bag: Path) -> dict[str, list]:
+    """Per topic: (msgtype, header-or-clock stamp ns, message, canonical CDR) in bag order, via rosbags.
+
+    The canonical CDR is the message re-encoded by rosbags: the DDS encoder leaves padding
+    bytes unset, so raw bytes of equal messages can differ in their padding.
+    """
+    out: dict[str, list] = defaultdict(list)
+    with AnyReader([bag]) as reader:
+        for conn, _, raw in reader.messages():
+            msg = reader.deserialize(raw, conn.msgtype)
+            stamp = msg.clock if conn.topic == "/clock" else getattr(msg, "header", None)
+            stamp = getattr(stamp, "stamp", stamp)
+            ns = None if stamp is None else stamp.sec * 10**9 + stamp.nanosec
+            out[conn.topic].append((conn.msgtype, ns, msg, bytes(reader.typestore.serialize_cdr(msg, conn.msgtype))))
+    return out
+
+
+@pytest.fixture(scope="module")
+def lockstep_runs(tmp_path_factory: pytest.TempPathFactory) -> list[tuple[dict, dict[str, list]]]:
+    """The default scenario through the launcher, twice (same seed), with its bags read back."""
+    runs = []
+    for i in range(2):
+        bag = tmp_path_factory.mktemp(f"lockstep{i}") / "bag"
+        res = launch(bag, 2 + (os.getpid() * 13 + 500 + i) % 99)
+        assert res.returncode == 0, res.stderr + res.stdout
+        runs.append((json.loads(res.stdout.strip().splitlines()[-1]), read_bag(bag)))
+    return runs
+
+
+def test_every_design_topic_is_recorded_with_its_type_and_every_message_deserialises(lockstep_runs):
+    summary, topics = lockstep_runs[0]
+    for t in T.RECORDED:
+        assert t.name in topics, f"{t.name} missing from the bag"
+        assert {m[0] for m in topics[t.name]} == {t.msgtype}
+    assert T.GROUND_TRUTH.name in topics and len(topics[T.WHEEL_SPEEDS.name]) > 100
+
+
+def test_the_bag_holds_every_message_the_nodes_published(lockstep_runs):
+    summary, topics = lockstep_runs[0]
+    published: Counter[str] = Counter()
+    for counts in summary["published"].values():
+        published.update(counts)
+    published.pop(T.LOGGER_PROGRESS.name)  # the logger's own pacing topic is not recorded
+    assert {k: len(v) for k, v in topics.items()} == dict(published)
+
+
+def test_stamps_strictly_increase_and_every_sample_has_its_command(lockstep_runs):
+    _, topics = lockstep_runs[0]
+    for name in [*STAMPED_PER_TICK, T.CLOCK.name]:
+        stamps = [m[1] for m in topics[name]]
+        assert all(b > a for a, b in zip(stamps, stamps[1:])), name
+    sample_stamps = [m[1] for m in topics[T.WHEEL_SPEEDS.name]]
+    for t in T.SENSOR_TOPICS:
+        assert [m[1] for m in topics[t.name]] == sample_stamps
+    assert [m[1] for m in topics[T.MOTOR_COMMAND.name]] == sample_stamps
+    assert [m[1] for m in topics[T.ESTIMATE.name]] == sample_stamps
+    diag = [m[1] for m in topics[T.DIAGNOSTICS.name]]
+    assert diag == sorted(diag)
+
+
+def test_lockstep_graph_gives_the_numbers_of_the_in_process_run(lockstep_runs, plant_cfg, ecu_cfg):
+    summary, topics = lockstep_runs[0]
+    ref = summarise(run_stop(plant_cfg, ecu_cfg.make()))
+    assert summary["misses"] == 0
+    assert abs(summary["distance_m"] - ref.distance_m) / ref.distance_m < 1e-9
+    assert abs(summary["time_s"] - ref.time_s) / ref.time_s < 1e-9
+    assert summary["slip_in_band_share"] == pytest.approx(ref.slip_in_band_share, abs=1e-6)
+    # and from the raw ground truth in the bag, read by the independent reader
+    last = topics[T.GROUND_TRUTH.name][-1][2]
+    assert abs(last.pose.pose.position.x - ref.distance_m) / ref.distance_m < 1e-9
+    assert last.twist.twist.linear.x == 0.0
+
+
+def test_lockstep_is_deterministic_payload_for_payload(lockstep_runs):
+    (_, a), (_, b) = lockstep_runs
+    assert a.keys() == b.keys()
+    for name in a:
+        if name == T.DIAGNOSTICS.name:
+            continue
+        assert [m[3] for m in a[name]] == [m[3] for m in b[name]], name
+
+    # /diagnostics has two publishers: between them, arrival order is up to DDS; each one's is fixed
+    def per_source(msgs: list) -> dict[str, list[bytes]]:
+        out: dict[str, list[bytes]] = defaultdict(list)
+        for m in msgs:
+            out[m[2].status[0].name].append(m[3])
+        return dict(out)
+    assert per_source(a[T.DIAGNOSTICS.name]) == per_source(b[T.DIAGNOSTICS.name])
+    assert len(per_source(a[T.DIAGNOSTICS.name])) == 2
+
+
+def test_a_realtime_run_misses_no_command(tmp_path: Path, domain_id: int):
+    # No ABS, a light lever, 120 km/h: a stop of about three seconds at 100 Hz. The machine is
+    # shared: a stall of another tenant's making can delay one answer past its tick, so one
+    # second attempt is allowed; a graph that misses by itself misses in both.
+    attempts = []
+    for attempt in range(2):
+        bag = tmp_path / f"bag{attempt}"
+        res = launch(bag, domain_id, "--clock", "realtime", "--controller", "off", "--lever", "low",
+                     "--v0-kmh", "120")
+        assert res.returncode == 0, res.stderr + res.stdout
+        out = json.loads(res.stdout.strip().splitlines()[-1])
+        assert out["time_s"] > 2.0 and out["stopped"]
+        topics = read_bag(bag)
+        assert [m[1] for m in topics[T.MOTOR_COMMAND.name]] == [m[1] for m in topics[T.WHEEL_SPEEDS.name]]
+        assert out["timing"]["ticks_per_s"] == pytest.approx(100.0, rel=0.02)
+        attempts.append((out["misses"], out["timing"]["latency_max_ms"]))
+        if out["misses"] == 0:
+            break
+    assert attempts[-1][0] == 0, f"misses and worst latency (ms) per attempt: {attempts}"
+
+
+def test_a_node_that_fails_stops_the_run_and_is_named(tmp_path: Path, domain_id: int):
+    bad = tmp_path / "ecu.yaml"
+    bad.write_text((REPO / "config" / "ecu.yaml").read_text().replace("boundary: 0.153", "boundary: 0"))
+    res = subprocess.run([sys.executable, "-m", "motoabs_ros.cli", "--ecu-config", str(bad), "run", "--bag",
+                          str(tmp_path / "bag"), "--domain-id", str(domain_id)], capture_output=True, text=True,
+                         cwd=REPO, timeout=120)
+    assert res.returncode == 2  # caught before anything starts: one line, no traceback
+    assert "smc_pwm.boundary" in res.stderr and "Traceback" not in res.stderr
+    assert not (tmp_path / "bag").exists()
+    # a node that dies after start: the ECU refuses an unknown controller the launcher did not check
+    from motoabs_ros.launcher import LaunchError, run_graph
+    env_before = dict(os.environ)
+    with pytest.raises(LaunchError, match=r"ecu_node exited with status 2: .*controller: unknown value 'bogus'"):
+        run_graph(plant_overrides={}, ecu_overrides={"controller": "bogus"}, clock="lockstep",
+                  bag=tmp_path / "bag2", domain_id=domain_id, timeout_s=60)
+    assert dict(os.environ) == env_before
+    with AnyReader([tmp_path / "bag2"]) as reader:  # the bag was finished all the same
+        assert reader.message_count >= 0
+
+
+def test_ctrl_c_ends_everything_and_finishes_the_bag(tmp_path: Path, domain_id: int):
+    bag = tmp_path / "bag"
+    proc = subprocess.Popen([sys.executable, "-m", "motoabs_ros.cli", "run", "--bag", str(bag), "--domain-id",
+                             str(domain_id), "--clock", "realtime", "--controller", "off", "--lever", "low",
+                             "--no-plot"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=REPO)
+    log = bag.with_name("bag.logs") / "plant_node.log"
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and not (log.exists() and "clock realtime" in log.read_text()):
+        time.sleep(0.1)
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "interrupted" in err
+    with AnyReader([bag]) as reader:
+        names = {c.topic for c in reader.connections}
+        assert reader.message_count > 0 and T.WHEEL_SPEEDS.name in names
+    for node in ("plant_node", "ecu_node", "logger_node"):
+        assert "motoabs-published" in (bag.with_name("bag.logs") / f"{node}.log").read_text(), node
