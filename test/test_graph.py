@@ -89,8 +89,10 @@ def test_stamps_strictly_increase_and_every_sample_has_its_command(lockstep_runs
         assert [m[1] for m in topics[t.name]] == sample_stamps
     assert [m[1] for m in topics[T.MOTOR_COMMAND.name]] == sample_stamps
     assert [m[1] for m in topics[T.ESTIMATE.name]] == sample_stamps
-    diag = [m[1] for m in topics[T.DIAGNOSTICS.name]]
-    assert diag == sorted(diag)
+    by_source: dict[str, list[int]] = defaultdict(list)  # two publishers: each in order, interleaved by arrival
+    for m in topics[T.DIAGNOSTICS.name]:
+        by_source[m[2].status[0].name].append(m[1])
+    assert len(by_source) == 2 and all(v == sorted(v) for v in by_source.values())
 
 
 def test_lockstep_graph_gives_the_numbers_of_the_in_process_run(lockstep_runs, plant_cfg, ecu_cfg):

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import gc
 import json
+import os
 import signal
 import sys
 from collections import Counter
@@ -11,10 +12,10 @@ from typing import Any, Callable, Protocol, Sequence
 
 import rclpy
 import rclpy.signals
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 
-from ..errors import MotoabsError
+from ..errors import ConfigError, MotoabsError
 
 #: The line each node prints on exit with how many messages it published per topic.
 COUNTS_PREFIX = "motoabs-published "
@@ -49,6 +50,23 @@ class CountingPublisher:
     def get_subscription_count(self) -> int:
         """Matched subscriptions."""
         return self._pub.get_subscription_count()
+
+
+#: Environment variable choosing the executor: ``events`` (default) or ``single``.
+EXECUTOR_ENV = "MOTOABS_EXECUTOR"
+
+
+def make_executor() -> Executor:
+    """The executor the nodes spin: rclpy's C++ EventsExecutor (about twice the message rate of
+    the SingleThreadedExecutor here; see the README's benchmarks), or the latter with
+    ``MOTOABS_EXECUTOR=single``."""
+    kind = os.environ.get(EXECUTOR_ENV, "events")
+    if kind == "single":
+        return SingleThreadedExecutor()
+    if kind != "events":
+        raise ConfigError(f"{EXECUTOR_ENV}={kind!r}: unknown executor; accepted: events, single")
+    from rclpy.experimental import EventsExecutor
+    return EventsExecutor()
 
 
 class StopFlag:

@@ -18,7 +18,7 @@ from std_msgs.msg import String
 from ..config import config_dir, load_param_file
 from ..ecu.ecu import ECU_LAYOUT, ECU_NODE, EcuConfig, ecu_config_from_params
 from . import topics as T
-from .common import CountingPublisher, main_for
+from .common import CountingPublisher, main_for, make_executor
 from .convert import output_msgs, sample_from_msgs, stamp_ns
 from .params import NodeParams
 
@@ -99,7 +99,10 @@ class EcuNode(Node):
     def run(self) -> None:
         """Answer samples until shutdown."""
         import rclpy
-        rclpy.spin(self)
+        executor = make_executor()
+        executor.add_node(self)
+        while rclpy.ok(context=self.context):
+            executor.spin_once(timeout_sec=0.1)
 
     def close(self) -> None:
         """Nothing to flush."""

@@ -25,7 +25,7 @@ from std_msgs.msg import Header
 from ..bag.writer import BagWriter
 from ..errors import ConfigError
 from . import topics as T
-from .common import CountingPublisher, StopFlag, main_for
+from .common import CountingPublisher, StopFlag, main_for, make_executor
 
 LOGGER_NODE = "logger_node"
 #: A CDR header then builtin_interfaces/Time: the stamp of any message that starts with a Header.
@@ -86,11 +86,12 @@ class LoggerNode(Node):
         is_command = topic.name == T.MOTOR_COMMAND.name
         self.subs[topic.name] = self.create_subscription(
             T.message_class(topic.msgtype), topic.name,
-            lambda data, info, n=topic.name, c=is_command: self._on_message(n, data, info, c), q, raw=True)
+            lambda data, n=topic.name, c=is_command: self._on_message(n, data, c), q, raw=True)
 
-    def _on_message(self, name: str, data: bytes, info: Any, is_command: bool) -> None:
+    def _on_message(self, name: str, data: bytes, is_command: bool) -> None:
+        # publish time = log time: the EventsExecutor does not hand raw callbacks the message info
         now = self.get_clock().now().nanoseconds
-        self.bag.write(name, data, now, info.get("source_timestamp", now))
+        self.bag.write(name, data, now)
         self.received[name] += 1
         self.last_rx = time.monotonic()
         if is_command:
@@ -131,8 +132,7 @@ class LoggerNode(Node):
 
     def run(self) -> None:
         """Record until SIGINT/SIGTERM, then take what is still queued."""
-        from rclpy.executors import SingleThreadedExecutor
-        executor = SingleThreadedExecutor()
+        executor = make_executor()
         executor.add_node(self)
         while not self.stop.set:
             executor.spin_once(timeout_sec=0.1)

@@ -25,7 +25,6 @@ import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import FluidPressure, Imu, JointState
@@ -36,7 +35,7 @@ from ..errors import ConfigError
 from ..model.plant import PLANT_LAYOUT, PLANT_NODE, Plant, PlantConfig, plant_config_from_params
 from ..config import config_dir
 from . import topics as T
-from .common import CountingPublisher, main_for
+from .common import CountingPublisher, main_for, make_executor
 from .convert import NS, command_value, odometry, sample_msgs, stamp_ns, time_msg
 from .params import NodeParams
 
@@ -115,7 +114,7 @@ class PlantNode(Node):
         self.sent_wall: dict[int, float] = {}
         self.latency_s: list[float] = []
         self.tick_wall: list[float] = []
-        self.executor_ = SingleThreadedExecutor()
+        self.executor_ = make_executor()
         self.executor_.add_node(self)
         self.stop_reported = False
         self.next_diag_tick = 0
