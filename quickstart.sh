@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Fresh clone -> set up .venv and run the main job.
+# Fresh clone -> set up .venv, then the main job: the default stop through the ROS 2 graph
+# (plant, ECU and logger nodes, lockstep clock), recorded to a new bag under bags/.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 bash "$here/scripts/setup_venv.sh"
-exec "$here/.venv/bin/motoabs" paper "$@"
+cd "$here"
+exec "$here/.venv/bin/motoabs" run "$@"

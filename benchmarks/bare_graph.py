@@ -40,7 +40,7 @@ EVERY = 5
 
 def plant(args: argparse.Namespace) -> dict:
     """Publish a tick, wait for its command; lockstep as fast as possible or realtime at 100 Hz."""
-    node = rclpy.create_node("bare_plant")
+    node = make_node("bare_plant", args)
     ex = make_executor(args.executor)
     ex.add_node(node)
     pubs = {t.name: node.create_publisher(typ, t.name, T.qos(t)) for t, typ in (
@@ -70,26 +70,27 @@ def plant(args: argparse.Namespace) -> dict:
             raise SystemExit("bare plant: the ecu/logger did not come up")
         ex.spin_once(timeout_sec=0.05)
 
+    # messages made once and refilled, as the graph's nodes do: the ceiling is the transport's
+    js = JointState(name=["front_wheel", "rear_wheel"], velocity=[1.0, 1.0])
+    imu = Imu()
+    p1, p2 = FluidPressure(fluid_pressure=1.0), FluidPressure(fluid_pressure=2.0)
+    odo = Odometry()
+    clock_msg = ClockMsg()
+    diag_msg = DiagnosticArray()
+
     def publish(k: int) -> None:
         stamp = time_msg(k * TICK_NS)
         if args.clock == "lockstep":
-            pubs[T.CLOCK.name].publish(ClockMsg(clock=stamp))
-        js = JointState(name=["front_wheel", "rear_wheel"], velocity=[1.0, 1.0])
-        js.header.stamp = stamp
-        imu = Imu()
-        imu.header.stamp = stamp
-        p1, p2 = FluidPressure(fluid_pressure=1.0), FluidPressure(fluid_pressure=2.0)
-        p1.header.stamp = p2.header.stamp = stamp
-        odo = Odometry()
-        odo.header.stamp = stamp
+            clock_msg.clock = stamp
+            pubs[T.CLOCK.name].publish(clock_msg)
+        js.header.stamp = imu.header.stamp = p1.header.stamp = p2.header.stamp = odo.header.stamp = stamp
         sent[k] = time.perf_counter()
         for name, m in ((T.WHEEL_SPEEDS.name, js), (T.IMU.name, imu), (T.MASTER_PRESSURE.name, p1),
                         (T.CALIPER_PRESSURE.name, p2), (T.GROUND_TRUTH.name, odo)):
             pubs[name].publish(m)
         if k % 100 == 0:
-            d = DiagnosticArray()
-            d.header.stamp = stamp
-            pubs[T.DIAGNOSTICS.name].publish(d)
+            diag_msg.header.stamp = stamp
+            pubs[T.DIAGNOSTICS.name].publish(diag_msg)
 
     def spin_until(cond, timeout_s: float) -> bool:
         end = time.monotonic() + timeout_s
@@ -142,7 +143,7 @@ def plant(args: argparse.Namespace) -> dict:
 
 def ecu(args: argparse.Namespace) -> dict:
     """Answer every complete tick with a command and an estimate."""
-    node = rclpy.create_node("bare_ecu")
+    node = make_node("bare_ecu", args)
     cmd = node.create_publisher(JointState, T.MOTOR_COMMAND.name, T.qos(T.MOTOR_COMMAND))
     est = node.create_publisher(JointState, T.ESTIMATE.name, T.qos(T.ESTIMATE))
     ctl = node.create_publisher(String, T.CONTROLLER.name, T.qos(T.CONTROLLER))
@@ -150,6 +151,9 @@ def ecu(args: argparse.Namespace) -> dict:
     ctl.publish(String(data="bare"))
     pending: dict[int, int] = {}
     answered = [0]
+    c = JointState(name=["modulator_motor"], effort=[0.0])
+    e = JointState(name=["a", "b", "c", "d"], position=[0.0, 0.0, 0.0, 0.0])
+    d = DiagnosticArray()
 
     def on_part(m) -> None:
         k = stamp_ns(m.header.stamp)
@@ -157,14 +161,10 @@ def ecu(args: argparse.Namespace) -> dict:
         if pending[k] < 4:
             return
         del pending[k]
-        c = JointState(name=["modulator_motor"], effort=[0.0])
-        c.header.stamp = m.header.stamp
+        c.header.stamp = e.header.stamp = m.header.stamp
         cmd.publish(c)
-        e = JointState(name=["a", "b", "c", "d"], position=[0.0, 0.0, 0.0, 0.0])
-        e.header.stamp = m.header.stamp
         est.publish(e)
         if answered[0] % 100 == 0:
-            d = DiagnosticArray()
             d.header.stamp = m.header.stamp
             diag.publish(d)
         answered[0] += 1
@@ -177,7 +177,7 @@ def ecu(args: argparse.Namespace) -> dict:
 
 def logger(args: argparse.Namespace) -> dict:
     """Subscribe every recorded topic raw and count; publish progress like the real logger."""
-    node = rclpy.create_node("bare_logger")
+    node = make_node("bare_logger", args)
     counts: Counter[str] = Counter()
     prog = node.create_publisher(Header, T.LOGGER_PROGRESS.name, T.qos(T.LOGGER_PROGRESS))
     stamp = struct.Struct("<iI")
@@ -203,6 +203,12 @@ def logger(args: argparse.Namespace) -> dict:
     node.create_timer(0.05, check, clock=Clock(clock_type=ClockType.STEADY_TIME))
     spin_forever(node, args.executor)
     return dict(counts)
+
+
+def make_node(name: str, args: argparse.Namespace):
+    """A plain node; with ``--sim-time`` it follows /clock like the graph's nodes (use_sim_time)."""
+    from rclpy.parameter import Parameter
+    return rclpy.create_node(name, parameter_overrides=[Parameter("use_sim_time", value=args.sim_time)])
 
 
 def make_executor(kind: str):
@@ -234,6 +240,7 @@ def main() -> None:
     parser.add_argument("--ticks", type=int, default=2000)
     parser.add_argument("--no-logger", action="store_true")
     parser.add_argument("--executor", choices=("single", "events"), default="single")
+    parser.add_argument("--sim-time", action="store_true", help="use_sim_time on the node (lockstep graph)")
     args = parser.parse_args()
     rclpy.init(signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
     import gc

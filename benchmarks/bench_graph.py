@@ -5,12 +5,13 @@ Prints figures and ratios (no pass/fail: these machines are shared and noisy):
 1. lockstep: ticks per second through the full graph with the logger recording, and the
    real-time factor, next to ``bare_graph.py`` (same topics, types and QoS per tick, no
    physics, no MCAP) with and without its logger;
+   (the bare nodes follow /clock in lockstep too, as use_sim_time makes the graph's do);
 2. realtime at 100 Hz: tick jitter, sample-to-command latency (p50/p99/max) and misses,
    full graph beside the bare pattern;
 3. logger: the message rate it records without loss.
 
-    python benchmarks/bench_graph.py            # about 4 minutes
-    python benchmarks/bench_graph.py --quick    # shorter runs, about 1 minute
+    python benchmarks/bench_graph.py            # about 6 minutes
+    python benchmarks/bench_graph.py --quick    # shorter runs, about 2 minutes
 """
 
 from __future__ import annotations
@@ -32,14 +33,16 @@ sys.path.insert(0, str(REPO))
 
 from motoabs_ros.bag.reader import read_metadata  # noqa: E402
 from motoabs_ros.launcher import run_graph  # noqa: E402
+from motoabs_ros.nodes.common import EXECUTOR_ENV  # noqa: E402
 
 #: A lever that never squeezes: the bike coasts, so a run lasts exactly as long as asked.
 COAST = {"lever.coast.plateau_pa": 0.0, "lever.coast.ramp_s": 0.0, "scenario.lever": "coast"}
 DOMAIN = 90 + os.getpid() % 10
 
 
-def graph(seconds: float, clock: str, tmp: Path, name: str) -> dict:
+def graph(seconds: float, clock: str, tmp: Path, name: str, executor: str = "events") -> dict:
     """The full graph coasting for ``seconds`` of simulated time; the plant's timing figures."""
+    os.environ[EXECUTOR_ENV] = executor  # the node processes inherit it
     g = run_graph(plant_overrides={**COAST, "run.max_duration_s": seconds}, ecu_overrides={}, clock=clock,
                   bag=tmp / name, domain_id=DOMAIN, timeout_s=seconds * 3 + 60)
     t = g.timing()
@@ -49,14 +52,15 @@ def graph(seconds: float, clock: str, tmp: Path, name: str) -> dict:
     return t
 
 
-def bare(ticks: int, clock: str, with_logger: bool) -> dict:
+def bare(ticks: int, clock: str, with_logger: bool, executor: str = "events") -> dict:
     """The bare pattern: three processes, the same messages, nothing else."""
     env = dict(os.environ, ROS_DOMAIN_ID=str(DOMAIN))
     script = [sys.executable, str(HERE / "bare_graph.py")]
-    helpers = [subprocess.Popen(script + ["ecu"], env=env, stdout=subprocess.PIPE, text=True)]
+    ex = ["--executor", executor] + (["--sim-time"] if clock == "lockstep" else [])
+    helpers = [subprocess.Popen(script + ["ecu"] + ex, env=env, stdout=subprocess.PIPE, text=True)]
     if with_logger:
-        helpers.append(subprocess.Popen(script + ["logger"], env=env, stdout=subprocess.PIPE, text=True))
-    args = ["plant", "--clock", clock, "--ticks", str(ticks)] + ([] if with_logger else ["--no-logger"])
+        helpers.append(subprocess.Popen(script + ["logger"] + ex, env=env, stdout=subprocess.PIPE, text=True))
+    args = ["plant", "--clock", clock, "--ticks", str(ticks), *ex] + ([] if with_logger else ["--no-logger"])
     res = subprocess.run(script + args, env=env, capture_output=True, text=True, timeout=ticks / 50 + 120)
     for h in helpers:
         h.send_signal(signal.SIGINT)
@@ -112,17 +116,21 @@ def main() -> None:
     rt_s = 10.0 if args.quick else 60.0
     with tempfile.TemporaryDirectory() as tmpdir:
         tmp = Path(tmpdir)
-        print(f"1. lockstep, {lock_s:.0f} s simulated ({int(lock_s * 100)} ticks), median of 3")
-        runs = [graph(lock_s, "lockstep", tmp, f"lock{i}") for i in range(3)]
-        full = statistics.median(r["ticks_per_s"] for r in runs)
-        bare_log = statistics.median(bare(int(lock_s * 100), "lockstep", True)["ticks_per_s"] for _ in range(3))
-        bare_nolog = statistics.median(bare(int(lock_s * 100), "lockstep", False)["ticks_per_s"] for _ in range(3))
-        lost = sum(r["published"] - r["recorded"] for r in runs)
-        print(f"   full graph, recording     {full:7.0f} ticks/s  {full / 100:5.1f}x real time   "
-              f"messages lost {lost}")
-        print(f"   bare pattern, with logger {bare_log:7.0f} ticks/s  {bare_log / 100:5.1f}x real time")
-        print(f"   bare pattern, no logger   {bare_nolog:7.0f} ticks/s  {bare_nolog / 100:5.1f}x real time")
-        print(f"   full / bare with logger   {full / bare_log:7.2f}")
+        print(f"1. lockstep, {lock_s:.0f} s simulated ({int(lock_s * 100)} ticks), median of 3 runs each")
+        ticks = int(lock_s * 100)
+        for executor in ("single", "events"):
+            runs = [graph(lock_s, "lockstep", tmp, f"lock_{executor}{i}", executor) for i in range(3)]
+            full = statistics.median(r["ticks_per_s"] for r in runs)
+            with_log = statistics.median(bare(ticks, "lockstep", True, executor)["ticks_per_s"] for _ in range(3))
+            no_log = statistics.median(bare(ticks, "lockstep", False, executor)["ticks_per_s"] for _ in range(3))
+            lost = sum(r["published"] - r["recorded"] for r in runs)
+            print(f"   {executor} executor")
+            print(f"     full graph, recording     {full:7.0f} ticks/s  {full / 100:5.1f}x real time   "
+                  f"messages lost {lost}")
+            print(f"     bare pattern, with logger {with_log:7.0f} ticks/s  {with_log / 100:5.1f}x real time")
+            print(f"     bare pattern, no logger   {no_log:7.0f} ticks/s  {no_log / 100:5.1f}x real time")
+            print(f"     full / bare with logger   {full / with_log:7.2f}")
+        os.environ[EXECUTOR_ENV] = "events"
 
         print(f"2. realtime, 100 Hz, {rt_s:.0f} s")
         g = graph(rt_s, "realtime", tmp, "rt")
@@ -136,7 +144,7 @@ def main() -> None:
         print(f"   latency p99 full / bare   {g['latency_p99_ms'] / b['latency_p99_ms']:7.2f}")
 
         print("3. logger alone, JointState for 3 s")
-        for rate in (2000, 5000, 10000, 20000):
+        for rate in (5000, 10000, 20000, 40000):
             sent, got = logger_rate(rate, 3.0, tmp)
             print(f"   {rate:6d} msg/s offered: {sent} published, {got} recorded, lost {sent - got}")
 

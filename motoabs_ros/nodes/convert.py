@@ -27,20 +27,39 @@ def stamp_ns(t: Time) -> int:
     return t.sec * NS + t.nanosec
 
 
+class SampleEncoder:
+    """Writes each sensor sample into the same four messages.
+
+    Building a message costs more than setting its fields (Imu carries three covariance
+    arrays), and publish() serialises at once, so the messages are made once and refilled.
+    """
+
+    def __init__(self) -> None:
+        self.wheels = JointState(name=WHEEL_NAMES, velocity=[0.0, 0.0])
+        self.wheels.header.frame_id = BASE_FRAME
+        self.imu = Imu()
+        self.imu.header.frame_id = BASE_FRAME
+        self.imu.orientation_covariance[0] = -1.0  # REP 145: no orientation estimate
+        self.imu.angular_velocity_covariance[0] = -1.0
+        self.master = FluidPressure()
+        self.master.header.frame_id = "master_cylinder"
+        self.caliper = FluidPressure()
+        self.caliper.header.frame_id = "front_caliper"
+
+    def encode(self, s: SensorSample, stamp: Time) -> tuple[JointState, Imu, FluidPressure, FluidPressure]:
+        """The four sensor messages of one sample, all with ``stamp`` (valid until the next call)."""
+        self.wheels.header.stamp = self.imu.header.stamp = self.master.header.stamp = stamp
+        self.caliper.header.stamp = stamp
+        self.wheels.velocity = [s.front_wheel_radps, s.rear_wheel_radps]
+        self.imu.linear_acceleration.x = s.accel_x_mps2
+        self.master.fluid_pressure = s.master_pressure_pa
+        self.caliper.fluid_pressure = s.caliper_pressure_pa
+        return self.wheels, self.imu, self.master, self.caliper
+
+
 def sample_msgs(s: SensorSample, stamp: Time) -> tuple[JointState, Imu, FluidPressure, FluidPressure]:
-    """One sensor sample as the four sensor messages, all with ``stamp``."""
-    wheels = JointState(name=WHEEL_NAMES, velocity=[s.front_wheel_radps, s.rear_wheel_radps])
-    wheels.header.stamp, wheels.header.frame_id = stamp, BASE_FRAME
-    imu = Imu()
-    imu.header.stamp, imu.header.frame_id = stamp, BASE_FRAME
-    imu.orientation_covariance[0] = -1.0  # REP 145: no orientation estimate
-    imu.angular_velocity_covariance[0] = -1.0
-    imu.linear_acceleration.x = s.accel_x_mps2
-    master = FluidPressure(fluid_pressure=s.master_pressure_pa)
-    master.header.stamp, master.header.frame_id = stamp, "master_cylinder"
-    caliper = FluidPressure(fluid_pressure=s.caliper_pressure_pa)
-    caliper.header.stamp, caliper.header.frame_id = stamp, "front_caliper"
-    return wheels, imu, master, caliper
+    """One sensor sample as four new messages, all with ``stamp``."""
+    return SampleEncoder().encode(s, stamp)
 
 
 def sample_from_msgs(wheels: JointState, imu: Imu, master: FluidPressure, caliper: FluidPressure) -> SensorSample:
@@ -49,14 +68,19 @@ def sample_from_msgs(wheels: JointState, imu: Imu, master: FluidPressure, calipe
                         imu.linear_acceleration.x, master.fluid_pressure, caliper.fluid_pressure)
 
 
-def output_msgs(out: EcuOutput, stamp: Time) -> tuple[JointState, JointState]:
-    """The motor command (effort = U0) and the estimates, stamped with the sample they answer."""
-    command = JointState(name=[MOTOR_NAME], effort=[out.command])
-    command.header.stamp = stamp
-    estimate = JointState(name=ESTIMATE_NAMES,
-                          position=[out.speed_est_mps, out.slip_est, out.sliding, 1.0 if out.abs_active else 0.0])
-    estimate.header.stamp = stamp
-    return command, estimate
+class OutputEncoder:
+    """Writes each ECU output into the same command and estimate messages (see SampleEncoder)."""
+
+    def __init__(self) -> None:
+        self.command = JointState(name=[MOTOR_NAME], effort=[0.0])
+        self.estimate = JointState(name=ESTIMATE_NAMES, position=[0.0] * len(ESTIMATE_NAMES))
+
+    def encode(self, out: EcuOutput, stamp: Time) -> tuple[JointState, JointState]:
+        """The motor command (effort = U0) and the estimates, stamped with the sample they answer."""
+        self.command.header.stamp = self.estimate.header.stamp = stamp
+        self.command.effort = [out.command]
+        self.estimate.position = [out.speed_est_mps, out.slip_est, out.sliding, 1.0 if out.abs_active else 0.0]
+        return self.command, self.estimate
 
 
 def command_value(msg: JointState) -> float:
@@ -71,15 +95,23 @@ def output_from_msgs(command: JointState, estimate: JointState, controller: str)
                      active > 0.5, controller)
 
 
-def odometry(t: Truth, stamp: Time) -> Odometry:
-    """Ground truth: distance along x, speed in twist.linear.x, front wheel spin in twist.angular.y."""
-    msg = Odometry()
-    msg.header.stamp, msg.header.frame_id, msg.child_frame_id = stamp, "road", BASE_FRAME
-    msg.pose.pose.position.x = t.distance_m
-    msg.pose.pose.orientation.w = 1.0
-    msg.twist.twist.linear.x = t.speed_mps
-    msg.twist.twist.angular.y = t.front_wheel_radps
-    return msg
+class TruthEncoder:
+    """Ground truth into one Odometry, refilled each tick (see SampleEncoder): distance along x,
+    speed in twist.linear.x, front wheel spin in twist.angular.y."""
+
+    def __init__(self) -> None:
+        self.msg = Odometry()
+        self.msg.header.frame_id, self.msg.child_frame_id = "road", BASE_FRAME
+        self.msg.pose.pose.orientation.w = 1.0
+
+    def encode(self, t: Truth, stamp: Time) -> Odometry:
+        """The ground-truth message of one tick (valid until the next call)."""
+        m = self.msg
+        m.header.stamp = stamp
+        m.pose.pose.position.x = t.distance_m
+        m.twist.twist.linear.x = t.speed_mps
+        m.twist.twist.angular.y = t.front_wheel_radps
+        return m
 
 
 def truth_from_odometry(msg: Odometry, slip: float, master_pa: float, caliper_pa: float) -> Truth:

@@ -19,7 +19,7 @@ from ..config import config_dir, load_param_file
 from ..ecu.ecu import ECU_LAYOUT, ECU_NODE, EcuConfig, ecu_config_from_params
 from . import topics as T
 from .common import CountingPublisher, main_for, make_executor
-from .convert import output_msgs, sample_from_msgs, stamp_ns
+from .convert import OutputEncoder, sample_from_msgs, stamp_ns
 from .params import NodeParams
 
 STATUS_NAME = "ecu_node: abs"
@@ -43,6 +43,7 @@ class EcuNode(Node):
         self.pub_controller = CountingPublisher(self, String, T.CONTROLLER, self.published)
         self.pub_diag = CountingPublisher(self, DiagnosticArray, T.DIAGNOSTICS, self.published)
         self.pending: dict[int, list[Any]] = {}
+        self.encoder = OutputEncoder()
         self.answered = 0
         self.incomplete = 0
         slots = {T.WHEEL_SPEEDS.name: 0, T.IMU.name: 1, T.MASTER_PRESSURE.name: 2, T.CALIPER_PRESSURE.name: 3}
@@ -74,7 +75,7 @@ class EcuNode(Node):
             return
         del self.pending[key]
         out = self.ecu.step(sample_from_msgs(*parts))
-        command, estimate = output_msgs(out, parts[0].header.stamp)
+        command, estimate = self.encoder.encode(out, parts[0].header.stamp)
         self.pub_command.publish(command)
         self.pub_estimate.publish(estimate)
         if self.answered % DIAGNOSTICS_EVERY == 0:

@@ -70,6 +70,9 @@ class LoggerNode(Node):
         self.wildcard = "*" in names
         self.wanted = [n for n in names if n != "*"]
         self.subs: dict[str, Any] = {}
+        self.sim_time = bool(self.get_parameter("use_sim_time").value)
+        self.clock_from_raw = self.sim_time and T.CLOCK.name in self.wanted
+        self.sim_now_ns = 0
         self.commands = 0
         self.ready = False
         for name in self.wanted:
@@ -89,9 +92,19 @@ class LoggerNode(Node):
             lambda data, n=topic.name, c=is_command: self._on_message(n, data, c), q, raw=True)
 
     def _on_message(self, name: str, data: bytes, is_command: bool) -> None:
-        # publish time = log time: the EventsExecutor does not hand raw callbacks the message info
-        now = self.get_clock().now().nanoseconds
-        self.bag.write(name, data, now)
+        # Log time is the node's clock: with use_sim_time that is the last /clock, read here from
+        # the raw /clock being recorded (the same value the node's time source holds, without a
+        # call into rclpy per message); otherwise the system clock, which ROS time then is.
+        if self.clock_from_raw:
+            if name == T.CLOCK.name:
+                sec, nanosec = _STAMP.unpack_from(data, 4)
+                self.sim_now_ns = sec * 1_000_000_000 + nanosec
+            now = self.sim_now_ns
+        elif self.sim_time:
+            now = self.get_clock().now().nanoseconds
+        else:
+            now = time.time_ns()
+        self.bag.write(name, data, now)  # publish time = log time: raw callbacks get no message info
         self.received[name] += 1
         self.last_rx = time.monotonic()
         if is_command:

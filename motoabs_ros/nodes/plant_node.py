@@ -36,7 +36,7 @@ from ..model.plant import PLANT_LAYOUT, PLANT_NODE, Plant, PlantConfig, plant_co
 from ..config import config_dir
 from . import topics as T
 from .common import CountingPublisher, main_for, make_executor
-from .convert import NS, command_value, odometry, sample_msgs, stamp_ns, time_msg
+from .convert import NS, SampleEncoder, TruthEncoder, command_value, stamp_ns, time_msg
 from .params import NodeParams
 
 CLOCKS = ("lockstep", "realtime")
@@ -108,6 +108,7 @@ class PlantNode(Node):
         self.create_subscription(JointState, T.MOTOR_COMMAND.name, self._on_command, T.qos(T.MOTOR_COMMAND))
         self.create_subscription(Header, T.LOGGER_PROGRESS.name, self._on_progress, T.qos(T.LOGGER_PROGRESS))
         self.commands: dict[int, float] = {}
+        self.sample_encoder, self.truth_encoder = SampleEncoder(), TruthEncoder()
         self.command = 0.0
         self.misses = 0
         self.logger_tick: int | None = None  # last tick the logger has written (-1: ready, nothing yet)
@@ -142,12 +143,12 @@ class PlantNode(Node):
         if self.lockstep:
             self.pub_clock.publish(ClockMsg(clock=stamp))
         if with_sample:
-            wheels, imu, master, caliper = sample_msgs(plant.sample(), stamp)
+            wheels, imu, master, caliper = self.sample_encoder.encode(plant.sample(), stamp)
             self.sent_wall[k] = time.perf_counter()
             for p, m in ((self.pub_wheels, wheels), (self.pub_imu, imu), (self.pub_master, master),
                          (self.pub_caliper, caliper)):
                 p.publish(m)
-        self.pub_truth.publish(odometry(plant.truth(), stamp))
+        self.pub_truth.publish(self.truth_encoder.encode(plant.truth(), stamp))
         if k >= self.next_diag_tick or plant.events and plant.events[-1].stamp_s >= plant.time_s - plant.tick_s:
             self.next_diag_tick = k + max(1, round(self.run_params.diagnostics_period_s / plant.tick_s))
             self.publish_diagnostics("braking")
