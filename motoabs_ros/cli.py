@@ -128,10 +128,10 @@ def cmd_run(args: argparse.Namespace) -> int:
     out = {"surface": sc.surface, "v0_kmh": sc.v0_kmh, "lever": sc.lever, "controller": controller,
            "clock": args.clock, "bag": str(graph.bag), "misses": misses, **s,
            "published": graph.published(), "recorded": recorded.counts, "timing": graph.timing()}
-    graph.bag.with_suffix(".json").write_text(json.dumps(out, indent=1))
+    bag.with_name(bag.name + ".json").write_text(json.dumps(out, indent=1))
     if not args.no_plot:
         from .sim.plots import plot_run
-        print(f"  figure {plot_run(recorded.run, graph.bag.with_suffix('.png'), title)}")
+        print(f"  figure {plot_run(recorded.run, bag.with_name(bag.name + '.png'), title)}")
     if args.json:
         print(json.dumps(out))
     return 0

@@ -83,8 +83,8 @@ class GraphRun:
 
 
 def default_bag(surface: str, controller: str) -> Path:
-    """A new folder under ``bags/`` named by time, surface and controller."""
-    root = Path.cwd() / "bags"
+    """A new folder under ``bags/`` (of the working directory) named by time, surface and controller."""
+    root = Path("bags")
     stamp = time.strftime("%Y%m%d-%H%M%S")
     path = root / f"{stamp}_{surface}_{controller}"
     n = 1
