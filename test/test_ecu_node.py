@@ -15,12 +15,15 @@ from rcl_interfaces.msg import ParameterType, ParameterValue
 from rcl_interfaces.srv import GetParameters, SetParameters
 from sensor_msgs.msg import FluidPressure, Imu, JointState
 
+from motoabs_ros.ecu.controllers import make_controller
 from motoabs_ros.nodes import topics as T
 from motoabs_ros.nodes.convert import NS, command_value, sample_msgs, time_msg
 from motoabs_ros.sim.closedloop import run_stop
 
 REPO = Path(__file__).resolve().parent.parent
 SWAP_AT = 60  # sample index at which the controller is changed
+RETUNE_AT = 90  # sample index at which a gain of the active controller is changed
+NEW_APPLY_DUTY = 0.5
 
 
 def string_param(name: str, value: str) -> ParameterMsg:
@@ -60,7 +63,7 @@ def call(node, client, request, timeout_s: float = 10.0):
     return future.result()
 
 
-def test_controller_swaps_while_running_and_bad_values_are_refused(ecu_graph, plant_cfg, ecu_cfg):
+def test_controller_and_gains_change_while_running_and_bad_values_are_refused(ecu_graph, plant_cfg, ecu_cfg):
     node, proc = ecu_graph
     samples = run_stop(plant_cfg, ecu_cfg.make()).samples  # the samples a real stop produced
     # the same samples answered in-process, with the swap at the same sample
@@ -69,7 +72,16 @@ def test_controller_swaps_while_running_and_bad_values_are_refused(ecu_graph, pl
     for i, s in enumerate(samples):
         if i == SWAP_AT:
             ecu.select(ecu_cfg.make_controller("p1r4"))
+        if i == RETUNE_AT:
+            ecu.select(make_controller("p1r4", {**ecu_cfg.flat, "p1r4.apply_duty": NEW_APPLY_DUTY}))
         expected.append(ecu.step(s).command)
+    unretuned = ecu_cfg.make("smc_pwm")
+    without_retune = []
+    for i, s in enumerate(samples):
+        if i == SWAP_AT:
+            unretuned.select(ecu_cfg.make_controller("p1r4"))
+        without_retune.append(unretuned.step(s).command)
+    assert without_retune[RETUNE_AT:] != expected[RETUNE_AT:]  # the new gain does change the commands
 
     got: dict[int, float] = {}
     node.create_subscription(JointState, T.MOTOR_COMMAND.name,
@@ -98,6 +110,12 @@ def test_controller_swaps_while_running_and_bad_values_are_refused(ecu_graph, pl
             assert res.results[0].successful, res.results[0].reason
             now = call(node, get_client, GetParameters.Request(names=["controller", "smc_pwm.boundary"]))
             assert [now.values[0].string_value, now.values[1].double_value] == ["p1r4", 0.153]
+            executor.add_node(node)
+        if i == RETUNE_AT:
+            executor.remove_node(node)
+            res = call(node, set_client, SetParameters.Request(
+                parameters=[double_param("p1r4.apply_duty", NEW_APPLY_DUTY)]))
+            assert res.results[0].successful, res.results[0].reason
             executor.add_node(node)
         stamp_ns = round(s.stamp_s * 1e9)
         for p, m in zip(pubs, sample_msgs(s, time_msg(stamp_ns))):
