@@ -8,7 +8,7 @@ import os
 import signal
 import sys
 from collections import Counter
-from typing import Any, Callable, Protocol, Sequence
+from typing import Any, Callable, Protocol
 
 import rclpy
 import rclpy.signals
@@ -81,7 +81,7 @@ class StopFlag:
         self.set = True
 
 
-def main_for(name: str, make: Callable[..., Any], args: Sequence[str] | None = None,
+def main_for(name: str, make: Callable[..., GraphNode], args: list[str] | None = None,
              own_signals: bool = False) -> int:
     """Run one node the Jazzy way; bad parameters end it with one line and status 2.
 

@@ -6,10 +6,12 @@ It never reads ground truth. ``controller`` and every gain can be changed while 
 
 from __future__ import annotations
 
+import functools
 import sys
 from collections import Counter
 from typing import Any
 
+import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.node import Node
 from sensor_msgs.msg import FluidPressure, Imu, JointState
@@ -48,7 +50,7 @@ class EcuNode(Node):
         self.incomplete = 0
         slots = {T.WHEEL_SPEEDS.name: 0, T.IMU.name: 1, T.MASTER_PRESSURE.name: 2, T.CALIPER_PRESSURE.name: 3}
         for topic, typ in zip(T.SENSOR_TOPICS, (JointState, Imu, FluidPressure, FluidPressure)):
-            self.create_subscription(typ, topic.name, lambda m, i=slots[topic.name]: self._on_part(i, m),
+            self.create_subscription(typ, topic.name, functools.partial(self._on_part, slots[topic.name]),
                                      T.qos(topic))
         self.pub_controller.publish(String(data=self.ecu.controller.name))
 
@@ -99,7 +101,6 @@ class EcuNode(Node):
 
     def run(self) -> None:
         """Answer samples until shutdown."""
-        import rclpy
         executor = make_executor()
         executor.add_node(self)
         while rclpy.ok(context=self.context):

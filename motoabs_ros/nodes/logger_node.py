@@ -9,6 +9,7 @@ nothing is dropped however fast the graph runs.
 
 from __future__ import annotations
 
+import functools
 import struct
 import sys
 import time
@@ -89,9 +90,9 @@ class LoggerNode(Node):
         is_command = topic.name == T.MOTOR_COMMAND.name
         self.subs[topic.name] = self.create_subscription(
             T.message_class(topic.msgtype), topic.name,
-            lambda data, n=topic.name, c=is_command: self._on_message(n, data, c), q, raw=True)
+            functools.partial(self._on_message, topic.name, is_command=is_command), q, raw=True)
 
-    def _on_message(self, name: str, data: bytes, is_command: bool) -> None:
+    def _on_message(self, name: str, data: bytes, *, is_command: bool) -> None:
         # Log time is the node's clock: with use_sim_time that is the last /clock, read here from
         # the raw /clock being recorded (the same value the node's time source holds, without a
         # call into rclpy per message); otherwise the system clock, which ROS time then is.

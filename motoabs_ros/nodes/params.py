@@ -75,7 +75,9 @@ class NodeParams(Generic[C]):
         for name in names:
             if node.has_parameter(name):
                 continue
-            typ, meta = lookup_spec(name, layout)  # type: ignore[misc] - unknown names were removed
+            spec = lookup_spec(name, layout)
+            assert spec is not None  # unknown names were removed above
+            typ, meta = spec
             default = defaults.get(name, _RCLPY_TYPES[typ])
             try:
                 node.declare_parameter(name, default, descriptor(name, typ, meta, apply is None))

@@ -20,6 +20,7 @@ import sys
 import time
 from collections import Counter
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -30,10 +31,9 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import FluidPressure, Imu, JointState
 from std_msgs.msg import Header
 
-from ..config import Layout, load_param_file, param
+from ..config import Layout, build, config_dir, load_param_file, param
 from ..errors import ConfigError
 from ..model.plant import PLANT_LAYOUT, PLANT_NODE, Plant, PlantConfig, plant_config_from_params
-from ..config import config_dir
 from . import topics as T
 from .common import CountingPublisher, main_for, make_executor
 from .convert import NS, SampleEncoder, TruthEncoder, command_value, stamp_ns, time_msg
@@ -72,7 +72,6 @@ class NodeConfig:
 
 def build_config(flat: dict) -> NodeConfig:
     """Check the plant node's parameters as a whole."""
-    from ..config import build
     return NodeConfig(plant_config_from_params(flat), build(RunParams, flat, "run."))
 
 
@@ -193,7 +192,7 @@ class PlantNode(Node):
         """Handle whatever arrives within ``timeout_s``."""
         self.executor_.spin_once(timeout_sec=timeout_s)
 
-    def wait_until(self, ready: "callable", timeout_s: float) -> bool:
+    def wait_until(self, ready: Callable[[], bool], timeout_s: float) -> bool:
         """Spin until ``ready()`` or the wall-clock timeout; True if ready."""
         deadline = time.monotonic() + timeout_s
         while not ready():
