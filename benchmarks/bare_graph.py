@@ -22,7 +22,7 @@ from collections import Counter
 import numpy as np
 import rclpy
 import rclpy.signals
-from diagnostic_msgs.msg import DiagnosticArray
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock, ClockType
 from rclpy.executors import SingleThreadedExecutor
@@ -76,7 +76,8 @@ def plant(args: argparse.Namespace) -> dict:
     p1, p2 = FluidPressure(fluid_pressure=1.0), FluidPressure(fluid_pressure=2.0)
     odo = Odometry()
     clock_msg = ClockMsg()
-    diag_msg = DiagnosticArray()
+    diag_msg = DiagnosticArray(status=[DiagnosticStatus(name="bare", values=[
+        KeyValue(key=k, value="0.0") for k in ("tick", "speed_mps", "distance_m", "lifted", "misses", "stopped")])])
 
     def publish(k: int) -> None:
         stamp = time_msg(k * TICK_NS)
@@ -88,9 +89,8 @@ def plant(args: argparse.Namespace) -> dict:
         for name, m in ((T.WHEEL_SPEEDS.name, js), (T.IMU.name, imu), (T.MASTER_PRESSURE.name, p1),
                         (T.CALIPER_PRESSURE.name, p2), (T.GROUND_TRUTH.name, odo)):
             pubs[name].publish(m)
-        if k % 100 == 0:
-            diag_msg.header.stamp = stamp
-            pubs[T.DIAGNOSTICS.name].publish(diag_msg)
+        diag_msg.header.stamp = stamp  # the bike's status every tick, as the plant node's
+        pubs[T.DIAGNOSTICS.name].publish(diag_msg)
 
     def spin_until(cond, timeout_s: float) -> bool:
         end = time.monotonic() + timeout_s

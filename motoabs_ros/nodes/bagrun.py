@@ -32,7 +32,8 @@ class BagRun:
     counts: dict[str, int] = field(default_factory=dict)
 
 
-def _last_plant_report(msg: Any) -> dict[str, str] | None:
+def _plant_report(msg: Any) -> dict[str, str] | None:
+    """The plant's key-values in one DiagnosticArray, if it holds the plant's status."""
     for status in msg.status:
         if status.name == PLANT_STATUS:
             return {kv.key: kv.value for kv in status.values}
@@ -65,7 +66,9 @@ def read_run(bag: str | Path, plant_cfg: PlantConfig) -> BagRun:
         elif m.topic == T.CONTROLLER.name:
             controller = msg.data
         elif m.topic == T.DIAGNOSTICS.name:
-            report = _last_plant_report(msg) or report
+            status = _plant_report(msg)
+            if status and "v0_mps" in status:  # a full report (start, event, stop); the last is the stop's
+                report = status
     if not report:
         raise BagError(f"{bag}: no plant diagnostics; was the plant recorded?")
     run = Run(v0_mps=float(report["v0_mps"]), wheel_radius_m=plant_cfg.params.bike.wheel_radius_m)

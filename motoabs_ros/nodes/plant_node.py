@@ -148,20 +148,23 @@ class PlantNode(Node):
                          (self.pub_caliper, caliper)):
                 p.publish(m)
         self.pub_truth.publish(self.truth_encoder.encode(plant.truth(), stamp))
-        if k >= self.next_diag_tick or plant.events and plant.events[-1].stamp_s >= plant.time_s - plant.tick_s:
+        event = bool(plant.events) and plant.events[-1].stamp_s >= plant.time_s - plant.tick_s
+        if k >= self.next_diag_tick or event:
             self.next_diag_tick = k + max(1, round(self.run_params.diagnostics_period_s / plant.tick_s))
-            self.publish_diagnostics("braking")
+            self.publish_diagnostics(plant.events[-1].name if event else "braking", full=event)
 
-    def report(self, final: bool = False) -> dict[str, str]:
-        """The figures the plant reports on ``/diagnostics`` (``final``: with the wall-clock statistics)."""
+    def report(self, full: bool = False, final: bool = False) -> dict[str, str]:
+        """The figures the plant reports on ``/diagnostics``: a few each tick; all of them when
+        ``full`` (start, events, stop); ``final`` adds the wall-clock statistics (realtime)."""
         p = self.plant
-        values: dict[str, object] = {
-            "tick": p.tick, "time_s": p.time_s, "speed_mps": p.speed_mps, "distance_m": p.distance_m,
-            "stopped": p.stopped, "stop_time_s": p.stop_time_s if p.stopped else "", "misses": self.misses,
-            "lifted": p.lifted, "lift_off_events": sum(e.name == "rear_lift_off" for e in p.events),
-            "events": ";".join(f"{e.name}@{e.stamp_s!r}" for e in p.events),
-            "clock": self.run_params.clock, "v0_mps": self.plant.config.scenario.v0_kmh / 3.6,
-        }
+        values: dict[str, object] = {"tick": p.tick, "speed_mps": p.speed_mps, "distance_m": p.distance_m,
+                                     "lifted": p.lifted, "misses": self.misses, "stopped": p.stopped}
+        if full:
+            values.update({
+                "time_s": p.time_s, "stop_time_s": p.stop_time_s if p.stopped else "",
+                "lift_off_events": sum(e.name == "rear_lift_off" for e in p.events),
+                "events": ";".join(f"{e.name}@{e.stamp_s!r}" for e in p.events),
+                "clock": self.run_params.clock, "v0_mps": self.plant.config.scenario.v0_kmh / 3.6})
         if final and not self.lockstep:  # lockstep payloads must repeat exactly: no wall-clock figures there
             values.update(self.timing())
         return {k: repr(v) if isinstance(v, float) else str(v) for k, v in values.items()}
@@ -177,12 +180,12 @@ class PlantNode(Node):
             out.update({f"jitter_{k}": v for k, v in percentiles_ms(list(np.abs(periods - self.plant.tick_s))).items()})
         return out
 
-    def publish_diagnostics(self, message: str) -> None:
+    def publish_diagnostics(self, message: str, full: bool = True) -> None:
         """One status of the bike: OK, WARN while the rear wheel is lifted."""
         level = DiagnosticStatus.WARN if self.plant.lifted else DiagnosticStatus.OK
+        final = message in ("stopped", "cut off")
         status = DiagnosticStatus(level=level, name=STATUS_NAME, message=message, hardware_id="motoabs_bike",
-                                  values=[KeyValue(key=k, value=v) for k, v in
-                                          self.report(final=message != "braking").items()])
+                                  values=[KeyValue(key=k, value=v) for k, v in self.report(full, final).items()])
         arr = DiagnosticArray(status=[status])
         arr.header.stamp = time_msg(self._stamp(self.plant.tick))
         self.pub_diag.publish(arr)
