@@ -29,6 +29,7 @@ setup(
             "plant_node = motoabs_ros.nodes.plant_node:main",
             "ecu_node = motoabs_ros.nodes.ecu_node:main",
             "logger_node = motoabs_ros.nodes.logger_node:main",
+            "player_node = motoabs_ros.nodes.player_node:main",
         ],
     },
 )

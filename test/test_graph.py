@@ -51,7 +51,13 @@ def read_bag(bag: Path) -> dict[str, list]:
 
 
 @pytest.fixture(scope="module")
-def lockstep_runs(tmp_path_factory: pytest.TempPathFactory) -> list[tuple[dict, dict[str, list]]]:
+def lockstep_bags() -> list[Path]:
+    """Where lockstep_runs put its bags."""
+    return []
+
+
+@pytest.fixture(scope="module")
+def lockstep_runs(lockstep_bags: list[Path], tmp_path_factory: pytest.TempPathFactory) -> list[tuple[dict, dict[str, list]]]:
     """The default scenario through the launcher, twice (same seed), with its bags read back."""
     runs = []
     for i in range(2):
@@ -59,6 +65,7 @@ def lockstep_runs(tmp_path_factory: pytest.TempPathFactory) -> list[tuple[dict, 
         res = launch(bag, 2 + (os.getpid() * 13 + 500 + i) % 99)
         assert res.returncode == 0, res.stderr + res.stdout
         runs.append((json.loads(res.stdout.strip().splitlines()[-1]), read_bag(bag)))
+        lockstep_bags.append(bag)
     return runs
 
 
@@ -186,3 +193,46 @@ def test_ctrl_c_ends_everything_and_finishes_the_bag(tmp_path: Path, domain_id: 
         assert reader.message_count > 0 and T.WHEEL_SPEEDS.name in names
     for node in ("plant_node", "ecu_node", "logger_node"):
         assert "motoabs-published" in (bag.with_name("bag.logs") / f"{node}.log").read_text(), node
+
+
+def test_the_player_republishes_the_bag_with_its_timing(lockstep_runs, lockstep_bags, domain_id: int):
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    _, recorded = lockstep_runs[0]
+    bag = lockstep_bags[0]
+    played: dict[str, list[bytes]] = defaultdict(list)
+    arrival: list[float] = []
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, domain_id=domain_id)
+    node = rclpy.create_node("test_listener", context=ctx)
+    names = [T.WHEEL_SPEEDS.name, T.MOTOR_COMMAND.name, T.GROUND_TRUTH.name]
+    for name in names:
+        topic = T.BY_NAME[name]
+        node.create_subscription(T.message_class(topic.msgtype), name,
+                                 lambda d, n=name: (played[n].append(bytes(d)), arrival.append(time.monotonic())),
+                                 T.qos(topic), raw=True)
+    executor = SingleThreadedExecutor(context=ctx)
+    executor.add_node(node)
+    env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id))
+    proc = subprocess.Popen([sys.executable, "-m", "motoabs_ros.nodes.player_node", "--ros-args", "-p",
+                             f"bag_path:={bag}", "-p", f"topics:={names}", "-p", "rate:=2.0", "-p",
+                             "wait_for_subscribers_s:=20.0"], env=env, stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
+    try:
+        deadline = time.monotonic() + 60
+        while proc.poll() is None:
+            executor.spin_once(timeout_sec=0.05)
+            assert time.monotonic() < deadline, "the player did not finish"
+        for _ in range(20):
+            executor.spin_once(timeout_sec=0.05)
+    finally:
+        node.destroy_node()
+        rclpy.shutdown(context=ctx)
+    out = proc.communicate()[0]
+    assert proc.returncode == 0, out
+    for name in names:  # every message, in order, with its recorded payload
+        with AnyReader([bag]) as reader:
+            raw = [bytes(r) for c, _, r in reader.messages() if c.topic == name]
+        assert played[name] == raw, name
+    recorded_span_s = (recorded[T.WHEEL_SPEEDS.name][-1][1] - recorded[T.WHEEL_SPEEDS.name][0][1]) / 1e9
+    assert max(arrival) - min(arrival) == pytest.approx(recorded_span_s / 2.0, rel=0.2)  # rate 2: half the time

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 REPO = Path(__file__).resolve().parent.parent
-EXECUTABLES = ("plant_node", "ecu_node", "logger_node", "motoabs")
+EXECUTABLES = ("plant_node", "ecu_node", "logger_node", "player_node", "motoabs")
 
 
 @pytest.fixture(scope="module")
