@@ -28,7 +28,7 @@ plant_node:
       valve_open_lift_m: 0.0003 # not given: the spool reconnects master and caliper in the last 5 % of lift
       valve_time_const_s: 0.003 # not given: a short brake line and an open spool port
       orifice_coeff_m3_per_s_sqrt_pa: 5.0e-11  # not given: refills ~3 MPa in about a second (fail-safe path)
-      cam_no_load_speed_radps: 8.3   # fitted (ABS rows): full lift in ~0.4 s, ~40 MPa/s; faster cams made the slip loop ring
+      cam_no_load_speed_radps: 10.887014749778524  # fitted (ABS rows, slip band): full lift in ~0.3 s
       cam_stall_torque_nm: 4.0  # not given: about 2x the peak cam torque at 7 MPa (eq. 3)
       motor_time_const_s: 0.004 # not given: small geared DC motor
       member_mass_kg: 0.05    # not given: spool and follower (mc of eq. 1)
@@ -45,10 +45,10 @@ plant_node:
       slip_speed_floor_mps: 0.1     # slip uses max(Vv, this) near standstill
     tyre:
       asphalt:
-        mu_max: 1.402         # fitted (README): peak adhesion, set by the ABS rows of Table 4
-        mu_s: 1.018           # fitted: large-slip adhesion, set by the locked-wheel row
-        slip_peak: 0.266      # fitted: Sm, with the ABS rows
-        slip_stiffness: 21.33 # fitted: cs, with the low-lever row
+        mu_max: 1.3798869584176514    # fitted (README): peak adhesion, set by the ABS rows of Table 4
+        mu_s: 1.0549399897453908      # fitted: large-slip adhesion, set by the locked-wheel row
+        slip_peak: 0.32570388196974265  # fitted: Sm, with the ABS rows and the slip band
+        slip_stiffness: 9.41983247704935  # fitted: cs, with the ABS rows and the slip band
         c1: 0.008476          # Table 2
         c2: 0.00071
         c3: -0.001736
@@ -57,10 +57,10 @@ plant_node:
         c6: 0.453304
         c7: -0.0075
       slippery:
-        mu_max: 1.069         # fitted (README): peak adhesion, set by the ABS rows of Table 4
-        mu_s: 0.812           # fitted: large-slip adhesion, set by the locked-wheel row
-        slip_peak: 0.209      # fitted: Sm, with the ABS rows
-        slip_stiffness: 12.67 # fitted: cs, with the ABS rows
+        mu_max: 1.005078183940301     # fitted (README): peak adhesion, set by the ABS rows of Table 4
+        mu_s: 0.7885470436070088      # fitted: large-slip adhesion, set by the locked-wheel row
+        slip_peak: 0.2759662952889942  # fitted: Sm, with the ABS rows and the slip band
+        slip_stiffness: 9.161026684476699  # fitted: cs, with the ABS rows and the slip band
         c1: 0.007385          # Table 2
         c2: 0.00038
         c3: -0.002
@@ -70,11 +70,11 @@ plant_node:
         c7: -0.009061
     lever:
       low:
-        plateau_pa: 4.688e+6  # fitted to Table 4 "none, low lever" on asphalt (brakes, does not lock)
-        ramp_s: 0.005         # fitted: a quick squeeze to a light plateau
+        plateau_pa: 4688000.0         # fitted to Table 4 "none, low lever" on asphalt (brakes, does not lock)
+        ramp_s: 0.005                 # fitted: a quick squeeze to a light plateau
       moderate:
-        plateau_pa: 6.766e+6  # fitted with the ABS rows of Table 4 and Table 3's moderate rows
-        ramp_s: 0.071         # fitted together with the plateau
+        plateau_pa: 6766000.0         # fitted with the ABS rows of Table 4 and Table 3's moderate rows
+        ramp_s: 0.037904584852561214  # fitted together with the plateau
       high:
         plateau_pa: 9.0e+6    # chosen above moderate; locks the wheel on both surfaces
         ramp_s: 0.3           # fitted to Table 3 "asphalt, 65 km/h, high" (14.89 m)

@@ -23,7 +23,7 @@ from motoabs_ros.sim.closedloop import run_stop
 REPO = Path(__file__).resolve().parent.parent
 SWAP_AT = 60  # sample index at which the controller is changed
 RETUNE_AT = 90  # sample index at which a gain of the active controller is changed
-NEW_APPLY_DUTY = 0.5
+NEW_RELEASE_DUTY = 0.5
 
 
 def string_param(name: str, value: str) -> ParameterMsg:
@@ -73,7 +73,7 @@ def test_controller_and_gains_change_while_running_and_bad_values_are_refused(ec
         if i == SWAP_AT:
             ecu.select(ecu_cfg.make_controller("p1r4"))
         if i == RETUNE_AT:
-            ecu.select(make_controller("p1r4", {**ecu_cfg.flat, "p1r4.apply_duty": NEW_APPLY_DUTY}))
+            ecu.select(make_controller("p1r4", {**ecu_cfg.flat, "p1r4.release_duty": NEW_RELEASE_DUTY}))
         expected.append(ecu.step(s).command)
     unretuned = ecu_cfg.make("smc_pwm")
     without_retune = []
@@ -109,12 +109,12 @@ def test_controller_and_gains_change_while_running_and_bad_values_are_refused(ec
             res = call(node, set_client, SetParameters.Request(parameters=[string_param("controller", "p1r4")]))
             assert res.results[0].successful, res.results[0].reason
             now = call(node, get_client, GetParameters.Request(names=["controller", "smc_pwm.boundary"]))
-            assert [now.values[0].string_value, now.values[1].double_value] == ["p1r4", 0.153]
+            assert [now.values[0].string_value, now.values[1].double_value] == ["p1r4", ecu_cfg.flat["smc_pwm.boundary"]]
             executor.add_node(node)
         if i == RETUNE_AT:
             executor.remove_node(node)
             res = call(node, set_client, SetParameters.Request(
-                parameters=[double_param("p1r4.apply_duty", NEW_APPLY_DUTY)]))
+                parameters=[double_param("p1r4.release_duty", NEW_RELEASE_DUTY)]))
             assert res.results[0].successful, res.results[0].reason
             executor.add_node(node)
         stamp_ns = round(s.stamp_s * 1e9)

@@ -156,7 +156,10 @@ def test_a_realtime_run_misses_no_command(tmp_path: Path, domain_id: int):
 
 def test_a_node_that_fails_stops_the_run_and_is_named(tmp_path: Path, domain_id: int):
     bad = tmp_path / "ecu.yaml"
-    bad.write_text((REPO / "config" / "ecu.yaml").read_text().replace("boundary: 0.153", "boundary: 0"))
+    import re
+    text = re.sub(r"^(\s+boundary:) \S+", r"\1 0", (REPO / "config" / "ecu.yaml").read_text(), flags=re.M)
+    assert "boundary: 0\n" in text or "boundary: 0 " in text
+    bad.write_text(text)
     res = subprocess.run([sys.executable, "-m", "motoabs_ros.cli", "--ecu-config", str(bad), "run", "--bag",
                           str(tmp_path / "bag"), "--domain-id", str(domain_id)], capture_output=True, text=True,
                          cwd=REPO, timeout=120)

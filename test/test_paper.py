@@ -18,8 +18,7 @@ def _row(results, table, surface, control, lever, v0):
 
 
 #: Rows the current calibration misses; open work, reported by pytest as xfail (not hidden).
-KNOWN_MISSES = {(4, "slippery", "p1r4", "moderate", 45.0):
-                "P1R4 on the slippery floor comes out ~3.3 % long; the law is very sensitive to its gains"}
+KNOWN_MISSES: dict[tuple, str] = {}
 
 
 def _params():
