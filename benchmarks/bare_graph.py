@@ -34,7 +34,7 @@ from motoabs_ros.nodes import topics as T
 from motoabs_ros.nodes.convert import NS, stamp_ns, time_msg
 
 TICK_NS = 10_000_000
-WINDOW = 10
+WINDOW = 50
 EVERY = 5
 
 

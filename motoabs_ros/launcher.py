@@ -29,7 +29,7 @@ from .nodes.plant_node import TIMING_PREFIX
 STOP_MARKERS = ("] [plant_node]: stopped after", "] [plant_node]: cut off after")
 #: How long a node may take to end after SIGINT before SIGTERM, then SIGKILL.
 END_GRACE_S = 10.0
-PACE_WINDOW_TICKS = 10
+PACE_WINDOW_TICKS = 50
 
 
 class LaunchError(MotoabsError):

@@ -108,6 +108,7 @@ class PlantNode(Node):
         self.create_subscription(Header, T.LOGGER_PROGRESS.name, self._on_progress, T.qos(T.LOGGER_PROGRESS))
         self.commands: dict[int, float] = {}
         self.sample_encoder, self.truth_encoder = SampleEncoder(), TruthEncoder()
+        self._routine: DiagnosticArray | None = None  # the per-tick status message, refilled
         self.command = 0.0
         self.misses = 0
         self.logger_tick: int | None = None  # last tick the logger has written (-1: ready, nothing yet)
@@ -181,12 +182,24 @@ class PlantNode(Node):
         return out
 
     def publish_diagnostics(self, message: str, full: bool = True) -> None:
-        """One status of the bike: OK, WARN while the rear wheel is lifted."""
+        """One status of the bike: OK, WARN while the rear wheel is lifted.
+
+        The per-tick status refills one message (its keys never change); full reports are built."""
         level = DiagnosticStatus.WARN if self.plant.lifted else DiagnosticStatus.OK
-        final = message in ("stopped", "cut off")
-        status = DiagnosticStatus(level=level, name=STATUS_NAME, message=message, hardware_id="motoabs_bike",
-                                  values=[KeyValue(key=k, value=v) for k, v in self.report(full, final).items()])
-        arr = DiagnosticArray(status=[status])
+        values = self.report(full, message in ("stopped", "cut off"))
+        if full:
+            status = DiagnosticStatus(name=STATUS_NAME, hardware_id="motoabs_bike",
+                                      values=[KeyValue(key=k, value=v) for k, v in values.items()])
+            arr = DiagnosticArray(status=[status])
+        else:
+            if self._routine is None:
+                self._routine = DiagnosticArray(status=[DiagnosticStatus(
+                    name=STATUS_NAME, hardware_id="motoabs_bike", values=[KeyValue(key=k) for k in values])])
+            arr = self._routine
+            status = arr.status[0]
+            for kv, v in zip(status.values, values.values()):
+                kv.value = v
+        status.level, status.message = level, message
         arr.header.stamp = time_msg(self._stamp(self.plant.tick))
         self.pub_diag.publish(arr)
 
