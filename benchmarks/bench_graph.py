@@ -134,7 +134,6 @@ def main() -> None:
         print(f"2. realtime, 100 Hz, {rt_s:.0f} s")
         g = graph(rt_s, "realtime", tmp, "rt")
         b = bare(int(rt_s * 100), "realtime", True)
-        g["misses"] = g.get("misses", 0)
         for label, r in (("full graph  ", g), ("bare pattern", b)):
             print(f"   {label}  latency p50 {r['latency_p50_ms']:5.2f} p99 {r['latency_p99_ms']:5.2f} "
                   f"max {r['latency_max_ms']:6.2f} ms   jitter p50 {r['jitter_p50_ms']:5.2f} "

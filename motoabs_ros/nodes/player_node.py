@@ -52,7 +52,8 @@ class PlayerNode(Node):
         if not str(self.bag) or str(self.bag) == ".":
             raise ConfigError("bag_path: missing; pass -p bag_path:=<bag folder>")
         meta = read_metadata(self.bag)
-        recorded = {t["topic_metadata"]["name"]: t["topic_metadata"]["type"] for t in meta["topics_with_message_count"]}
+        recorded = {t["topic_metadata"]["name"]: t["topic_metadata"]["type"]
+                    for t in meta["topics_with_message_count"]}
         self.selected = {t for t in wanted if t} or set(recorded)
         missing = sorted(self.selected - set(recorded))
         if missing:
