@@ -57,7 +57,8 @@ class PlayerNode(Node):
         self.selected = {t for t in wanted if t} or set(recorded)
         missing = sorted(self.selected - set(recorded))
         if missing:
-            raise ConfigError(f"topics: {', '.join(missing)} not in {self.bag}; recorded: {', '.join(sorted(recorded))}")
+            raise ConfigError(f"topics: {', '.join(missing)} not in {self.bag}; "
+                              f"recorded: {', '.join(sorted(recorded))}")
         if self.clock and T.CLOCK.name in self.selected:
             raise ConfigError("publish_clock: the bag's own /clock is selected; drop one of the two")
         self.pubs = {}
