@@ -65,6 +65,8 @@ def read_messages(bag: str | Path, topics: set[str] | None = None) -> Iterator[R
 
 def read_metadata(bag: str | Path) -> dict:
     """The bag's ``rosbag2_bagfile_information``."""
+    if not Path(bag).is_dir():
+        raise BagError(f"{bag}: no such bag folder; pass the folder the logger wrote")
     path = Path(bag) / "metadata.yaml"
     try:
         return yaml.safe_load(path.read_text())["rosbag2_bagfile_information"]
