@@ -21,8 +21,14 @@ def ecu_cfg() -> EcuConfig:
 _DOMAINS = iter(range(1000))
 
 
-@pytest.fixture
-def domain_id() -> int:
-    """A ROS_DOMAIN_ID of this test alone (0-101 is the safe range on Linux; 0 and 1 are left to users)."""
+def next_domain_id() -> int:
+    """A ROS_DOMAIN_ID no other test of this run uses (0-101 is the safe range on Linux; 0 and 1
+    are left to users; the process id spreads parallel runs apart)."""
     import os
     return 2 + (os.getpid() * 13 + next(_DOMAINS)) % 99
+
+
+@pytest.fixture
+def domain_id() -> int:
+    """A ROS_DOMAIN_ID of this test alone."""
+    return next_domain_id()

@@ -18,6 +18,7 @@ from pathlib import Path
 import pytest
 from rosbags.highlevel import AnyReader
 
+from conftest import next_domain_id
 from motoabs_ros.nodes import topics as T
 from motoabs_ros.sim.closedloop import run_stop
 from motoabs_ros.sim.metrics import summarise
@@ -62,7 +63,7 @@ def lockstep_runs(lockstep_bags: list[Path], tmp_path_factory: pytest.TempPathFa
     runs = []
     for i in range(2):
         bag = tmp_path_factory.mktemp(f"lockstep{i}") / "bag"
-        res = launch(bag, 2 + (os.getpid() * 13 + 500 + i) % 99)
+        res = launch(bag, next_domain_id())
         assert res.returncode == 0, res.stderr + res.stdout
         runs.append((json.loads(res.stdout.strip().splitlines()[-1]), read_bag(bag)))
         lockstep_bags.append(bag)
