@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import IO
 
 from .config import config_dir
-from .errors import MotoabsError
+from .errors import ConfigError, MotoabsError
 from .nodes.common import COUNTS_PREFIX
 from .nodes.plant_node import TIMING_PREFIX
 
@@ -146,7 +146,7 @@ def run_graph(*, plant_overrides: dict[str, object], ecu_overrides: dict[str, ob
     lockstep = clock == "lockstep"
     bag = bag.resolve()
     if bag.exists() and any(bag.iterdir()):
-        raise LaunchError(f"bag folder {bag} exists and is not empty; pick a new --bag folder")
+        raise ConfigError(f"--bag: folder {bag} exists and is not empty; pick a new one")
     logs = bag.with_name(bag.name + ".logs")
     logs.mkdir(parents=True, exist_ok=True)
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), PYTHONUNBUFFERED="1")
