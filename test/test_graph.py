@@ -167,6 +167,12 @@ def test_a_node_that_fails_stops_the_run_and_is_named(tmp_path: Path, domain_id:
     assert res.returncode == 2  # caught before anything starts: one line, no traceback
     assert "smc_pwm.boundary" in res.stderr and "Traceback" not in res.stderr
     assert not (tmp_path / "bag").exists()
+    used = tmp_path / "used"  # a folder with something in it is never written into
+    used.mkdir()
+    (used / "keep.txt").write_text("keep")
+    res = launch(used, domain_id)
+    assert res.returncode == 2 and "--bag" in res.stderr and "Traceback" not in res.stderr
+    assert [p.name for p in used.iterdir()] == ["keep.txt"]
     # a node that dies after start: the ECU refuses an unknown controller the launcher did not check
     from motoabs_ros.launcher import LaunchError, run_graph
     env_before = dict(os.environ)
