@@ -17,7 +17,7 @@ from sensor_msgs.msg import FluidPressure, Imu, JointState
 
 from motoabs_ros.ecu.controllers import make_controller
 from motoabs_ros.nodes import topics as T
-from motoabs_ros.nodes.convert import NS, command_value, sample_msgs, time_msg
+from motoabs_ros.nodes.convert import NS, SampleEncoder, command_value, time_msg
 from motoabs_ros.sim.closedloop import run_stop
 
 REPO = Path(__file__).resolve().parent.parent
@@ -98,6 +98,7 @@ def test_controller_and_gains_change_while_running_and_bad_values_are_refused(ec
         assert time.monotonic() < deadline, "ecu_node did not come up"
         executor.spin_once(timeout_sec=0.1)
 
+    encoder = SampleEncoder()
     for i, s in enumerate(samples):
         if i == SWAP_AT:
             executor.remove_node(node)
@@ -118,7 +119,7 @@ def test_controller_and_gains_change_while_running_and_bad_values_are_refused(ec
             assert res.results[0].successful, res.results[0].reason
             executor.add_node(node)
         stamp_ns = round(s.stamp_s * 1e9)
-        for p, m in zip(pubs, sample_msgs(s, time_msg(stamp_ns))):
+        for p, m in zip(pubs, encoder.encode(s, time_msg(stamp_ns))):
             p.publish(m)
         deadline = time.monotonic() + 10
         while stamp_ns not in got:

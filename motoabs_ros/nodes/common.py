@@ -16,6 +16,7 @@ from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedE
 from rclpy.node import Node
 
 from ..errors import ConfigError, MotoabsError
+from .topics import qos
 
 #: The line each node prints on exit with how many messages it published per topic.
 COUNTS_PREFIX = "motoabs-published "
@@ -37,7 +38,6 @@ class CountingPublisher:
     """A publisher that counts what it sends into a shared Counter (for the bag completeness check)."""
 
     def __init__(self, node: Node, msg_type: Any, topic: Any, counts: Counter[str]) -> None:
-        from .topics import qos
         self._pub = node.create_publisher(msg_type, topic.name, qos(topic))
         self.topic = topic.name
         self._counts = counts
@@ -67,6 +67,16 @@ def make_executor() -> Executor:
         raise ConfigError(f"{EXECUTOR_ENV}={kind!r}: unknown executor; accepted: events, single")
     from rclpy.experimental import EventsExecutor
     return EventsExecutor()
+
+
+def spin_while_up(node: Node, executor: Executor | None = None) -> None:
+    """Spin ``node`` until its context shuts down (Ctrl-C, SIGTERM). The EventsExecutor's own
+    ``spin()`` never woke here, so every node loops on ``spin_once``."""
+    if executor is None:
+        executor = make_executor()
+        executor.add_node(node)
+    while rclpy.ok(context=node.context):
+        executor.spin_once(timeout_sec=0.1)
 
 
 class StopFlag:

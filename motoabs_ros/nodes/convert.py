@@ -57,11 +57,6 @@ class SampleEncoder:
         return self.wheels, self.imu, self.master, self.caliper
 
 
-def sample_msgs(s: SensorSample, stamp: Time) -> tuple[JointState, Imu, FluidPressure, FluidPressure]:
-    """One sensor sample as four new messages, all with ``stamp``."""
-    return SampleEncoder().encode(s, stamp)
-
-
 def sample_from_msgs(wheels: JointState, imu: Imu, master: FluidPressure, caliper: FluidPressure) -> SensorSample:
     """The sensor sample carried by one tick's four messages."""
     return SensorSample(stamp_ns(wheels.header.stamp) / NS, float(wheels.velocity[0]), float(wheels.velocity[1]),

@@ -11,7 +11,6 @@ import sys
 from collections import Counter
 from typing import Any
 
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.node import Node
 from sensor_msgs.msg import FluidPressure, Imu, JointState
@@ -20,7 +19,7 @@ from std_msgs.msg import String
 from ..config import config_dir, load_param_file
 from ..ecu.ecu import ECU_LAYOUT, ECU_NODE, EcuConfig, ecu_config_from_params
 from . import topics as T
-from .common import CountingPublisher, main_for, make_executor
+from .common import CountingPublisher, main_for, spin_while_up
 from .convert import OutputEncoder, sample_from_msgs, stamp_ns
 from .params import NodeParams
 
@@ -101,10 +100,7 @@ class EcuNode(Node):
 
     def run(self) -> None:
         """Answer samples until shutdown."""
-        executor = make_executor()
-        executor.add_node(self)
-        while rclpy.ok(context=self.context):
-            executor.spin_once(timeout_sec=0.1)
+        spin_while_up(self)
 
     def close(self) -> None:
         """Nothing to flush."""

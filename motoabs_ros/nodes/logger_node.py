@@ -55,7 +55,6 @@ class LoggerNode(Node):
         self.stop = stop
         self.last_rx = time.monotonic()
         self.published: Counter[str] = Counter()
-        self.received: Counter[str] = Counter()
         bag = self.declare_parameter("bag_path", "", ParameterDescriptor(
             description="folder of the bag to write (must not exist or be empty)", read_only=True)).value
         names = self.declare_parameter("topics", [t.name for t in T.RECORDED], ParameterDescriptor(
@@ -106,7 +105,6 @@ class LoggerNode(Node):
         else:
             now = time.time_ns()
         self.bag.write(name, data, now)  # publish time = log time: raw callbacks get no message info
-        self.received[name] += 1
         self.last_rx = time.monotonic()
         if is_command:
             self.commands += 1

@@ -14,7 +14,6 @@ import time
 from collections import Counter
 from pathlib import Path
 
-import rclpy
 from rclpy.node import Node
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rosgraph_msgs.msg import Clock as ClockMsg
@@ -22,7 +21,7 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from ..bag.reader import read_messages, read_metadata
 from ..errors import ConfigError
 from . import topics as T
-from .common import CountingPublisher, main_for, make_executor
+from .common import CountingPublisher, main_for, make_executor, spin_while_up
 from .convert import time_msg
 
 PLAYER_NODE = "player_node"
@@ -85,8 +84,8 @@ class PlayerNode(Node):
                 self.pub_clock.publish(ClockMsg(clock=time_msg(m.log_time_ns)))
             self.pubs[m.topic].publish(m.data)
         self.get_logger().info(f"played {sum(self.published.values())} messages from {self.bag}")
-        while not self.exit_when_done and rclpy.ok(context=self.context):
-            executor.spin_once(timeout_sec=0.1)
+        if not self.exit_when_done:
+            spin_while_up(self, executor)
 
     def close(self) -> None:
         """Nothing to flush."""
