@@ -9,6 +9,7 @@ plant_node:
       lever: moderate         # Table 4's ABS rows use a moderate lever
       seed: 1                 # sensor noise is seeded so runs repeat
       noise: true             # false gives exact (still quantised) readings
+      faults: ""              # none; e.g. "front_wheel:zero@0.3;modulator:motor_open@0.5" (README, Faults)
     bike:
       mass_kg: 160.0          # Table 1: bike and one rider
       wheel_radius_m: 0.215   # Table 1
@@ -39,6 +40,8 @@ plant_node:
       accel_bias_mps2: 0.02   # not given: residual bias after calibration
       pressure_noise_pa: 5000.0     # not given: 0.05 % of a 10 MPa transmitter
       pressure_range_pa: 1.0e7      # not given: 100 bar transmitters
+    driver:
+      watchdog_ticks: 2       # a command is held 2 ticks (20 ms) at most without a fresh one, then motor off
     integration:
       tick_s: 0.01            # paper: sensors and controller at 10 ms
       step_s: 0.001           # 10 sub-steps per tick; halving it moves the stop by < 0.2 %

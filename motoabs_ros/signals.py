@@ -10,14 +10,14 @@ from dataclasses import dataclass
 
 @dataclass(frozen=True)
 class SensorSample:
-    """Everything the ECU may read at one tick (never ground truth)."""
+    """Everything the ECU may read at one tick (never ground truth). ``None``: no reading arrived."""
 
     stamp_s: float
-    front_wheel_radps: float
-    rear_wheel_radps: float
-    accel_x_mps2: float  # REP 103: x forward, so braking reads negative
-    master_pressure_pa: float
-    caliper_pressure_pa: float
+    front_wheel_radps: float | None
+    rear_wheel_radps: float | None
+    accel_x_mps2: float | None  # REP 103: x forward, so braking reads negative
+    master_pressure_pa: float | None
+    caliper_pressure_pa: float | None
 
 
 @dataclass(frozen=True)
@@ -31,6 +31,8 @@ class EcuOutput:
     sliding: float  # the controller's switching variable (NaN where it has none)
     abs_active: bool
     controller: str
+    lamp: bool = False  # the ABS warning lamp
+    failsafe: bool = False  # ABS switched off by the monitor (latched to the end of the run)
 
 
 @dataclass(frozen=True)

@@ -16,6 +16,7 @@ from ..config import Layout, build, choose, config_dir, load_param_file, param
 from ..errors import ConfigError
 from ..signals import EcuOutput, SensorSample
 from .controllers import CONTROLLERS, Controller, ControlInputs, make_controller
+from .monitor import Monitor, MonitorParams
 
 ECU_NODE = "ecu_node"
 
@@ -42,35 +43,44 @@ class SpeedEstimator:
         self.p = p
         self.speed_mps: float | None = None
 
-    def update(self, s: SensorSample, dt_s: float) -> float:
-        """New speed estimate, m/s, after one sample."""
-        rear_mps = s.rear_wheel_radps * self.p.wheel_radius_m
+    def update(self, s: SensorSample, dt_s: float, use_rear: bool = True) -> float:
+        """New speed estimate, m/s, after one (screened) sample; a missing reading is skipped."""
+        rear = s.rear_wheel_radps if use_rear else None
         if self.speed_mps is None:
-            self.speed_mps = rear_mps
-            return rear_mps
-        predicted = self.speed_mps + s.accel_x_mps2 * dt_s
-        if abs(rear_mps - predicted) < self.p.rear_gate_mps:
-            predicted += self.p.rear_gain * (rear_mps - predicted)
+            first = rear if rear is not None else s.front_wheel_radps
+            if first is None:
+                return 0.0
+            self.speed_mps = first * self.p.wheel_radius_m
+            return self.speed_mps
+        predicted = self.speed_mps + (s.accel_x_mps2 or 0.0) * dt_s
+        if rear is not None:
+            rear_mps = rear * self.p.wheel_radius_m
+            if abs(rear_mps - predicted) < self.p.rear_gate_mps:
+                predicted += self.p.rear_gain * (rear_mps - predicted)
         self.speed_mps = max(0.0, predicted)
         return self.speed_mps
 
 
 class Ecu:
-    """One ECU: estimator, wheel-acceleration filter and the active control law."""
+    """One ECU: monitor, estimator, wheel-acceleration filter and the active control law."""
 
-    def __init__(self, p: EcuParams, controller: Controller) -> None:
+    def __init__(self, p: EcuParams, controller: Controller, monitor: MonitorParams) -> None:
         self.p = p
         self.controller = controller
         self.estimator = SpeedEstimator(p)
+        self.monitor = Monitor(monitor)
         self._last_stamp: float | None = None
         self._last_wheel: float | None = None
         self._wheel_accel = 0.0
         self._active = False
+        self._last_command = 0.0
 
-    def retune(self, p: EcuParams) -> None:
-        """Take new estimator settings; the estimate and filters carry on from their state."""
+    def retune(self, p: EcuParams, monitor: MonitorParams | None = None) -> None:
+        """Take new estimator (and monitor) settings; estimate, filters and fault memory carry on."""
         self.p = p
         self.estimator.p = p
+        if monitor is not None:
+            self.monitor.p = monitor
 
     def select(self, controller: Controller) -> None:
         """Swap the control law; the next sample is answered by it."""
@@ -82,25 +92,31 @@ class Ecu:
         p = self.p
         dt = 0.0 if self._last_stamp is None else s.stamp_s - self._last_stamp
         self._last_stamp = s.stamp_s
-        speed = self.estimator.update(s, dt)
-        wheel_mps = s.front_wheel_radps * p.wheel_radius_m
+        mon = self.monitor
+        clean = mon.screen(s)
+        speed = self.estimator.update(clean, dt, use_rear=mon.rear_trusted)
+        wheel_mps = (clean.front_wheel_radps or 0.0) * p.wheel_radius_m
         slip = (speed - wheel_mps) / speed if speed > 0.1 else 0.0
         if self._last_wheel is not None and dt > 0.0:
             raw = (wheel_mps - self._last_wheel) / dt
             alpha = 1.0 if p.accel_filter_s <= 0.0 else 1.0 - math.exp(-dt / p.accel_filter_s)
             self._wheel_accel += alpha * (raw - self._wheel_accel)
         self._last_wheel = wheel_mps
-        active = not self.controller.passive and speed * 3.6 >= p.abs_min_speed_kmh
+        mon.cross_check(clean, speed, slip, p.wheel_radius_m, p.abs_min_speed_kmh / 3.6, self._last_command, dt)
+        active = not mon.failsafe and not self.controller.passive and speed * 3.6 >= p.abs_min_speed_kmh
         if active and not self._active:
             self.controller.reset()
         self._active = active
-        if active and dt > 0.0:
+        if mon.failsafe:
+            command = mon.command(s.stamp_s)
+        elif active and dt > 0.0:
             command = self.controller.command(ControlInputs(dt, slip, speed, self._wheel_accel))
         else:
             # Not acting: the motor returns the cam to idle so the rider's lever acts directly.
             command = 0.0 if self.controller.passive else 1.0
+        self._last_command = command
         return EcuOutput(s.stamp_s, command, speed, slip, self.controller.sliding if active else math.nan,
-                         active, self.controller.name)
+                         active, self.controller.name, mon.lamp, mon.failsafe)
 
 
 @dataclass(frozen=True)
@@ -111,7 +127,7 @@ class Selection:
 
 
 #: Where each ECU parameter lives in the ECU node's flat parameter names.
-ECU_LAYOUT: Layout = (("", Selection), ("ecu.", EcuParams),
+ECU_LAYOUT: Layout = (("", Selection), ("ecu.", EcuParams), ("monitor.", MonitorParams),
                       *((f"{name}.", cls.Gains) for name, cls in CONTROLLERS.items()))
 
 
@@ -122,11 +138,12 @@ class EcuConfig:
     params: EcuParams
     controller: str
     flat: Mapping[str, Any]
+    monitor: MonitorParams
     source: str = ""
 
     def make(self, controller: str | None = None) -> Ecu:
         """A fresh ECU with ``controller`` (or the configured one)."""
-        return Ecu(self.params, self.make_controller(controller or self.controller))
+        return Ecu(self.params, self.make_controller(controller or self.controller), self.monitor)
 
     def make_controller(self, name: str) -> Controller:
         """Controller ``name`` with the gains of this configuration."""
@@ -141,7 +158,7 @@ def ecu_config_from_params(flat: Mapping[str, Any], source: str = "") -> EcuConf
     if not isinstance(name, str):
         raise ConfigError(f"{where}controller: missing or not a string; accepted: {', '.join(CONTROLLERS)}")
     cfg = EcuConfig(build(EcuParams, flat, "ecu.", where), choose(f"{where}controller", name, CONTROLLERS),
-                    dict(flat), source)
+                    dict(flat), build(MonitorParams, flat, "monitor.", where), source)
     for n in CONTROLLERS:
         cfg.make_controller(n)
     return cfg

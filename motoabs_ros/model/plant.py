@@ -25,6 +25,7 @@ from ..config import Layout, build, build_map, choose, config_dir, load_param_fi
 from ..errors import ConfigError
 from ..signals import SensorSample, Truth
 from .bike import GRAVITY_MPS2, BikeParams, loads
+from .faults import FaultInjector, FaultSpec, parse_schedule
 from .hydraulics import LeverLevel, Modulator, ModulatorParams
 from .sensors import SensorParams, SensorSuite
 from .tyre import TyreParams, adhesion_and_slope, coefficients
@@ -51,6 +52,14 @@ class IntegrationParams:
 
 
 @dataclass(frozen=True)
+class DriverParams:
+    """The modulator's motor driver, which applies the ECU's commands."""
+
+    watchdog_ticks: int = param("ticks a command is held when no fresh one arrives; then the motor is "
+                                "switched off (0: off at the first missing command)", 0, 1000)
+
+
+@dataclass(frozen=True)
 class PlantParams:
     """Everything about the bike that does not change between scenarios."""
 
@@ -58,6 +67,7 @@ class PlantParams:
     modulator: ModulatorParams
     sensors: SensorParams
     integration: IntegrationParams
+    driver: DriverParams
 
 
 @dataclass(frozen=True)
@@ -69,6 +79,11 @@ class Scenario:
     lever: str = param("lever level, a key of lever.*")
     seed: int = param("seed of the sensor noise", 0, 2**31 - 1)
     noise: bool = param("add sensor noise (false: exact readings, still quantised)")
+    faults: str = param("injected faults, 'TARGET:KIND[:ARG]@T_S' separated by ';' (empty: none)")
+
+    def fault_specs(self) -> tuple[FaultSpec, ...]:
+        """The fault schedule, parsed (ConfigError if malformed)."""
+        return parse_schedule(self.faults)
 
 
 @dataclass(frozen=True)
@@ -93,6 +108,7 @@ class PlantConfig:
         """Surface and lever must name configured entries."""
         choose("surface", self.scenario.surface, self.surfaces)
         choose("lever", self.scenario.lever, self.levers)
+        self.scenario.fault_specs()
 
 
 #: Where each plant parameter lives in the plant node's flat parameter names.
@@ -134,7 +150,7 @@ class Event:
     """Something worth reporting during a stop."""
 
     stamp_s: float
-    name: str  # rear_lift_off, rear_touch_down, stopped
+    name: str  # rear_lift_off, rear_touch_down, stopped, watchdog_trip, "fault TARGET:KIND[:ARG]@T_S"
 
 
 @dataclass
@@ -152,6 +168,11 @@ class Plant:
         self.bike = p.bike
         self.modulator = Modulator(p.modulator)
         self.sensors = SensorSuite(p.sensors, cfg.scenario.seed, cfg.scenario.noise)
+        self.faults = FaultInjector(cfg.scenario.fault_specs(), cfg.scenario.seed, p.sensors.pressure_range_pa)
+        self.watchdog_ticks = p.driver.watchdog_ticks
+        self.watchdog_trips = 0
+        self.stale_ticks = 0  # ticks since the last fresh command
+        self.last_command = 0.0
         self.tick_s = p.integration.tick_s
         self.n_steps = int(round(p.integration.tick_s / p.integration.step_s))
         self.step_s = self.tick_s / self.n_steps
@@ -180,7 +201,39 @@ class Plant:
         front, rear, acc, pm, pc = self.sensors.read(
             self.front_angle_rad, self.rear_angle_rad, self.tick_s, -self._decel_mps2,
             self.lever.pressure_pa(self.time_s), self.modulator.caliper_pa)
-        return SensorSample(self.time_s, front, rear, acc, pm, pc)
+        before = len(self.faults.injected_s)
+        sample = self.faults.apply_sample(SensorSample(self.time_s, front, rear, acc, pm, pc))
+        self._note_faults(before)
+        return sample
+
+    def _note_faults(self, before: int) -> None:
+        """An event for each fault that acted for the first time."""
+        for label in list(self.faults.injected_s)[before:]:
+            self.events.append(Event(self.faults.injected_s[label], f"fault {label}"))
+
+    def drive(self, command: float | None) -> float:
+        """The motor drive of this tick: the fresh command, or the watchdog's choice without one.
+
+        Without a fresh command the last one is held for ``driver.watchdog_ticks`` ticks, then the
+        motor is switched off (a trip, counted once per outage): a stale decompress command is
+        never held longer, and with the motor off the check valve's orifice passes the lever's
+        pressure to the caliper."""
+        if command is not None:
+            if not -1.0 <= command <= 1.0 or math.isnan(command):
+                raise ValueError(f"motor command {command!r} is outside [-1, 1]")
+            self.stale_ticks = 0
+            self.last_command = command
+        else:
+            self.stale_ticks += 1
+            if self.stale_ticks == self.watchdog_ticks + 1:
+                self.watchdog_trips += 1
+                self.events.append(Event(self.time_s, "watchdog_trip"))
+            if self.stale_ticks > self.watchdog_ticks:
+                self.last_command = 0.0
+        before = len(self.faults.injected_s)
+        applied = self.faults.apply_command(self.time_s, self.last_command)
+        self._note_faults(before)
+        return applied
 
     def truth(self) -> Truth:
         """Ground truth at the current tick."""
@@ -192,10 +245,11 @@ class Plant:
                      ld.front_n, ld.rear_n, self.lifted, self.lever.pressure_pa(self.time_s),
                      self.modulator.caliper_pa, self.modulator.cam_rad, self.stopped)
 
-    def advance(self, command: float) -> None:
-        """Integrate one tick with the motor driven for |command| of it, direction by sign."""
-        if not -1.0 <= command <= 1.0 or math.isnan(command):
-            raise ValueError(f"motor command {command!r} is outside [-1, 1]")
+    def advance(self, command: float | None) -> None:
+        """Integrate one tick with the motor driven for |command| of it, direction by sign.
+
+        ``None``: no fresh command arrived for this tick (see :meth:`drive`)."""
+        command = self.drive(command)
         h = self.step_s
         on_s = abs(command) * self.tick_s
         sign = 1.0 if command > 0 else -1.0

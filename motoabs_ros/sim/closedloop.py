@@ -7,6 +7,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..ecu.ecu import Ecu
+from ..ecu.monitor import FaultRecord
+from ..model.faults import FaultSpec
 from ..model.plant import Event, Plant, PlantConfig
 from ..signals import EcuOutput, SensorSample, Truth
 
@@ -26,6 +28,10 @@ class Run:
     distance_m: float = 0.0
     v0_mps: float = 0.0
     wheel_radius_m: float = 0.0
+    faults: tuple[FaultSpec, ...] = ()  # what was injected
+    detections: list[FaultRecord] = field(default_factory=list)  # the ECU's fault memory at the end
+    lamp_on_s: float | None = None
+    failsafe_s: float | None = None
 
     def array(self, source: str, name: str) -> np.ndarray:
         """One field of ``samples``, ``outputs`` or ``truths`` as an array."""
@@ -35,7 +41,8 @@ class Run:
 def run_stop(plant_cfg: PlantConfig, ecu: Ecu, max_duration_s: float = MAX_DURATION_S, record: bool = True) -> Run:
     """Brake from the scenario's speed to rest (or ``max_duration_s``) in lockstep."""
     plant = Plant(plant_cfg)
-    run = Run(v0_mps=plant.speed_mps, wheel_radius_m=plant.bike.wheel_radius_m)
+    run = Run(v0_mps=plant.speed_mps, wheel_radius_m=plant.bike.wheel_radius_m,
+              faults=plant_cfg.scenario.fault_specs())
     while not plant.stopped and plant.time_s < max_duration_s:
         sample = plant.sample()
         out = ecu.step(sample)
@@ -49,4 +56,6 @@ def run_stop(plant_cfg: PlantConfig, ecu: Ecu, max_duration_s: float = MAX_DURAT
     run.stop_time_s = plant.stop_time_s
     run.distance_m = plant.distance_m
     run.events = list(plant.events)
+    run.detections = list(ecu.monitor.memory.values())
+    run.lamp_on_s, run.failsafe_s = ecu.monitor.lamp_on_s, ecu.monitor.failsafe_s
     return run

@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
+from typing import Any
 
 import numpy as np
 
+from ..ecu.monitor import IMPLICATED
 from .closedloop import Run
 
 GOOD_SLIP_BAND = (0.08, 0.30)
@@ -26,10 +28,35 @@ class StopSummary:
     lift_off_events: int
     speed_est_err_max_mps: float
     speed_est_err_rms_mps: float
+    faults: list[dict[str, Any]] = field(default_factory=list)
+    lamp_on_s: float | None = None
+    failsafe_s: float | None = None
+    watchdog_trips: int = 0
+    detections: list[dict[str, Any]] = field(default_factory=list)
 
-    def as_dict(self) -> dict[str, float | int | bool]:
+    def as_dict(self) -> dict[str, Any]:
         """Plain dict for JSON output (full precision: runs are compared to 1e-9)."""
         return asdict(self)
+
+
+def fault_rows(run: Run) -> list[dict[str, Any]]:
+    """Each injected fault with when it first acted and the ECU's first detection that points to it.
+
+    A detection points to a fault when its code names the fault's sensor (or, for a check that
+    compares several signals, when that sensor is one it implicates) and it came no earlier."""
+    injected = {e.name[len("fault "):]: e.stamp_s for e in run.events if e.name.startswith("fault ")}
+    rows = []
+    for spec in run.faults:
+        at = injected.get(spec.label())
+        hits = sorted((d for d in run.detections if at is not None and d.detected_s >= at - 1e-9
+                       and (d.signal == spec.target or spec.target in IMPLICATED.get(d.code, ()))),
+                      key=lambda d: d.detected_s)
+        first = hits[0] if hits else None
+        rows.append({"sensor": spec.target, "kind": spec.kind, "arg": spec.arg, "injected_s": at,
+                     "detected_s": first.detected_s if first else None,
+                     "confirmed_s": first.confirmed_s if first else None,
+                     "code": first.code if first else None})
+    return rows
 
 
 def summarise(run: Run) -> StopSummary:
@@ -52,4 +79,9 @@ def summarise(run: Run) -> StopSummary:
         lift_off_events=sum(e.name == "rear_lift_off" for e in run.events),
         speed_est_err_max_mps=float(np.abs(err).max()) if err.size else 0.0,
         speed_est_err_rms_mps=float(np.sqrt(np.mean(err ** 2))) if err.size else 0.0,
+        faults=fault_rows(run),
+        lamp_on_s=run.lamp_on_s,
+        failsafe_s=run.failsafe_s,
+        watchdog_trips=sum(e.name == "watchdog_trip" for e in run.events),
+        detections=[d.as_dict() for d in sorted(run.detections, key=lambda d: d.detected_s)],
     )
