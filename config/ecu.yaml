@@ -42,10 +42,14 @@ ecu_node:
       recovery_samples: 5
       estimate_margin_mps: 0.5     # the braked front wheel never runs faster than the bike: healthy worst +0.13 m/s
       estimate_samples: 3
+      lift_decel_mps2: 11.0   # the rear unloads at g La / HG = 11.84 m/s^2 (Table 1); below 11 it is on the ground
+      reference_margin_mps: 1.0    # a grounded rear wheel and the estimate: the rear gate (0.7 m/s) plus noise
+      reference_samples: 5
       caliper_over_master_pa: 3.0e5  # the spool relieves the caliper to the master: healthy worst +0.02 MPa (noise)
       caliper_over_samples: 2
       cam_speed_radps: 10.887 # the modulator's no-load cam speed (the loaded cam is slower: the check waits longer)
       cam_travel_rad: 3.14159
-      modulator_travel_rad: 1.5    # half the travel commanded and the caliper has not moved 0.3 MPa: no response
+      modulator_travel_rad: 3.0    # a whole travel commanded (at no-load speed; the loaded cam is slower) and the caliper has not moved 0.3 MPa
       modulator_response_pa: 3.0e5
+      modulator_samples: 3    # and so for three samples in a row (a pressure glitch is not a dead motor)
       failsafe_return_s: 0.5  # full travel home takes 0.29 s at no load

@@ -8,7 +8,7 @@ estimate and commands. A check that fails for its debounce count in a row *confi
 fault: it is written to the fault memory with its first-detection time, the lamp lights
 and stays lit to the end of the run (no recovery within one ignition cycle), and
 
-- a fault of the rear wheel speed *degrades* the ECU: ABS stays on with the speed
+- a fault of the rear wheel speed that no other signal can explain *degrades* the ECU: ABS stays on with the speed
   estimate resting on the accelerometer alone (as it already does while the rear wheel
   is lifted); the rear reading only ever corrected that estimate;
 - any other confirmed fault latches *fail-safe*: ABS off, the motor driven home
@@ -35,6 +35,8 @@ SIGNALS = {"front_wheel": "front_wheel_radps", "rear_wheel": "rear_wheel_radps",
 IMPLICATED = {
     "FRONT_WHEEL_NO_RECOVERY": ("front_wheel", "accel", "caliper_pressure"),
     "SPEED_ESTIMATE_LOW": ("accel", "front_wheel"),
+    "SPEED_ESTIMATE_HIGH": ("accel", "rear_wheel"),
+    "REAR_WHEEL_HIGH": ("rear_wheel", "accel"),
     "ACCEL_IMPLAUSIBLE": ("accel",),
     "CALIPER_ABOVE_MASTER": ("caliper_pressure", "master_pressure"),
     "MODULATOR_NO_RESPONSE": ("modulator", "caliper_pressure"),
@@ -76,12 +78,17 @@ class MonitorParams:
     recovery_samples: int = param("samples in a row of a released wheel that stays slow", 1, 1000)
     estimate_margin_mps: float = param("front wheel may exceed the speed estimate by this much", 0.0, 50.0)
     estimate_samples: int = param("samples in a row with the front wheel faster than the estimate", 1, 1000)
+    lift_decel_mps2: float = param("deceleration below which the rear wheel cannot be lifted (g La / HG, less a "
+                                   "margin)", 0.0, 100.0)
+    reference_margin_mps: float = param("a grounded rear wheel may differ from the speed estimate by this much", 0.0, 50.0)
+    reference_samples: int = param("samples in a row with a grounded rear wheel away from the estimate", 1, 1000)
     caliper_over_master_pa: float = param("caliper may read this much above master", 0.0, 1e7)
     caliper_over_samples: int = param("samples in a row with the caliper above master", 1, 1000)
     cam_speed_radps: float = param("the ECU's model of the cam speed at full duty", 0.1, 1000.0)
     cam_travel_rad: float = param("the ECU's model of the cam travel from idle to full lift", 0.1, 10.0)
     modulator_travel_rad: float = param("commanded cam travel after which the caliper must have moved", 0.01, 10.0)
     modulator_response_pa: float = param("caliper change that counts as a response", 0.0, 1e7)
+    modulator_samples: int = param("samples in a row without a response that confirm a modulator fault", 1, 1000)
     failsafe_return_s: float = param("time the motor is driven home on fail-safe before it is switched off",
                                      0.0, 10.0)
 
@@ -132,6 +139,7 @@ class Monitor:
         self._last_pressures: tuple[float, float] | None = None
         self._last_stamp: float | None = None
         self.bad_signals: set[str] = set()  # confirmed faulty: no longer read at all
+        self._prev_rise: float | None = None
 
     # --- state -----------------------------------------------------------------------------
     @property
@@ -164,18 +172,18 @@ class Monitor:
         n = self._streak[code] = self._streak.get(code, 0) + 1
         if n >= confirm and rec.confirmed_s is None:
             rec.confirmed_s = stamp_s
-            self._confirm(signal, stamp_s)
+            self._confirm(signal, stamp_s, len(IMPLICATED.get(code, (signal,))) > 1)
 
     def _pass(self, code: str) -> None:
         self._streak[code] = 0
 
-    def _confirm(self, signal: str, stamp_s: float) -> None:
-        """Light the lamp; degrade (rear wheel) or latch fail-safe; stop reading a faulty signal."""
+    def _confirm(self, signal: str, stamp_s: float, ambiguous: bool = False) -> None:
+        """Light the lamp; degrade (a rear-wheel fault only it can explain) or latch fail-safe."""
         if signal in SIGNALS:
             self.bad_signals.add(signal)
         if self.lamp_on_s is None:
             self.lamp_on_s = stamp_s
-        if signal == "rear_wheel":
+        if signal == "rear_wheel" and not ambiguous:
             if self.degraded_s is None:
                 self.degraded_s = stamp_s
             return
@@ -323,6 +331,19 @@ class Monitor:
                 self._pass("REAR_WHEEL_LOW")
                 self._pass("FRONT_WHEEL_HIGH")
             del code
+        if rear is not None and accel is not None and self.rear_trusted and moving:
+            # Braking gently the rear wheel is on the ground and reads the bike's speed: it and the
+            # estimate must agree. Rear too fast: the rear sensor (a too-slow estimate is caught by the
+            # front wheel below). Rear too slow while the front is slower still: the estimate runs high.
+            grounded = -accel < p.lift_decel_mps2
+            rear_mps = rear * wheel_radius_m
+            high = grounded and rear_mps > speed_mps + p.reference_margin_mps
+            low = grounded and rear_mps < speed_mps - p.reference_margin_mps and (front or 0.0) <= rear
+            for code, bad, signal in (("REAR_WHEEL_HIGH", high, "rear_wheel"), ("SPEED_ESTIMATE_HIGH", low, "accel")):
+                if bad:
+                    self._fail(code, signal, t, p.reference_samples)
+                else:
+                    self._pass(code)
         if front is not None and speed_mps > 0.0:
             code = "SPEED_ESTIMATE_LOW"
             if front * wheel_radius_m > speed_mps * 1.03 + p.estimate_margin_mps:
@@ -338,13 +359,16 @@ class Monitor:
                 self._fail(code, "front_wheel", t, p.recovery_samples)
             else:
                 self._pass(code)
-        if prev is not None and accel is not None and prev.accel_x_mps2 is not None and rise is not None:
+        if prev is not None and accel is not None and prev.accel_x_mps2 is not None and rise is not None and moving:
             code = "ACCEL_IMPLAUSIBLE"
             decel_fall = accel - prev.accel_x_mps2  # > 0: the deceleration fell
-            if decel_fall > p.accel_drop_max_mps2 and rise < p.accel_spinup_radps:
+            # the deceleration (a tick's average) trails the wheel's spin-up by up to a tick
+            spun = rise + (self._prev_rise or 0.0)
+            if decel_fall > p.accel_drop_max_mps2 and spun < p.accel_spinup_radps:
                 self._fail(code, "accel", t, p.confirm_samples)
             else:
                 self._pass(code)
+        self._prev_rise = rise
         if pm is not None and pc is not None:
             code = "CALIPER_ABOVE_MASTER"
             if pc > pm + p.caliper_over_master_pa:
@@ -365,6 +389,9 @@ class Monitor:
         if moved >= 0.0 or math.isnan(self._ref_close[1]):
             self._ref_close = (self._cam_est, pc)
         code = "MODULATOR_NO_RESPONSE"
+        if max(pm, pc, self._ref_open[1], self._ref_close[1]) >= 0.99 * p.pressure_max_pa:
+            self._pass(code)  # a saturated transmitter cannot show the change
+            return
         cam0, p0 = self._ref_open
         opened = self._cam_est - cam0 > p.modulator_travel_rad and p0 > 2 * p.modulator_response_pa \
             and pc > p0 - p.modulator_response_pa
@@ -372,6 +399,6 @@ class Monitor:
         closed = cam1 - self._cam_est > p.modulator_travel_rad and pm - p1 > 2 * p.modulator_response_pa \
             and pc < p1 + p.modulator_response_pa
         if opened or closed:
-            self._fail(code, "modulator", t, 1)
+            self._fail(code, "modulator", t, p.modulator_samples)
         else:
             self._pass(code)

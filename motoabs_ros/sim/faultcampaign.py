@@ -75,3 +75,29 @@ def format_campaign(rows: list[dict[str, Any]]) -> str:
                      f"{lat} {str(r['code'] or '-'):24} {lamp} | {r['distance_m']:6.2f} {r['healthy_m']:6.2f} "
                      f"{r['no_abs_m']:7.2f} {100 * r['vs_no_abs']:+7.1f}%")
     return "\n".join(lines)
+
+
+def healthy_stops(seeds: int = 100, speeds_kmh: tuple[float, ...] = tuple(range(10, 131, 10))) -> list[dict[str, Any]]:
+    """The healthy stops a monitor must pass without a false alarm: the paper's rows (every
+    controller on its lever), ``seeds`` noise seeds a surface and controller, and a speed sweep."""
+    from .paper import ROWS
+    stops = [{"surface": r.surface, "v0_kmh": r.v0_kmh, "lever": r.lever, "controller": c, "seed": 1}
+             for r in ROWS for c in ("smc_pwm", "p1r4", "off")]
+    stops += [{"surface": s, "v0_kmh": STOPS[s], "lever": "moderate", "controller": c, "seed": seed}
+              for s in STOPS for c in ("smc_pwm", "p1r4") for seed in range(seeds)]
+    stops += [{"surface": s, "v0_kmh": float(v), "lever": lever, "controller": c, "seed": 1}
+              for s in STOPS for v in speeds_kmh for lever in ("low", "moderate", "high", "locked")
+              for c in ("smc_pwm", "p1r4", "off")]
+    return stops
+
+
+def false_alarms(plant: PlantConfig, ecu: EcuConfig, stops: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Every healthy stop in which the monitor saw anything (a detection, the lamp, fail-safe)."""
+    out = []
+    for st in stops:
+        cfg = plant.with_scenario(surface=st["surface"], v0_kmh=st["v0_kmh"], lever=st["lever"], seed=st["seed"],
+                                  faults="")
+        s = summarise(run_stop(cfg, ecu.make(st["controller"])))
+        if s.detections or s.lamp_on_s is not None or s.failsafe_s is not None:
+            out.append({**st, "lamp_on_s": s.lamp_on_s, "failsafe_s": s.failsafe_s, "detections": s.detections})
+    return out
