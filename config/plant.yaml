@@ -41,7 +41,8 @@ plant_node:
       pressure_noise_pa: 5000.0     # not given: 0.05 % of a 10 MPa transmitter
       pressure_range_pa: 1.0e7      # not given: 100 bar transmitters
     driver:
-      watchdog_ticks: 2       # a command is held 2 ticks (20 ms) at most without a fresh one, then motor off
+      watchdog_ticks: 2       # a command is held 2 ticks (20 ms) at most without a fresh one, then the watchdog trips
+      watchdog_home_s: 0.35   # and turns the cam home (full travel takes 0.29 s at no load), then the motor off
     integration:
       tick_s: 0.01            # paper: sensors and controller at 10 ms
       step_s: 0.001           # 10 sub-steps per tick; halving it moves the stop by < 0.2 %

@@ -1,7 +1,9 @@
 """``motoabs``: run stops in-process, compare with the paper, draw the figures.
 
 Exit status: 0 on success, 2 on bad input (one line on stderr naming the field and
-what is accepted), 1 when ``paper --check`` finds a row outside its bounds.
+what is accepted), 1 when a node fails or ``paper --check`` finds a row outside its
+bounds, 3 when a stop (``simulate``, ``run``) completed degraded: the ABS warning lamp
+lit or the modulator driver's watchdog switched the motor off.
 """
 
 from __future__ import annotations
@@ -15,7 +17,9 @@ from typing import Sequence
 
 from .ecu.ecu import EcuConfig, load_ecu_config
 from .errors import ConfigError, MotoabsError
+from .model.faults import check_times, parse_fault, schedule_text
 from .model.plant import PlantConfig, load_plant_config
+from .sim.closedloop import MAX_DURATION_S
 
 
 def _configs(args: argparse.Namespace) -> tuple[PlantConfig, EcuConfig]:
@@ -25,6 +29,10 @@ def _configs(args: argparse.Namespace) -> tuple[PlantConfig, EcuConfig]:
     changes = {k: getattr(args, k, None) for k in ("surface", "v0_kmh", "lever", "seed")}
     if getattr(args, "no_noise", False):
         changes["noise"] = False
+    if getattr(args, "fault", None):
+        specs = [parse_fault(f) for f in args.fault]
+        check_times(specs, MAX_DURATION_S)
+        changes["faults"] = schedule_text(specs)
     return plant.with_scenario(**changes), ecu
 
 
@@ -35,12 +43,15 @@ def _add_scenario(p: argparse.ArgumentParser) -> None:
     p.add_argument("--controller", help="smc_pwm, p1r4 or off (default: the ECU config's)")
     p.add_argument("--seed", type=int, help="sensor-noise seed")
     p.add_argument("--no-noise", action="store_true", help="exact (still quantised) sensor readings")
+    p.add_argument("--fault", action="append", metavar="TARGET:KIND[:ARG]@T_S",
+                   help="inject a fault (repeatable), e.g. front_wheel:zero@0.3, accel:offset:2.0@0.5, "
+                        "modulator:motor_open@0.3 (README, Faults)")
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
     """One stop in-process; print its summary."""
     from .sim.closedloop import run_stop
-    from .sim.metrics import summarise
+    from .sim.metrics import summarise, summary_lines
     plant, ecu_cfg = _configs(args)
     run = run_stop(plant, ecu_cfg.make(args.controller))
     s = summarise(run)
@@ -53,16 +64,20 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         out = {"surface": sc.surface, "v0_kmh": sc.v0_kmh, "lever": sc.lever,
                "controller": args.controller or ecu_cfg.controller, **s.as_dict()}
         print(json.dumps(out))
-        return 0
+        return degraded_status(s.as_dict())
     print(f"{sc.surface}, {sc.v0_kmh:.1f} km/h, {sc.lever} lever, controller {args.controller or ecu_cfg.controller}")
-    print(f"  braking time       {s.time_s:8.3f} s" + ("" if s.stopped else "  (did not stop)"))
-    print(f"  stopping distance  {s.distance_m:8.3f} m")
-    print(f"  mean deceleration  {s.decel_mps2:8.3f} m/s^2")
-    print(f"  ABS active         {100 * s.abs_active_share:8.1f} % of the stop")
-    print(f"  slip in 0.08-0.30  {100 * s.slip_in_band_share:8.1f} % of the ABS phase")
-    print(f"  rear lift-offs     {s.lift_off_events:8d}")
+    print("\n".join(summary_lines(s.as_dict())))
     print(f"  speed estimate err {s.speed_est_err_max_mps:8.3f} m/s max, {s.speed_est_err_rms_mps:.3f} m/s rms")
-    return 0
+    return degraded_status(s.as_dict())
+
+
+#: Exit status of a stop that completed degraded (lamp lit or watchdog tripped).
+DEGRADED = 3
+
+
+def degraded_status(s: dict) -> int:
+    """0, or :data:`DEGRADED` when the lamp lit or the motor driver's watchdog tripped."""
+    return DEGRADED if s["lamp_on_s"] is not None or s["watchdog_trips"] > 0 else 0
 
 
 def cmd_paper(args: argparse.Namespace) -> int:
@@ -99,8 +114,8 @@ def cmd_plot(args: argparse.Namespace) -> int:
 
 def cmd_run(args: argparse.Namespace) -> int:
     """The main job: one stop through the ROS graph, recorded, summarised from the bag."""
-    from .launcher import default_bag, run_graph, summary_lines
-    from .sim.metrics import summarise
+    from .launcher import default_bag, run_graph
+    from .sim.metrics import summarise, summary_lines
     plant, ecu_cfg = _configs(args)  # bad options end here, before anything starts
     controller = args.controller or ecu_cfg.controller
     ecu_cfg.make_controller(controller)
@@ -134,6 +149,31 @@ def cmd_run(args: argparse.Namespace) -> int:
         print(f"  figure {plot_run(recorded.run, bag.with_name(bag.name + '.png'), title)}")
     if args.json:
         print(json.dumps(out))
+    return degraded_status(s)
+
+
+def cmd_faults(args: argparse.Namespace) -> int:
+    """The fault campaign, and the healthy stops that must pass without a false alarm."""
+    from .sim.faultcampaign import STOPS, false_alarms, format_campaign, healthy_stops, run_campaign
+    plant = load_plant_config(args.plant_config)
+    ecu = load_ecu_config(args.ecu_config)
+    surfaces = (args.surface,) if args.surface else tuple(STOPS)
+    for s in surfaces:
+        if s not in STOPS:
+            raise ConfigError(f"--surface: unknown value {s!r}; accepted: {', '.join(STOPS)}")
+    rows = run_campaign(plant, ecu, surfaces)
+    stops = [st for st in healthy_stops(args.seeds) if st["surface"] in surfaces] if args.seeds > 0 else []
+    alarms = false_alarms(plant, ecu, stops)
+    lamps = [a for a in alarms if a["lamp_on_s"] is not None or a["failsafe_s"] is not None]
+    if args.json:
+        print(json.dumps({"rows": rows, "healthy_stops": len(stops), "false_alarms": lamps,
+                          "unconfirmed_detections": [a for a in alarms if a not in lamps]}, indent=1))
+        return 0
+    print(format_campaign(rows))
+    if stops:
+        print(f"healthy stops: {len(stops)} ({args.seeds} noise seeds a surface and law, the paper's rows with every "
+              f"law, 10-130 km/h with every lever and law): lamp or fail-safe in {len(lamps)}, "
+              f"a single unconfirmed detection in {len(alarms) - len(lamps)}")
     return 0
 
 
@@ -177,6 +217,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--check", action="store_true",
                    help="exit 1 if a row misses its bound without a stated inconsistency")
     p.set_defaults(func=cmd_paper)
+    p = sub.add_parser("faults", help="the fault campaign: every sensor x kind injected at 0.3 s, and the "
+                                      "healthy stops that must raise no alarm")
+    p.add_argument("--surface", help="one surface only (asphalt: 65 km/h, slippery: 45 km/h)")
+    p.add_argument("--seeds", type=int, default=100, help="noise seeds a surface and law in the healthy sweep "
+                                                          "(0: skip it; default 100)")
+    p.add_argument("--json", action="store_true", help="print the rows and the sweep as JSON")
+    p.set_defaults(func=cmd_faults)
     p = sub.add_parser("plot", help="adhesion curves and one stop's time history (PNG)")
     _add_scenario(p)
     p.add_argument("--out", default="docs", help="output folder (default: docs)")

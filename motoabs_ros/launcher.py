@@ -182,17 +182,3 @@ def run_graph(*, plant_overrides: dict[str, object], ecu_overrides: dict[str, ob
     if logger.popen.returncode not in (0, -signal.SIGINT):
         raise LaunchError(f"logger_node ended with status {logger.popen.returncode}: {logger.last_error()}")
     return graph
-
-
-def summary_lines(s: dict, misses: int) -> list[str]:
-    """The run summary the launcher prints."""
-    return [
-        f"  braking time       {s['time_s']:8.3f} s" + ("" if s["stopped"] else "  (did not stop)"),
-        f"  stopping distance  {s['distance_m']:8.3f} m",
-        f"  mean deceleration  {s['decel_mps2']:8.3f} m/s^2",
-        f"  ABS active         {100 * s['abs_active_share']:8.1f} % of the stop",
-        f"  slip in 0.08-0.30  {100 * s['slip_in_band_share']:8.1f} % of the ABS phase",
-        f"  rear lift-offs     {s['lift_off_events']:8d}",
-        f"  missed commands    {misses:8d}",
-    ]
-

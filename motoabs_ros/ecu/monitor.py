@@ -23,14 +23,16 @@ says which signals a code may point to when the check involves several.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from ..config import param
 from ..signals import SensorSample
 
-#: SensorSample field of each monitored signal.
+#: SensorSample field of each monitored signal, in the order of a sample.
 SIGNALS = {"front_wheel": "front_wheel_radps", "rear_wheel": "rear_wheel_radps", "accel": "accel_x_mps2",
            "master_pressure": "master_pressure_pa", "caliper_pressure": "caliper_pressure_pa"}
+_NAMES = tuple(SIGNALS)
+FRONT, REAR, ACCEL, MASTER, CALIPER = range(5)
 #: Signals a cross-check code may point to (a single-signal code points to its own signal).
 IMPLICATED = {
     "FRONT_WHEEL_NO_RECOVERY": ("front_wheel", "accel", "caliper_pressure"),
@@ -109,37 +111,55 @@ class FaultRecord:
                 "confirmed_s": self.confirmed_s, "count": self.count}
 
 
-@dataclass
-class _Held:
-    """The last accepted reading of one signal."""
-
-    value: float | None = None
-    stamp_s: float | None = None
-
-
-@dataclass
 class Monitor:
-    """Checks, fault memory, lamp and the fail-safe latch of one ECU."""
+    """Checks, fault memory, lamp and the fail-safe latch of one ECU.
 
-    p: MonitorParams
-    memory: dict[str, FaultRecord] = field(default_factory=dict)
-    lamp_on_s: float | None = None
-    failsafe_s: float | None = None
-    degraded_s: float | None = None
-    modulator_fault: bool = False
+    Written for the healthy path to cost little (it runs every 10 ms beside the control law):
+    each reading is first tested against its range and rate in one comparison each, and the
+    bookkeeping of a check happens only when it fails."""
 
-    def __post_init__(self) -> None:
-        self._held = {name: _Held() for name in SIGNALS}
-        self._streak: dict[str, int] = {}
-        self._frozen = {"front_wheel": 0, "accel": 0}
-        self._raw_last: dict[str, float | None] = {}
+    def __init__(self, p: MonitorParams) -> None:
+        self.memory: dict[str, FaultRecord] = {}
+        self.lamp_on_s: float | None = None
+        self.failsafe_s: float | None = None
+        self.degraded_s: float | None = None
+        self.modulator_fault = False
+        self.bad_signals: set[str] = set()  # confirmed faulty: no longer read at all
+        self._bad = [False] * 5
+        self._any_bad = False
+        self._held: list[float | None] = [None] * 5  # last accepted reading of each signal
+        self._streak: dict[str, int] = {}  # failing samples in a row, for the checks failing now
+        self._failed_now: set[str] = set()
+        self._frozen = [0, 0]  # identical readings in a row: front wheel, accelerometer
+        self._raw_front: float | None = None
+        self._raw_accel: float | None = None
+        self._prev: SensorSample | None = None  # the previous screened sample
+        self._prev_rise: float | None = None
         self._cam_est = 0.0
         self._ref_open = (0.0, math.nan)  # (cam estimate, caliper) where the last decompress began
         self._ref_close = (0.0, math.nan)
         self._last_pressures: tuple[float, float] | None = None
         self._last_stamp: float | None = None
-        self.bad_signals: set[str] = set()  # confirmed faulty: no longer read at all
-        self._prev_rise: float | None = None
+        self.p = p
+
+    @property
+    def p(self) -> MonitorParams:
+        """The thresholds (settable: a retune keeps the fault memory)."""
+        return self._p
+
+    @p.setter
+    def p(self, p: MonitorParams) -> None:
+        self._p = p
+        top = p.pressure_max_pa * 1.001
+        self._limits = ((0.0, p.wheel_max_radps), (0.0, p.wheel_max_radps), (-p.accel_max_mps2, p.accel_max_mps2),
+                        (0.0, top), (0.0, top))
+        self._k = (p.wheel_max_radps, p.accel_max_mps2, top, p.wheel_margin_radps, p.wheel_decel_per_pa_radps2,
+                   p.wheel_spinup_max_radps2, p.rear_drop_max_radps2, p.rear_rise_max_radps2, p.accel_jerk_max_mps3)
+        self._kc = (p.mismatch_ratio, p.wheel_margin_radps, p.lift_decel_mps2, p.reference_margin_mps,
+                    p.estimate_margin_mps, p.recovery_slip, p.recovery_pressure_pa, p.recovery_rise_radps,
+                    p.accel_drop_max_mps2, p.accel_spinup_radps, p.caliper_over_master_pa)
+        self._codes = tuple((f"{n.upper()}_TIMEOUT", f"{n.upper()}_INVALID", f"{n.upper()}_RANGE",
+                             f"{n.upper()}_RATE") for n in _NAMES)
 
     # --- state -----------------------------------------------------------------------------
     @property
@@ -169,18 +189,24 @@ class Monitor:
         if rec is None:
             rec = self.memory[code] = FaultRecord(code, signal, stamp_s)
         rec.count += 1
+        self._failed_now.add(code)
         n = self._streak[code] = self._streak.get(code, 0) + 1
         if n >= confirm and rec.confirmed_s is None:
             rec.confirmed_s = stamp_s
             self._confirm(signal, stamp_s, len(IMPLICATED.get(code, (signal,))) > 1)
 
-    def _pass(self, code: str) -> None:
-        self._streak[code] = 0
+    def _end_sample(self) -> None:
+        """A check that did not fail this sample starts its count again."""
+        for code in [c for c in self._streak if c not in self._failed_now]:
+            del self._streak[code]
+        self._failed_now.clear()
 
     def _confirm(self, signal: str, stamp_s: float, ambiguous: bool = False) -> None:
         """Light the lamp; degrade (a rear-wheel fault only it can explain) or latch fail-safe."""
         if signal in SIGNALS:
             self.bad_signals.add(signal)
+            self._bad[_NAMES.index(signal)] = True
+            self._any_bad = True
         if self.lamp_on_s is None:
             self.lamp_on_s = stamp_s
         if signal == "rear_wheel" and not ambiguous:
@@ -205,103 +231,93 @@ class Monitor:
 
     # --- checks on each signal alone -------------------------------------------------------
     def screen(self, s: SensorSample) -> SensorSample:
-        """The sample with every rejected reading replaced by the last accepted one."""
-        if not self.p.enabled:
+        """The sample with every rejected reading replaced by the last accepted one (``None``
+        for a signal confirmed faulty)."""
+        p = self._p
+        if not p.enabled:
             return s
-        p = self.p
         t = s.stamp_s
-        limits = {"front_wheel": (0.0, p.wheel_max_radps), "rear_wheel": (0.0, p.wheel_max_radps),
-                  "accel": (-p.accel_max_mps2, p.accel_max_mps2),
-                  "master_pressure": (0.0, p.pressure_max_pa * 1.001),
-                  "caliper_pressure": (0.0, p.pressure_max_pa * 1.001)}
-        values: dict[str, float | None] = {}
-        for name, attr in SIGNALS.items():
-            raw = getattr(s, attr)
-            held = self._held[name]
-            prefix = name.upper()
-            ok = True
-            for code, bad in ((f"{prefix}_TIMEOUT", raw is None),
-                              (f"{prefix}_INVALID", raw is not None and not math.isfinite(raw))):
-                if bad:
-                    self._fail(code, name, t, p.confirm_samples)
-                    ok = False
-                else:
-                    self._pass(code)
-            if ok:
-                assert raw is not None
-                lo, hi = limits[name]
-                code = f"{prefix}_RANGE"
-                if not lo <= raw <= hi:
-                    self._fail(code, name, t, p.confirm_samples)
-                    ok = False
-                else:
-                    self._pass(code)
-            if ok and held.value is not None and held.stamp_s is not None:
-                assert raw is not None
-                ok = self._rate_ok(name, raw, held, s, t)
-            if ok:
-                held.value, held.stamp_s = raw, t
-            values[attr] = None if name in self.bad_signals else held.value
-        self._frozen_checks(s, t)
+        f, r, a, pm, pc = s.front_wheel_radps, s.rear_wheel_radps, s.accel_x_mps2, s.master_pressure_pa, \
+            s.caliper_pressure_pa
+        gap = 0.0 if self._last_stamp is None else t - self._last_stamp
         self._last_stamp = t
-        return SensorSample(t, **values)  # type: ignore[arg-type]
+        wmax, amax, ptop, m, k_pa, spin, rdrop, rrise, jerk = self._k
+        hf, hr, ha, hm, hc = held = self._held
+        last = self._last_pressures
+        # Healthy path: every reading present, in range (false for NaN too) and no faster than
+        # physics allows in one sample period; then nothing but the held values changes.
+        # Front wheel: down by what the brake pressure can do, up by what the tyre can.
+        if (f is not None and r is not None and a is not None and pm is not None and pc is not None
+                and 0.0 <= f <= wmax and 0.0 <= r <= wmax and -amax <= a <= amax
+                and 0.0 <= pm <= ptop and 0.0 <= pc <= ptop and not self._any_bad):
+            if last is not None and pm <= ptop * 0.99 and pc <= ptop * 0.99 and last[0] <= ptop * 0.99 \
+                    and last[1] <= ptop * 0.99:
+                p_hi = max(pm, pc, last[0], last[1])
+            else:  # saturated: any pressure may have acted
+                p_hi = math.inf
+            if (hf is None or -(k_pa * p_hi * gap + m) <= f - hf <= spin * gap + m) \
+                    and (hr is None or -(rdrop * gap + m) <= r - hr <= rrise * gap + m) \
+                    and (ha is None or -jerk * gap <= a - ha <= jerk * gap):
+                held[:] = (f, r, a, pm, pc)
+                self._last_pressures = (pm, pc)
+                self._frozen_checks(f, a, t)
+                return s
+        return self._screen_slow(s, t, gap)
 
-    def _pressure_bound_pa(self, s: SensorSample) -> float:
-        """Highest brake pressure that can have acted since the previous sample (saturated: any)."""
-        readings = [v for v in (s.master_pressure_pa, s.caliper_pressure_pa) if v is not None and math.isfinite(v)]
-        if self._last_pressures is not None:
-            readings.extend(self._last_pressures)
-        if not readings or max(readings) >= 0.99 * self.p.pressure_max_pa or any(
-                r.confirmed_s is not None and r.signal.endswith("pressure") for r in self.memory.values()):
-            return math.inf
-        return max(readings)
-
-    def _rate_ok(self, name: str, raw: float, held: _Held, s: SensorSample, t: float) -> bool:
-        """Did the reading move no faster than physics allows since the last accepted one?"""
-        p = self.p
-        assert held.value is not None and held.stamp_s is not None
-        # One sample period of allowance, however long ago the held value was taken: after a rejected
-        # jump the reading must come back to where the wheel can be, not wander off with the time.
-        gap = t - (self._last_stamp if self._last_stamp is not None else held.stamp_s)
-        change = raw - held.value
-        if name == "front_wheel":
-            drop = p.wheel_decel_per_pa_radps2 * self._pressure_bound_pa(s) * gap + p.wheel_margin_radps
-            bad = change < -drop or change > p.wheel_spinup_max_radps2 * gap + p.wheel_margin_radps
-        elif name == "rear_wheel":
-            bad = (change < -(p.rear_drop_max_radps2 * gap + p.wheel_margin_radps)
-                   or change > p.rear_rise_max_radps2 * gap + p.wheel_margin_radps)
-        elif name == "accel":
-            bad = abs(change) > p.accel_jerk_max_mps3 * gap
-        else:
-            return True
-        code = f"{name.upper()}_RATE"
-        if bad:
-            self._fail(code, name, t, p.confirm_samples)
-            return False
-        self._pass(code)
-        return True
-
-    def _frozen_checks(self, s: SensorSample, t: float) -> None:
-        """Readings that should move and did not change by a single bit."""
-        p = self.p
-        for name, need in (("front_wheel", p.frozen_samples), ("accel", p.accel_frozen_samples)):
-            raw = getattr(s, SIGNALS[name])
-            last = self._raw_last.get(name)
-            self._raw_last[name] = raw
-            if name == "front_wheel":  # a locked wheel legitimately reads 0 for as long as it is locked
-                decel = -(s.accel_x_mps2 or 0.0)
-                moving = raw is not None and raw != 0.0 and decel > p.frozen_min_decel_mps2
-            else:  # a live accelerometer never repeats a reading to the bit while the bike moves
-                moving = raw is not None
-            if moving and raw == last:
-                self._frozen[name] += 1
+    def _screen_slow(self, s: SensorSample, t: float, gap: float) -> SensorSample:
+        """The same checks one signal at a time, with the bookkeeping of what failed."""
+        p = self._p
+        raw = [s.front_wheel_radps, s.rear_wheel_radps, s.accel_x_mps2, s.master_pressure_pa, s.caliper_pressure_pa]
+        m = p.wheel_margin_radps
+        held, lim, bad = self._held, self._limits, self._bad
+        pm, pc, last = raw[MASTER], raw[CALIPER], self._last_pressures
+        top = p.pressure_max_pa * 0.99
+        if (pm is not None and pc is not None and last is not None and pm <= top and pc <= top
+                and last[0] <= top and last[1] <= top and not bad[MASTER] and not bad[CALIPER]):
+            p_hi = max(pm, pc, last[0], last[1])
+        else:  # missing, NaN or saturated: any pressure may have acted
+            p_hi = math.inf
+        bounds = ((p.wheel_decel_per_pa_radps2 * p_hi * gap + m, p.wheel_spinup_max_radps2 * gap + m),
+                  (p.rear_drop_max_radps2 * gap + m, p.rear_rise_max_radps2 * gap + m),
+                  (p.accel_jerk_max_mps3 * gap, p.accel_jerk_max_mps3 * gap))
+        for i in range(5):
+            v = raw[i]
+            lo, hi = lim[i]
+            h = held[i]
+            if v is not None and lo <= v <= hi:
+                if i > ACCEL or h is None or -bounds[i][0] <= v - h <= bounds[i][1]:
+                    held[i] = v
+                    if bad[i]:
+                        raw[i] = None
+                    continue
+                self._fail(self._codes[i][3], _NAMES[i], t, p.confirm_samples)
             else:
-                self._frozen[name] = 0
-            code = f"{name.upper()}_FROZEN"
-            if self._frozen[name] + 1 >= need:
-                self._fail(code, name, t, 1)
-            else:
-                self._pass(code)
+                code = self._codes[i][0 if v is None else 1 if not math.isfinite(v) else 2]
+                self._fail(code, _NAMES[i], t, p.confirm_samples)
+            raw[i] = None if bad[i] else h
+        self._frozen_checks(s.front_wheel_radps, s.accel_x_mps2, t)
+        self._last_pressures = None if raw[MASTER] is None or raw[CALIPER] is None else (raw[MASTER], raw[CALIPER])
+        return SensorSample(t, *raw)
+
+    def _frozen_checks(self, front: float | None, accel: float | None, t: float) -> None:
+        """Readings that should move and did not change by a single bit. A locked wheel reads 0 for
+        as long as it is locked, and below a few m/s^2 a wheel changes by under half a pulse a tick
+        and may repeat; a live accelerometer never repeats a reading to the bit while the bike moves."""
+        p = self._p
+        if front is not None and front == self._raw_front and front != 0.0 and accel is not None \
+                and -accel > p.frozen_min_decel_mps2:
+            self._frozen[0] += 1
+            if self._frozen[0] + 1 >= p.frozen_samples:
+                self._fail("FRONT_WHEEL_FROZEN", "front_wheel", t, 1)
+        elif self._frozen[0]:
+            self._frozen[0] = 0
+        if accel is not None and accel == self._raw_accel:
+            self._frozen[1] += 1
+            if self._frozen[1] + 1 >= p.accel_frozen_samples:
+                self._fail("ACCEL_FROZEN", "accel", t, 1)
+        elif self._frozen[1]:
+            self._frozen[1] = 0
+        self._raw_front, self._raw_accel = front, accel
 
     # --- checks across signals -------------------------------------------------------------
     def cross_check(self, s: SensorSample, speed_mps: float, slip: float, wheel_radius_m: float,
@@ -309,96 +325,74 @@ class Monitor:
         """Plausibility of the screened sample against the other signals, the estimate and the commands.
 
         ``last_command`` is the command the ECU gave one sample ago (what moved the modulator since)."""
-        if not self.p.enabled:
+        p = self._p
+        if not p.enabled:
             return
-        p = self.p
+        mr, m, lift, ref_m, est_m, rec_slip, rec_pa, rec_rise, drop, spin, over = self._kc
         t = s.stamp_s
         front, rear, accel = s.front_wheel_radps, s.rear_wheel_radps, s.accel_x_mps2
         pm, pc = s.master_pressure_pa, s.caliper_pressure_pa
-        prev = getattr(self, "_prev", None)
-        self._prev = s
+        prev, self._prev = self._prev, s
         moving = speed_mps > abs_min_speed_mps
-        if front is not None and rear is not None and self.rear_trusted:
-            code = "WHEEL_SPEED_MISMATCH"
-            if front > rear * (1.0 + p.mismatch_ratio) + p.wheel_margin_radps:
-                # which one? The rear is wrong if it sits below the estimate while the front agrees with it
+        trusted = self.degraded_s is None
+        if rear is not None and trusted:
+            if front is not None and front > rear * (1.0 + mr) + m:
+                # Which one? The rear is wrong if it sits below the estimate while the front agrees with it.
                 est_radps = speed_mps / wheel_radius_m
-                rear_low = rear < est_radps * (1.0 - p.mismatch_ratio) - p.wheel_margin_radps
-                signal = "rear_wheel" if rear_low and front <= est_radps * 1.05 + p.wheel_margin_radps else "front_wheel"
-                self._fail("REAR_WHEEL_LOW" if signal == "rear_wheel" else "FRONT_WHEEL_HIGH", signal, t,
-                           p.mismatch_samples)
-            else:
-                self._pass("REAR_WHEEL_LOW")
-                self._pass("FRONT_WHEEL_HIGH")
-            del code
-        if rear is not None and accel is not None and self.rear_trusted and moving:
-            # Braking gently the rear wheel is on the ground and reads the bike's speed: it and the
-            # estimate must agree. Rear too fast: the rear sensor (a too-slow estimate is caught by the
-            # front wheel below). Rear too slow while the front is slower still: the estimate runs high.
-            grounded = -accel < p.lift_decel_mps2
-            rear_mps = rear * wheel_radius_m
-            high = grounded and rear_mps > speed_mps + p.reference_margin_mps
-            low = grounded and rear_mps < speed_mps - p.reference_margin_mps and (front or 0.0) <= rear
-            for code, bad, signal in (("REAR_WHEEL_HIGH", high, "rear_wheel"), ("SPEED_ESTIMATE_HIGH", low, "accel")):
-                if bad:
-                    self._fail(code, signal, t, p.reference_samples)
-                else:
-                    self._pass(code)
-        if front is not None and speed_mps > 0.0:
-            code = "SPEED_ESTIMATE_LOW"
-            if front * wheel_radius_m > speed_mps * 1.03 + p.estimate_margin_mps:
-                self._fail(code, "accel", t, p.estimate_samples)
-            else:
-                self._pass(code)
+                rear_low = rear < est_radps * (1.0 - mr) - m and front <= est_radps * 1.05 + m
+                self._fail("REAR_WHEEL_LOW" if rear_low else "FRONT_WHEEL_HIGH", "rear_wheel" if rear_low else
+                           "front_wheel", t, p.mismatch_samples)
+            if accel is not None and moving and -accel < lift:
+                # Braking gently the rear wheel is on the ground and reads the bike's speed: it and the
+                # estimate must agree. Rear too fast: the rear sensor, or an accelerometer that hides a
+                # lift (a too-slow estimate is caught by the front wheel below). Rear too slow while the
+                # front is slower still: the estimate runs high.
+                rear_mps = rear * wheel_radius_m
+                if rear_mps > speed_mps + ref_m:
+                    self._fail("REAR_WHEEL_HIGH", "rear_wheel", t, p.reference_samples)
+                elif rear_mps < speed_mps - ref_m and (front or 0.0) <= rear:
+                    self._fail("SPEED_ESTIMATE_HIGH", "accel", t, p.reference_samples)
         rise = None
-        if prev is not None and front is not None and prev.front_wheel_radps is not None:
-            rise = front - prev.front_wheel_radps
-        if rise is not None and pc is not None and moving:
-            code = "FRONT_WHEEL_NO_RECOVERY"
-            if slip > p.recovery_slip and pc < p.recovery_pressure_pa and rise < p.recovery_rise_radps:
-                self._fail(code, "front_wheel", t, p.recovery_samples)
-            else:
-                self._pass(code)
-        if prev is not None and accel is not None and prev.accel_x_mps2 is not None and rise is not None and moving:
-            code = "ACCEL_IMPLAUSIBLE"
-            decel_fall = accel - prev.accel_x_mps2  # > 0: the deceleration fell
-            # the deceleration (a tick's average) trails the wheel's spin-up by up to a tick
-            spun = rise + (self._prev_rise or 0.0)
-            if decel_fall > p.accel_drop_max_mps2 and spun < p.accel_spinup_radps:
-                self._fail(code, "accel", t, p.confirm_samples)
-            else:
-                self._pass(code)
+        if front is not None:
+            if speed_mps > 0.0 and front * wheel_radius_m > speed_mps * 1.03 + est_m:
+                self._fail("SPEED_ESTIMATE_LOW", "accel", t, p.estimate_samples)
+            if prev is not None and prev.front_wheel_radps is not None:
+                rise = front - prev.front_wheel_radps
+                if moving:
+                    if slip > rec_slip and pc is not None and pc < rec_pa and rise < rec_rise:
+                        self._fail("FRONT_WHEEL_NO_RECOVERY", "front_wheel", t, p.recovery_samples)
+                    # the deceleration falls only when the front tyre lets go, and then the wheel spins
+                    # up (the deceleration, a tick's average, trails the wheel by up to a tick)
+                    if accel is not None and prev.accel_x_mps2 is not None and accel - prev.accel_x_mps2 > drop \
+                            and rise + (self._prev_rise or 0.0) < spin:
+                        self._fail("ACCEL_IMPLAUSIBLE", "accel", t, p.confirm_samples)
         self._prev_rise = rise
         if pm is not None and pc is not None:
-            code = "CALIPER_ABOVE_MASTER"
-            if pc > pm + p.caliper_over_master_pa:
-                self._fail(code, "caliper_pressure", t, p.caliper_over_samples)
-            else:
-                self._pass(code)
+            if pc > pm + over:
+                self._fail("CALIPER_ABOVE_MASTER", "caliper_pressure", t, p.caliper_over_samples)
             self._modulator_check(t, pm, pc, last_command, dt_s)
-            self._last_pressures = (pm, pc)
+        if self._streak:
+            self._end_sample()
 
     def _modulator_check(self, t: float, pm: float, pc: float, last_command: float, dt_s: float) -> None:
         """The caliper must follow the cam travel the ECU commanded (its own model of the cam)."""
-        p = self.p
+        p = self._p
         before = self._cam_est
-        self._cam_est = min(p.cam_travel_rad, max(0.0, before - last_command * p.cam_speed_radps * dt_s))
-        moved = self._cam_est - before
-        if moved <= 0.0 or math.isnan(self._ref_open[1]):
-            self._ref_open = (self._cam_est, pc)
-        if moved >= 0.0 or math.isnan(self._ref_close[1]):
-            self._ref_close = (self._cam_est, pc)
-        code = "MODULATOR_NO_RESPONSE"
-        if max(pm, pc, self._ref_open[1], self._ref_close[1]) >= 0.99 * p.pressure_max_pa:
-            self._pass(code)  # a saturated transmitter cannot show the change
-            return
-        cam0, p0 = self._ref_open
-        opened = self._cam_est - cam0 > p.modulator_travel_rad and p0 > 2 * p.modulator_response_pa \
-            and pc > p0 - p.modulator_response_pa
+        cam = before - last_command * p.cam_speed_radps * dt_s
+        cam = 0.0 if cam < 0.0 else p.cam_travel_rad if cam > p.cam_travel_rad else cam
+        self._cam_est = cam
+        cam0, p0 = self._ref_open  # where the cam last started to open (lift), and the caliper then
         cam1, p1 = self._ref_close
-        closed = cam1 - self._cam_est > p.modulator_travel_rad and pm - p1 > 2 * p.modulator_response_pa \
-            and pc < p1 + p.modulator_response_pa
-        if opened or closed:
-            self._fail(code, "modulator", t, p.modulator_samples)
+        if cam <= before or p0 != p0:  # not opening, or no reference yet (NaN)
+            cam0, p0 = self._ref_open = (cam, pc)
+        if cam >= before or p1 != p1:
+            cam1, p1 = self._ref_close = (cam, pc)
+        travel, d = p.modulator_travel_rad, p.modulator_response_pa
+        if cam - cam0 > travel:
+            bad = p0 > 2 * d and pc > p0 - d  # opened a whole travel, the caliper did not fall
+        elif cam1 - cam > travel:
+            bad = pm - p1 > 2 * d and pc < p1 + d  # closed a whole travel, the caliper did not rise
         else:
-            self._pass(code)
+            return
+        if bad and max(pm, pc, p0, p1) < 0.99 * p.pressure_max_pa:  # a saturated transmitter shows no change
+            self._fail("MODULATOR_NO_RESPONSE", "modulator", t, p.modulator_samples)

@@ -55,8 +55,10 @@ class IntegrationParams:
 class DriverParams:
     """The modulator's motor driver, which applies the ECU's commands."""
 
-    watchdog_ticks: int = param("ticks a command is held when no fresh one arrives; then the motor is "
-                                "switched off (0: off at the first missing command)", 0, 1000)
+    watchdog_ticks: int = param("ticks a command is held when no fresh one arrives; then the watchdog trips "
+                                "(0: at the first missing command)", 0, 1000)
+    watchdog_home_s: float = param("after a trip the driver turns the cam home (compress) this long, then "
+                                   "switches the motor off (0: off at once)", 0.0, 10.0)
 
 
 @dataclass(frozen=True)
@@ -170,6 +172,7 @@ class Plant:
         self.sensors = SensorSuite(p.sensors, cfg.scenario.seed, cfg.scenario.noise)
         self.faults = FaultInjector(cfg.scenario.fault_specs(), cfg.scenario.seed, p.sensors.pressure_range_pa)
         self.watchdog_ticks = p.driver.watchdog_ticks
+        self.watchdog_home_s = p.driver.watchdog_home_s
         self.watchdog_trips = 0
         self.stale_ticks = 0  # ticks since the last fresh command
         self.last_command = 0.0
@@ -201,9 +204,11 @@ class Plant:
         front, rear, acc, pm, pc = self.sensors.read(
             self.front_angle_rad, self.rear_angle_rad, self.tick_s, -self._decel_mps2,
             self.lever.pressure_pa(self.time_s), self.modulator.caliper_pa)
-        before = len(self.faults.injected_s)
-        sample = self.faults.apply_sample(SensorSample(self.time_s, front, rear, acc, pm, pc))
-        self._note_faults(before)
+        sample = SensorSample(self.time_s, front, rear, acc, pm, pc)
+        if self.faults.specs:
+            before = len(self.faults.injected_s)
+            sample = self.faults.apply_sample(sample)
+            self._note_faults(before)
         return sample
 
     def _note_faults(self, before: int) -> None:
@@ -214,10 +219,12 @@ class Plant:
     def drive(self, command: float | None) -> float:
         """The motor drive of this tick: the fresh command, or the watchdog's choice without one.
 
-        Without a fresh command the last one is held for ``driver.watchdog_ticks`` ticks, then the
-        motor is switched off (a trip, counted once per outage): a stale decompress command is
-        never held longer, and with the motor off the check valve's orifice passes the lever's
-        pressure to the caliper."""
+        Without a fresh command the last one is held for ``driver.watchdog_ticks`` ticks; then the
+        watchdog trips (counted once per outage): the driver turns the cam home for
+        ``driver.watchdog_home_s`` and switches the motor off. A stale decompress command is never
+        held longer, and a decompressed cam is not left where it was: the gearbox holds the cam
+        when the motor is off, and the check valve's orifice alone would refill the caliper at
+        about 3 MPa/s (README, "Faults and the fail-safe")."""
         if command is not None:
             if not -1.0 <= command <= 1.0 or math.isnan(command):
                 raise ValueError(f"motor command {command!r} is outside [-1, 1]")
@@ -229,7 +236,10 @@ class Plant:
                 self.watchdog_trips += 1
                 self.events.append(Event(self.time_s, "watchdog_trip"))
             if self.stale_ticks > self.watchdog_ticks:
-                self.last_command = 0.0
+                tripped_s = (self.stale_ticks - self.watchdog_ticks - 1) * self.tick_s
+                self.last_command = 1.0 if tripped_s < self.watchdog_home_s - 1e-9 else 0.0
+        if not self.faults.specs:
+            return self.last_command
         before = len(self.faults.injected_s)
         applied = self.faults.apply_command(self.time_s, self.last_command)
         self._note_faults(before)

@@ -6,6 +6,7 @@ holds, computed by the same code as an in-process run.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections import defaultdict
 from dataclasses import dataclass, field
@@ -15,11 +16,14 @@ from typing import Any
 from rclpy.serialization import deserialize_message
 
 from ..bag.reader import read_messages
+from ..ecu.monitor import FaultRecord
 from ..errors import BagError
+from ..model.faults import parse_schedule
 from ..model.plant import Event, PlantConfig, true_slip
 from ..sim.closedloop import Run
 from . import topics as T
-from .convert import output_from_msgs, sample_from_msgs, stamp_ns, truth_from_odometry
+from .convert import NS, output_from_msgs, sample_from_msgs, stamp_ns, truth_from_odometry
+from .ecu_node import STATUS_NAME as ECU_STATUS
 from .plant_node import STATUS_NAME as PLANT_STATUS
 
 
@@ -30,14 +34,31 @@ class BagRun:
     run: Run
     plant_report: dict[str, str] = field(default_factory=dict)
     counts: dict[str, int] = field(default_factory=dict)
+    ecu_report: dict[str, str] = field(default_factory=dict)
 
 
-def _plant_report(msg: Any) -> dict[str, str] | None:
-    """The plant's key-values in one DiagnosticArray, if it holds the plant's status."""
+def _report(msg: Any, name: str) -> dict[str, str] | None:
+    """The key-values of status ``name`` in one DiagnosticArray, if it holds it."""
     for status in msg.status:
-        if status.name == PLANT_STATUS:
+        if status.name == name:
             return {kv.key: kv.value for kv in status.values}
     return None
+
+
+def _optional_float(text: str | None) -> float | None:
+    return None if text in (None, "", "None") else float(text)
+
+
+def fault_memory(report: dict[str, str]) -> list[FaultRecord]:
+    """The ECU's fault memory as its diagnostics carry it (``fault.CODE`` entries)."""
+    out = []
+    for key, value in report.items():
+        if not key.startswith("fault."):
+            continue
+        f = dict(item.split("=", 1) for item in value.split(";"))
+        out.append(FaultRecord(key[len("fault."):], f["signal"], float(f["detected_s"]),
+                               _optional_float(f["confirmed_s"]), int(f["count"])))
+    return out
 
 
 def read_run(bag: str | Path, plant_cfg: PlantConfig) -> BagRun:
@@ -48,6 +69,7 @@ def read_run(bag: str | Path, plant_cfg: PlantConfig) -> BagRun:
     truths: list[Any] = []
     controller = ""
     report: dict[str, str] = {}
+    ecu_report: dict[str, str] = {}
     counts: dict[str, int] = defaultdict(int)
     slot = {t.name: i for i, t in enumerate(T.SENSOR_TOPICS)}
     for m in read_messages(bag):
@@ -66,14 +88,19 @@ def read_run(bag: str | Path, plant_cfg: PlantConfig) -> BagRun:
         elif m.topic == T.CONTROLLER.name:
             controller = msg.data
         elif m.topic == T.DIAGNOSTICS.name:
-            status = _plant_report(msg)
+            status = _report(msg, PLANT_STATUS)
             if status and "v0_mps" in status:  # a full report (start, event, stop); the last is the stop's
                 report = status
+            ecu = _report(msg, ECU_STATUS)
+            if ecu:  # every tick; the last one holds the whole fault memory
+                ecu_report = ecu
     if not report:
         raise BagError(f"{bag}: no plant diagnostics; was the plant recorded?")
     run = Run(v0_mps=float(report["v0_mps"]), wheel_radius_m=plant_cfg.params.bike.wheel_radius_m)
-    stamps = sorted(k for k, parts in sensors.items() if all(p is not None for p in parts))
-    run.samples = [sample_from_msgs(*sensors[k]) for k in stamps]
+    # every tick the ECU answered, with whatever sensor messages it had (a dropped-out sensor sends none)
+    ticks = {stamp_ns(msg.header.stamp) for msg in truths}
+    stamps = sorted(k for k in commands if k in estimates and k in ticks)
+    run.samples = [sample_from_msgs(k / NS, *sensors.get(k, [None] * 4)) for k in stamps]
     run.outputs = [output_from_msgs(commands[k], estimates[k], controller) for k in stamps
                    if k in commands and k in estimates]
     by_stamp = dict(zip(stamps, run.samples))
@@ -87,7 +114,17 @@ def read_run(bag: str | Path, plant_cfg: PlantConfig) -> BagRun:
     run.distance_m = float(report["distance_m"])
     run.stop_time_s = float(report["stop_time_s"]) if report.get("stopped") == "True" else None
     for item in filter(None, report.get("events", "").split(";")):
-        name, _, at = item.partition("@")
+        name, _, at = item.rpartition("@")  # a fault's name holds an '@' of its own
         run.events.append(Event(float(at), name))
-    return BagRun(run, report, dict(counts))
+    run.faults = parse_schedule(report.get("faults", ""))
+    # The ECU times its faults by the samples' stamps; in realtime those count from the plant's start.
+    t0 = min(ticks) / NS if ticks else 0.0
+    def since(t: float | None) -> float | None:  # to the microsecond: wall stamps carry ~0.2 us of rounding
+        return None if t is None else round(t - t0, 6)
+
+    run.detections = [dataclasses.replace(d, detected_s=since(d.detected_s), confirmed_s=since(d.confirmed_s))
+                      for d in fault_memory(ecu_report)]
+    run.lamp_on_s = since(_optional_float(ecu_report.get("lamp_on_s")))
+    run.failsafe_s = since(_optional_float(ecu_report.get("failsafe_s")))
+    return BagRun(run, report, dict(counts), ecu_report)
 

@@ -12,7 +12,7 @@ from ..signals import EcuOutput, SensorSample, Truth
 
 WHEEL_NAMES = ["front_wheel", "rear_wheel"]
 MOTOR_NAME = "modulator_motor"
-ESTIMATE_NAMES = ["vehicle_speed_mps", "front_slip", "sliding_variable", "abs_active"]
+ESTIMATE_NAMES = ["vehicle_speed_mps", "front_slip", "sliding_variable", "abs_active", "warning_lamp", "failsafe"]
 BASE_FRAME = "base_link"
 NS = 1_000_000_000
 
@@ -46,21 +46,47 @@ class SampleEncoder:
         self.caliper = FluidPressure()
         self.caliper.header.frame_id = "front_caliper"
 
-    def encode(self, s: SensorSample, stamp: Time) -> tuple[JointState, Imu, FluidPressure, FluidPressure]:
-        """The four sensor messages of one sample, all with ``stamp`` (valid until the next call)."""
+    def encode(self, s: SensorSample, stamp: Time) -> tuple[JointState | None, Imu | None, FluidPressure | None,
+                                                            FluidPressure | None]:
+        """The four sensor messages of one sample, all with ``stamp`` (valid until the next call).
+
+        A missing reading is not sent: its message is None, and a missing wheel is left out of
+        the wheel-speed message (JointState lists only the joints it reports)."""
         self.wheels.header.stamp = self.imu.header.stamp = self.master.header.stamp = stamp
         self.caliper.header.stamp = stamp
-        self.wheels.velocity = [s.front_wheel_radps, s.rear_wheel_radps]
-        self.imu.linear_acceleration.x = s.accel_x_mps2
-        self.master.fluid_pressure = s.master_pressure_pa
-        self.caliper.fluid_pressure = s.caliper_pressure_pa
-        return self.wheels, self.imu, self.master, self.caliper
+        wheels: JointState | None = self.wheels
+        front, rear = s.front_wheel_radps, s.rear_wheel_radps
+        if front is not None and rear is not None:
+            if len(self.wheels.name) != 2:
+                self.wheels.name = WHEEL_NAMES
+            self.wheels.velocity = [front, rear]
+        elif front is None and rear is None:
+            wheels = None
+        else:
+            self.wheels.name = [WHEEL_NAMES[0 if front is not None else 1]]
+            self.wheels.velocity = [front if front is not None else rear]
+        if s.accel_x_mps2 is not None:
+            self.imu.linear_acceleration.x = s.accel_x_mps2
+        if s.master_pressure_pa is not None:
+            self.master.fluid_pressure = s.master_pressure_pa
+        if s.caliper_pressure_pa is not None:
+            self.caliper.fluid_pressure = s.caliper_pressure_pa
+        return (wheels, self.imu if s.accel_x_mps2 is not None else None,
+                self.master if s.master_pressure_pa is not None else None,
+                self.caliper if s.caliper_pressure_pa is not None else None)
 
 
-def sample_from_msgs(wheels: JointState, imu: Imu, master: FluidPressure, caliper: FluidPressure) -> SensorSample:
-    """The sensor sample carried by one tick's four messages."""
-    return SensorSample(stamp_ns(wheels.header.stamp) / NS, float(wheels.velocity[0]), float(wheels.velocity[1]),
-                        imu.linear_acceleration.x, master.fluid_pressure, caliper.fluid_pressure)
+def sample_from_msgs(stamp_s: float, wheels: JointState | None, imu: Imu | None, master: FluidPressure | None,
+                     caliper: FluidPressure | None) -> SensorSample:
+    """The sample carried by one tick's messages; a message (or a wheel) that did not come is None."""
+    front = rear = None
+    if wheels is not None:
+        speeds = dict(zip(wheels.name, wheels.velocity))
+        front, rear = speeds.get(WHEEL_NAMES[0]), speeds.get(WHEEL_NAMES[1])
+    return SensorSample(stamp_s, None if front is None else float(front), None if rear is None else float(rear),
+                        None if imu is None else imu.linear_acceleration.x,
+                        None if master is None else master.fluid_pressure,
+                        None if caliper is None else caliper.fluid_pressure)
 
 
 class OutputEncoder:
@@ -74,7 +100,8 @@ class OutputEncoder:
         """The motor command (effort = U0) and the estimates, stamped with the sample they answer."""
         self.command.header.stamp = self.estimate.header.stamp = stamp
         self.command.effort = [out.command]
-        self.estimate.position = [out.speed_est_mps, out.slip_est, out.sliding, 1.0 if out.abs_active else 0.0]
+        self.estimate.position = [out.speed_est_mps, out.slip_est, out.sliding, 1.0 if out.abs_active else 0.0,
+                                  1.0 if out.lamp else 0.0, 1.0 if out.failsafe else 0.0]
         return self.command, self.estimate
 
 
@@ -85,9 +112,10 @@ def command_value(msg: JointState) -> float:
 
 def output_from_msgs(command: JointState, estimate: JointState, controller: str) -> EcuOutput:
     """The ECU output carried by one command and its estimate."""
-    speed, slip, sliding, active = (float(x) for x in estimate.position)
-    return EcuOutput(stamp_ns(command.header.stamp) / NS, command_value(command), speed, slip, sliding,
-                     active > 0.5, controller)
+    values = dict(zip(estimate.name, (float(x) for x in estimate.position)))
+    return EcuOutput(stamp_ns(command.header.stamp) / NS, command_value(command), values["vehicle_speed_mps"],
+                     values["front_slip"], values["sliding_variable"], values["abs_active"] > 0.5, controller,
+                     values.get("warning_lamp", 0.0) > 0.5, values.get("failsafe", 0.0) > 0.5)
 
 
 class TruthEncoder:

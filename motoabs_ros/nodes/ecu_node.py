@@ -1,33 +1,73 @@
-"""``ecu_node``: the ABS ECU. Gathers each tick's four sensor messages by stamp, answers with a command.
+"""``ecu_node``: the ABS ECU. Gathers each tick's sensor messages by stamp, answers with a command.
 
 It never reads ground truth. ``controller`` and every gain can be changed while it runs
 (``ros2 param set /ecu_node controller p1r4``): the next sample is answered by the new law.
+
+A tick is answered when all its messages are in, or, by a timeout, with what has come: a
+sensor that stops sending is a fault the ECU's monitor detects, not a reason to fall
+silent. While the bike moves the ECU answers every tick, also one whose messages all
+failed to come, and publishes its diagnostics (lamp, fault memory) with every answer. In
+realtime it also watches its own loop: a gap of ``node.overrun_s`` means the ECU itself
+stalled (``ECU_OVERRUN``: fail-safe, lamp).
 """
 
 from __future__ import annotations
 
 import functools
 import sys
+import time
 from collections import Counter
+from dataclasses import dataclass
 from typing import Any
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sensor_msgs.msg import FluidPressure, Imu, JointState
 from std_msgs.msg import String
 
-from ..config import config_dir, load_param_file
+from ..config import Layout, build, config_dir, load_param_file, param
 from ..ecu.ecu import ECU_LAYOUT, ECU_NODE, EcuConfig, ecu_config_from_params
+from ..signals import EcuOutput
 from . import topics as T
-from .common import CountingPublisher, main_for, spin_while_up
-from .convert import OutputEncoder, sample_from_msgs, stamp_ns
+from .common import CountingPublisher, main_for, make_executor, spin_while_up
+from .convert import NS, OutputEncoder, sample_from_msgs, stamp_ns, time_msg
 from .params import NodeParams
 
 STATUS_NAME = "ecu_node: abs"
-#: Samples between routine diagnostics (1 s at 100 Hz).
-DIAGNOSTICS_EVERY = 100
 #: Incomplete ticks older than this many newer ones are dropped (a sensor message lost).
 PENDING_LIMIT = 100
+#: Which monitored signals each sensor topic carries (slot order: wheels, imu, master, caliper).
+SLOT_SIGNALS = (("front_wheel", "rear_wheel"), ("accel",), ("master_pressure",), ("caliper_pressure",))
+
+
+@dataclass(frozen=True)
+class EcuNodeParams:
+    """How the ECU node waits for samples and watches itself (not the ECU's logic)."""
+
+    sample_timeout_s: float = param("realtime: wall time after a tick's first message before it is answered with "
+                                    "what has come", 0.0005, 0.5)
+    lockstep_sample_timeout_s: float = param("lockstep: the same wait (long: the graph is paced by the answers, "
+                                             "and a slow machine must not look like a lost message)", 0.001, 10.0)
+    overrun_s: float = param("realtime: a gap in the ECU's own loop longer than this is an overrun (fail-safe)",
+                             0.02, 10.0)
+    tick_s: float = param("the sample period the ECU expects", 1e-4, 1.0)
+
+
+LAYOUT: Layout = (*ECU_LAYOUT, ("node.", EcuNodeParams))
+
+
+@dataclass(frozen=True)
+class NodeConfig:
+    """Everything the ECU node reads from its parameters."""
+
+    ecu: EcuConfig
+    node: EcuNodeParams
+
+
+def build_config(flat: dict) -> NodeConfig:
+    """Check the ECU node's parameters as a whole."""
+    return NodeConfig(ecu_config_from_params(flat), build(EcuNodeParams, flat, "node."))
 
 
 class EcuNode(Node):
@@ -36,71 +76,161 @@ class EcuNode(Node):
     def __init__(self) -> None:
         super().__init__(ECU_NODE)
         self.published: Counter[str] = Counter()
-        self.params = NodeParams(self, ECU_LAYOUT, load_param_file(config_dir() / "ecu.yaml", ECU_NODE),
-                                 ecu_config_from_params, self._apply)
-        self.ecu = self.params.config.make()
+        self.params = NodeParams(self, LAYOUT, load_param_file(config_dir() / "ecu.yaml", ECU_NODE),
+                                 build_config, self._apply)
+        cfg = self.params.config
+        self.ecu = cfg.ecu.make()
+        self.node_params = cfg.node
+        self.lockstep = bool(self.get_parameter("use_sim_time").value)
         self.pub_command = CountingPublisher(self, JointState, T.MOTOR_COMMAND, self.published)
         self.pub_estimate = CountingPublisher(self, JointState, T.ESTIMATE, self.published)
         self.pub_controller = CountingPublisher(self, String, T.CONTROLLER, self.published)
         self.pub_diag = CountingPublisher(self, DiagnosticArray, T.DIAGNOSTICS, self.published)
         self.pending: dict[int, list[Any]] = {}
+        self.first_seen: dict[int, float] = {}
         self.encoder = OutputEncoder()
         self.answered = 0
-        self.incomplete = 0
+        self.incomplete = 0  # ticks answered by the timeout, with messages missing
+        self.late = 0  # messages of ticks already answered
+        self.last_answered: int | None = None  # stamp, ns
+        self.last_answer_wall = time.monotonic()
+        self.last_output: EcuOutput | None = None
+        self._diag_keys: tuple[str, ...] = ()
+        self._diag: DiagnosticArray | None = None
+        self._last_watch: float | None = None
+        self.tick_ns = int(round(cfg.node.tick_s * NS))
         slots = {T.WHEEL_SPEEDS.name: 0, T.IMU.name: 1, T.MASTER_PRESSURE.name: 2, T.CALIPER_PRESSURE.name: 3}
         for topic, typ in zip(T.SENSOR_TOPICS, (JointState, Imu, FluidPressure, FluidPressure)):
             self.create_subscription(typ, topic.name, functools.partial(self._on_part, slots[topic.name]),
                                      T.qos(topic))
         self.pub_controller.publish(String(data=self.ecu.controller.name))
+        wall = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(min(cfg.node.sample_timeout_s, 0.002) if not self.lockstep else 0.005, self._watch,
+                          clock=wall)
+        self.executor_ = make_executor()
+        self.executor_.add_node(self)
 
-    def _apply(self, cfg: EcuConfig, changed: set[str]) -> None:
+    def _apply(self, cfg: NodeConfig, changed: set[str]) -> None:
         """Take accepted parameter changes between two samples."""
-        if any(n.startswith("ecu.") for n in changed):
-            self.ecu.retune(cfg.params)
-        active = cfg.controller
+        if any(n.startswith(("ecu.", "monitor.")) for n in changed):
+            self.ecu.retune(cfg.ecu.params, cfg.ecu.monitor)
+        if any(n.startswith("node.") for n in changed):
+            self.node_params = cfg.node
+        active = cfg.ecu.controller
         if "controller" in changed or any(n.startswith(f"{active}.") for n in changed):
-            self.ecu.select(cfg.make_controller(active))
+            self.ecu.select(cfg.ecu.make_controller(active))
             self.pub_controller.publish(String(data=active))
             self.get_logger().info(f"controller {active}")
 
+    # --- gathering ---------------------------------------------------------------------------
+    def _expected(self) -> list[int]:
+        """The slots a tick waits for: none whose signals are all confirmed faulty."""
+        bad = self.ecu.monitor.bad_signals
+        return [i for i, sig in enumerate(SLOT_SIGNALS) if not all(s in bad for s in sig)]
+
     def _on_part(self, slot: int, msg: Any) -> None:
-        """Collect one sensor message; answer the tick once all four are in."""
+        """Collect one sensor message; answer the tick once all expected ones are in."""
         key = stamp_ns(msg.header.stamp)
-        parts = self.pending.setdefault(key, [None] * 4)
-        parts[slot] = msg
-        if any(p is None for p in parts):
-            if len(self.pending) > PENDING_LIMIT:
-                oldest = min(self.pending)
-                del self.pending[oldest]
-                self.incomplete += 1
+        if self.last_answered is not None and key <= self.last_answered:
+            self.late += 1
             return
-        del self.pending[key]
-        out = self.ecu.step(sample_from_msgs(*parts))
-        command, estimate = self.encoder.encode(out, parts[0].header.stamp)
+        parts = self.pending.get(key)
+        if parts is None:
+            parts = self.pending[key] = [None] * 4
+            self.first_seen[key] = time.monotonic()
+        parts[slot] = msg
+        if all(parts[i] is not None for i in self._expected()):
+            self._answer(key)
+        elif len(self.pending) > PENDING_LIMIT:
+            self._answer(min(self.pending))
+
+    def _timeout_s(self) -> float:
+        p = self.node_params
+        return p.lockstep_sample_timeout_s if self.lockstep else p.sample_timeout_s
+
+    def _watch(self) -> None:
+        """Wall-clock watch: answer ticks whose messages did not all come, and ticks with none."""
+        now = time.monotonic()
+        if not self.lockstep and self._last_watch is not None and now - self._last_watch > self.node_params.overrun_s:
+            gap = now - self._last_watch
+            # now, in sample time: the newest sample the ECU knows of, or the last answered one plus the gap
+            last = self.last_answered or 0
+            stamp = max([last + int(gap * NS) // self.tick_ns * self.tick_ns, *self.pending]) / NS
+            if "ECU_OVERRUN" not in self.ecu.monitor.memory:
+                self.get_logger().error(f"the ECU loop stalled for {gap:.3f} s: fail-safe, ABS off, lamp on")
+            self.ecu.monitor.report("ECU_OVERRUN", "ecu", stamp)
+        self._last_watch = now
+        timeout = self._timeout_s()
+        for key in sorted(self.pending):
+            if now - self.first_seen[key] > timeout:
+                self._answer(key)
+        moving = self.last_output is not None and self.last_output.speed_est_mps * 3.6 >= \
+            self.ecu.p.abs_min_speed_kmh
+        if self.pending or self.last_answered is None or not moving:
+            return  # nothing has come at all: answer the tick that is due, while the bike moves
+        if self.lockstep:
+            due = self.get_clock().now().nanoseconds
+            if due > self.last_answered and now - self.last_answer_wall > timeout:
+                self._answer(due)
+        elif now - self.last_answer_wall > timeout + self.tick_ns / NS:
+            self._answer(self.last_answered + self.tick_ns)
+
+    # --- answering ---------------------------------------------------------------------------
+    def _answer(self, key: int) -> None:
+        """Answer tick ``key`` (and any older one still waiting) with what has come."""
+        for old in sorted(k for k in self.pending if k < key):
+            self._answer_one(old)
+        self._answer_one(key)
+
+    def _answer_one(self, key: int) -> None:
+        parts = self.pending.pop(key, None) or [None] * 4
+        self.first_seen.pop(key, None)
+        if any(parts[i] is None for i in self._expected()):
+            self.incomplete += 1
+        out = self.ecu.step(sample_from_msgs(key / NS, *parts))
+        stamp = time_msg(key)
+        command, estimate = self.encoder.encode(out, stamp)
         self.pub_command.publish(command)
         self.pub_estimate.publish(estimate)
-        if self.answered % DIAGNOSTICS_EVERY == 0:
-            self.publish_diagnostics(out.abs_active, parts[0].header.stamp)
+        self.last_answered, self.last_answer_wall, self.last_output = key, time.monotonic(), out
         self.answered += 1
+        self.publish_diagnostics(out, stamp)
 
-    def publish_diagnostics(self, abs_active: bool, stamp: Any) -> None:
-        """ABS state and the warning lamp (on if sensor messages went missing)."""
-        lamp = self.incomplete > 0
-        status = DiagnosticStatus(
-            level=DiagnosticStatus.WARN if lamp else DiagnosticStatus.OK, name=STATUS_NAME,
-            message="warning lamp: sensor samples lost" if lamp else ("ABS active" if abs_active else "ABS standby"),
-            hardware_id="motoabs_ecu",
-            values=[KeyValue(key="controller", value=self.ecu.controller.name),
-                    KeyValue(key="answered", value=str(self.answered)),
-                    KeyValue(key="incomplete_ticks", value=str(self.incomplete)),
-                    KeyValue(key="warning_lamp", value=str(lamp))])
-        arr = DiagnosticArray(status=[status])
-        arr.header.stamp = stamp
-        self.pub_diag.publish(arr)
+    def publish_diagnostics(self, out: EcuOutput, stamp: Any) -> None:
+        """The ABS status every tick, as a workshop tester reads it: level, lamp, ABS state, the fault
+        memory (code -> signal, first detection, confirmation, count). OK, WARN (degraded, or a
+        detection not confirmed), ERROR (fail-safe)."""
+        mon = self.ecu.monitor
+        if mon.failsafe:
+            level, message = DiagnosticStatus.ERROR, f"ABS off (fail-safe): {', '.join(mon.active_codes())}"
+        elif mon.lamp:
+            level, message = DiagnosticStatus.WARN, f"ABS degraded: {', '.join(mon.active_codes())}"
+        else:
+            level = DiagnosticStatus.WARN if mon.memory else DiagnosticStatus.OK
+            message = "ABS active" if out.abs_active else "ABS standby"
+        values = {"controller": self.ecu.controller.name, "answered": str(self.answered),
+                  "incomplete_ticks": str(self.incomplete), "late_messages": str(self.late),
+                  "warning_lamp": str(mon.lamp), "lamp_on_s": repr(mon.lamp_on_s),
+                  "failsafe_s": repr(mon.failsafe_s), "degraded_s": repr(mon.degraded_s),
+                  "active_codes": ",".join(mon.active_codes())}
+        for code, rec in mon.memory.items():
+            values[f"fault.{code}"] = (f"signal={rec.signal};detected_s={rec.detected_s!r};"
+                                       f"confirmed_s={rec.confirmed_s!r};count={rec.count}")
+        keys = tuple(values)
+        if keys != self._diag_keys or self._diag is None:  # refill one message while the keys stay the same
+            self._diag_keys = keys
+            self._diag = DiagnosticArray(status=[DiagnosticStatus(
+                name=STATUS_NAME, hardware_id="motoabs_ecu", values=[KeyValue(key=k) for k in keys])])
+        status = self._diag.status[0]
+        for kv, v in zip(status.values, values.values()):
+            kv.value = v
+        status.level, status.message = level, message
+        self._diag.header.stamp = stamp
+        self.pub_diag.publish(self._diag)
 
     def run(self) -> None:
         """Answer samples until shutdown."""
-        spin_while_up(self)
+        spin_while_up(self, self.executor_)
 
     def close(self) -> None:
         """Nothing to flush."""

@@ -9,6 +9,11 @@ Two clocks (``run.clock``):
   the recording loses nothing at full speed.
 - ``realtime``: a 100 Hz wall-clock timer; each tick applies the latest command.
 
+A tick without a fresh command is passed to the plant as such: the modulator driver's
+watchdog (``driver.watchdog_ticks``) holds the last command that long, then switches the
+motor off. Injected faults (``scenario.faults``) change what is published: a missing
+reading is not sent at all.
+
 When the bike is at rest it reports the stop on ``/diagnostics`` and stays up until ended.
 """
 
@@ -109,7 +114,6 @@ class PlantNode(Node):
         self.commands: dict[int, float] = {}
         self.sample_encoder, self.truth_encoder = SampleEncoder(), TruthEncoder()
         self._routine: DiagnosticArray | None = None  # the per-tick status message, refilled
-        self.command = 0.0
         self.misses = 0
         self.logger_tick: int | None = None  # last tick the logger has written (-1: ready, nothing yet)
         self.sent_wall: dict[int, float] = {}
@@ -147,7 +151,8 @@ class PlantNode(Node):
             self.sent_wall[k] = time.perf_counter()
             for p, m in ((self.pub_wheels, wheels), (self.pub_imu, imu), (self.pub_master, master),
                          (self.pub_caliper, caliper)):
-                p.publish(m)
+                if m is not None:  # a dropped-out sensor sends nothing
+                    p.publish(m)
         self.pub_truth.publish(self.truth_encoder.encode(plant.truth(), stamp))
         event = bool(plant.events) and plant.events[-1].stamp_s >= plant.time_s - plant.tick_s
         if k >= self.next_diag_tick or event:
@@ -159,13 +164,17 @@ class PlantNode(Node):
         ``full`` (start, events, stop); ``final`` adds the wall-clock statistics (realtime)."""
         p = self.plant
         values: dict[str, object] = {"tick": p.tick, "speed_mps": p.speed_mps, "distance_m": p.distance_m,
-                                     "lifted": p.lifted, "misses": self.misses, "stopped": p.stopped}
+                                     "lifted": p.lifted, "misses": self.misses, "stopped": p.stopped,
+                                     "watchdog_trips": p.watchdog_trips,
+                                     "motor_off_by_watchdog": p.stale_ticks > p.watchdog_ticks,
+                                     "faults_acting": ";".join(p.faults.injected_s)}
         if full:
             values.update({
                 "time_s": p.time_s, "stop_time_s": p.stop_time_s if p.stopped else "",
                 "lift_off_events": sum(e.name == "rear_lift_off" for e in p.events),
                 "events": ";".join(f"{e.name}@{e.stamp_s!r}" for e in p.events),
-                "clock": self.run_params.clock, "v0_mps": self.plant.config.scenario.v0_kmh / 3.6})
+                "clock": self.run_params.clock, "v0_mps": self.plant.config.scenario.v0_kmh / 3.6,
+                "faults": self.plant.config.scenario.faults})
         if final and not self.lockstep:  # lockstep payloads must repeat exactly: no wall-clock figures there
             values.update(self.timing())
         return {k: repr(v) if isinstance(v, float) else str(v) for k, v in values.items()}
@@ -182,10 +191,13 @@ class PlantNode(Node):
         return out
 
     def publish_diagnostics(self, message: str, full: bool = True) -> None:
-        """One status of the bike: OK, WARN while the rear wheel is lifted.
+        """One status of the bike: OK; WARN while the rear wheel is lifted, a fault acts or the
+        watchdog holds the motor off.
 
         The per-tick status refills one message (its keys never change); full reports are built."""
-        level = DiagnosticStatus.WARN if self.plant.lifted else DiagnosticStatus.OK
+        p = self.plant
+        warn = p.lifted or bool(p.faults.injected_s) or p.stale_ticks > p.watchdog_ticks
+        level = DiagnosticStatus.WARN if warn else DiagnosticStatus.OK
         values = self.report(full, message in ("stopped", "cut off"))
         if full:
             status = DiagnosticStatus(name=STATUS_NAME, hardware_id="motoabs_bike",
@@ -244,6 +256,7 @@ class PlantNode(Node):
     def run(self) -> None:
         """Wait for the graph, then brake to rest on the configured clock; stay up afterwards."""
         self.wait_for_graph()
+        self.get_logger().info("graph connected: braking")
         if self.lockstep:
             self.run_lockstep()
         else:
@@ -253,10 +266,15 @@ class PlantNode(Node):
             self.spin_for(1.0)
 
     def _miss(self, tick: int) -> None:
-        """No command for ``tick`` in time: keep the previous one, count it, say so."""
+        """No command for ``tick`` in time: count it, say so, and let the driver's watchdog decide."""
         self.misses += 1
-        self.get_logger().warning(f"no command for tick {tick} in time; applying the previous one "
-                                  f"({self.misses} missed so far)")
+        trips = self.plant.watchdog_trips
+        self.plant.advance(None)
+        if self.plant.watchdog_trips > trips:
+            self.get_logger().warning(f"no command for {self.plant.stale_ticks} ticks (tick {tick}): "
+                                      "watchdog switched the motor off")
+        elif self.misses <= 10 or self.misses % 100 == 0:
+            self.get_logger().warning(f"no command for tick {tick} in time ({self.misses} missed so far)")
 
     def _done(self) -> bool:
         return self.plant.stopped or self.plant.time_s >= self.run_params.max_duration_s
@@ -274,10 +292,9 @@ class PlantNode(Node):
                 self.publish_tick()
             self.tick_wall.append(time.perf_counter())
             if self.wait_until(lambda: k in self.commands, timeout):
-                self.command = self.commands.pop(k)
+                self.plant.advance(self.commands.pop(k))
             else:
                 self._miss(k)
-            self.plant.advance(self.command)
         self.publish_tick(with_sample=False)
 
     def run_realtime(self) -> None:
@@ -296,10 +313,9 @@ class PlantNode(Node):
         self.tick_wall.append(time.perf_counter())
         k = self.plant.tick  # sample k went out last tick (sample 0 with the handshake)
         if k in self.commands:
-            self.command = self.commands.pop(k)
+            self.plant.advance(self.commands.pop(k))
         else:
             self._miss(k)
-        self.plant.advance(self.command)
         for old in [t for t in self.commands if t <= k]:
             del self.commands[old]
         if not self._done():

@@ -48,7 +48,7 @@ def fault_rows(run: Run) -> list[dict[str, Any]]:
     rows = []
     for spec in run.faults:
         at = injected.get(spec.label())
-        hits = sorted((d for d in run.detections if at is not None and d.detected_s >= at - 1e-9
+        hits = sorted((d for d in run.detections if at is not None and d.detected_s >= at - 1e-6
                        and (d.signal == spec.target or spec.target in IMPLICATED.get(d.code, ()))),
                       key=lambda d: d.detected_s)
         first = hits[0] if hits else None
@@ -85,3 +85,36 @@ def summarise(run: Run) -> StopSummary:
         watchdog_trips=sum(e.name == "watchdog_trip" for e in run.events),
         detections=[d.as_dict() for d in sorted(run.detections, key=lambda d: d.detected_s)],
     )
+
+
+def _at(t: float | None) -> str:
+    return "off" if t is None else f"at {t:.2f} s"
+
+
+def summary_lines(s: dict[str, Any], misses: int | None = None) -> list[str]:
+    """The summary a stop prints (``simulate`` and ``run``): figures, then faults, lamp and watchdog."""
+    lines = [
+        f"  braking time       {s['time_s']:8.3f} s" + ("" if s["stopped"] else "  (did not stop)"),
+        f"  stopping distance  {s['distance_m']:8.3f} m",
+        f"  mean deceleration  {s['decel_mps2']:8.3f} m/s^2",
+        f"  ABS active         {100 * s['abs_active_share']:8.1f} % of the stop",
+        f"  slip in 0.08-0.30  {100 * s['slip_in_band_share']:8.1f} % of the ABS phase",
+        f"  rear lift-offs     {s['lift_off_events']:8d}",
+    ]
+    if misses is not None:
+        lines.append(f"  missed commands    {misses:8d}")
+    lines.append(f"  watchdog trips     {s['watchdog_trips']:8d}")
+    lines.append(f"  warning lamp       {_at(s['lamp_on_s']):>8}" +
+                 (f", ABS off (fail-safe) {_at(s['failsafe_s'])}" if s["failsafe_s"] is not None else ""))
+    for f in s["faults"]:
+        arg = f":{f['arg']}" if f["arg"] is not None else ""
+        what = f"{f['sensor']}:{f['kind']}{arg}"
+        if f["injected_s"] is None:
+            lines.append(f"  fault {what}: never acted (the stop ended first)")
+        elif f["detected_s"] is None:
+            lines.append(f"  fault {what} from {f['injected_s']:.2f} s: not detected")
+        else:
+            lines.append(f"  fault {what} from {f['injected_s']:.2f} s: detected at {f['detected_s']:.2f} s "
+                         f"({f['code']}" + (", confirmed" if f["confirmed_s"] is not None else ", not confirmed")
+                         + ")")
+    return lines
