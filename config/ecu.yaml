@@ -50,6 +50,10 @@ ecu_node:
       lift_decel_mps2: 11.0   # the rear unloads at g La / HG = 11.84 m/s^2 (Table 1); below 11 it is on the ground
       reference_margin_mps: 1.0    # a grounded rear wheel and the estimate: the rear gate (0.7 m/s) plus noise
       reference_samples: 5
+      accel_bias_window_s: 0.2    # the estimator's own pull-in time (10 ms / rear_gain)
+      accel_bias_max_mps2: 1.0    # the sensor's bias is 0.02 m/s^2
+      accel_bias_samples: 5
+      accel_bias_settle_samples: 20   # a landing rear wheel pulls in the estimate's drift while lifted: wait 0.2 s
       caliper_over_master_pa: 3.0e5  # the spool relieves the caliper to the master: healthy worst +0.02 MPa (noise)
       caliper_over_samples: 2
       cam_speed_radps: 10.887 # the modulator's no-load cam speed (the loaded cam is slower: the check waits longer)

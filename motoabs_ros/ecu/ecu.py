@@ -42,10 +42,13 @@ class SpeedEstimator:
     def __init__(self, p: EcuParams) -> None:
         self.p = p
         self.speed_mps: float | None = None
+        #: The rear wheel's pull on the estimate in the last update, m/s (None: not taken).
+        self.correction_mps: float | None = None
 
     def update(self, s: SensorSample, dt_s: float, use_rear: bool = True) -> float:
         """New speed estimate, m/s, after one (screened) sample; a missing reading is skipped."""
         rear = s.rear_wheel_radps if use_rear else None
+        self.correction_mps = None
         if self.speed_mps is None:
             first = rear if rear is not None else s.front_wheel_radps
             if first is None:
@@ -56,7 +59,8 @@ class SpeedEstimator:
         if rear is not None:
             rear_mps = rear * self.p.wheel_radius_m
             if abs(rear_mps - predicted) < self.p.rear_gate_mps:
-                predicted += self.p.rear_gain * (rear_mps - predicted)
+                self.correction_mps = self.p.rear_gain * (rear_mps - predicted)
+                predicted += self.correction_mps
         self.speed_mps = max(0.0, predicted)
         return self.speed_mps
 
@@ -102,7 +106,8 @@ class Ecu:
             alpha = 1.0 if p.accel_filter_s <= 0.0 else 1.0 - math.exp(-dt / p.accel_filter_s)
             self._wheel_accel += alpha * (raw - self._wheel_accel)
         self._last_wheel = wheel_mps
-        mon.cross_check(clean, speed, slip, p.wheel_radius_m, p.abs_min_speed_kmh / 3.6, self._last_command, dt)
+        mon.cross_check(clean, speed, slip, p.wheel_radius_m, p.abs_min_speed_kmh / 3.6, self._last_command, dt,
+                        self.estimator.correction_mps)
         active = not mon.failsafe and not self.controller.passive and speed * 3.6 >= p.abs_min_speed_kmh
         if active and not self._active:
             self.controller.reset()

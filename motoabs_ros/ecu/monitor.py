@@ -39,6 +39,7 @@ IMPLICATED = {
     "SPEED_ESTIMATE_LOW": ("accel", "front_wheel"),
     "SPEED_ESTIMATE_HIGH": ("accel", "rear_wheel"),
     "REAR_WHEEL_HIGH": ("rear_wheel", "accel"),
+    "ACCEL_BIAS": ("accel", "rear_wheel"),
     "ACCEL_IMPLAUSIBLE": ("accel",),
     "CALIPER_ABOVE_MASTER": ("caliper_pressure", "master_pressure"),
     "MODULATOR_NO_RESPONSE": ("modulator", "caliper_pressure"),
@@ -84,6 +85,11 @@ class MonitorParams:
                                    "margin)", 0.0, 100.0)
     reference_margin_mps: float = param("a grounded rear wheel may differ from the speed estimate by this much", 0.0, 50.0)
     reference_samples: int = param("samples in a row with a grounded rear wheel away from the estimate", 1, 1000)
+    accel_bias_window_s: float = param("time constant over which the rear wheel's pull on the estimate is "
+                                       "averaged into an accelerometer error", 0.01, 10.0)
+    accel_bias_max_mps2: float = param("largest accelerometer error that average may show", 0.01, 50.0)
+    accel_bias_samples: int = param("samples in a row beyond it", 1, 1000)
+    accel_bias_settle_samples: int = param("samples the rear wheel must have been taken before it counts", 0, 1000)
     caliper_over_master_pa: float = param("caliper may read this much above master", 0.0, 1e7)
     caliper_over_samples: int = param("samples in a row with the caliper above master", 1, 1000)
     cam_speed_radps: float = param("the ECU's model of the cam speed at full duty", 0.1, 1000.0)
@@ -135,6 +141,8 @@ class Monitor:
         self._raw_accel: float | None = None
         self._prev: SensorSample | None = None  # the previous screened sample
         self._prev_rise: float | None = None
+        self._bias = 0.0  # the accelerometer's error as the rear wheel sees it, m/s^2 (low-passed)
+        self._taken = 0  # samples in a row the estimator took the rear wheel
         self._cam_est = 0.0
         self._ref_open = (0.0, math.nan)  # (cam estimate, caliper) where the last decompress began
         self._ref_close = (0.0, math.nan)
@@ -321,10 +329,14 @@ class Monitor:
 
     # --- checks across signals -------------------------------------------------------------
     def cross_check(self, s: SensorSample, speed_mps: float, slip: float, wheel_radius_m: float,
-                    abs_min_speed_mps: float, last_command: float, dt_s: float) -> None:
+                    abs_min_speed_mps: float, last_command: float, dt_s: float,
+                    correction_mps: float | None = None) -> None:
         """Plausibility of the screened sample against the other signals, the estimate and the commands.
 
-        ``last_command`` is the command the ECU gave one sample ago (what moved the modulator since)."""
+        ``last_command`` is the command the ECU gave one sample ago (what moved the modulator since);
+        ``correction_mps`` the rear wheel's pull on the speed estimate this sample (None: not taken).
+        In steady state that pull cancels what the accelerometer gets wrong, so its mean over a
+        short window is the accelerometer's error, which must stay near the sensor's bias."""
         p = self._p
         if not p.enabled:
             return
@@ -367,6 +379,18 @@ class Monitor:
                             and rise + (self._prev_rise or 0.0) < spin:
                         self._fail("ACCEL_IMPLAUSIBLE", "accel", t, p.confirm_samples)
         self._prev_rise = rise
+        if correction_mps is None or dt_s <= 0.0 or not moving:
+            self._taken = 0
+        else:
+            # from a window after the rear wheel is taken again: a landing pulls in what the
+            # estimate gathered while the rear was in the air, which is not a sensor's error
+            self._taken += 1
+            if self._taken > p.accel_bias_settle_samples:
+                self._bias += (-correction_mps / dt_s - self._bias) * min(1.0, dt_s / p.accel_bias_window_s)
+                if abs(self._bias) > p.accel_bias_max_mps2:
+                    self._fail("ACCEL_BIAS", "accel", t, p.accel_bias_samples)
+            else:
+                self._bias = 0.0
         if pm is not None and pc is not None:
             if pc > pm + over:
                 self._fail("CALIPER_ABOVE_MASTER", "caliper_pressure", t, p.caliper_over_samples)

@@ -52,8 +52,10 @@ def run_campaign(plant: PlantConfig, ecu: EcuConfig, surfaces: tuple[str, ...] =
             f = s.faults[0]
             detected = f["detected_s"] is not None
             latency = f["detected_s"] - f["injected_s"] if detected else None
+            confirmed = f["confirmed_s"] - f["injected_s"] if f["confirmed_s"] is not None else None
             row = {"surface": surface, "v0_kmh": STOPS[surface], "sensor": spec.target, "kind": spec.kind,
                    "arg": spec.arg, "injected_s": f["injected_s"], "detected": detected, "latency_s": latency,
+                   "confirmed_latency_s": confirmed,
                    "code": f["code"], "lamp_on_s": s.lamp_on_s, "failsafe_s": s.failsafe_s,
                    "distance_m": s.distance_m, "healthy_m": healthy.distance_m, "no_abs_m": no_abs.distance_m,
                    "vs_no_abs": s.distance_m / no_abs.distance_m - 1.0, "stopped": s.stopped}
@@ -64,15 +66,16 @@ def run_campaign(plant: PlantConfig, ecu: EcuConfig, surfaces: tuple[str, ...] =
 
 def format_campaign(rows: list[dict[str, Any]]) -> str:
     """A plain-text table of the campaign."""
-    head = (f"{'surface':9} {'sensor':17} {'kind':12} {'arg':>8} | {'det':3} {'lat ms':>6} {'code':24} "
+    head = (f"{'surface':9} {'sensor':17} {'kind':12} {'arg':>8} | {'det':3} {'lat ms':>6} {'conf':>5} {'code':24} "
             f"{'lamp':>5} | {'dist m':>6} {'ABS m':>6} {'noABS m':>7} {'vs noABS':>8}")
     lines = [head, "-" * len(head)]
     for r in rows:
         arg = f"{r['arg']:.3g}" if r["arg"] is not None else "-"
         lat = f"{1e3 * r['latency_s']:6.0f}" if r["latency_s"] is not None else f"{'-':>6}"
+        conf = f"{1e3 * r['confirmed_latency_s']:5.0f}" if r["confirmed_latency_s"] is not None else f"{'-':>5}"
         lamp = f"{r['lamp_on_s']:5.2f}" if r["lamp_on_s"] is not None else f"{'off':>5}"
         lines.append(f"{r['surface']:9} {r['sensor']:17} {r['kind']:12} {arg:>8} | {'yes' if r['detected'] else 'no':3} "
-                     f"{lat} {str(r['code'] or '-'):24} {lamp} | {r['distance_m']:6.2f} {r['healthy_m']:6.2f} "
+                     f"{lat} {conf} {str(r['code'] or '-'):24} {lamp} | {r['distance_m']:6.2f} {r['healthy_m']:6.2f} "
                      f"{r['no_abs_m']:7.2f} {100 * r['vs_no_abs']:+7.1f}%")
     return "\n".join(lines)
 
@@ -84,7 +87,7 @@ def healthy_stops(seeds: int = 100, speeds_kmh: tuple[float, ...] = tuple(range(
     stops = [{"surface": r.surface, "v0_kmh": r.v0_kmh, "lever": r.lever, "controller": c, "seed": 1}
              for r in ROWS for c in ("smc_pwm", "p1r4", "off")]
     stops += [{"surface": s, "v0_kmh": STOPS[s], "lever": "moderate", "controller": c, "seed": seed}
-              for s in STOPS for c in ("smc_pwm", "p1r4") for seed in range(seeds)]
+              for s in STOPS for c in ("smc_pwm", "p1r4", "off") for seed in range(seeds)]
     stops += [{"surface": s, "v0_kmh": float(v), "lever": lever, "controller": c, "seed": 1}
               for s in STOPS for v in speeds_kmh for lever in ("low", "moderate", "high", "locked")
               for c in ("smc_pwm", "p1r4", "off")]

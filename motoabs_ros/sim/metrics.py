@@ -40,7 +40,8 @@ class StopSummary:
 
 
 def fault_rows(run: Run) -> list[dict[str, Any]]:
-    """Each injected fault with when it first acted and the ECU's first detection that points to it.
+    """Each injected fault with when it first acted, the ECU's first detection that points to it,
+    the first confirmation of one, and the code that confirmed (else the first detected).
 
     A detection points to a fault when its code names the fault's sensor (or, for a check that
     compares several signals, when that sensor is one it implicates) and it came no earlier."""
@@ -51,11 +52,12 @@ def fault_rows(run: Run) -> list[dict[str, Any]]:
         hits = sorted((d for d in run.detections if at is not None and d.detected_s >= at - 1e-6
                        and (d.signal == spec.target or spec.target in IMPLICATED.get(d.code, ()))),
                       key=lambda d: d.detected_s)
-        first = hits[0] if hits else None
+        confirmed = sorted((d for d in hits if d.confirmed_s is not None), key=lambda d: d.confirmed_s or 0.0)
+        named = confirmed[0] if confirmed else hits[0] if hits else None  # the code that lit the lamp, if any
         rows.append({"sensor": spec.target, "kind": spec.kind, "arg": spec.arg, "injected_s": at,
-                     "detected_s": first.detected_s if first else None,
-                     "confirmed_s": first.confirmed_s if first else None,
-                     "code": first.code if first else None})
+                     "detected_s": hits[0].detected_s if hits else None,
+                     "confirmed_s": confirmed[0].confirmed_s if confirmed else None,
+                     "code": named.code if named else None})
     return rows
 
 

@@ -1,0 +1,227 @@
+"""Faults: injection in the plant, the driver's watchdog, the ECU's monitor, lamp and fail-safe (in-process)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from motoabs_ros.ecu.monitor import IMPLICATED
+from motoabs_ros.errors import ConfigError
+from motoabs_ros.model.faults import (FULL_SCALE, MODULATOR_KINDS, SENSOR_KINDS, SENSORS, FaultInjector, FaultSpec,
+                                      parse_fault, parse_schedule)
+from motoabs_ros.model.plant import Plant
+from motoabs_ros.signals import SensorSample
+from motoabs_ros.sim.closedloop import run_stop
+from motoabs_ros.sim.faultcampaign import (FAST_KINDS, FAST_LATENCY_S, NO_ABS_BOUND, STOPS, false_alarms,
+                                           healthy_stops, run_campaign)
+from motoabs_ros.sim.metrics import summarise
+
+
+def test_a_fault_is_parsed_from_its_written_form():
+    assert parse_fault("front_wheel:zero@0.3") == FaultSpec("front_wheel", "zero", 0.3)
+    assert parse_fault("accel:offset:-2.5@1") == FaultSpec("accel", "offset", 1.0, -2.5)
+    assert parse_fault("modulator:motor_open@0") == FaultSpec("modulator", "motor_open", 0.0)
+    spec = parse_fault("caliper_pressure:noise:5e5@0.25")
+    assert parse_fault(spec.label()) == spec  # the label reads back as the same fault
+    assert parse_schedule("") == ()
+    assert [s.target for s in parse_schedule("rear_wheel:nan@1;accel:stuck@2")] == ["rear_wheel", "accel"]
+
+
+@pytest.mark.parametrize("text,words", [
+    ("wheel:zero@0.3", "unknown target 'wheel'; accepted: front_wheel, rear_wheel, accel, master_pressure, "
+                       "caliper_pressure, modulator"),
+    ("accel:wobble@0.3", "unknown kind 'wobble' for accel; accepted: dropout, stuck, zero, offset"),
+    ("modulator:zero@0.3", "accepted: motor_open, motor_stuck"),
+    ("accel:zero", "malformed; write TARGET:KIND[:ARG]@T_S"),
+    ("accel:zero@soon", "time 'soon' is not a number"),
+    ("accel:zero@-1", "must be a finite number of seconds >= 0"),
+    ("accel:offset@0.3", "offset needs a number"),
+    ("accel:offset:big@0.3", "argument 'big' is not a number"),
+    ("accel:noise:-1@0.3", "must be a finite number >= 0"),
+    ("accel:zero:3@0.3", "zero takes no argument"),
+])
+def test_a_bad_fault_is_one_line_naming_what_is_accepted(text, words):
+    with pytest.raises(ConfigError) as exc:
+        parse_fault(text)
+    assert words in str(exc.value) and "\n" not in str(exc.value)
+
+
+def test_a_fault_outside_the_run_or_twice_on_one_sensor_is_refused():
+    with pytest.raises(ConfigError, match="outside the run"):
+        parse_schedule("accel:zero@31", max_duration_s=30.0)
+    with pytest.raises(ConfigError, match="already has a fault"):
+        parse_schedule("accel:zero@1;accel:nan@2", max_duration_s=30.0)
+
+
+def _sample(t: float, value: float = 50.0) -> SensorSample:
+    return SensorSample(t, value, value + 1.0, -value / 10.0, 6.0e6, 5.0e6)
+
+
+@pytest.mark.parametrize("kind", SENSOR_KINDS)
+@pytest.mark.parametrize("sensor", SENSORS)
+def test_each_sensor_kind_does_what_it_says_from_its_time_on(sensor, kind):
+    from motoabs_ros.model.faults import SENSOR_FIELDS
+    arg = {"offset": 3.0, "gain": 0.5, "noise": 2.0}.get(kind)
+    inj = FaultInjector([FaultSpec(sensor, kind, 0.2, arg)], seed=4, pressure_range_pa=1.0e7)
+    field = SENSOR_FIELDS[sensor]
+    out = [inj.apply_sample(_sample(0.1 * k, 50.0 + k)) for k in range(12)]
+    truth = [getattr(_sample(0.1 * k, 50.0 + k), field) for k in range(12)]
+    got = [getattr(s, field) for s in out]
+    assert got[:2] == truth[:2]  # untouched before 0.2 s
+    for other in set(SENSOR_FIELDS.values()) - {field}:  # and the other sensors never
+        assert [getattr(s, other) for s in out] == [getattr(_sample(0.1 * k, 50.0 + k), other) for k in range(12)]
+    after, true_after = got[2:], truth[2:]
+    full = {"master_pressure": 1.0e7, "caliper_pressure": 1.0e7}.get(sensor, FULL_SCALE.get(sensor))
+    if kind == "dropout":
+        assert all(v is None for v in after)
+    elif kind == "stuck":
+        assert after == [true_after[0]] * len(after)
+    elif kind == "zero":
+        assert after == [0.0] * len(after)
+    elif kind == "offset":
+        assert after == pytest.approx([v + 3.0 for v in true_after])
+    elif kind == "gain":
+        assert after == pytest.approx([v * 0.5 for v in true_after])
+    elif kind == "noise":
+        err = np.array(after) - np.array(true_after)
+        assert np.all(err != 0.0) and np.std(err) == pytest.approx(2.0, rel=0.8)
+    elif kind == "spike":
+        assert after[0] == pytest.approx(true_after[0] + 0.5 * full) and after[1:] == true_after[1:]
+    elif kind == "nan":
+        assert all(math.isnan(v) for v in after)
+    else:
+        assert after == [1.5 * full] * len(after)
+    assert inj.injected_s == {FaultSpec(sensor, kind, 0.2, arg).label(): pytest.approx(0.2)}
+
+
+@pytest.mark.parametrize("kind", MODULATOR_KINDS)
+def test_the_motor_faults(kind):
+    inj = FaultInjector([FaultSpec("modulator", kind, 0.2)], seed=1, pressure_range_pa=1.0e7)
+    commands = [0.3, -0.7, 1.0, -1.0, 0.5]
+    got = [inj.apply_command(0.1 * k, u) for k, u in enumerate(commands)]
+    assert got[:2] == [0.3, -0.7]
+    assert got[2:] == ([0.0] * 3 if kind == "motor_open" else [-0.7] * 3)  # stuck keeps the duty it had
+
+
+def test_the_drivers_watchdog_holds_two_ticks_then_turns_the_cam_home_and_switches_the_motor_off(plant_cfg):
+    plant = Plant(plant_cfg)
+    d = plant_cfg.params.driver
+    home_ticks = round(d.watchdog_home_s / plant.tick_s)
+    applied = [plant.drive(-0.9)]
+    applied += [plant.drive(None) for _ in range(d.watchdog_ticks + home_ticks + 5)]
+    # the stale decompress command is held for watchdog_ticks, never longer
+    assert applied[: 1 + d.watchdog_ticks] == [-0.9] * (1 + d.watchdog_ticks)
+    assert applied[1 + d.watchdog_ticks: 1 + d.watchdog_ticks + home_ticks] == [1.0] * home_ticks
+    assert applied[1 + d.watchdog_ticks + home_ticks:] == [0.0] * 5
+    assert plant.watchdog_trips == 1 and [e.name for e in plant.events] == ["watchdog_trip"]
+    assert plant.drive(0.4) == 0.4 and plant.stale_ticks == 0  # a fresh command is obeyed at once
+    for _ in range(d.watchdog_ticks + 1):
+        plant.drive(None)
+    assert plant.watchdog_trips == 2  # a second outage is a second trip
+
+
+def test_the_watchdog_restores_conventional_braking_after_the_ecu_falls_silent(plant_cfg, ecu_cfg):
+    """The ECU answers until 0.3 s, then never again: the driver's watchdog must not leave the
+    caliper released; the stop is then no longer than the no-ABS stop from the same start + 3 %."""
+    plant, ecu = Plant(plant_cfg), ecu_cfg.make()
+    while not plant.stopped:
+        out = ecu.step(plant.sample())
+        plant.advance(out.command if plant.time_s < 0.3 else None)
+    no_abs = summarise(run_stop(plant_cfg, ecu_cfg.make("off")))
+    assert plant.watchdog_trips == 1
+    assert plant.distance_m <= no_abs.distance_m * (1.0 + NO_ABS_BOUND)
+    assert plant.modulator.cam_rad == 0.0  # home: the spool connects lever and caliper
+
+
+def test_dropout_of_every_sensor_is_still_answered_and_fails_safe(plant_cfg, ecu_cfg):
+    faults = ";".join(f"{s}:dropout@0.5" for s in SENSORS)
+    run = run_stop(plant_cfg.with_scenario(faults=faults), ecu_cfg.make())
+    assert len(run.outputs) == len(run.samples) and run.stop_time_s is not None
+    assert all(v is None for v in vars(run.samples[-1]).values() if v is not run.samples[-1].stamp_s)
+    assert run.lamp_on_s == pytest.approx(0.51) and run.failsafe_s == pytest.approx(0.51)
+
+
+def test_after_fail_safe_the_motor_turns_home_then_off_and_the_lamp_stays_lit(plant_cfg, ecu_cfg):
+    run = run_stop(plant_cfg.with_scenario(faults="accel:nan@0.4"), ecu_cfg.make())
+    t = run.array("outputs", "stamp_s")
+    u = run.array("outputs", "command")
+    lamp = run.array("outputs", "lamp").astype(bool)
+    active = run.array("outputs", "abs_active").astype(bool)
+    fs = run.failsafe_s
+    assert fs == pytest.approx(0.41)  # nan at 0.40 s, confirmed on the second sample
+    after = t >= fs - 1e-9
+    assert not lamp[~after].any() and lamp[after].all()  # lit from the confirmation to the end
+    assert not active[after].any()
+    home = after & (t < fs + ecu_cfg.monitor.failsafe_return_s - 1e-9)
+    assert np.all(u[home] == 1.0) and np.all(u[after & ~home] == 0.0)
+    assert run.truths[-1].cam_rad == 0.0
+
+
+def test_a_rear_wheel_fault_degrades_and_abs_carries_on(plant_cfg, ecu_cfg):
+    healthy = summarise(run_stop(plant_cfg, ecu_cfg.make()))
+    run = run_stop(plant_cfg.with_scenario(faults="rear_wheel:dropout@0.3"), ecu_cfg.make())
+    s = summarise(run)
+    assert s.lamp_on_s == pytest.approx(0.31) and s.failsafe_s is None
+    t = run.array("outputs", "stamp_s")
+    assert run.array("outputs", "abs_active").astype(bool)[t > 0.4].mean() > 0.5  # still acting
+    assert abs(s.distance_m / healthy.distance_m - 1.0) < 0.01
+
+
+@pytest.fixture(scope="module")
+def campaign(plant_cfg, ecu_cfg) -> list[dict]:
+    return run_campaign(plant_cfg, ecu_cfg)
+
+
+def test_the_campaign_has_every_sensor_kind_and_motor_fault_on_both_surfaces(campaign):
+    got = {(r["surface"], r["sensor"], r["kind"]) for r in campaign}
+    want = {(s, sensor, k) for s in STOPS for sensor in SENSORS for k in SENSOR_KINDS}
+    want |= {(s, "modulator", k) for s in STOPS for k in MODULATOR_KINDS}
+    assert got == want
+    assert all(r["injected_s"] == pytest.approx(0.3) for r in campaign)
+
+
+@pytest.mark.parametrize("sensor", ["front_wheel", "rear_wheel", "accel"])
+def test_faults_that_the_control_reads_are_caught_within_two_samples(campaign, sensor):
+    """nan, out_of_range, spike, dropout and zero of a signal the estimator or law reads."""
+    for r in campaign:
+        if r["sensor"] == sensor and r["kind"] in FAST_KINDS:
+            assert r["detected"] and r["latency_s"] <= FAST_LATENCY_S + 1e-9, r
+            if r["kind"] != "spike":  # a single bad sample is rejected, not confirmed
+                assert r["confirmed_latency_s"] <= FAST_LATENCY_S + 1e-9, r
+            code = r["code"]
+            assert code.startswith(sensor.upper()) or sensor in IMPLICATED.get(code, ()), r
+
+
+def test_after_a_quick_confirmation_the_stop_is_within_3_percent_of_the_no_abs_stop(campaign):
+    quick = [r for r in campaign if r["confirmed_latency_s"] is not None
+             and r["confirmed_latency_s"] <= FAST_LATENCY_S + 1e-9]
+    assert len(quick) >= 40
+    for r in quick:
+        assert r["distance_m"] <= r["no_abs_m"] * (1.0 + NO_ABS_BOUND), r
+
+
+def test_a_spike_is_rejected_without_switching_abs_off(campaign):
+    for r in campaign:
+        if r["kind"] == "spike" and r["sensor"] in ("front_wheel", "rear_wheel", "accel"):
+            assert r["detected"] and r["failsafe_s"] is None, r
+            assert abs(r["distance_m"] / r["healthy_m"] - 1.0) < 0.01, r
+
+
+def test_what_goes_undetected_leaves_the_stop_as_it_was(campaign):
+    """Every undetected sensor fault is harmless: the stop within 2 % of the healthy ABS stop."""
+    for r in campaign:
+        if not r["detected"] and r["sensor"] != "modulator":
+            assert abs(r["distance_m"] / r["healthy_m"] - 1.0) < 0.02, r
+
+
+@pytest.mark.parametrize("surface", list(STOPS))
+def test_no_false_alarm_in_any_healthy_stop(plant_cfg, ecu_cfg, surface):
+    """The paper's rows with every law, 100 noise seeds a law, 10-130 km/h with every lever and law."""
+    stops = [s for s in healthy_stops(100) if s["surface"] == surface]
+    assert len(stops) >= 370
+    alarms = false_alarms(plant_cfg, ecu_cfg, stops)
+    assert [a for a in alarms if a["lamp_on_s"] is not None or a["failsafe_s"] is not None] == []
+    # a single unconfirmed detection is allowed (and shown by `motoabs faults`), a run of them is not
+    assert all(d["count"] == 1 for a in alarms for d in a["detections"]), alarms
