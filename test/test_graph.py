@@ -107,6 +107,9 @@ def test_lockstep_graph_gives_the_numbers_of_the_in_process_run(lockstep_runs, p
     summary, topics = lockstep_runs[0]
     ref = summarise(run_stop(plant_cfg, ecu_cfg.make()))
     assert summary["misses"] == 0
+    # a healthy stop: no lamp, no fail-safe, no watchdog trip, no detection at all
+    assert (summary["lamp_on_s"], summary["failsafe_s"], summary["watchdog_trips"], summary["detections"]) == \
+        (None, None, 0, [])
     assert abs(summary["distance_m"] - ref.distance_m) / ref.distance_m < 1e-9
     assert abs(summary["time_s"] - ref.time_s) / ref.time_s < 1e-9
     assert summary["slip_in_band_share"] == pytest.approx(ref.slip_in_band_share, abs=1e-6)
@@ -146,6 +149,7 @@ def test_a_realtime_run_misses_no_command(tmp_path: Path, domain_id: int):
         assert res.returncode == 0, res.stderr + res.stdout
         out = json.loads(res.stdout.strip().splitlines()[-1])
         assert out["time_s"] > 2.0 and out["stopped"]
+        assert out["lamp_on_s"] is None and out["failsafe_s"] is None  # no false alarm in realtime either
         topics = read_bag(bag)
         assert [m[1] for m in topics[T.MOTOR_COMMAND.name]] == [m[1] for m in topics[T.WHEEL_SPEEDS.name]]
         assert out["timing"]["ticks_per_s"] == pytest.approx(100.0, rel=0.02)

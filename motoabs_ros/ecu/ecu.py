@@ -55,7 +55,13 @@ class SpeedEstimator:
                 return 0.0
             self.speed_mps = first * self.p.wheel_radius_m
             return self.speed_mps
-        predicted = self.speed_mps + (s.accel_x_mps2 or 0.0) * dt_s
+        if s.accel_x_mps2 is None:
+            # no accelerometer (missing, or confirmed faulty): the rear wheel, if trusted, is the
+            # best speed there is; without it the estimate holds
+            if rear is not None:
+                self.speed_mps = rear * self.p.wheel_radius_m
+            return self.speed_mps
+        predicted = self.speed_mps + s.accel_x_mps2 * dt_s
         if rear is not None:
             rear_mps = rear * self.p.wheel_radius_m
             if abs(rear_mps - predicted) < self.p.rear_gate_mps:

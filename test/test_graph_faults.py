@@ -1,0 +1,126 @@
+"""Faults through the ROS graph: a sensor topic that stops, an ECU that stalls, bad fault options.
+
+Real processes on real DDS, each test on its own ROS_DOMAIN_ID; bags read back with rosbags.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from motoabs_ros.nodes import topics as T
+from motoabs_ros.sim.closedloop import run_stop
+from motoabs_ros.sim.faultcampaign import NO_ABS_BOUND
+from motoabs_ros.sim.metrics import summarise
+from test_graph import REPO, launch, read_bag
+
+DEGRADED = 3
+
+
+def _lamp_stamps(topics: dict[str, list]) -> list[float]:
+    """Stamps (s from the first tick) of the ECU estimates that show the lamp lit."""
+    msgs = topics[T.ESTIMATE.name]
+    t0 = topics[T.GROUND_TRUTH.name][0][1]
+    out = []
+    for _, ns, msg, _ in msgs:
+        values = dict(zip(msg.name, msg.position))
+        if values["warning_lamp"] > 0.5:
+            out.append((ns - t0) / 1e9)
+    return out
+
+
+@pytest.mark.parametrize("clock", ["lockstep", "realtime"])
+def test_a_sensor_topic_that_stops_lights_the_lamp_within_two_ticks(tmp_path: Path, domain_id: int, clock: str,
+                                                                       plant_cfg, ecu_cfg):
+    bag = tmp_path / "bag"
+    res = launch(bag, domain_id, "--clock", clock, "--fault", "accel:dropout@1.0")
+    assert res.returncode == DEGRADED, res.stderr + res.stdout
+    out = json.loads(res.stdout.strip().splitlines()[-1])
+    topics = read_bag(bag)
+    t0 = topics[T.GROUND_TRUTH.name][0][1]
+    imu = [(ns - t0) / 1e9 for _, ns, _, _ in topics[T.IMU.name]]
+    wheels = [(ns - t0) / 1e9 for _, ns, _, _ in topics[T.WHEEL_SPEEDS.name]]
+    assert max(imu) < 1.0 - 1e-6 < max(wheels)  # the topic stopped; the others did not
+    commands = [ns for _, ns, _, _ in topics[T.MOTOR_COMMAND.name]]
+    assert commands == [ns for _, ns, _, _ in topics[T.WHEEL_SPEEDS.name]]  # every tick still answered
+    lamp = _lamp_stamps(topics)
+    assert lamp and 1.0 - 1e-6 <= lamp[0] <= 1.02 + 1e-6
+    ecu_status = [m[2].status[0] for m in topics[T.DIAGNOSTICS.name] if m[2].status[0].name == "ecu_node: abs"]
+    last = {kv.key: kv.value for kv in ecu_status[-1].values}
+    assert ecu_status[-1].level == 2 and "ACCEL_TIMEOUT" in last["active_codes"]  # ERROR: ABS off
+    assert "fault.ACCEL_TIMEOUT" in last and last["warning_lamp"] == "True"
+    assert out["faults"] == [{"sensor": "accel", "kind": "dropout", "arg": None, "injected_s": pytest.approx(1.0),
+                              "detected_s": pytest.approx(1.0), "confirmed_s": pytest.approx(1.01),
+                              "code": "ACCEL_TIMEOUT"}]
+    assert out["lamp_on_s"] == pytest.approx(1.01) and out["failsafe_s"] == pytest.approx(1.01)
+    if clock == "lockstep":  # the same stop as in-process, to the last digit
+        ref = summarise(run_stop(plant_cfg.with_scenario(faults="accel:dropout@1.0"), ecu_cfg.make()))
+        assert abs(out["distance_m"] - ref.distance_m) / ref.distance_m < 1e-9
+        assert out["lamp_on_s"] == ref.lamp_on_s
+
+
+def _ecu_pids(domain_id: int) -> list[int]:
+    """The ecu_node processes of this test's graph (found by their ROS_DOMAIN_ID)."""
+    pids = []
+    found = subprocess.run(["pgrep", "-f", "motoabs_ros.nodes.ecu_node"], capture_output=True, text=True).stdout
+    for pid in map(int, found.split()):
+        try:
+            env = Path(f"/proc/{pid}/environ").read_bytes().split(b"\0")
+        except OSError:
+            continue
+        if f"ROS_DOMAIN_ID={domain_id}".encode() in env:
+            pids.append(pid)
+    return pids
+
+
+def test_an_ecu_that_stalls_half_a_second_trips_the_watchdog_and_the_bike_still_stops(tmp_path: Path,
+                                                                                         domain_id: int,
+                                                                                         plant_cfg, ecu_cfg):
+    bag = tmp_path / "bag"
+    proc = subprocess.Popen([sys.executable, "-m", "motoabs_ros.cli", "run", "--bag", str(bag), "--domain-id",
+                             str(domain_id), "--clock", "realtime", "--json", "--no-plot"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=REPO)
+    log = bag.with_name("bag.logs") / "plant_node.log"
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and not (log.exists() and "graph connected" in log.read_text()):
+        time.sleep(0.005)
+    pids = _ecu_pids(domain_id)
+    assert len(pids) == 1
+    time.sleep(0.3)
+    os.kill(pids[0], signal.SIGSTOP)
+    time.sleep(0.5)
+    os.kill(pids[0], signal.SIGCONT)
+    stdout, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == DEGRADED, stderr + stdout
+    out = json.loads(stdout.strip().splitlines()[-1])
+    assert out["watchdog_trips"] >= 1 and out["misses"] >= 30  # 50 ticks without an answer
+    assert "ECU_OVERRUN" in [d["code"] for d in out["detections"]]
+    assert out["lamp_on_s"] is not None and out["failsafe_s"] is not None
+    no_abs = summarise(run_stop(plant_cfg, ecu_cfg.make("off")))
+    assert out["distance_m"] <= no_abs.distance_m * (1.0 + NO_ABS_BOUND)
+    # in the bag: the plant said its motor was off by the watchdog, and reported the trip as an event
+    topics = read_bag(bag)
+    plant = [{kv.key: kv.value for kv in m[2].status[0].values} for m in topics[T.DIAGNOSTICS.name]
+             if m[2].status[0].name == "plant_node: bike"]
+    assert any(p.get("motor_off_by_watchdog") == "True" for p in plant)
+    assert "watchdog_trip@" in plant[-1]["events"]
+    assert "watchdog trips" in stdout and "warning lamp       at" in stdout
+
+
+@pytest.mark.parametrize("fault,words", [
+    ("wheel:zero@0.3", "unknown target 'wheel'"),
+    ("accel:zero", "malformed"),
+    ("accel:zero@99", "outside the run"),
+])
+def test_a_bad_fault_option_starts_nothing(tmp_path: Path, domain_id: int, fault: str, words: str):
+    res = launch(tmp_path / "bag", domain_id, "--fault", fault, timeout=60)
+    assert res.returncode == 2 and words in res.stderr, res.stderr
+    assert len(res.stderr.strip().splitlines()) == 1 and "Traceback" not in res.stderr
+    assert not (tmp_path / "bag").exists() and not (tmp_path / "bag.logs").exists()
