@@ -36,6 +36,7 @@ ecu_node:
       frozen_samples: 10      # healthy worst 7 identical front readings in a row while braking harder than 3 m/s^2
       accel_frozen_samples: 3 # a noisy accelerometer never repeats to the bit (healthy worst 1, also without noise)
       frozen_min_decel_mps2: 3.0  # below it a wheel changes by under half a pulse per tick and may repeat
+      frozen_pressure_step_pa: 3.0e5  # ... unless its brake pressure swings 0.3 MPa in a tick (8 rad/s of wheel speed per tick)
       mismatch_samples: 3     # front faster than rear three times: healthy worst front - rear is 0.92 rad/s
       mismatch_ratio: 0.02
       accel_jerk_max_mps3: 1500.0  # 15 m/s^2 in one tick; healthy worst 10.9 (the locked lever's step)
@@ -59,6 +60,7 @@ ecu_node:
       cam_speed_radps: 10.887 # the modulator's no-load cam speed (the loaded cam is slower: the check waits longer)
       cam_travel_rad: 3.14159
       modulator_travel_rad: 3.0    # a whole travel commanded (at no-load speed; the loaded cam is slower) and the caliper has not moved 0.3 MPa
-      modulator_response_pa: 3.0e5
+      modulator_response_pa: 1.0e6    # room of at least 1 MPa for the caliper to move; home, it reads within 1 MPa of master
+      modulator_response_share: 0.5   # and half of it covered (the orifice refills ~3 MPa/s: 0.8 MPa in the 0.28 s of a travel)
       modulator_samples: 3    # and so for three samples in a row (a pressure glitch is not a dead motor)
       failsafe_return_s: 0.5  # full travel home takes 0.29 s at no load

@@ -69,6 +69,7 @@ class MonitorParams:
     accel_frozen_samples: int = param("identical accelerometer readings in a row that mean a frozen sensor",
                                       2, 1000)
     frozen_min_decel_mps2: float = param("deceleration above which the front reading must change", 0.0, 50.0)
+    frozen_pressure_step_pa: float = param("a caliper change in one sample above which it must change too", 0.0, 1e7)
     mismatch_samples: int = param("samples in a row with the front wheel faster than the rear", 1, 1000)
     mismatch_ratio: float = param("front may exceed rear by this share (plus the margin)", 0.0, 1.0)
     accel_jerk_max_mps3: float = param("fastest the accelerometer reading can change", 1.0, 1e6)
@@ -95,7 +96,9 @@ class MonitorParams:
     cam_speed_radps: float = param("the ECU's model of the cam speed at full duty", 0.1, 1000.0)
     cam_travel_rad: float = param("the ECU's model of the cam travel from idle to full lift", 0.1, 10.0)
     modulator_travel_rad: float = param("commanded cam travel after which the caliper must have moved", 0.01, 10.0)
-    modulator_response_pa: float = param("caliper change that counts as a response", 0.0, 1e7)
+    modulator_response_pa: float = param("the check applies when the caliper can move at least this much", 0.0, 1e7)
+    modulator_response_share: float = param("share of that room the caliper must cover to count as a response "
+                                            "(the check valve's orifice alone refills a little)", 0.0, 1.0)
     modulator_samples: int = param("samples in a row without a response that confirm a modulator fault", 1, 1000)
     failsafe_return_s: float = param("time the motor is driven home on fail-safe before it is switched off",
                                      0.0, 10.0)
@@ -145,7 +148,7 @@ class Monitor:
         self._taken = 0  # samples in a row the estimator took the rear wheel
         self._cam_est = 0.0
         self._ref_open = (0.0, math.nan)  # (cam estimate, caliper) where the last decompress began
-        self._ref_close = (0.0, math.nan)
+        self._home = 0  # samples the cam model has been home
         self._last_pressures: tuple[float, float] | None = None
         self._last_stamp: float | None = None
         self.p = p
@@ -267,8 +270,8 @@ class Monitor:
                     and (hr is None or -(rdrop * gap + m) <= r - hr <= rrise * gap + m) \
                     and (ha is None or -jerk * gap <= a - ha <= jerk * gap):
                 held[:] = (f, r, a, pm, pc)
+                self._frozen_checks(f, a, pc, t)
                 self._last_pressures = (pm, pc)
-                self._frozen_checks(f, a, t)
                 return s
         return self._screen_slow(s, t, gap)
 
@@ -303,17 +306,20 @@ class Monitor:
                 code = self._codes[i][0 if v is None else 1 if not math.isfinite(v) else 2]
                 self._fail(code, _NAMES[i], t, p.confirm_samples)
             raw[i] = None if bad[i] else h
-        self._frozen_checks(s.front_wheel_radps, s.accel_x_mps2, t)
+        self._frozen_checks(s.front_wheel_radps, s.accel_x_mps2, s.caliper_pressure_pa, t)
         self._last_pressures = None if raw[MASTER] is None or raw[CALIPER] is None else (raw[MASTER], raw[CALIPER])
         return SensorSample(t, *raw)
 
-    def _frozen_checks(self, front: float | None, accel: float | None, t: float) -> None:
+    def _frozen_checks(self, front: float | None, accel: float | None, pc: float | None, t: float) -> None:
         """Readings that should move and did not change by a single bit. A locked wheel reads 0 for
         as long as it is locked, and below a few m/s^2 a wheel changes by under half a pulse a tick
-        and may repeat; a live accelerometer never repeats a reading to the bit while the bike moves."""
+        and may repeat, unless its brake pressure swings; a live accelerometer never repeats a
+        reading to the bit while the bike moves. (Called before the pressures are taken as last.)"""
         p = self._p
+        last = self._last_pressures
+        moved = pc is not None and last is not None and abs(pc - last[1]) > p.frozen_pressure_step_pa
         if front is not None and front == self._raw_front and front != 0.0 and accel is not None \
-                and -accel > p.frozen_min_decel_mps2:
+                and (-accel > p.frozen_min_decel_mps2 or moved):
             self._frozen[0] += 1
             if self._frozen[0] + 1 >= p.frozen_samples:
                 self._fail("FRONT_WHEEL_FROZEN", "front_wheel", t, 1)
@@ -399,24 +405,27 @@ class Monitor:
             self._end_sample()
 
     def _modulator_check(self, t: float, pm: float, pc: float, last_command: float, dt_s: float) -> None:
-        """The caliper must follow the cam travel the ECU commanded (its own model of the cam)."""
+        """The caliper must follow the cam the ECU commanded (its own model of the cam at no-load speed).
+
+        Opened a whole travel: the caliper must have lost a good part of its pressure (the loaded
+        cam is slower than the model, so a whole modelled travel is less in fact). Home for a few
+        samples: the spool connects lever and caliper, so the caliper must read near the master
+        (returning, the cam is helped by the load and is home no later than the model)."""
         p = self._p
         before = self._cam_est
         cam = before - last_command * p.cam_speed_radps * dt_s
         cam = 0.0 if cam < 0.0 else p.cam_travel_rad if cam > p.cam_travel_rad else cam
         self._cam_est = cam
         cam0, p0 = self._ref_open  # where the cam last started to open (lift), and the caliper then
-        cam1, p1 = self._ref_close
         if cam <= before or p0 != p0:  # not opening, or no reference yet (NaN)
             cam0, p0 = self._ref_open = (cam, pc)
-        if cam >= before or p1 != p1:
-            cam1, p1 = self._ref_close = (cam, pc)
-        travel, d = p.modulator_travel_rad, p.modulator_response_pa
-        if cam - cam0 > travel:
-            bad = p0 > 2 * d and pc > p0 - d  # opened a whole travel, the caliper did not fall
-        elif cam1 - cam > travel:
-            bad = pm - p1 > 2 * d and pc < p1 + d  # closed a whole travel, the caliper did not rise
+        self._home = self._home + 1 if cam == 0.0 else 0
+        d = p.modulator_response_pa
+        if cam - cam0 > p.modulator_travel_rad:
+            bad = p0 > d and pc > p0 * (1.0 - p.modulator_response_share)
+        elif self._home > p.modulator_samples:
+            bad = pm - pc > d
         else:
             return
-        if bad and max(pm, pc, p0, p1) < 0.99 * p.pressure_max_pa:  # a saturated transmitter shows no change
+        if bad and max(pm, pc, p0) < 0.99 * p.pressure_max_pa:  # a saturated transmitter shows no change
             self._fail("MODULATOR_NO_RESPONSE", "modulator", t, p.modulator_samples)
