@@ -1,17 +1,32 @@
-"""Real-time factor of one complete 65 km/h stop in-process, beside a bare loop of the same equations.
+"""Real-time factor of one complete 65 km/h stop in-process, beside a bare loop of the same equations,
+and what the ECU's monitoring costs of it.
 
 Prints simulated seconds per wall second for (a) the full closed loop (plant with
-hydraulics and sensors, ECU with SMC-PWM) and (b) a bare loop of only the tyre and
-wheel/body equations at the same step, measured in the same run, and their ratio.
-Usage: python benchmarks/bench_realtime.py [--repeat N]
+hydraulics and sensors, ECU with SMC-PWM and its monitor) and (b) a bare loop of only the
+tyre and wheel/body equations at the same step, measured in the same run, and their ratio.
+Then the monitor's cost, three ways: (1) the time spent inside its two calls per sample
+(``Monitor.screen`` and ``Monitor.cross_check``, timed around each call in the full stop) as
+a share of that stop; (2) the same stop with ``monitor.enabled`` false, run in pairs with
+the full one (alternating which goes first, median of the pair ratios: the machines are
+shared and drift), which also counts what the monitor costs the rest of the loop (caches);
+(3) where valgrind is installed, the ratio of (2) in instructions (callgrind counts
+instructions, not seconds: it repeats to the last digit).
+Usage: python benchmarks/bench_realtime.py [--repeat N] [--pairs N] [--no-callgrind]
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import os
+import re
+import shutil
+import statistics
+import subprocess
+import sys
 import time
 
-from motoabs_ros.ecu.ecu import load_ecu_config
+from motoabs_ros.ecu.ecu import EcuConfig, load_ecu_config
 from motoabs_ros.model.bike import loads
 from motoabs_ros.model.plant import load_plant_config
 from motoabs_ros.model.tyre import adhesion_and_slope, coefficients
@@ -36,10 +51,77 @@ def bare_loop(cfg, sim_s: float) -> None:
         v = max(0.0, v - ld.decel_mps2 * h)
 
 
+def without_monitor(ecu: EcuConfig) -> EcuConfig:
+    """The same ECU with its monitoring switched off."""
+    return dataclasses.replace(ecu, monitor=dataclasses.replace(ecu.monitor, enabled=False))
+
+
+def stops(monitor: bool, n: int) -> None:
+    """``n`` stops in this process (the callgrind child)."""
+    plant = load_plant_config().with_scenario(surface="asphalt", v0_kmh=65.0, lever="moderate")
+    ecu = load_ecu_config() if monitor else without_monitor(load_ecu_config())
+    for _ in range(n):
+        run_stop(plant, ecu.make("smc_pwm"), record=False)
+
+
+def instructions(monitor: bool, n: int) -> int:
+    """Instructions of a child that runs ``n`` stops, counted by callgrind."""
+    # the interpreter itself (callgrind follows no venv shim), with this one's path and the repository
+    # (an editable install is found through a .pth file, which PYTHONPATH entries do not read)
+    repo = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([repo, *(p for p in sys.path if p)]))
+    python = os.path.realpath(sys.executable)
+    res = subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null", python, __file__,
+                          "--child", "on" if monitor else "off", str(n)], capture_output=True, text=True, env=env)
+    m = re.search(r"Collected : (\d+)", res.stderr)
+    if m is None or res.returncode != 0:
+        raise RuntimeError(f"callgrind gave no count: {res.stderr[-300:]}")
+    return int(m.group(1))
+
+
+def time_inside_monitor(plant, ecu_cfg: EcuConfig, n: int) -> tuple[float, float]:
+    """(seconds inside the monitor's calls, seconds of the whole stop) of the fastest of ``n`` stops."""
+    from motoabs_ros.ecu import monitor
+    clock = time.perf_counter
+    spent = [0.0]
+    screen, cross = monitor.Monitor.screen, monitor.Monitor.cross_check
+
+    def timed_screen(self, s):  # type: ignore[no-untyped-def]
+        t0 = clock()
+        out = screen(self, s)
+        spent[0] += clock() - t0
+        return out
+
+    def timed_cross(self, *a):  # type: ignore[no-untyped-def]
+        t0 = clock()
+        cross(self, *a)
+        spent[0] += clock() - t0
+
+    monitor.Monitor.screen, monitor.Monitor.cross_check = timed_screen, timed_cross  # type: ignore[method-assign]
+    try:
+        best = (0.0, float("inf"))
+        for _ in range(n):
+            spent[0] = 0.0
+            t0 = clock()
+            run_stop(plant, ecu_cfg.make("smc_pwm"), record=False)
+            total = clock() - t0
+            if total < best[1]:
+                best = (spent[0], total)
+        return best
+    finally:
+        monitor.Monitor.screen, monitor.Monitor.cross_check = screen, cross  # type: ignore[method-assign]
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--pairs", type=int, default=40, help="paired stops for the monitor's wall-clock cost")
+    ap.add_argument("--no-callgrind", action="store_true", help="skip the instruction count")
+    ap.add_argument("--child", nargs=2, help=argparse.SUPPRESS)
     args = ap.parse_args()
+    if args.child:
+        stops(args.child[0] == "on", int(args.child[1]))
+        return
     plant = load_plant_config().with_scenario(surface="asphalt", v0_kmh=65.0, lever="moderate")
     ecu_cfg = load_ecu_config()
     full, bare, sim_s = [], [], 0.0
@@ -57,6 +139,34 @@ def main() -> None:
     print(f"bare tyre+wheel    : {b * 1e3:7.2f} ms wall  -> {sim_s / b:7.1f}x real time")
     print(f"full / bare cost   : {f / b:7.2f}")
     print(f"target >= 100x     : {'met' if sim_s / f >= 100 else 'NOT met'}")
+
+    inside = time_inside_monitor(plant, ecu_cfg, args.repeat * 4)
+    print(f"monitor, inside its calls: {inside[0] * 1e3:.3f} ms of a {inside[1] * 1e3:.2f} ms stop"
+          f" -> monitoring costs {100 * inside[0] / inside[1]:.1f} % of the stop (best stop of {args.repeat * 4})")
+    off = without_monitor(ecu_cfg)
+    ratios, on_s, off_s = [], [], []
+    for i in range(args.pairs):
+        pair = {}
+        for cfg in ((ecu_cfg, off) if i % 2 else (off, ecu_cfg)):
+            t0 = time.perf_counter()
+            run_stop(plant, cfg.make("smc_pwm"), record=False)
+            pair[cfg is ecu_cfg] = time.perf_counter() - t0
+        ratios.append(pair[True] / pair[False])
+        on_s.append(pair[True])
+        off_s.append(pair[False])
+    q1, med, q3 = statistics.quantiles(ratios, n=4)
+    print(f"monitor, wall clock: with {statistics.median(on_s) * 1e3:.2f} ms, without {statistics.median(off_s) * 1e3:.2f}"
+          f" ms (medians of {args.pairs} pairs); pair ratio median {med:.3f} (quartiles {q1:.3f}-{q3:.3f})"
+          f" -> monitoring costs {100 * (med - 1):+.1f} % of the stop")
+    if not args.no_callgrind and shutil.which("valgrind"):
+        n = 3
+        on = (instructions(True, n + 1) - instructions(True, 1)) / n
+        no = (instructions(False, n + 1) - instructions(False, 1)) / n
+        print(f"monitor, instructions per stop (callgrind): with {on / 1e6:.2f} M, without {no / 1e6:.2f} M"
+              f" -> monitoring costs {100 * (on / no - 1):+.1f} % of the stop")
+    else:
+        print("monitor, instructions: skipped (--no-callgrind, or valgrind not installed: apt install valgrind)")
+    print("target <= 5 %      : see the two figures above")
 
 
 if __name__ == "__main__":

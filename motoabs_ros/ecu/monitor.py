@@ -127,6 +127,11 @@ class Monitor:
     each reading is first tested against its range and rate in one comparison each, and the
     bookkeeping of a check happens only when it fails."""
 
+    __slots__ = ("memory", "lamp_on_s", "failsafe_s", "degraded_s", "modulator_fault", "bad_signals", "_bad",
+                 "_any_bad", "_held", "_streak", "_failed_now", "_frozen", "_raw_front", "_raw_accel", "_prev",
+                 "_prev_rise", "_bias", "_taken", "_cam_est", "_ref_open", "_home", "_last_pressures",
+                 "_last_stamp", "_p", "_limits", "_k", "_kc", "_codes")
+
     def __init__(self, p: MonitorParams) -> None:
         self.memory: dict[str, FaultRecord] = {}
         self.lamp_on_s: float | None = None
@@ -168,7 +173,9 @@ class Monitor:
                    p.wheel_spinup_max_radps2, p.rear_drop_max_radps2, p.rear_rise_max_radps2, p.accel_jerk_max_mps3)
         self._kc = (p.mismatch_ratio, p.wheel_margin_radps, p.lift_decel_mps2, p.reference_margin_mps,
                     p.estimate_margin_mps, p.recovery_slip, p.recovery_pressure_pa, p.recovery_rise_radps,
-                    p.accel_drop_max_mps2, p.accel_spinup_radps, p.caliper_over_master_pa)
+                    p.accel_drop_max_mps2, p.accel_spinup_radps, p.caliper_over_master_pa,
+                    p.accel_bias_settle_samples, p.accel_bias_window_s, p.accel_bias_max_mps2, p.cam_speed_radps,
+                    p.cam_travel_rad, p.modulator_travel_rad)
         self._codes = tuple((f"{n.upper()}_TIMEOUT", f"{n.upper()}_INVALID", f"{n.upper()}_RANGE",
                              f"{n.upper()}_RATE") for n in _NAMES)
 
@@ -261,16 +268,25 @@ class Monitor:
         if (f is not None and r is not None and a is not None and pm is not None and pc is not None
                 and 0.0 <= f <= wmax and 0.0 <= r <= wmax and -amax <= a <= amax
                 and 0.0 <= pm <= ptop and 0.0 <= pc <= ptop and not self._any_bad):
-            if last is not None and pm <= ptop * 0.99 and pc <= ptop * 0.99 and last[0] <= ptop * 0.99 \
-                    and last[1] <= ptop * 0.99:
-                p_hi = max(pm, pc, last[0], last[1])
-            else:  # saturated: any pressure may have acted
-                p_hi = math.inf
-            if (hf is None or -(k_pa * p_hi * gap + m) <= f - hf <= spin * gap + m) \
-                    and (hr is None or -(rdrop * gap + m) <= r - hr <= rrise * gap + m) \
+            ok = hf is None or f - hf <= spin * gap + m
+            if ok and hf is not None and f - hf < -m:  # slowing by more than the margin: how much may it?
+                if last is not None and pm <= ptop * 0.99 and pc <= ptop * 0.99 and last[0] <= ptop * 0.99 \
+                        and last[1] <= ptop * 0.99:
+                    ok = f - hf >= -(k_pa * max(pm, pc, last[0], last[1]) * gap + m)
+                # else saturated: any pressure may have acted
+            if ok and (hr is None or -(rdrop * gap + m) <= r - hr <= rrise * gap + m) \
                     and (ha is None or -jerk * gap <= a - ha <= jerk * gap):
-                held[:] = (f, r, a, pm, pc)
-                self._frozen_checks(f, a, pc, t)
+                held[0], held[1], held[2], held[3], held[4] = f, r, a, pm, pc
+                # frozen readings (_frozen_checks, unrolled: this runs every sample)
+                if f == self._raw_front and f != 0.0:
+                    self._front_repeats(a, pc, t)
+                elif self._frozen[0]:
+                    self._frozen[0] = 0
+                if a == self._raw_accel:
+                    self._accel_repeats(t)
+                elif self._frozen[1]:
+                    self._frozen[1] = 0
+                self._raw_front, self._raw_accel = f, a
                 self._last_pressures = (pm, pc)
                 return s
         return self._screen_slow(s, t, gap)
@@ -311,27 +327,36 @@ class Monitor:
         return SensorSample(t, *raw)
 
     def _frozen_checks(self, front: float | None, accel: float | None, pc: float | None, t: float) -> None:
-        """Readings that should move and did not change by a single bit. A locked wheel reads 0 for
-        as long as it is locked, and below a few m/s^2 a wheel changes by under half a pulse a tick
-        and may repeat, unless its brake pressure swings; a live accelerometer never repeats a
-        reading to the bit while the bike moves. (Called before the pressures are taken as last.)"""
+        """Readings that should move and did not change by a single bit (both signals)."""
+        if front is not None and front == self._raw_front and front != 0.0:
+            self._front_repeats(accel, pc, t)
+        else:
+            self._frozen[0] = 0
+        if accel is not None and accel == self._raw_accel:
+            self._accel_repeats(t)
+        else:
+            self._frozen[1] = 0
+        self._raw_front, self._raw_accel = front, accel
+
+    def _front_repeats(self, accel: float | None, pc: float | None, t: float) -> None:
+        """The front reading repeated. A locked wheel reads 0 for as long as it is locked (not
+        counted), and below a few m/s^2 a wheel changes by under half a pulse a tick and may
+        repeat, unless its brake pressure swings."""
         p = self._p
         last = self._last_pressures
         moved = pc is not None and last is not None and abs(pc - last[1]) > p.frozen_pressure_step_pa
-        if front is not None and front == self._raw_front and front != 0.0 and accel is not None \
-                and (-accel > p.frozen_min_decel_mps2 or moved):
+        if accel is not None and (-accel > p.frozen_min_decel_mps2 or moved):
             self._frozen[0] += 1
             if self._frozen[0] + 1 >= p.frozen_samples:
                 self._fail("FRONT_WHEEL_FROZEN", "front_wheel", t, 1)
-        elif self._frozen[0]:
+        else:
             self._frozen[0] = 0
-        if accel is not None and accel == self._raw_accel:
-            self._frozen[1] += 1
-            if self._frozen[1] + 1 >= p.accel_frozen_samples:
-                self._fail("ACCEL_FROZEN", "accel", t, 1)
-        elif self._frozen[1]:
-            self._frozen[1] = 0
-        self._raw_front, self._raw_accel = front, accel
+
+    def _accel_repeats(self, t: float) -> None:
+        """The accelerometer repeated: a live one never does, to the bit, while the bike moves."""
+        self._frozen[1] += 1
+        if self._frozen[1] + 1 >= self._p.accel_frozen_samples:
+            self._fail("ACCEL_FROZEN", "accel", t, 1)
 
     # --- checks across signals -------------------------------------------------------------
     def cross_check(self, s: SensorSample, speed_mps: float, slip: float, wheel_radius_m: float,
@@ -346,7 +371,8 @@ class Monitor:
         p = self._p
         if not p.enabled:
             return
-        mr, m, lift, ref_m, est_m, rec_slip, rec_pa, rec_rise, drop, spin, over = self._kc
+        (mr, m, lift, ref_m, est_m, rec_slip, rec_pa, rec_rise, drop, spin, over, settle, window, bias_max,
+         cam_speed, travel, mod_travel) = self._kc
         t = s.stamp_s
         front, rear, accel = s.front_wheel_radps, s.rear_wheel_radps, s.accel_x_mps2
         pm, pc = s.master_pressure_pa, s.caliper_pressure_pa
@@ -391,41 +417,45 @@ class Monitor:
             # from a window after the rear wheel is taken again: a landing pulls in what the
             # estimate gathered while the rear was in the air, which is not a sensor's error
             self._taken += 1
-            if self._taken > p.accel_bias_settle_samples:
-                self._bias += (-correction_mps / dt_s - self._bias) * min(1.0, dt_s / p.accel_bias_window_s)
-                if abs(self._bias) > p.accel_bias_max_mps2:
+            if self._taken > settle:
+                k = dt_s / window
+                bias = self._bias = self._bias + (-correction_mps / dt_s - self._bias) * (k if k < 1.0 else 1.0)
+                if bias > bias_max or bias < -bias_max:
                     self._fail("ACCEL_BIAS", "accel", t, p.accel_bias_samples)
             else:
                 self._bias = 0.0
         if pm is not None and pc is not None:
             if pc > pm + over:
                 self._fail("CALIPER_ABOVE_MASTER", "caliper_pressure", t, p.caliper_over_samples)
-            self._modulator_check(t, pm, pc, last_command, dt_s)
+            # The modulator, against the ECU's own model of its cam (see _modulator_check; unrolled:
+            # this runs every sample)
+            before = self._cam_est
+            cam = before - last_command * cam_speed * dt_s
+            cam = 0.0 if cam < 0.0 else travel if cam > travel else cam
+            self._cam_est = cam
+            if cam <= before or self._ref_open[1] != self._ref_open[1]:  # not opening, or no reference (NaN)
+                self._ref_open = (cam, pc)
+            self._home = self._home + 1 if cam == 0.0 else 0
+            if cam - self._ref_open[0] > mod_travel or self._home > p.modulator_samples:
+                self._modulator_check(t, pm, pc)
         if self._streak:
             self._end_sample()
 
-    def _modulator_check(self, t: float, pm: float, pc: float, last_command: float, dt_s: float) -> None:
-        """The caliper must follow the cam the ECU commanded (its own model of the cam at no-load speed).
+    def _modulator_check(self, t: float, pm: float, pc: float) -> None:
+        """The caliper must follow the cam the ECU commanded (its own model of the cam at no-load
+        speed, advanced in :meth:`cross_check`; called when that model has opened a whole travel
+        or has been home for a few samples).
 
         Opened a whole travel: the caliper must have lost a good part of its pressure (the loaded
         cam is slower than the model, so a whole modelled travel is less in fact). Home for a few
         samples: the spool connects lever and caliper, so the caliper must read near the master
         (returning, the cam is helped by the load and is home no later than the model)."""
         p = self._p
-        before = self._cam_est
-        cam = before - last_command * p.cam_speed_radps * dt_s
-        cam = 0.0 if cam < 0.0 else p.cam_travel_rad if cam > p.cam_travel_rad else cam
-        self._cam_est = cam
         cam0, p0 = self._ref_open  # where the cam last started to open (lift), and the caliper then
-        if cam <= before or p0 != p0:  # not opening, or no reference yet (NaN)
-            cam0, p0 = self._ref_open = (cam, pc)
-        self._home = self._home + 1 if cam == 0.0 else 0
         d = p.modulator_response_pa
-        if cam - cam0 > p.modulator_travel_rad:
+        if self._cam_est - cam0 > p.modulator_travel_rad:
             bad = p0 > d and pc > p0 * (1.0 - p.modulator_response_share)
-        elif self._home > p.modulator_samples:
-            bad = pm - pc > d
         else:
-            return
+            bad = pm - pc > d
         if bad and max(pm, pc, p0) < 0.99 * p.pressure_max_pa:  # a saturated transmitter shows no change
             self._fail("MODULATOR_NO_RESPONSE", "modulator", t, p.modulator_samples)
