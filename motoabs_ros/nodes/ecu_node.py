@@ -153,12 +153,14 @@ class EcuNode(Node):
         now = time.monotonic()
         if not self.lockstep and self._last_watch is not None and now - self._last_watch > self.node_params.overrun_s:
             gap = now - self._last_watch
-            # now, in sample time: the newest sample the ECU knows of, or the last answered one plus the gap
+            # when, in sample time: if the samples that queued up during the stall were answered before
+            # this watch ran, the newest of them; otherwise the last one before the stall plus the gap
             last = self.last_answered or 0
-            stamp = max([last + int(gap * NS) // self.tick_ns * self.tick_ns, *self.pending]) / NS
+            if now - self.last_answer_wall > gap / 2:
+                last += int(gap * NS) // self.tick_ns * self.tick_ns
             if "ECU_OVERRUN" not in self.ecu.monitor.memory:
                 self.get_logger().error(f"the ECU loop stalled for {gap:.3f} s: fail-safe, ABS off, lamp on")
-            self.ecu.monitor.report("ECU_OVERRUN", "ecu", stamp)
+            self.ecu.monitor.report("ECU_OVERRUN", "ecu", max([last, *self.pending]) / NS)
         self._last_watch = now
         timeout = self._timeout_s()
         for key in sorted(self.pending):
