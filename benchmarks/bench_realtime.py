@@ -155,8 +155,9 @@ def main() -> None:
         on_s.append(pair[True])
         off_s.append(pair[False])
     q1, med, q3 = statistics.quantiles(ratios, n=4)
-    print(f"monitor, wall clock: with {statistics.median(on_s) * 1e3:.2f} ms, without {statistics.median(off_s) * 1e3:.2f}"
-          f" ms (medians of {args.pairs} pairs); pair ratio median {med:.3f} (quartiles {q1:.3f}-{q3:.3f})"
+    print(f"monitor, wall clock: with {statistics.median(on_s) * 1e3:.2f} ms, "
+          f"without {statistics.median(off_s) * 1e3:.2f} ms (medians of {args.pairs} pairs); "
+          f"pair ratio median {med:.3f} (quartiles {q1:.3f}-{q3:.3f})"
           f" -> monitoring costs {100 * (med - 1):+.1f} % of the stop")
     if not args.no_callgrind and shutil.which("valgrind"):
         n = 3

@@ -182,3 +182,19 @@ def run_graph(*, plant_overrides: dict[str, object], ecu_overrides: dict[str, ob
     if logger.popen.returncode not in (0, -signal.SIGINT):
         raise LaunchError(f"logger_node ended with status {logger.popen.returncode}: {logger.last_error()}")
     return graph
+
+
+def node_pids(node: str, domain_id: int) -> list[int]:
+    """Process ids of ``node`` (e.g. ``ecu_node``) running on ROS domain ``domain_id`` (Linux /proc)."""
+    pids = []
+    for proc in Path("/proc").iterdir():
+        if not proc.name.isdigit():
+            continue
+        try:
+            cmdline = (proc / "cmdline").read_bytes().split(b"\0")
+            env = (proc / "environ").read_bytes().split(b"\0")
+        except OSError:
+            continue
+        if f"motoabs_ros.nodes.{node}".encode() in cmdline and f"ROS_DOMAIN_ID={domain_id}".encode() in env:
+            pids.append(int(proc.name))
+    return pids

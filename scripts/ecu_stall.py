@@ -20,20 +20,6 @@ import time
 from pathlib import Path
 
 
-def ecu_pids(domain_id: int) -> list[int]:
-    """The ecu_node processes running on ``domain_id``."""
-    found = subprocess.run(["pgrep", "-f", "motoabs_ros.nodes.ecu_node"], capture_output=True, text=True).stdout
-    pids = []
-    for pid in map(int, found.split()):
-        try:
-            env = Path(f"/proc/{pid}/environ").read_bytes().split(b"\0")
-        except OSError:
-            continue
-        if f"ROS_DOMAIN_ID={domain_id}".encode() in env:
-            pids.append(pid)
-    return pids
-
-
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--at-s", type=float, default=0.3, help="wall time into the stop when the ECU is stopped")
@@ -57,7 +43,8 @@ def main() -> int:
             print(f"ecu_stall: the run did not start: {proc.communicate()[1].strip()}", file=sys.stderr)
             return 1
         time.sleep(0.002)
-    pids = ecu_pids(args.domain_id)
+    from motoabs_ros.launcher import node_pids
+    pids = node_pids("ecu_node", args.domain_id)
     if len(pids) != 1:
         print(f"ecu_stall: expected one ecu_node on domain {args.domain_id}, found {pids}", file=sys.stderr)
         proc.send_signal(signal.SIGINT)

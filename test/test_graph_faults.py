@@ -15,6 +15,7 @@ from pathlib import Path
 
 import pytest
 
+from motoabs_ros.launcher import node_pids
 from motoabs_ros.nodes import topics as T
 from motoabs_ros.sim.closedloop import run_stop
 from motoabs_ros.sim.faultcampaign import NO_ABS_BOUND
@@ -66,20 +67,6 @@ def test_a_sensor_topic_that_stops_lights_the_lamp_within_two_ticks(tmp_path: Pa
         assert out["lamp_on_s"] == ref.lamp_on_s
 
 
-def _ecu_pids(domain_id: int) -> list[int]:
-    """The ecu_node processes of this test's graph (found by their ROS_DOMAIN_ID)."""
-    pids = []
-    found = subprocess.run(["pgrep", "-f", "motoabs_ros.nodes.ecu_node"], capture_output=True, text=True).stdout
-    for pid in map(int, found.split()):
-        try:
-            env = Path(f"/proc/{pid}/environ").read_bytes().split(b"\0")
-        except OSError:
-            continue
-        if f"ROS_DOMAIN_ID={domain_id}".encode() in env:
-            pids.append(pid)
-    return pids
-
-
 def test_an_ecu_that_stalls_half_a_second_trips_the_watchdog_and_the_bike_still_stops(tmp_path: Path,
                                                                                          domain_id: int,
                                                                                          plant_cfg, ecu_cfg):
@@ -91,7 +78,7 @@ def test_an_ecu_that_stalls_half_a_second_trips_the_watchdog_and_the_bike_still_
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and not (log.exists() and "graph connected" in log.read_text()):
         time.sleep(0.005)
-    pids = _ecu_pids(domain_id)
+    pids = node_pids("ecu_node", domain_id)
     assert len(pids) == 1
     time.sleep(0.3)
     os.kill(pids[0], signal.SIGSTOP)

@@ -84,7 +84,8 @@ class MonitorParams:
     estimate_samples: int = param("samples in a row with the front wheel faster than the estimate", 1, 1000)
     lift_decel_mps2: float = param("deceleration below which the rear wheel cannot be lifted (g La / HG, less a "
                                    "margin)", 0.0, 100.0)
-    reference_margin_mps: float = param("a grounded rear wheel may differ from the speed estimate by this much", 0.0, 50.0)
+    reference_margin_mps: float = param("a grounded rear wheel may differ from the speed estimate by this much",
+                                        0.0, 50.0)
     reference_samples: int = param("samples in a row with a grounded rear wheel away from the estimate", 1, 1000)
     accel_bias_window_s: float = param("time constant over which the rear wheel's pull on the estimate is "
                                        "averaged into an accelerometer error", 0.01, 10.0)
@@ -323,7 +324,8 @@ class Monitor:
                 self._fail(code, _NAMES[i], t, p.confirm_samples)
             raw[i] = None if bad[i] else h
         self._frozen_checks(s.front_wheel_radps, s.accel_x_mps2, s.caliper_pressure_pa, t)
-        self._last_pressures = None if raw[MASTER] is None or raw[CALIPER] is None else (raw[MASTER], raw[CALIPER])
+        pm_ok, pc_ok = raw[MASTER], raw[CALIPER]
+        self._last_pressures = None if pm_ok is None or pc_ok is None else (pm_ok, pc_ok)
         return SensorSample(t, *raw)
 
     def _frozen_checks(self, front: float | None, accel: float | None, pc: float | None, t: float) -> None:

@@ -22,7 +22,6 @@ whatever it is commanded) and ``motor_stuck`` (the driver keeps the duty it had 
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import re
 from dataclasses import dataclass
@@ -42,6 +41,7 @@ SENSOR_FIELDS = {
     "caliper_pressure": "caliper_pressure_pa",
 }
 SENSORS = tuple(SENSOR_FIELDS)
+_FIELD_ORDER = tuple(SENSOR_FIELDS.values())  # as SensorSample lists them after its stamp
 MODULATOR = "modulator"
 SENSOR_KINDS = ("dropout", "stuck", "zero", "offset", "gain", "noise", "spike", "nan", "out_of_range")
 MODULATOR_KINDS = ("motor_open", "motor_stuck")
@@ -77,6 +77,7 @@ def parse_fault(text: str) -> FaultSpec:
     if m is None:
         raise ConfigError(f"fault {text!r}: malformed; {_SYNTAX}")
     target, kind, arg_text, at_text = m.groups()
+    kinds: tuple[str, ...]
     if target in SENSORS:
         kinds = SENSOR_KINDS
     elif target == MODULATOR:
@@ -162,7 +163,9 @@ class FaultInjector:
             field = SENSOR_FIELDS[name]
             value = getattr(s, field)
             changes[field] = self._corrupt(name, spec, value)
-        return dataclasses.replace(s, **changes) if changes else s
+        if not changes:
+            return s
+        return SensorSample(s.stamp_s, *(changes[f] if f in changes else getattr(s, f) for f in _FIELD_ORDER))
 
     def _corrupt(self, name: str, spec: FaultSpec, value: float | None) -> float | None:
         kind = spec.kind

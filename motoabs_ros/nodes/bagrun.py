@@ -109,8 +109,10 @@ def read_run(bag: str | Path, plant_cfg: PlantConfig) -> BagRun:
         k = stamp_ns(msg.header.stamp)
         s = by_stamp.get(k)
         slip = true_slip(msg.twist.twist.linear.x, msg.twist.twist.angular.y, run.wheel_radius_m, floor)
-        run.truths.append(truth_from_odometry(msg, slip, s.master_pressure_pa if s else math.nan,
-                                              s.caliper_pressure_pa if s else math.nan))
+        pm = s.master_pressure_pa if s is not None else None
+        pc = s.caliper_pressure_pa if s is not None else None
+        run.truths.append(truth_from_odometry(msg, slip, math.nan if pm is None else pm,
+                                              math.nan if pc is None else pc))
     run.distance_m = float(report["distance_m"])
     run.stop_time_s = float(report["stop_time_s"]) if report.get("stopped") == "True" else None
     for item in filter(None, report.get("events", "").split(";")):
@@ -119,12 +121,15 @@ def read_run(bag: str | Path, plant_cfg: PlantConfig) -> BagRun:
     run.faults = parse_schedule(report.get("faults", ""))
     # The ECU times its faults by the samples' stamps; in realtime those count from the plant's start.
     t0 = min(ticks) / NS if ticks else 0.0
-    def since(t: float | None) -> float | None:  # to the microsecond: wall stamps carry ~0.2 us of rounding
-        return None if t is None else round(t - t0, 6)
+    def since(t: float) -> float:  # to the microsecond: wall stamps carry ~0.2 us of rounding
+        return round(t - t0, 6)
 
-    run.detections = [dataclasses.replace(d, detected_s=since(d.detected_s), confirmed_s=since(d.confirmed_s))
+    def since_opt(t: float | None) -> float | None:
+        return None if t is None else since(t)
+
+    run.detections = [dataclasses.replace(d, detected_s=since(d.detected_s), confirmed_s=since_opt(d.confirmed_s))
                       for d in fault_memory(ecu_report)]
-    run.lamp_on_s = since(_optional_float(ecu_report.get("lamp_on_s")))
-    run.failsafe_s = since(_optional_float(ecu_report.get("failsafe_s")))
+    run.lamp_on_s = since_opt(_optional_float(ecu_report.get("lamp_on_s")))
+    run.failsafe_s = since_opt(_optional_float(ecu_report.get("failsafe_s")))
     return BagRun(run, report, dict(counts), ecu_report)
 

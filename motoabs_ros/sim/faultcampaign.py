@@ -74,7 +74,8 @@ def format_campaign(rows: list[dict[str, Any]]) -> str:
         lat = f"{1e3 * r['latency_s']:6.0f}" if r["latency_s"] is not None else f"{'-':>6}"
         conf = f"{1e3 * r['confirmed_latency_s']:5.0f}" if r["confirmed_latency_s"] is not None else f"{'-':>5}"
         lamp = f"{r['lamp_on_s']:5.2f}" if r["lamp_on_s"] is not None else f"{'off':>5}"
-        lines.append(f"{r['surface']:9} {r['sensor']:17} {r['kind']:12} {arg:>8} | {'yes' if r['detected'] else 'no':3} "
+        det = "yes" if r["detected"] else "no"
+        lines.append(f"{r['surface']:9} {r['sensor']:17} {r['kind']:12} {arg:>8} | {det:3} "
                      f"{lat} {conf} {str(r['code'] or '-'):24} {lamp} | {r['distance_m']:6.2f} {r['healthy_m']:6.2f} "
                      f"{r['no_abs_m']:7.2f} {100 * r['vs_no_abs']:+7.1f}%")
     return "\n".join(lines)

@@ -64,7 +64,7 @@ def fault_rows(run: Run) -> list[dict[str, Any]]:
 def summarise(run: Run) -> StopSummary:
     """Braking time, distance, mean deceleration, slip statistics of the ABS phase, lift-offs."""
     stopped = run.stop_time_s is not None
-    t = run.stop_time_s if stopped else (run.truths[-1].stamp_s if run.truths else 0.0)
+    t: float = run.stop_time_s if run.stop_time_s is not None else (run.truths[-1].stamp_s if run.truths else 0.0)
     active = run.array("outputs", "abs_active").astype(bool)
     slip = run.array("truths", "slip")[: len(active)]
     in_abs = slip[active]
