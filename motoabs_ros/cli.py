@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import sys
 from pathlib import Path
 from typing import Sequence
@@ -107,8 +108,10 @@ def cmd_plot(args: argparse.Namespace) -> int:
     sc = plant.scenario
     name = args.controller or ecu_cfg.controller
     run = run_stop(plant, ecu_cfg.make(name))
-    print(plot_run(run, out / f"stop_{sc.surface}_{name}.png",
-                   f"{sc.surface}, {sc.v0_kmh:.0f} km/h, {sc.lever} lever, {name}"))
+    faults = "".join("_" + re.sub(r"[^a-z0-9]+", "_", f.label()).strip("_") for f in run.faults)
+    print(plot_run(run, out / f"stop_{sc.surface}_{name}{faults}.png",
+                   f"{sc.surface}, {sc.v0_kmh:.0f} km/h, {sc.lever} lever, {name}"
+                   + "".join(f", {f.label()}" for f in run.faults)))
     return 0
 
 

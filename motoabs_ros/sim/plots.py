@@ -47,7 +47,8 @@ def plot_adhesion(surfaces: dict[str, TyreParams], path: str | Path,
 
 
 def plot_run(run: Run, path: str | Path, title: str = "") -> Path:
-    """Vehicle and wheel speed, slip, pressures and motor command of one stop."""
+    """Vehicle and wheel speed, slip, pressures and motor command of one stop; injected faults,
+    the warning lamp and the fail-safe as vertical lines."""
     plt = _pyplot()
     t = run.array("truths", "stamp_s")
     ts = run.array("samples", "stamp_s")
@@ -69,7 +70,16 @@ def plot_run(run: Run, path: str | Path, title: str = "") -> Path:
     axes[3].set_ylabel("motor command U0")
     axes[3].set_ylim(-1.1, 1.1)
     axes[3].set_xlabel("time, s")
+    t0 = t[0] if t.size else 0.0  # realtime runs are stamped from the plant's start
+    marks = [(e.stamp_s, "tab:red", ":", e.name) for e in run.events if e.name.startswith("fault ")]
+    if run.lamp_on_s is not None:
+        marks.append((run.lamp_on_s, "tab:orange", "--", "warning lamp"))
+    if run.failsafe_s is not None and run.failsafe_s != run.lamp_on_s:
+        marks.append((run.failsafe_s, "tab:purple", "--", "ABS off (fail-safe)"))
     for ax in axes:
+        for at, colour, style, label in marks:
+            ax.axvline(t0 + at, color=colour, linestyle=style, linewidth=1.0,
+                       label=label if ax is axes[0] else None)
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7, loc="upper right")
     if title:
