@@ -111,3 +111,13 @@ def test_a_bad_fault_option_starts_nothing(tmp_path: Path, domain_id: int, fault
     assert res.returncode == 2 and words in res.stderr, res.stderr
     assert len(res.stderr.strip().splitlines()) == 1 and "Traceback" not in res.stderr
     assert not (tmp_path / "bag").exists() and not (tmp_path / "bag.logs").exists()
+
+
+def test_the_plant_node_refuses_a_bad_fault_schedule_in_one_line(domain_id: int):
+    env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id))
+    res = subprocess.run([sys.executable, "-m", "motoabs_ros.nodes.plant_node", "--ros-args", "-p",
+                          'scenario.faults:="front_wheel:melt@0.3"'], capture_output=True, text=True, env=env,
+                         timeout=60)
+    assert res.returncode == 2
+    err = [ln for ln in (res.stdout + res.stderr).splitlines() if "error" in ln]
+    assert len(err) == 1 and "unknown kind 'melt' for front_wheel; accepted: dropout" in err[0], res.stderr
