@@ -96,7 +96,7 @@ def test_an_ecu_that_stalls_half_a_second_trips_the_watchdog_and_the_bike_still_
     topics = read_bag(bag)
     plant = [{kv.key: kv.value for kv in m[2].status[0].values} for m in topics[T.DIAGNOSTICS.name]
              if m[2].status[0].name == "plant_node: bike"]
-    assert any(p.get("motor_off_by_watchdog") == "True" for p in plant)
+    assert any(p.get("watchdog_holds_motor") == "True" for p in plant)
     assert "watchdog_trip@" in plant[-1]["events"]
     assert "watchdog trips" in stdout and "warning lamp       at" in stdout
 

@@ -166,7 +166,7 @@ class PlantNode(Node):
         values: dict[str, object] = {"tick": p.tick, "speed_mps": p.speed_mps, "distance_m": p.distance_m,
                                      "lifted": p.lifted, "misses": self.misses, "stopped": p.stopped,
                                      "watchdog_trips": p.watchdog_trips,
-                                     "motor_off_by_watchdog": p.stale_ticks > p.watchdog_ticks,
+                                     "watchdog_holds_motor": p.stale_ticks > p.watchdog_ticks,
                                      "faults_acting": ";".join(p.faults.injected_s)}
         if full:
             values.update({
