@@ -1,7 +1,7 @@
 # Logger node: what to record and where. The launcher passes bag_path.
 logger_node:
   ros__parameters:
-    topics:                   # the graph's topics (DESIGN.md); add '*' to record any other topic too
+    topics:                   # the graph's topics (motoabs_ros/nodes/topics.py); add '*' to record any other topic too
       - /bike/wheel_speeds
       - /bike/imu
       - /bike/brake/master_pressure

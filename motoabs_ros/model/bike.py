@@ -1,4 +1,4 @@
-"""Longitudinal motorcycle body: eq. 4 load transfer with wind, front-only braking (MODEL.md s. 4)."""
+"""Longitudinal motorcycle body: eq. 4 load transfer with wind, front-only braking (docs/model.md s. 3)."""
 
 from __future__ import annotations
 

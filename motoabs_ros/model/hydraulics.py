@@ -1,6 +1,6 @@
 """Brake hydraulics: the rider's lever, the motor-and-cam modulator and the check-valve orifice.
 
-Sign of the motor command U0 (MODEL.md s. 6): +1 turns the motor in the compression
+Sign of the motor command U0 (docs/model.md s. 6): +1 turns the motor in the compression
 direction (cam returns, caliper pressure rises back toward the master pressure), -1 in
 the decompression direction (cam lifts the piston, the caliper-side volume grows and
 the pressure falls). PWM: the motor is driven for |U0| of the sample period.
@@ -74,7 +74,7 @@ class Modulator:
         return self._k_lift * (1.0 - math.cos(self._k_angle * self.cam_rad))
 
     def state_name(self) -> str:
-        """idle (connected to master), decompress or compress, as in MODEL.md s. 1."""
+        """idle (connected to master), decompress or compress, as in docs/model.md s. 1."""
         if self.cam_radps > 1e-6:
             return "decompress"
         if self.cam_radps < -1e-6:

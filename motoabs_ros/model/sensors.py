@@ -12,7 +12,7 @@ from ..config import param
 
 @dataclass(frozen=True)
 class SensorParams:
-    """Resolution, noise and range of the sensors (MODEL.md s. 8)."""
+    """Resolution, noise and range of the sensors (docs/model.md s. 7)."""
 
     encoder_ppr: int = param("encoder pulses per wheel revolution", 1, 100000)
     accel_noise_mps2: float = param("accelerometer white noise, standard deviation", 0.0, 10.0)

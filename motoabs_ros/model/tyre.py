@@ -1,4 +1,4 @@
-"""Pacejka magic-formula adhesion with speed-dependent parameters (MODEL.md eq. 7, Table 2).
+"""Pacejka magic-formula adhesion with speed-dependent parameters (eq. 7, Table 2; docs/model.md s. 5).
 
 One formula serves two callers: the plant steps it on plain floats (``math``
 functions, fast per call) and plots/identification evaluate it on numpy

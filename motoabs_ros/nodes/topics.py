@@ -1,4 +1,4 @@
-"""The graph's topics, their types and who publishes them: the DESIGN.md contract in one place."""
+"""The graph's topics, their types and who publishes them: the graph's contract in one place."""
 
 from __future__ import annotations
 
@@ -33,7 +33,7 @@ CLOCK = Topic("/clock", "rosgraph_msgs/msg/Clock", 1)
 LOGGER_PROGRESS = Topic("/logger/progress", "std_msgs/msg/Header", 1)
 
 SENSOR_TOPICS = (WHEEL_SPEEDS, IMU, MASTER_PRESSURE, CALIPER_PRESSURE)
-#: What the logger records by default: every topic of DESIGN.md.
+#: What the logger records by default: every topic of the graph.
 RECORDED = (*SENSOR_TOPICS, GROUND_TRUTH, MOTOR_COMMAND, ESTIMATE, CONTROLLER, DIAGNOSTICS, CLOCK)
 BY_NAME = {t.name: t for t in (*RECORDED, LOGGER_PROGRESS)}
 

@@ -16,7 +16,7 @@ GOOD_SLIP_BAND = (0.08, 0.30)
 
 @dataclass(frozen=True)
 class StopSummary:
-    """What a braking test reports (MODEL.md Table 4 columns plus slip and estimation quality)."""
+    """What a braking test reports (the paper's Table 4 columns plus slip and estimation quality)."""
 
     time_s: float
     distance_m: float

@@ -1,4 +1,4 @@
-"""The paper's published rows (MODEL.md Tables 3 and 4) and our simulation of each.
+"""The paper's published rows (the paper's Tables 3 and 4) and our simulation of each.
 
 A row whose paper value lies outside the bound and that conflicts with the paper's
 own other rows is flagged ``inconsistent`` with the argument in numbers, rather
