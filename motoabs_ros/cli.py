@@ -181,11 +181,35 @@ def cmd_faults(args: argparse.Namespace) -> int:
 
 
 def cmd_bag(args: argparse.Namespace) -> int:
-    """Bag tools: rebuild the metadata of a bag whose logger was killed."""
-    from .bag.reader import recover
-    meta = recover(args.path)
-    print(f"{args.path}: metadata.yaml rebuilt, {meta['message_count']} messages on "
-          f"{len(meta['topics_with_message_count'])} topics")
+    """Bag tools: ``check`` verifies a bag (exit 1, a line per problem), ``recover`` makes the bag of
+    a killed logger (or a damaged one) readable again."""
+    from .bag.reader import check, recover
+    path = Path(args.path)
+    if not path.is_dir():  # bad input: one line, exit 2
+        what = "no such folder" if not path.exists() else "not a folder (pass the bag folder, not a file in it)"
+        raise ConfigError(f"bag {args.action} {args.path}: {what}")
+    if args.action == "check":
+        report, problems = check(args.path)
+        for line in problems:
+            print(f"{args.path}: {line}", file=sys.stderr)
+        if problems:
+            return 1
+        print(f"{args.path}: ok, {report.messages} messages in {report.chunks} chunks, every CRC and the footer "
+              "verified, metadata.yaml agrees")
+        return 0
+    r = recover(args.path)
+    meta = r.metadata
+    if not r.rewritten:
+        print(f"{args.path}: the file was intact; metadata.yaml rebuilt, {meta['message_count']} messages on "
+              f"{len(meta['topics_with_message_count'])} topics")
+        return 0
+    lost = []
+    if r.damaged_chunks:
+        lost.append(f"{r.damaged_chunks} damaged chunk(s) skipped")
+    if r.dropped_bytes:
+        lost.append(f"a torn tail of {r.dropped_bytes} bytes (at most the last flush interval) could not be read")
+    print(f"{args.path}: rewritten with {r.kept} messages on {len(meta['topics_with_message_count'])} topics "
+          f"from the intact chunks; {'; '.join(lost) or 'nothing lost'}; the original is kept as {r.original}")
     return 0
 
 
@@ -212,7 +236,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="also print the summary as one JSON object")
     p.set_defaults(func=cmd_run)
     p = sub.add_parser("bag", help="bag tools")
-    p.add_argument("action", choices=("recover",), help="recover: rebuild metadata.yaml from the .mcap")
+    p.add_argument("action", choices=("check", "recover"),
+                   help="check: verify CRCs, footer and metadata (exit 1 on a problem); recover: rewrite an "
+                        "unfinished or damaged bag from its intact chunks")
     p.add_argument("path", help="bag folder")
     p.set_defaults(func=cmd_bag)
     p = sub.add_parser("paper", help="Tables 3 and 4 of the paper beside ours")

@@ -10,7 +10,7 @@ from rosbags.highlevel import AnyReader
 from rosbags.typesys import Stores, get_typestore
 
 from motoabs_ros.bag.msgdefs import _field_types, full_definition, type_hash
-from motoabs_ros.bag.reader import read_messages, read_metadata, recover
+from motoabs_ros.bag.reader import ScanReport, check, read_messages, read_metadata, recover
 from motoabs_ros.bag.writer import BagWriter
 from motoabs_ros.errors import BagError
 
@@ -75,22 +75,88 @@ def test_writer_refuses_a_used_folder_and_an_unregistered_topic(tmp_path: Path):
     assert (tmp_path / "new" / "metadata.yaml").is_file()  # finished even though the block raised
 
 
-def test_a_cut_off_bag_is_recovered(tmp_path: Path):
+def _bag_with(tmp_path: Path, n: int, name: str = "bag") -> Path:
+    bag = tmp_path / name
+    with BagWriter(bag) as w:
+        w.add_topic("/bike/wheel_speeds", "sensor_msgs/msg/JointState", QOS)
+        for i in range(n):
+            w.write("/bike/wheel_speeds", joint_state_cdr(i), i * 10_000_000)
+    return bag
+
+
+def _rosbags_count(bag: Path) -> int:
+    with AnyReader([bag]) as reader:
+        return sum(1 for _ in reader.messages())
+
+
+def test_a_cut_off_bag_is_rewritten_from_its_intact_chunks(tmp_path: Path):
     bag = tmp_path / "bag"
     w = BagWriter(bag)
     w.add_topic("/bike/wheel_speeds", "sensor_msgs/msg/JointState", QOS)
-    for i in range(3000):  # several chunks
+    for i in range(5000):  # two chunks and some
         w.write("/bike/wheel_speeds", joint_state_cdr(i), i * 10_000_000)
     w._file.flush()  # noqa: SLF001 - the full chunks are on disk, as when a logger is killed mid-run
-    size = (bag / w.mcap_name).stat().st_size
-    cut = (bag / w.mcap_name).read_bytes()[: size - 100]  # the last record torn
-    (bag / w.mcap_name).write_bytes(cut)
+    mcap = bag / w.mcap_name
+    mcap.write_bytes(mcap.read_bytes()[:-100])  # and the last record torn
     assert not (bag / "metadata.yaml").exists()
     with pytest.raises(BagError, match="recover"):
         read_metadata(bag)
-    meta = recover(bag)
-    assert 0 < meta["message_count"] < 3000
+    scanned = ScanReport()
+    kept = [m.data for m in read_messages(bag, report=scanned)]
+    assert not scanned.finished and scanned.chunks >= 2 and scanned.problems()[0].startswith("unfinished")
+    r = recover(bag)
+    assert r.rewritten and r.kept == len(kept) and 0 < r.kept < 5000 and r.dropped_bytes > 0
+    assert kept == [joint_state_cdr(i) for i in range(len(kept))]  # every message of every intact chunk, in order
+    assert r.original is not None and r.original.stat().st_size > 0  # nothing thrown away
+    assert _rosbags_count(bag) == r.kept  # an independent reader opens it now
     assert yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]["message_count"] \
-        == meta["message_count"]
-    stamps = [m.log_time_ns for m in read_messages(bag)]
-    assert stamps == sorted(stamps) and len(stamps) == meta["message_count"]
+        == r.kept
+    report, problems = check(bag)
+    assert problems == [] and report.intact
+
+
+def test_a_damaged_chunk_is_found_skipped_with_a_count_and_dropped_by_recovery(tmp_path: Path):
+    bag = _bag_with(tmp_path, 6000)
+    mcap = next(bag.glob("*.mcap"))
+    data = bytearray(mcap.read_bytes())
+    mid = len(data) // 2
+    data[mid: mid + 64] = bytes(64)  # inside the second chunk's messages
+    mcap.write_bytes(bytes(data))
+    report, problems = check(bag)
+    assert report.damaged_chunks == [1] and report.finished
+    assert any("chunk 1: CRC mismatch" in p for p in problems)
+    assert any("metadata.yaml says 6000" in p for p in problems)
+    scanned = ScanReport()
+    n = sum(1 for _ in read_messages(bag, report=scanned))
+    assert scanned.damaged_chunks == [1] and 0 < n < 6000  # skipped and counted, not passed on
+    r = recover(bag)
+    assert r.rewritten and r.damaged_chunks == 1 and r.kept == n
+    assert _rosbags_count(bag) == n and check(bag)[1] == []
+
+
+def test_what_is_not_a_bag_is_refused_in_one_line(tmp_path: Path):
+    bag = tmp_path / "junk"
+    bag.mkdir()
+    (bag / "junk_0.mcap").write_bytes(bytes(range(256)) * 40)
+    _, problems = check(bag)
+    assert len(problems) == 1 and "not an MCAP file" in problems[0]
+    with pytest.raises(BagError, match="not an MCAP file"):
+        recover(bag)
+    (bag / "junk_0.mcap").write_bytes(b"")
+    with pytest.raises(BagError, match="empty"):
+        recover(bag)
+    with pytest.raises(BagError, match="not a folder"):
+        recover(bag / "junk_0.mcap")
+    with pytest.raises(BagError, match="no such bag folder"):
+        recover(tmp_path / "nowhere")
+
+
+@pytest.mark.parametrize("content", [b"\x00\xff garbage \x81", b"", b"- just\n- a list\n", b"rosbag2_bagfile_information: 3\n",
+                                     b"rosbag2_bagfile_information:\n  topics_with_message_count: [1]\n", b"key: [unclosed"])
+def test_a_corrupt_metadata_file_is_one_line_that_says_how_to_rebuild_it(tmp_path: Path, content: bytes):
+    bag = _bag_with(tmp_path, 10)
+    (bag / "metadata.yaml").write_bytes(content)
+    with pytest.raises(BagError) as exc:
+        read_metadata(bag)
+    assert "motoabs bag recover" in str(exc.value) and "\n" not in str(exc.value)
+    assert recover(bag).metadata["message_count"] == 10  # the file was intact: metadata rebuilt from it

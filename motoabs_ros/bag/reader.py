@@ -1,23 +1,33 @@
-"""Reading rosbag2 MCAP bags back: raw CDR messages in log-time order, and recovery.
+"""Reading rosbag2 MCAP bags back: raw CDR messages in the order written, checks, and recovery.
 
-Works on finished bags and on bags cut off mid-write (a killed logger): the
-MCAP records are read in file order up to the last complete one.
+Every read verifies each chunk's CRC. A chunk that fails is skipped and counted, never
+passed on; a file that ends before its footer (a killed logger) is read up to its last
+complete record and reported *unfinished*. What was found is in a :class:`ScanReport`:
+callers that need a whole bag (the bag-to-run reader) refuse anything less, the player
+plays what is intact and says what it skipped, :func:`check` lists every problem, and
+:func:`recover` rewrites an unfinished or damaged bag as a valid MCAP of its intact
+chunks, keeping the original file beside it.
 """
 
 from __future__ import annotations
 
 import struct
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Iterator
+from typing import Any, Iterator
 
 import yaml
 from mcap.exceptions import McapError
-from mcap.stream_reader import StreamReader
-from mcap.records import Channel, Message, Schema
+from mcap.records import Channel, Chunk, Footer, Message, Schema
+from mcap.stream_reader import StreamReader, breakup_chunk
+from mcap.writer import CompressionType, Writer
 
 from ..errors import BagError
-from .writer import TopicInfo, build_metadata, write_metadata
+from .writer import CHUNK_SIZE_BYTES, TopicInfo, build_metadata, write_metadata
+
+#: What a torn or corrupt file raises while it is parsed.
+_READ_ERRORS = (McapError, EOFError, ValueError, struct.error, KeyError, IndexError, UnicodeDecodeError,
+                MemoryError, OverflowError)
 
 
 @dataclass(frozen=True)
@@ -31,69 +41,231 @@ class RawMessage:
     publish_time_ns: int
 
 
+@dataclass
+class ScanReport:
+    """What a read of one .mcap file found."""
+
+    messages: int = 0
+    chunks: int = 0
+    damaged_chunks: list[int] = field(default_factory=list)  # chunk numbers (0-based) whose CRC failed
+    finished: bool = False  # the footer was reached: the writer finished the file
+    stopped_at: int | None = None  # byte offset where a torn or corrupt record ended the read
+    error: str = ""  # what ended it
+    file_bytes: int = 0
+
+    @property
+    def intact(self) -> bool:
+        """Finished and no damaged chunk."""
+        return self.finished and not self.damaged_chunks
+
+    def problems(self) -> list[str]:
+        """One line per problem (empty when intact)."""
+        out = [f"chunk {n}: CRC mismatch, its messages are damaged" for n in self.damaged_chunks]
+        if not self.finished:
+            where = f" at byte {self.stopped_at} of {self.file_bytes}" if self.stopped_at is not None else ""
+            out.append(f"unfinished: the file ends{where} before its footer ({self.error or 'no footer'}); "
+                       "was its logger killed? 'motoabs bag recover' rewrites it from its intact chunks")
+        return out
+
+
 def mcap_path(bag: str | Path) -> Path:
-    """The .mcap file of a bag folder (or the file itself)."""
+    """The .mcap file of a bag folder."""
     bag = Path(bag)
-    if bag.is_file():
-        return bag
-    files = sorted(bag.glob("*.mcap"))
+    if not bag.exists():
+        raise BagError(f"{bag}: no such bag folder; pass the folder the logger wrote")
+    if not bag.is_dir():
+        raise BagError(f"{bag}: not a folder; pass the bag folder (the one holding metadata.yaml and the .mcap)")
+    files = sorted(p for p in bag.glob("*.mcap") if p.is_file())
     if not files:
         raise BagError(f"{bag}: no .mcap file; pass a bag folder the logger wrote")
     return files[0]
 
 
-def read_messages(bag: str | Path, topics: set[str] | None = None) -> Iterator[RawMessage]:
-    """Every message of the bag (optionally only ``topics``), in the order written."""
-    path = mcap_path(bag)
+class _Counting:
+    """A read-only binary stream that knows how far it has been read."""
+
+    def __init__(self, f: Any) -> None:
+        self._f = f
+        self.pos = 0
+
+    def read(self, n: int = -1) -> bytes:
+        data = self._f.read(n)
+        self.pos += len(data)
+        return data
+
+
+def scan(path: Path, report: ScanReport) -> Iterator[tuple[Schema, Channel, Message]]:
+    """Every intact message of one .mcap file, with its schema and channel, in file order;
+    ``report`` is filled as the read goes (complete once the iterator is exhausted)."""
     schemas: dict[int, Schema] = {}
     channels: dict[int, Channel] = {}
-    with open(path, "rb") as f:
-        try:
-            for record in StreamReader(f, skip_magic=False, emit_chunks=False).records:
-                if isinstance(record, Schema):
-                    schemas[record.id] = record
-                elif isinstance(record, Channel):
-                    channels[record.id] = record
-                elif isinstance(record, Message):
-                    ch = channels[record.channel_id]
-                    if topics is None or ch.topic in topics:
-                        yield RawMessage(ch.topic, schemas[ch.schema_id].name, record.data,
-                                         record.log_time, record.publish_time)
-        except (McapError, EOFError, ValueError, struct.error):
-            return  # a cut-off file: everything up to the last complete record has been read
+    report.file_bytes = path.stat().st_size
+    with open(path, "rb") as raw:
+        f = _Counting(raw)
+        records = StreamReader(f, skip_magic=False, emit_chunks=True, validate_crcs=False,  # type: ignore[arg-type]
+                               record_size_limit=64 * 2**20).records
+        good = 0  # bytes up to the end of the last complete record
+        while True:
+            try:
+                record = next(records)
+            except StopIteration:
+                if not report.finished:
+                    report.stopped_at, report.error = good, "the file ends inside a record"
+                return
+            except _READ_ERRORS as exc:
+                report.stopped_at, report.error = good, f"{type(exc).__name__}: {exc}".splitlines()[0][:160]
+                return
+            good = f.pos
+            if isinstance(record, Chunk):
+                n = report.chunks
+                report.chunks += 1
+                try:
+                    inner = breakup_chunk(record, validate_crc=True)
+                except _READ_ERRORS:
+                    report.damaged_chunks.append(n)
+                    continue
+            else:
+                inner = [record]
+            for r in inner:
+                if isinstance(r, Schema):
+                    schemas[r.id] = r
+                elif isinstance(r, Channel):
+                    channels[r.id] = r
+                elif isinstance(r, Message):
+                    ch = channels.get(r.channel_id)
+                    sc = schemas.get(ch.schema_id) if ch is not None else None
+                    if ch is None or sc is None:
+                        continue
+                    report.messages += 1
+                    yield sc, ch, r
+                elif isinstance(r, Footer):
+                    report.finished = True
+
+
+def read_messages(bag: str | Path, topics: set[str] | None = None,
+                  report: ScanReport | None = None) -> Iterator[RawMessage]:
+    """Every intact message of the bag (optionally only ``topics``), in the order written.
+
+    Damaged chunks are skipped and an unfinished file is read to its last complete record;
+    pass ``report`` to learn of either (it is complete once the iterator is exhausted)."""
+    report = report if report is not None else ScanReport()
+    for sc, ch, m in scan(mcap_path(bag), report):
+        if topics is None or ch.topic in topics:
+            yield RawMessage(ch.topic, sc.name, m.data, m.log_time, m.publish_time)
 
 
 def read_metadata(bag: str | Path) -> dict:
-    """The bag's ``rosbag2_bagfile_information``."""
-    if not Path(bag).is_dir():
-        raise BagError(f"{bag}: no such bag folder; pass the folder the logger wrote")
-    path = Path(bag) / "metadata.yaml"
-    try:
-        return yaml.safe_load(path.read_text())["rosbag2_bagfile_information"]
-    except FileNotFoundError:
-        raise BagError(f"{path}: missing; run 'motoabs bag recover {bag}' to rebuild it") from None
-
-
-def recover(bag: str | Path) -> dict:
-    """Rebuild ``metadata.yaml`` of a bag whose logger died, from the messages that reached the file."""
+    """The bag's ``rosbag2_bagfile_information``; a one-line BagError if missing or unreadable."""
     bag = Path(bag)
-    path = mcap_path(bag)
+    if not bag.is_dir():
+        raise BagError(f"{bag}: no such bag folder; pass the folder the logger wrote")
+    path = bag / "metadata.yaml"
+    fix = f"run 'motoabs bag recover {bag}' to rebuild it"
+    try:
+        doc = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise BagError(f"{path}: missing; {fix}") from None
+    except (UnicodeDecodeError, yaml.YAMLError):
+        raise BagError(f"{path}: not a readable metadata file; {fix}") from None
+    info = doc.get("rosbag2_bagfile_information") if isinstance(doc, dict) else None
+    if not isinstance(info, dict) or not isinstance(info.get("topics_with_message_count"), list) or not all(
+            isinstance(t, dict) and isinstance(t.get("topic_metadata"), dict) and "name" in t["topic_metadata"]
+            and "type" in t["topic_metadata"] for t in info["topics_with_message_count"]):
+        raise BagError(f"{path}: not a rosbag2 metadata file (no rosbag2_bagfile_information with its topics); {fix}")
+    return info
+
+
+def _metadata_from(path: Path) -> dict:
+    """metadata.yaml content for what the (finished) .mcap ``path`` holds."""
     counts: dict[tuple[str, str], int] = {}
     qos: dict[str, str] = {}
     first: int | None = None
     last = 0
-    with open(path, "rb") as f:
-        try:
-            for record in StreamReader(f, skip_magic=False, emit_chunks=False).records:
-                if isinstance(record, Channel):
-                    qos[record.topic] = record.metadata.get("offered_qos_profiles", "")
-        except (McapError, EOFError, ValueError, struct.error):
-            pass
-    for m in read_messages(bag):
-        counts[(m.topic, m.msgtype)] = counts.get((m.topic, m.msgtype), 0) + 1
-        first = m.log_time_ns if first is None else min(first, m.log_time_ns)
-        last = max(last, m.log_time_ns)
+    report = ScanReport()
+    for sc, ch, m in scan(path, report):
+        key = (ch.topic, sc.name)
+        counts[key] = counts.get(key, 0) + 1
+        qos.setdefault(ch.topic, ch.metadata.get("offered_qos_profiles", ""))
+        first = m.log_time if first is None else min(first, m.log_time)
+        last = max(last, m.log_time)
     topics = [TopicInfo(topic, msgtype, qos.get(topic, ""), 0, n) for (topic, msgtype), n in counts.items()]
-    meta = build_metadata(path.name, topics, first, last)
+    return build_metadata(path.name, topics, first, last)
+
+
+@dataclass(frozen=True)
+class Recovery:
+    """What :func:`recover` did."""
+
+    kept: int  # messages in the rewritten file
+    damaged_chunks: int  # chunks skipped for a CRC mismatch
+    dropped_bytes: int  # the torn tail that could not be read (0 if the file was finished)
+    rewritten: bool  # False: the file was intact, only metadata.yaml was rebuilt
+    original: Path | None  # where the original file was kept
+    metadata: dict
+
+
+def recover(bag: str | Path) -> Recovery:
+    """Make a bag whose logger died (or whose file was damaged) readable again.
+
+    An intact file only gets its ``metadata.yaml`` rebuilt. Otherwise every message of every
+    intact chunk is written to a new, finished MCAP (summary and footer, by the mcap library)
+    under the original name, the original kept beside it as ``<name>.damaged``, and
+    ``metadata.yaml`` rebuilt from the new file."""
+    path = mcap_path(bag)
+    bag = path.parent
+    report = ScanReport()
+    messages = list(scan(path, report))
+    if report.file_bytes == 0:
+        raise BagError(f"{path}: the file is empty (its logger died before writing anything); nothing to recover")
+    if report.messages == 0 and report.stopped_at is not None and report.stopped_at <= 8:
+        raise BagError(f"{path}: not an MCAP file ({report.error}); nothing to recover")
+    if report.intact:
+        meta = _metadata_from(path)
+        write_metadata(bag, meta)
+        return Recovery(report.messages, 0, 0, False, None, meta["rosbag2_bagfile_information"])
+    tmp = path.with_name(path.name + ".recovering")
+    with open(tmp, "wb") as out:
+        w = Writer(out, chunk_size=CHUNK_SIZE_BYTES, compression=CompressionType.NONE)
+        w.start(profile="ros2", library="motoabs_ros recover")
+        schema_ids: dict[int, int] = {}
+        channel_ids: dict[int, int] = {}
+        for sc, ch, m in messages:
+            if sc.id not in schema_ids:
+                schema_ids[sc.id] = w.register_schema(sc.name, sc.encoding, sc.data)
+            if ch.id not in channel_ids:
+                channel_ids[ch.id] = w.register_channel(ch.topic, ch.message_encoding, schema_ids[sc.id], ch.metadata)
+            w.add_message(channel_ids[ch.id], m.log_time, m.data, m.publish_time, m.sequence)
+        w.finish()
+    original = path.with_name(path.name + ".damaged")
+    path.replace(original)
+    tmp.replace(path)
+    meta = _metadata_from(path)
     write_metadata(bag, meta)
-    return meta["rosbag2_bagfile_information"]
+    dropped = report.file_bytes - report.stopped_at if report.stopped_at is not None else 0
+    return Recovery(report.messages, len(report.damaged_chunks), dropped, True, original,
+                    meta["rosbag2_bagfile_information"])
+
+
+def check(bag: str | Path) -> tuple[ScanReport, list[str]]:
+    """Verify a bag: every chunk's CRC, the footer, and metadata.yaml against the file.
+    Returns the scan and one line per problem (none: the bag is sound)."""
+    path = mcap_path(bag)
+    report = ScanReport()
+    counts: dict[str, int] = {}
+    for _, ch, _ in scan(path, report):
+        counts[ch.topic] = counts.get(ch.topic, 0) + 1
+    problems = report.problems()
+    if report.messages == 0 and report.stopped_at is not None and report.stopped_at <= 8:
+        return report, [f"{path.name}: not an MCAP file ({report.error})"]
+    try:
+        meta = read_metadata(path.parent)
+    except BagError as exc:
+        return report, [*problems, str(exc)]
+    listed = {t["topic_metadata"]["name"]: t.get("message_count") for t in meta["topics_with_message_count"]}
+    for topic in sorted(set(listed) | set(counts)):
+        if listed.get(topic) != counts.get(topic, 0):
+            problems.append(f"{topic}: metadata.yaml says {listed.get(topic, 'nothing')}, "
+                            f"the file holds {counts.get(topic, 0)} readable messages")
+    if meta.get("relative_file_paths") not in (None, [path.name]):
+        problems.append(f"metadata.yaml lists {meta.get('relative_file_paths')}, the folder holds {path.name}")
+    return report, problems

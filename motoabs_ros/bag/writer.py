@@ -2,13 +2,15 @@
 
 The writer stores the serialized CDR it is handed, never re-encoding it. It is a
 context manager: leaving the ``with`` block (normally or by an exception) writes
-the MCAP summary and ``metadata.yaml``, so a bag is always finished. A bag cut
-off by a crash keeps every chunk already flushed; :func:`motoabs_ros.bag.reader.recover`
-rebuilds its metadata.
+the MCAP summary and ``metadata.yaml``, so a bag is always finished. Every
+``flush_interval_s`` (wall time) the chunk in progress is closed and handed to the
+operating system, so a writer killed outright loses at most that much; a bag cut
+off so is rewritten from its intact chunks by :func:`motoabs_ros.bag.reader.recover`.
 """
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 from pathlib import Path
 from types import TracebackType
@@ -25,6 +27,8 @@ METADATA_VERSION = 8
 ROS_DISTRO = "jazzy"
 #: Chunk size: small enough that a crash loses little, large enough to keep writing cheap.
 CHUNK_SIZE_BYTES = 256 * 1024
+#: Longest wall time between two flushes: what a killed writer can lose at most.
+FLUSH_INTERVAL_S = 0.5
 
 
 @dataclass
@@ -46,8 +50,9 @@ def qos_yaml(profiles: list[dict[str, Any]]) -> str:
 class BagWriter:
     """Write one rosbag2 MCAP bag; use as ``with BagWriter(path) as bag: ...``."""
 
-    def __init__(self, path: str | Path) -> None:
+    def __init__(self, path: str | Path, flush_interval_s: float = FLUSH_INTERVAL_S) -> None:
         self.path = Path(path)
+        self.flush_interval_s = flush_interval_s
         if self.path.exists() and any(self.path.iterdir()):
             raise BagError(f"bag folder {self.path} exists and is not empty; pick a new --bag folder")
         self.path.mkdir(parents=True, exist_ok=True)
@@ -59,6 +64,7 @@ class BagWriter:
         self._schemas: dict[str, int] = {}
         self._first_ns: int | None = None
         self._last_ns = 0
+        self._flushed = time.monotonic()
         self.closed = False
 
     def __enter__(self) -> "BagWriter":
@@ -94,6 +100,14 @@ class BagWriter:
         if self._first_ns is None or log_time_ns < self._first_ns:
             self._first_ns = log_time_ns
         self._last_ns = max(self._last_ns, log_time_ns)
+        now = time.monotonic()
+        if now - self._flushed >= self.flush_interval_s:
+            self.flush(now)
+
+    def flush(self, now: float | None = None) -> None:
+        """Close the chunk in progress and hand everything written to the operating system."""
+        self._writer.flush()
+        self._flushed = time.monotonic() if now is None else now
 
     @property
     def message_count(self) -> int:

@@ -15,7 +15,7 @@ from typing import Any
 
 from rclpy.serialization import deserialize_message
 
-from ..bag.reader import read_messages
+from ..bag.reader import ScanReport, read_messages
 from ..ecu.monitor import FaultRecord
 from ..errors import BagError
 from ..model.faults import parse_schedule
@@ -72,7 +72,8 @@ def read_run(bag: str | Path, plant_cfg: PlantConfig) -> BagRun:
     ecu_report: dict[str, str] = {}
     counts: dict[str, int] = defaultdict(int)
     slot = {t.name: i for i, t in enumerate(T.SENSOR_TOPICS)}
-    for m in read_messages(bag):
+    scanned = ScanReport()
+    for m in read_messages(bag, report=scanned):
         counts[m.topic] += 1
         if m.topic not in T.BY_NAME:
             continue
@@ -94,6 +95,8 @@ def read_run(bag: str | Path, plant_cfg: PlantConfig) -> BagRun:
             ecu = _report(msg, ECU_STATUS)
             if ecu:  # every tick; the last one holds the whole fault memory
                 ecu_report = ecu
+    if not scanned.intact:  # a run is never read from part of a bag
+        raise BagError(f"{bag}: {scanned.problems()[0]}")
     if not report:
         raise BagError(f"{bag}: no plant diagnostics; was the plant recorded?")
     run = Run(v0_mps=float(report["v0_mps"]), wheel_radius_m=plant_cfg.params.bike.wheel_radius_m)
@@ -121,8 +124,10 @@ def read_run(bag: str | Path, plant_cfg: PlantConfig) -> BagRun:
     run.faults = parse_schedule(report.get("faults", ""))
     # The ECU times its faults by the samples' stamps; in realtime those count from the plant's start.
     t0 = min(ticks) / NS if ticks else 0.0
-    def since(t: float) -> float:  # to the microsecond: wall stamps carry ~0.2 us of rounding
-        return round(t - t0, 6)
+    tick = plant_cfg.params.integration.tick_s
+
+    def since(t: float) -> float:  # on the tick: a wall stamp in float seconds carries ~0.2 us of rounding
+        return round(round((t - t0) / tick) * tick, 9)
 
     def since_opt(t: float | None) -> float | None:
         return None if t is None else since(t)

@@ -2,7 +2,8 @@
 
 Messages are written as received (never re-encoded), log time = receive time on the
 node's clock (simulated in lockstep). The bag is finished on SIGINT, SIGTERM and normal
-exit. Every ``progress_every`` motor commands it publishes ``/logger/progress`` (the stamp
+exit, and flushed every ``flush_interval_s`` of wall time, so a logger killed outright
+loses at most that much (``motoabs bag recover`` rewrites the rest as a valid bag). Every ``progress_every`` motor commands it publishes ``/logger/progress`` (the stamp
 of the last command written); a lockstep plant paces on it, so the queues stay short and
 nothing is dropped however fast the graph runs.
 """
@@ -20,10 +21,10 @@ from typing import Any
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from rcl_interfaces.msg import ParameterDescriptor
+from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from std_msgs.msg import Header
 
-from ..bag.writer import BagWriter
+from ..bag.writer import FLUSH_INTERVAL_S, BagWriter
 from ..errors import ConfigError
 from . import topics as T
 from .common import CountingPublisher, StopFlag, main_for, make_executor
@@ -61,11 +62,15 @@ class LoggerNode(Node):
             description="topics to record; '*' adds every other topic that appears", read_only=True)).value
         self.every = self.declare_parameter("progress_every", 5, ParameterDescriptor(
             description="motor commands between two /logger/progress messages", read_only=True)).value
+        flush_s = self.declare_parameter("flush_interval_s", FLUSH_INTERVAL_S, ParameterDescriptor(
+            description="longest wall time between two flushes of the bag: what a killed logger can lose at most",
+            floating_point_range=[FloatingPointRange(from_value=0.01, to_value=60.0, step=0.0)],
+            read_only=True)).value
         if not bag:
             raise ConfigError("bag_path: missing; pass -p bag_path:=<new folder>")
         if self.every < 1:
             raise ConfigError(f"progress_every: {self.every} is out of range; accepted 1 or more")
-        self.bag = BagWriter(Path(bag))
+        self.bag = BagWriter(Path(bag), flush_interval_s=flush_s)
         self.pub_progress = CountingPublisher(self, Header, T.LOGGER_PROGRESS, self.published)
         self.wildcard = "*" in names
         self.wanted = [n for n in names if n != "*"]

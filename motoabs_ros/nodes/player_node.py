@@ -18,8 +18,8 @@ from rclpy.node import Node
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rosgraph_msgs.msg import Clock as ClockMsg
 
-from ..bag.reader import read_messages, read_metadata
-from ..errors import ConfigError
+from ..bag.reader import ScanReport, read_messages, read_metadata
+from ..errors import BagError, ConfigError
 from . import topics as T
 from .common import CountingPublisher, main_for, make_executor, spin_while_up
 from .convert import time_msg
@@ -75,7 +75,8 @@ class PlayerNode(Node):
             executor.spin_once(timeout_sec=0.05)
         start_wall = time.monotonic()
         first_ns: int | None = None
-        for m in read_messages(self.bag, self.selected):
+        scanned = ScanReport()
+        for m in read_messages(self.bag, self.selected, scanned):
             first_ns = m.log_time_ns if first_ns is None else first_ns
             due = start_wall + (m.log_time_ns - first_ns) / 1e9 / self.rate
             while (left := due - time.monotonic()) > 0:
@@ -83,7 +84,10 @@ class PlayerNode(Node):
             if self.pub_clock is not None:
                 self.pub_clock.publish(ClockMsg(clock=time_msg(m.log_time_ns)))
             self.pubs[m.topic].publish(m.data)
-        self.get_logger().info(f"played {sum(self.published.values())} messages from {self.bag}")
+        played = sum(self.published.values())
+        if not scanned.intact:  # what could be played was; what could not is said, and the exit says so
+            raise BagError(f"{self.bag}: played {played} messages; " + "; ".join(scanned.problems()))
+        self.get_logger().info(f"played {played} messages from {self.bag}")
         if not self.exit_when_done:
             spin_while_up(self, executor)
 
