@@ -12,6 +12,7 @@ import argparse
 import json
 import os
 import re
+import signal
 import sys
 from pathlib import Path
 from typing import Sequence
@@ -115,6 +116,14 @@ def cmd_plot(args: argparse.Namespace) -> int:
     return 0
 
 
+class Terminated(Exception):
+    """SIGTERM arrived: end the graph in order, as for Ctrl-C."""
+
+
+def _terminate(signum: int, frame: object) -> None:
+    raise Terminated
+
+
 def cmd_run(args: argparse.Namespace) -> int:
     """The main job: one stop through the ROS graph, recorded, summarised from the bag."""
     from .launcher import default_bag, run_graph
@@ -127,6 +136,10 @@ def cmd_run(args: argparse.Namespace) -> int:
     bag = Path(args.bag) if args.bag else default_bag(sc.surface, controller)
     title = f"{sc.surface}, {sc.v0_kmh:.1f} km/h, {sc.lever} lever, controller {controller}, {args.clock} clock"
     print(f"motoabs run: {title}\n  bag {bag}", flush=True)
+    # Ctrl-C and SIGTERM end the graph in order; a SIGINT ignored by whoever started us (``&`` in a
+    # script) is restored, so there is always a clean way to stop a run.
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    signal.signal(signal.SIGTERM, _terminate)
     try:
         graph = run_graph(plant_overrides=plant_overrides, ecu_overrides={"controller": controller},
                           clock=args.clock, bag=bag, domain_id=args.domain_id,
@@ -135,6 +148,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         print(f"motoabs run: interrupted; nodes ended, bag finished in {bag}", file=sys.stderr)
         return 130
+    except Terminated:
+        print(f"motoabs run: terminated; nodes ended, bag finished in {bag}", file=sys.stderr)
+        return 143
     from .nodes.bagrun import read_run
     recorded = read_run(graph.bag, plant)
     s = summarise(recorded.run).as_dict()

@@ -3,6 +3,9 @@
 The nodes run as separate processes (``python -m motoabs_ros.nodes.<node> --ros-args
 --params-file ...``), each in its own session so that a Ctrl-C reaches the launcher only,
 which then ends them in order: plant, ECU, logger last (so the bag holds everything).
+SIGTERM is handled like Ctrl-C. Each node also asks the kernel for a SIGTERM when the
+launcher dies (Linux ``PR_SET_PDEATHSIG``), so a launcher killed outright leaves no node
+behind, and the logger still finishes its bag.
 Each node's output goes to ``<bag>.logs/<node>.log``. A node that dies or never comes up
 stops the run: the others are ended, the bag finished, the node and its last error line
 named, and the exit status is 1.
@@ -10,6 +13,7 @@ named, and the exit status is 1.
 
 from __future__ import annotations
 
+import ctypes
 import json
 import os
 import signal
@@ -18,7 +22,7 @@ import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import IO
+from typing import IO, Callable
 
 from .config import config_dir
 from .errors import ConfigError, MotoabsError
@@ -108,6 +112,22 @@ def ros_arg_value(value: object) -> str:
     return json.dumps(str(value))
 
 
+PR_SET_PDEATHSIG = 1
+
+
+def _die_with_parent(parent_pid: int) -> Callable[[], None]:
+    """A pre-exec hook: SIGTERM this child when the launcher dies (Linux), or end it now if it already has."""
+    def hook() -> None:
+        try:
+            libc = ctypes.CDLL(None, use_errno=True)
+            libc.prctl(PR_SET_PDEATHSIG, signal.SIGTERM, 0, 0, 0)
+        except (OSError, AttributeError):  # not Linux: the launcher's own handlers still end the nodes
+            return
+        if os.getppid() != parent_pid:  # the launcher died before the request took effect
+            os._exit(1)
+    return hook
+
+
 def _start(name: str, module: str, params_file: Path | None, overrides: dict[str, object], logs: Path,
            env: dict[str, str]) -> Proc:
     cmd = [sys.executable, "-u", "-m", module, "--ros-args"]
@@ -117,7 +137,8 @@ def _start(name: str, module: str, params_file: Path | None, overrides: dict[str
         cmd += ["-p", f"{k}:={ros_arg_value(v)}"]
     log_path = logs / f"{name}.log"
     log = open(log_path, "wb")  # noqa: SIM115 - closed by the launcher when the node ends
-    popen = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True)
+    popen = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True,
+                             preexec_fn=_die_with_parent(os.getpid()))  # noqa: PLW1509 - no threads here
     return Proc(name, popen, log_path, log)
 
 
@@ -176,8 +197,14 @@ def run_graph(*, plant_overrides: dict[str, object], ecu_overrides: dict[str, ob
                                   f"{plant.last_error()} (log: {plant.log_path})")
             time.sleep(0.1)
     finally:
-        for p in sorted(graph.procs, key=lambda q: ["plant_node", "ecu_node", "logger_node"].index(q.name)):
-            _end(p)
+        # a second Ctrl-C or SIGTERM must not cut the ending short (the logger is finishing the bag)
+        held = [(sig, signal.signal(sig, signal.SIG_IGN)) for sig in (signal.SIGINT, signal.SIGTERM)]
+        try:
+            for p in sorted(graph.procs, key=lambda q: ["plant_node", "ecu_node", "logger_node"].index(q.name)):
+                _end(p)
+        finally:
+            for sig, handler in held:
+                signal.signal(sig, handler)
     logger = next(p for p in graph.procs if p.name == "logger_node")
     if logger.popen.returncode not in (0, -signal.SIGINT):
         raise LaunchError(f"logger_node ended with status {logger.popen.returncode}: {logger.last_error()}")

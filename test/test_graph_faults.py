@@ -121,3 +121,53 @@ def test_the_plant_node_refuses_a_bad_fault_schedule_in_one_line(domain_id: int)
     assert res.returncode == 2
     err = [ln for ln in (res.stdout + res.stderr).splitlines() if "error" in ln]
     assert len(err) == 1 and "unknown kind 'melt' for front_wheel; accepted: dropout" in err[0], res.stderr
+
+
+def _start_run(bag: Path, domain_id: int, *args: str) -> subprocess.Popen:
+    proc = subprocess.Popen([sys.executable, "-m", "motoabs_ros.cli", "run", "--bag", str(bag), "--domain-id",
+                             str(domain_id), "--clock", "realtime", "--no-plot", "--json", *args],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=REPO)
+    log = bag.with_name(bag.name + ".logs") / "plant_node.log"
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and not (log.exists() and "graph connected" in log.read_text()):
+        time.sleep(0.005)
+    assert log.exists(), proc.stderr.read() if proc.stderr else ""
+    return proc
+
+
+NODES = ("plant_node", "ecu_node", "logger_node")
+
+
+@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM])
+def test_no_node_outlives_the_launcher(tmp_path: Path, domain_id: int, sig: int):
+    bag = tmp_path / "bag"
+    proc = _start_run(bag, domain_id, "--controller", "off", "--lever", "low", "--v0-kmh", "120")
+    assert all(node_pids(n, domain_id) for n in NODES)
+    time.sleep(0.5)
+    proc.send_signal(sig)
+    proc.communicate(timeout=60)
+    assert proc.returncode == (-signal.SIGKILL if sig == signal.SIGKILL else 143)
+    deadline = time.monotonic() + 2.0
+    while time.monotonic() < deadline and any(node_pids(n, domain_id) for n in NODES):
+        time.sleep(0.05)
+    assert not any(node_pids(n, domain_id) for n in NODES)  # no orphan 2 s later
+    from motoabs_ros.bag.reader import check
+    assert check(bag)[1] == []  # and the logger, told by SIGTERM, finished its bag
+    assert read_bag(bag)[T.WHEEL_SPEEDS.name]
+
+
+def test_a_run_started_with_sigint_ignored_still_ends_on_ctrl_c(tmp_path: Path, domain_id: int):
+    """As from ``motoabs run &`` in a script, which starts it with SIGINT ignored."""
+    bag = tmp_path / "bag"
+    proc = subprocess.Popen([sys.executable, "-m", "motoabs_ros.cli", "run", "--bag", str(bag), "--domain-id",
+                             str(domain_id), "--clock", "realtime", "--no-plot", "--controller", "off", "--lever",
+                             "low", "--v0-kmh", "120"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            cwd=REPO, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))
+    log = bag.with_name("bag.logs") / "plant_node.log"
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and not (log.exists() and "graph connected" in log.read_text()):
+        time.sleep(0.01)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130 and "interrupted" in err
+    assert not any(node_pids(n, domain_id) for n in NODES)
