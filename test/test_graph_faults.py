@@ -171,3 +171,35 @@ def test_a_run_started_with_sigint_ignored_still_ends_on_ctrl_c(tmp_path: Path, 
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130 and "interrupted" in err
     assert not any(node_pids(n, domain_id) for n in NODES)
+
+
+@pytest.mark.parametrize("after_s", [0.5, 1.0, 6.0])
+def test_a_logger_killed_outright_loses_at_most_its_flush_interval(tmp_path: Path, domain_id: int, after_s: float):
+    """SIGKILL of the logger during a 6.9 s realtime stop; then `motoabs bag recover`."""
+    from rosbags.highlevel import AnyReader
+
+    from motoabs_ros.bag.writer import FLUSH_INTERVAL_S
+    bag = tmp_path / "bag"
+    proc = _start_run(bag, domain_id, "--surface", "slippery", "--controller", "off", "--lever", "low",
+                      "--v0-kmh", "130")
+    time.sleep(after_s)
+    [logger] = node_pids("logger_node", domain_id)
+    killed_ns = time.time_ns()
+    os.kill(logger, signal.SIGKILL)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 1 and "logger_node exited" in err  # the run is ended and says why
+    res = subprocess.run([sys.executable, "-m", "motoabs_ros.cli", "bag", "recover", str(bag)], capture_output=True,
+                         text=True, cwd=REPO, timeout=60)
+    assert res.returncode == 0 and "rewritten with" in res.stdout, res.stdout + res.stderr
+    with AnyReader([bag]) as reader:  # an independent reader opens the recovered bag
+        per_tick = {}
+        for conn, log_ns, raw in reader.messages():
+            if conn.topic == T.WHEEL_SPEEDS.name:
+                msg = reader.deserialize(raw, conn.msgtype)
+                per_tick[msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec] = log_ns
+    stamps = sorted(per_tick)
+    assert stamps and all(b - a == 10_000_000 for a, b in zip(stamps, stamps[1:]))  # no tick missing
+    # every sample logged more than the flush interval (and one tick) before the kill is there
+    assert max(per_tick.values()) >= killed_ns - int((FLUSH_INTERVAL_S + 0.05) * 1e9)
+    assert subprocess.run([sys.executable, "-m", "motoabs_ros.cli", "bag", "check", str(bag)], capture_output=True,
+                          cwd=REPO, timeout=60).returncode == 0
