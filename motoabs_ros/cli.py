@@ -10,12 +10,13 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import re
 import signal
 import sys
 from pathlib import Path
-from typing import Sequence
+from typing import NoReturn, Sequence
 
 from .ecu.ecu import EcuConfig, load_ecu_config
 from .errors import ConfigError, MotoabsError
@@ -35,7 +36,39 @@ def _configs(args: argparse.Namespace) -> tuple[PlantConfig, EcuConfig]:
         specs = [parse_fault(f) for f in args.fault]
         check_times(specs, MAX_DURATION_S)
         changes["faults"] = schedule_text(specs)
+    controller = getattr(args, "controller", None)
+    if controller is not None:
+        ecu.make_controller(controller)  # an empty or unknown name is refused, never replaced by the default
     return plant.with_scenario(**changes), ecu
+
+
+def _writable_file(option: str, value: str, suffix: str) -> Path:
+    """A file path a command will write: refused now (one line) if it cannot be, before any work."""
+    path = Path(value)
+    if not value or value.endswith("/") or path.is_dir():
+        raise ConfigError(f"{option}: {value!r} is a folder or empty; give a file path ending in {suffix}")
+    if path.suffix.lower() != suffix:
+        raise ConfigError(f"{option}: {value!r} does not end in {suffix}; give a file path ending in {suffix}")
+    parent = path.parent if str(path.parent) else Path(".")
+    if not parent.is_dir() or not os.access(parent, os.W_OK):
+        raise ConfigError(f"{option}: cannot write {value!r} (no writable folder {str(parent)!r}); pick another path")
+    return path
+
+
+def _writable_folder(option: str, value: str) -> Path:
+    """A folder a command will write into: made now, or refused in one line."""
+    path = Path(value)
+    if not value:
+        raise ConfigError(f"{option}: empty; give a folder")
+    if path.exists() and not path.is_dir():
+        raise ConfigError(f"{option}: {value!r} exists and is not a folder; pick a new folder")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ConfigError(f"{option}: cannot create {value!r} ({exc.strerror}); pick a writable place") from None
+    if not os.access(path, os.W_OK):
+        raise ConfigError(f"{option}: {value!r} is not writable; pick a writable place")
+    return path
 
 
 def _add_scenario(p: argparse.ArgumentParser) -> None:
@@ -55,6 +88,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     from .sim.closedloop import run_stop
     from .sim.metrics import summarise, summary_lines
     plant, ecu_cfg = _configs(args)
+    if args.plot is not None:
+        _writable_file("--plot", args.plot, ".png")
     run = run_stop(plant, ecu_cfg.make(args.controller))
     s = summarise(run)
     sc = plant.scenario
@@ -103,8 +138,7 @@ def cmd_plot(args: argparse.Namespace) -> int:
     from .sim.closedloop import run_stop
     from .sim.plots import plot_adhesion, plot_run
     plant, ecu_cfg = _configs(args)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = _writable_folder("--out", args.out)
     print(plot_adhesion(plant.surfaces, out / "adhesion.png"))
     sc = plant.scenario
     name = args.controller or ecu_cfg.controller
@@ -114,6 +148,26 @@ def cmd_plot(args: argparse.Namespace) -> int:
                    f"{sc.surface}, {sc.v0_kmh:.0f} km/h, {sc.lever} lever, {name}"
                    + "".join(f", {f.label()}" for f in run.faults)))
     return 0
+
+
+#: ROS 2 domain ids that give valid DDS ports on Linux.
+DOMAIN_IDS = (0, 232)
+
+
+def _domain_id(value: int | None) -> int:
+    """--domain-id, else $ROS_DOMAIN_ID, else 0; refused in one line outside 0-232."""
+    if value is None:
+        text = os.environ.get("ROS_DOMAIN_ID", "").strip()
+        if not text:
+            return 0
+        try:
+            value = int(text)
+        except ValueError:
+            raise ConfigError(f"ROS_DOMAIN_ID={text!r} is not an integer; set it to 0-232 or pass --domain-id") from None
+    lo, hi = DOMAIN_IDS
+    if not lo <= value <= hi:
+        raise ConfigError(f"--domain-id: {value} is out of range; accepted {lo} to {hi} (0-101 on most machines)")
+    return value
 
 
 class Terminated(Exception):
@@ -129,11 +183,24 @@ def cmd_run(args: argparse.Namespace) -> int:
     from .launcher import default_bag, run_graph
     from .sim.metrics import summarise, summary_lines
     plant, ecu_cfg = _configs(args)  # bad options end here, before anything starts
-    controller = args.controller or ecu_cfg.controller
+    controller = args.controller if args.controller is not None else ecu_cfg.controller
     ecu_cfg.make_controller(controller)
+    domain_id = _domain_id(args.domain_id)
+    if not math.isfinite(args.timeout) or args.timeout <= 0.0:
+        raise ConfigError(f"--timeout: {args.timeout!r} is not a positive number of seconds; e.g. --timeout 120")
     sc = plant.scenario
     plant_overrides = {f"scenario.{k}": getattr(sc, k) for k in sc.__dataclass_fields__}
-    bag = Path(args.bag) if args.bag else default_bag(sc.surface, controller)
+    if args.bag is not None:
+        bag = Path(args.bag)
+        if not args.bag:
+            raise ConfigError("--bag: empty; give a new folder, or leave --bag out for one under bags/")
+        if bag.exists() and not bag.is_dir():
+            raise ConfigError(f"--bag: {args.bag!r} exists and is not a folder; pick a new folder")
+        if bag.is_dir() and any(bag.iterdir()):
+            raise ConfigError(f"--bag: folder {args.bag!r} exists and is not empty; pick a new one")
+    else:
+        bag = default_bag(sc.surface, controller)
+    _writable_folder("--bag", str(bag))  # made now (empty), so that a place it cannot be is one line
     title = f"{sc.surface}, {sc.v0_kmh:.1f} km/h, {sc.lever} lever, controller {controller}, {args.clock} clock"
     print(f"motoabs run: {title}\n  bag {bag}", flush=True)
     # Ctrl-C and SIGTERM end the graph in order; a SIGINT ignored by whoever started us (``&`` in a
@@ -142,7 +209,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     signal.signal(signal.SIGTERM, _terminate)
     try:
         graph = run_graph(plant_overrides=plant_overrides, ecu_overrides={"controller": controller},
-                          clock=args.clock, bag=bag, domain_id=args.domain_id,
+                          clock=args.clock, bag=bag, domain_id=domain_id,
                           plant_config=args.plant_config and Path(args.plant_config),
                           ecu_config=args.ecu_config and Path(args.ecu_config), timeout_s=args.timeout)
     except KeyboardInterrupt:
@@ -229,9 +296,17 @@ def cmd_bag(args: argparse.Namespace) -> int:
     return 0
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse, with a usage error in one line (and exit 2) like every other bad input."""
+
+    def error(self, message: str) -> NoReturn:
+        print(f"{self.prog}: error: {message}; see '{self.prog} --help'", file=sys.stderr)
+        sys.exit(2)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The ``motoabs`` argument parser."""
-    parser = argparse.ArgumentParser(prog="motoabs", description=__doc__.splitlines()[0])
+    parser = _Parser(prog="motoabs", description=__doc__.splitlines()[0])
     parser.add_argument("--plant-config", help="plant parameter file (default: config/plant.yaml)")
     parser.add_argument("--ecu-config", help="ECU parameter file (default: config/ecu.yaml)")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -245,8 +320,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--clock", choices=("lockstep", "realtime"), default="lockstep",
                    help="lockstep: simulated time, deterministic, fast (default); realtime: 100 Hz wall clock")
     p.add_argument("--bag", help="bag folder to write (default: a new folder under bags/)")
-    p.add_argument("--domain-id", type=int, default=int(os.environ.get("ROS_DOMAIN_ID", "0")),
-                   help="ROS_DOMAIN_ID of the graph (default: $ROS_DOMAIN_ID or 0)")
+    p.add_argument("--domain-id", type=int, default=None,
+                   help="ROS_DOMAIN_ID of the graph, 0-232 (default: $ROS_DOMAIN_ID or 0)")
     p.add_argument("--timeout", type=float, default=120.0, help="give up if no stop within this many seconds")
     p.add_argument("--no-plot", action="store_true", help="skip the PNG beside the bag")
     p.add_argument("--json", action="store_true", help="also print the summary as one JSON object")

@@ -11,6 +11,7 @@ description and range (:func:`param`), which the ROS nodes reuse for their
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import math
 import re
 import typing
@@ -35,7 +36,18 @@ def param(description: str, lo: float | None = None, hi: float | None = None,
 
 
 class _ParamLoader(yaml.SafeLoader):
-    """YAML loader that reads ``1.0e7`` as a double, as the ROS 2 parameter parser does."""
+    """YAML loader that reads ``1.0e7`` as a double, as the ROS 2 parameter parser does, and
+    refuses a key given twice in one mapping (YAML would silently keep the last)."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
+        seen: set[Any] = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)  # type: ignore[no-untyped-call]
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"duplicate key {key!r}; keep one", key_node.start_mark)
+            seen.add(key)
+        return super().construct_mapping(node, deep=deep)
 
 
 _ParamLoader.add_implicit_resolver(
@@ -71,23 +83,58 @@ def flatten(tree: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
     return out
 
 
-def load_param_file(path: str | Path, node: str) -> dict[str, Any]:
-    """Read the ``ros__parameters`` of ``node`` from a ROS 2 parameter file, flattened."""
+#: Parameters rclpy itself declares on every node: a parameter file may set them.
+ROS_OWN_PARAMETERS = ("use_sim_time", "start_type_description_service")
+
+
+def load_param_file(path: str | Path, node: str, layout: Layout | None = None) -> dict[str, Any]:
+    """Read the ``ros__parameters`` of ``node`` from a ROS 2 parameter file, flattened.
+
+    With ``layout``, a name that has no place in it is refused with the closest one it may
+    have meant."""
     path = Path(path)
     try:
-        doc = yaml.load(path.read_text(), Loader=_ParamLoader)  # noqa: S506 - safe loader subclass
+        text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise ConfigError(f"{path}: no such parameter file; pass an existing --params-file") from None
+    except IsADirectoryError:
+        raise ConfigError(f"{path}: is a folder; pass a parameter file (YAML)") from None
+    except UnicodeDecodeError:
+        raise ConfigError(f"{path}: not UTF-8 text; save the parameter file as UTF-8") from None
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot be read ({exc.strerror}); check the path and its permissions") from None
+    try:
+        doc = yaml.load(text, Loader=_ParamLoader)  # noqa: S506 - safe loader subclass
     except yaml.YAMLError as exc:
-        line = getattr(getattr(exc, "problem_mark", None), "line", None)
-        where = f" (line {line + 1})" if line is not None else ""
-        raise ConfigError(f"{path}{where}: not valid YAML; fix the syntax") from None
+        mark = getattr(exc, "problem_mark", None)
+        where = f" (line {mark.line + 1})" if mark is not None else ""
+        problem = getattr(exc, "problem", None) or "not valid YAML"
+        fix = "" if "duplicate key" in str(problem) else "; fix the syntax"
+        raise ConfigError(f"{path}{where}: {problem}{fix}") from None
     if not isinstance(doc, Mapping):
         raise ConfigError(f"{path}: expected '{node}: ros__parameters: ...' at the top")
     section = doc.get(node, doc.get("/**"))
     if not isinstance(section, Mapping) or not isinstance(section.get("ros__parameters"), Mapping):
         raise ConfigError(f"{path}: no '{node}: ros__parameters:' section; add it")
-    return flatten(section["ros__parameters"])
+    flat = flatten(section["ros__parameters"])
+    if layout is not None:
+        check_known(flat, layout, f"{path}: ")
+    return flat
+
+
+def check_known(flat: Mapping[str, Any], layout: Layout, where: str = "") -> None:
+    """Every name must have a place in ``layout`` (or be one of rclpy's own); else one line with
+    the closest known name."""
+    for name in flat:
+        if name in ROS_OWN_PARAMETERS or lookup_spec(name, layout) is not None:
+            continue
+        known = [f"{prefix}{leaf}" for prefix, cls in layout for leaf, _, _ in field_specs(cls)]
+        # a name under a '*' segment (tyre.<surface>.) is matched with that segment as written
+        parts = name.split(".")
+        candidates = [k.replace("*", parts[1]) if "*" in k and len(parts) > 2 else k for k in known]
+        close = difflib.get_close_matches(name, candidates, n=1, cutoff=0.6)
+        hint = f"; did you mean {close[0]!r}?" if close else "; remove it"
+        raise ConfigError(f"{where}{name}: unknown parameter{hint}")
 
 
 def check_value(name: str, value: Any, typ: Any, meta: Mapping[str, Any]) -> Any:

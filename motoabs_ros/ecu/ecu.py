@@ -143,6 +143,23 @@ ECU_LAYOUT: Layout = (("", Selection), ("ecu.", EcuParams), ("monitor.", Monitor
 
 
 @dataclass(frozen=True)
+class EcuNodeParams:
+    """How the ECU node waits for samples and watches itself (not the ECU's logic)."""
+
+    sample_timeout_s: float = param("realtime: wall time after a tick's first message before it is answered with "
+                                    "what has come", 0.0005, 0.5)
+    lockstep_sample_timeout_s: float = param("lockstep: the same wait (long: the graph is paced by the answers, "
+                                             "and a slow machine must not look like a lost message)", 0.001, 10.0)
+    overrun_s: float = param("realtime: a gap in the ECU's own loop longer than this is an overrun (fail-safe)",
+                             0.02, 10.0)
+    tick_s: float = param("the sample period the ECU expects", 1e-4, 1.0)
+
+
+#: Everything an ECU parameter file may hold: the ECU and how its node waits for samples.
+ECU_FILE_LAYOUT: Layout = (*ECU_LAYOUT, ("node.", EcuNodeParams))
+
+
+@dataclass(frozen=True)
 class EcuConfig:
     """The ECU's parameters as read from its parameter file."""
 
@@ -178,4 +195,4 @@ def ecu_config_from_params(flat: Mapping[str, Any], source: str = "") -> EcuConf
 def load_ecu_config(path: str | Path | None = None) -> EcuConfig:
     """Read ``config/ecu.yaml`` (or ``path``) into a checked EcuConfig."""
     path = Path(path) if path is not None else config_dir() / "ecu.yaml"
-    return ecu_config_from_params(load_param_file(path, ECU_NODE), str(path))
+    return ecu_config_from_params(load_param_file(path, ECU_NODE, ECU_FILE_LAYOUT), str(path))

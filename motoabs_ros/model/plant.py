@@ -77,7 +77,8 @@ class Scenario:
     """One braking test: surface, speed when the lever is gripped, lever level, noise seed."""
 
     surface: str = param("road surface, a key of tyre.*")
-    v0_kmh: float = param("vehicle speed when the rider starts braking, km/h", 0.0, 300.0)
+    v0_kmh: float = param("vehicle speed when the rider starts braking, km/h (the tyre model is stated to "
+                          "40 m/s = 144 km/h)", 0.0, 144.0)
     lever: str = param("lever level, a key of lever.*")
     seed: int = param("seed of the sensor noise", 0, 2**31 - 1)
     noise: bool = param("add sensor noise (false: exact readings, still quantised)")
@@ -116,6 +117,26 @@ class PlantConfig:
 #: Where each plant parameter lives in the plant node's flat parameter names.
 PLANT_LAYOUT: Layout = (("", PlantParams), ("tyre.*.", TyreParams), ("lever.*.", LeverLevel), ("scenario.", Scenario))
 
+CLOCKS = ("lockstep", "realtime")
+
+
+@dataclass(frozen=True)
+class RunParams:
+    """How the plant node runs (not physics)."""
+
+    clock: str = param("lockstep (simulated time, waits for each command) or realtime (100 Hz wall clock)",
+                       choices=CLOCKS)
+    command_timeout_s: float = param("lockstep: wall time to wait for a command before counting a miss", 0.001, 60.0)
+    pace_window_ticks: int = param("lockstep: ticks the plant may run ahead of the logger (0: do not wait)", 0, 10000)
+    wait_for_logger: bool = param("hold tick 0 until the logger reports ready on /logger/progress")
+    start_timeout_s: float = param("wall time to wait for the ECU (and logger) before giving up", 0.1, 600.0)
+    max_duration_s: float = param("simulated time after which an unfinished stop is cut off", 0.1, 3600.0)
+    diagnostics_period_s: float = param("simulated time between routine diagnostics", 0.01, 60.0)
+
+
+#: Everything a plant parameter file may hold: the plant and how its node runs.
+PLANT_FILE_LAYOUT: Layout = (*PLANT_LAYOUT, ("run.", RunParams))
+
 
 def plant_config_from_params(flat: Mapping[str, Any], source: str = "") -> PlantConfig:
     """Build and check a PlantConfig from flat ROS parameter names."""
@@ -137,7 +158,7 @@ def plant_config_from_params(flat: Mapping[str, Any], source: str = "") -> Plant
 def load_plant_config(path: str | Path | None = None) -> PlantConfig:
     """Read ``config/plant.yaml`` (or ``path``) into a checked PlantConfig."""
     path = Path(path) if path is not None else config_dir() / "plant.yaml"
-    return plant_config_from_params(load_param_file(path, PLANT_NODE), str(path))
+    return plant_config_from_params(load_param_file(path, PLANT_NODE, PLANT_FILE_LAYOUT), str(path))
 
 
 def true_slip(speed_mps: float, wheel_radps: float, radius_m: float, floor_mps: float) -> float:

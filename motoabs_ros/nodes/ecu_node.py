@@ -27,7 +27,7 @@ from sensor_msgs.msg import FluidPressure, Imu, JointState
 from std_msgs.msg import String
 
 from ..config import Layout, build, config_dir, load_param_file, param
-from ..ecu.ecu import ECU_LAYOUT, ECU_NODE, EcuConfig, ecu_config_from_params
+from ..ecu.ecu import ECU_FILE_LAYOUT, ECU_NODE, EcuConfig, EcuNodeParams, ecu_config_from_params
 from ..signals import EcuOutput
 from . import topics as T
 from .common import CountingPublisher, main_for, make_executor, spin_while_up
@@ -41,20 +41,7 @@ PENDING_LIMIT = 100
 SLOT_SIGNALS = (("front_wheel", "rear_wheel"), ("accel",), ("master_pressure",), ("caliper_pressure",))
 
 
-@dataclass(frozen=True)
-class EcuNodeParams:
-    """How the ECU node waits for samples and watches itself (not the ECU's logic)."""
-
-    sample_timeout_s: float = param("realtime: wall time after a tick's first message before it is answered with "
-                                    "what has come", 0.0005, 0.5)
-    lockstep_sample_timeout_s: float = param("lockstep: the same wait (long: the graph is paced by the answers, "
-                                             "and a slow machine must not look like a lost message)", 0.001, 10.0)
-    overrun_s: float = param("realtime: a gap in the ECU's own loop longer than this is an overrun (fail-safe)",
-                             0.02, 10.0)
-    tick_s: float = param("the sample period the ECU expects", 1e-4, 1.0)
-
-
-LAYOUT: Layout = (*ECU_LAYOUT, ("node.", EcuNodeParams))
+LAYOUT: Layout = ECU_FILE_LAYOUT
 
 
 @dataclass(frozen=True)

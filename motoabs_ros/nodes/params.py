@@ -19,7 +19,7 @@ from rclpy.exceptions import (InvalidParameterTypeException, InvalidParameterVal
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
-from ..config import Layout, check_value, lookup_spec
+from ..config import Layout, check_known, check_value, lookup_spec
 from ..errors import ConfigError
 
 C = TypeVar("C")
@@ -69,8 +69,8 @@ class NodeParams(Generic[C]):
         node.add_post_set_parameters_callback(self._on_post_set)
         overrides = set(getattr(node, "_parameter_overrides", {}))
         unknown = sorted(n for n in overrides if lookup_spec(n, layout) is None and not node.has_parameter(n))
-        if unknown:
-            node.get_logger().warning(f"ignoring unknown parameters: {', '.join(unknown)}")
+        if unknown:  # a typo in a parameter file is refused, not ignored
+            check_known(dict.fromkeys(unknown), layout)
         names = sorted((set(defaults) | overrides) - set(unknown))
         for name in names:
             if node.has_parameter(name):
@@ -83,7 +83,9 @@ class NodeParams(Generic[C]):
                 node.declare_parameter(name, default, descriptor(name, typ, meta, apply is None))
             except InvalidParameterTypeException:
                 got = node._parameter_overrides[name].value  # noqa: SLF001 - the offending file value
-                raise ConfigError(f"{name}: expected {_TYPE_WORDS[typ]}, got {type(got).__name__} {got!r}") from None
+                hint = " (YAML reads on/off/yes/no as booleans: quote it)" if typ is str and isinstance(got, bool) else ""
+                raise ConfigError(f"{name}: expected {_TYPE_WORDS[typ]}{hint}, got {type(got).__name__} {got!r}") \
+                    from None
             except InvalidParameterValueException:
                 raise ConfigError(self._refused or f"{name}: refused") from None
         self._declaring = False

@@ -38,33 +38,18 @@ from std_msgs.msg import Header
 
 from ..config import Layout, build, config_dir, load_param_file, param
 from ..errors import ConfigError
-from ..model.plant import PLANT_LAYOUT, PLANT_NODE, Plant, PlantConfig, plant_config_from_params
+from ..model.plant import PLANT_FILE_LAYOUT, PLANT_NODE, Plant, PlantConfig, RunParams, plant_config_from_params
 from . import topics as T
 from .common import CountingPublisher, main_for, make_executor
 from .convert import NS, SampleEncoder, TruthEncoder, command_value, stamp_ns, time_msg
 from .params import NodeParams
 
-CLOCKS = ("lockstep", "realtime")
 STATUS_NAME = "plant_node: bike"
 #: The line the plant prints at the stop with its wall-clock figures (JSON), for the launcher.
 TIMING_PREFIX = "motoabs-timing "
 
 
-@dataclass(frozen=True)
-class RunParams:
-    """How the plant node runs (not physics)."""
-
-    clock: str = param("lockstep (simulated time, waits for each command) or realtime (100 Hz wall clock)",
-                       choices=CLOCKS)
-    command_timeout_s: float = param("lockstep: wall time to wait for a command before counting a miss", 0.001, 60.0)
-    pace_window_ticks: int = param("lockstep: ticks the plant may run ahead of the logger (0: do not wait)", 0, 10000)
-    wait_for_logger: bool = param("hold tick 0 until the logger reports ready on /logger/progress")
-    start_timeout_s: float = param("wall time to wait for the ECU (and logger) before giving up", 0.1, 600.0)
-    max_duration_s: float = param("simulated time after which an unfinished stop is cut off", 0.1, 3600.0)
-    diagnostics_period_s: float = param("simulated time between routine diagnostics", 0.01, 60.0)
-
-
-LAYOUT: Layout = (*PLANT_LAYOUT, ("run.", RunParams))
+LAYOUT: Layout = PLANT_FILE_LAYOUT
 
 
 @dataclass(frozen=True)
