@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
+import functools
 import math
 import re
 import typing
@@ -35,7 +36,11 @@ def param(description: str, lo: float | None = None, hi: float | None = None,
     return field(metadata={"description": description, "lo": lo, "hi": hi, "choices": choices})
 
 
-class _ParamLoader(yaml.SafeLoader):
+#: libyaml's parser where PyYAML has it (several times faster), the pure-Python one otherwise.
+_SafeLoader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+class _ParamLoader(_SafeLoader):  # type: ignore[misc, valid-type]
     """YAML loader that reads ``1.0e7`` as a double, as the ROS 2 parameter parser does, and
     refuses a key given twice in one mapping (YAML would silently keep the last)."""
 
@@ -165,16 +170,27 @@ def check_value(name: str, value: Any, typ: Any, meta: Mapping[str, Any]) -> Any
 
 def field_specs(cls: type, prefix: str = "") -> list[tuple[str, Any, Mapping[str, Any]]]:
     """(flat name, type, metadata) of every leaf field of a parameter dataclass."""
-    hints = typing.get_type_hints(cls)
-    out = []
+    return [(prefix + name, typ, meta) for name, typ, meta in _leaf_fields(cls)]
+
+
+@functools.lru_cache(maxsize=None)
+def _hints(cls: type) -> dict[str, Any]:
+    """The resolved field types of a dataclass (cached: resolving string annotations is slow)."""
+    return typing.get_type_hints(cls)
+
+
+@functools.lru_cache(maxsize=None)
+def _leaf_fields(cls: type) -> tuple[tuple[str, Any, Mapping[str, Any]], ...]:
+    """The leaves of ``cls`` once: resolving the (string) annotations is slow, and they never change."""
+    hints = _hints(cls)
+    out: list[tuple[str, Any, Mapping[str, Any]]] = []
     for f in dataclasses.fields(cls):
         typ = hints[f.name]
-        name = f"{prefix}{f.name}"
         if dataclasses.is_dataclass(typ):
-            out.extend(field_specs(typ, name + "."))
+            out.extend(field_specs(typ, f.name + "."))  # type: ignore[arg-type]
         else:
-            out.append((name, typ, f.metadata))
-    return out
+            out.append((f.name, typ, f.metadata))
+    return tuple(out)
 
 
 #: Where each parameter dataclass sits in a node's flat names: ``("tyre.*.", TyreParams)``,
@@ -196,7 +212,7 @@ def lookup_spec(name: str, layout: Layout) -> tuple[Any, Mapping[str, Any]] | No
 
 def build(cls: type[T], flat: Mapping[str, Any], prefix: str = "", where: str = "") -> T:
     """Make the dataclass ``cls`` from flat parameters under ``prefix``; raise ConfigError if any is off."""
-    hints = typing.get_type_hints(cls)
+    hints = _hints(cls)
     kwargs: dict[str, Any] = {}
     for f in dataclasses.fields(cls):
         typ = hints[f.name]

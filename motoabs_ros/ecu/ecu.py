@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping
 
-from ..config import Layout, build, choose, config_dir, load_param_file, param
+from ..config import Layout, build, check_value, choose, config_dir, load_param_file, param
 from ..errors import ConfigError
 from ..signals import EcuOutput, SensorSample
 from .controllers import CONTROLLERS, Controller, ControlInputs, make_controller
@@ -182,9 +182,9 @@ class EcuConfig:
 def ecu_config_from_params(flat: Mapping[str, Any], source: str = "") -> EcuConfig:
     """Build and check an EcuConfig (every controller's gains included) from flat parameters."""
     where = f"{source}: " if source else ""
-    name = flat.get("controller")
-    if not isinstance(name, str):
-        raise ConfigError(f"{where}controller: missing or not a string; accepted: {', '.join(CONTROLLERS)}")
+    if "controller" not in flat:
+        raise ConfigError(f"{where}controller: missing; add it (accepted: {', '.join(CONTROLLERS)})")
+    name = check_value(f"{where}controller", flat["controller"], str, {})
     cfg = EcuConfig(build(EcuParams, flat, "ecu.", where), choose(f"{where}controller", name, CONTROLLERS),
                     dict(flat), build(MonitorParams, flat, "monitor.", where), source)
     for n in CONTROLLERS:
@@ -195,4 +195,6 @@ def ecu_config_from_params(flat: Mapping[str, Any], source: str = "") -> EcuConf
 def load_ecu_config(path: str | Path | None = None) -> EcuConfig:
     """Read ``config/ecu.yaml`` (or ``path``) into a checked EcuConfig."""
     path = Path(path) if path is not None else config_dir() / "ecu.yaml"
-    return ecu_config_from_params(load_param_file(path, ECU_NODE, ECU_FILE_LAYOUT), str(path))
+    flat = load_param_file(path, ECU_NODE, ECU_FILE_LAYOUT)
+    build(EcuNodeParams, flat, "node.", f"{path}: ")  # the node's part too: a file is checked whole
+    return ecu_config_from_params(flat, str(path))

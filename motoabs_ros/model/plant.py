@@ -158,7 +158,9 @@ def plant_config_from_params(flat: Mapping[str, Any], source: str = "") -> Plant
 def load_plant_config(path: str | Path | None = None) -> PlantConfig:
     """Read ``config/plant.yaml`` (or ``path``) into a checked PlantConfig."""
     path = Path(path) if path is not None else config_dir() / "plant.yaml"
-    return plant_config_from_params(load_param_file(path, PLANT_NODE, PLANT_FILE_LAYOUT), str(path))
+    flat = load_param_file(path, PLANT_NODE, PLANT_FILE_LAYOUT)
+    build(RunParams, flat, "run.", f"{path}: ")  # the node's part too: a file is checked whole
+    return plant_config_from_params(flat, str(path))
 
 
 def true_slip(speed_mps: float, wheel_radps: float, radius_m: float, floor_mps: float) -> float:
