@@ -15,9 +15,25 @@ setup(
         (f"share/{PACKAGE}", ["package.xml"]),
         (f"share/{PACKAGE}/config", glob("config/*.yaml")),
     ],
-    install_requires=["setuptools", "numpy>=2.0,<3", "PyYAML>=6,<7", "matplotlib>=3.7,<4", "mcap>=1.2,<2"],
-    # rosbags: an independent bag reader for the tests; colcon: the build test of the ROS package.
-    extras_require={"test": ["pytest>=8,<10", "rosbags>=0.10,<0.12", "colcon-common-extensions>=0.3,<0.4"]},
+    install_requires=[
+        "setuptools",
+        "numpy>=2.0,<3",
+        "PyYAML>=6,<7",
+        "matplotlib>=3.7,<4",
+        "mcap>=1.2,<2",
+    ],
+    # rosbags: an independent bag reader for the tests; colcon: the build test of the ROS package;
+    # hypothesis: fuzzing of bad input; ruff and mypy: lint and types, run by the suite.
+    extras_require={
+        "test": [
+            "pytest>=8,<10",
+            "rosbags>=0.10,<0.12",
+            "colcon-common-extensions>=0.3,<0.4",
+            "hypothesis>=6.100,<7",
+            "ruff==0.17.7",
+            "mypy>=2.4,<3",
+        ]
+    },
     zip_safe=True,
     maintainer="motoabs_ros maintainers",
     maintainer_email="maintainers@motoabs.invalid",

@@ -43,9 +43,18 @@ def plant(args: argparse.Namespace) -> dict:
     node = make_node("bare_plant", args)
     ex = make_executor(args.executor)
     ex.add_node(node)
-    pubs = {t.name: node.create_publisher(typ, t.name, T.qos(t)) for t, typ in (
-        (T.CLOCK, ClockMsg), (T.WHEEL_SPEEDS, JointState), (T.IMU, Imu), (T.MASTER_PRESSURE, FluidPressure),
-        (T.CALIPER_PRESSURE, FluidPressure), (T.GROUND_TRUTH, Odometry), (T.DIAGNOSTICS, DiagnosticArray))}
+    pubs = {
+        t.name: node.create_publisher(typ, t.name, T.qos(t))
+        for t, typ in (
+            (T.CLOCK, ClockMsg),
+            (T.WHEEL_SPEEDS, JointState),
+            (T.IMU, Imu),
+            (T.MASTER_PRESSURE, FluidPressure),
+            (T.CALIPER_PRESSURE, FluidPressure),
+            (T.GROUND_TRUTH, Odometry),
+            (T.DIAGNOSTICS, DiagnosticArray),
+        )
+    }
     got: dict[int, float] = {}
     sent: dict[int, float] = {}
     latency: list[float] = []
@@ -64,8 +73,10 @@ def plant(args: argparse.Namespace) -> dict:
     node.create_subscription(Header, T.LOGGER_PROGRESS.name, on_progress, T.qos(T.LOGGER_PROGRESS))
     need = 1 if args.no_logger else 2
     deadline = time.monotonic() + 30
-    while not (pubs[T.WHEEL_SPEEDS.name].get_subscription_count() >= need
-               and (args.no_logger or progress[0] is not None)):
+    while not (
+        pubs[T.WHEEL_SPEEDS.name].get_subscription_count() >= need
+        and (args.no_logger or progress[0] is not None)
+    ):
         if time.monotonic() > deadline:
             raise SystemExit("bare plant: the ecu/logger did not come up")
         ex.spin_once(timeout_sec=0.05)
@@ -76,18 +87,34 @@ def plant(args: argparse.Namespace) -> dict:
     p1, p2 = FluidPressure(fluid_pressure=1.0), FluidPressure(fluid_pressure=2.0)
     odo = Odometry()
     clock_msg = ClockMsg()
-    diag_msg = DiagnosticArray(status=[DiagnosticStatus(name="bare", values=[
-        KeyValue(key=k, value="0.0") for k in ("tick", "speed_mps", "distance_m", "lifted", "misses", "stopped")])])
+    diag_msg = DiagnosticArray(
+        status=[
+            DiagnosticStatus(
+                name="bare",
+                values=[
+                    KeyValue(key=k, value="0.0")
+                    for k in ("tick", "speed_mps", "distance_m", "lifted", "misses", "stopped")
+                ],
+            )
+        ]
+    )
 
     def publish(k: int) -> None:
         stamp = time_msg(k * TICK_NS)
         if args.clock == "lockstep":
             clock_msg.clock = stamp
             pubs[T.CLOCK.name].publish(clock_msg)
-        js.header.stamp = imu.header.stamp = p1.header.stamp = p2.header.stamp = odo.header.stamp = stamp
+        js.header.stamp = imu.header.stamp = p1.header.stamp = p2.header.stamp = (
+            odo.header.stamp
+        ) = stamp
         sent[k] = time.perf_counter()
-        for name, m in ((T.WHEEL_SPEEDS.name, js), (T.IMU.name, imu), (T.MASTER_PRESSURE.name, p1),
-                        (T.CALIPER_PRESSURE.name, p2), (T.GROUND_TRUTH.name, odo)):
+        for name, m in (
+            (T.WHEEL_SPEEDS.name, js),
+            (T.IMU.name, imu),
+            (T.MASTER_PRESSURE.name, p1),
+            (T.CALIPER_PRESSURE.name, p2),
+            (T.GROUND_TRUTH.name, odo),
+        ):
             pubs[name].publish(m)
         diag_msg.header.stamp = stamp  # the bike's status every tick, as the plant node's
         pubs[T.DIAGNOSTICS.name].publish(diag_msg)
@@ -106,9 +133,9 @@ def plant(args: argparse.Namespace) -> dict:
         t0 = time.perf_counter()
         for k in range(args.ticks):
             if not args.no_logger:
-                spin_until(lambda: progress[0] is not None and k - progress[0] <= WINDOW, 1.0)
+                spin_until(lambda k=k: progress[0] is not None and k - progress[0] <= WINDOW, 1.0)
             publish(k)
-            if not spin_until(lambda: k in got, 1.0):
+            if not spin_until(lambda k=k: k in got, 1.0):
                 misses += 1
             got.pop(k, None)
         wall = time.perf_counter() - t0
@@ -127,18 +154,32 @@ def plant(args: argparse.Namespace) -> dict:
             state["k"] = k + 1
             publish(k + 1)
 
-        timer = node.create_timer(TICK_NS / NS, tick, clock=Clock(clock_type=ClockType.STEADY_TIME))
+        timer = node.create_timer(
+            TICK_NS / NS, tick, clock=Clock(clock_type=ClockType.STEADY_TIME)
+        )
         t0 = time.perf_counter()
         while state["k"] < args.ticks:
             ex.spin_once(timeout_sec=0.1)
         timer.cancel()
         wall = time.perf_counter() - t0
     lat = np.array(latency) * 1e3
-    jit = np.abs(np.diff(ticks_wall) - TICK_NS / NS) * 1e3 if len(ticks_wall) > 1 else np.array([np.nan])
-    return {"ticks": args.ticks, "wall_s": wall, "ticks_per_s": args.ticks / wall, "misses": misses,
-            "latency_p50_ms": float(np.percentile(lat, 50)), "latency_p99_ms": float(np.percentile(lat, 99)),
-            "latency_max_ms": float(lat.max()), "jitter_p50_ms": float(np.percentile(jit, 50)),
-            "jitter_p99_ms": float(np.percentile(jit, 99)), "jitter_max_ms": float(np.max(jit))}
+    jit = (
+        np.abs(np.diff(ticks_wall) - TICK_NS / NS) * 1e3
+        if len(ticks_wall) > 1
+        else np.array([np.nan])
+    )
+    return {
+        "ticks": args.ticks,
+        "wall_s": wall,
+        "ticks_per_s": args.ticks / wall,
+        "misses": misses,
+        "latency_p50_ms": float(np.percentile(lat, 50)),
+        "latency_p99_ms": float(np.percentile(lat, 99)),
+        "latency_max_ms": float(lat.max()),
+        "jitter_p50_ms": float(np.percentile(jit, 50)),
+        "jitter_p99_ms": float(np.percentile(jit, 99)),
+        "jitter_max_ms": float(np.max(jit)),
+    }
 
 
 def ecu(args: argparse.Namespace) -> dict:
@@ -191,8 +232,13 @@ def logger(args: argparse.Namespace) -> dict:
             prog.publish(h)
 
     for t in T.RECORDED:
-        node.create_subscription(T.message_class(t.msgtype), t.name, lambda d, n=t.name: on_raw(n, d), T.qos(t),
-                                 raw=True)
+        node.create_subscription(
+            T.message_class(t.msgtype),
+            t.name,
+            lambda d, n=t.name: on_raw(n, d),
+            T.qos(t),
+            raw=True,
+        )
     ready = [False]
 
     def check() -> None:
@@ -206,15 +252,20 @@ def logger(args: argparse.Namespace) -> dict:
 
 
 def make_node(name: str, args: argparse.Namespace):
-    """A plain node; with ``--sim-time`` it follows /clock like the graph's nodes (use_sim_time)."""
+    """A plain node; with ``--sim-time`` it follows /clock like the graph's nodes
+    (use_sim_time)."""
     from rclpy.parameter import Parameter
-    return rclpy.create_node(name, parameter_overrides=[Parameter("use_sim_time", value=args.sim_time)])
+
+    return rclpy.create_node(
+        name, parameter_overrides=[Parameter("use_sim_time", value=args.sim_time)]
+    )
 
 
 def make_executor(kind: str):
     """rclpy's SingleThreadedExecutor or the (experimental, C++) EventsExecutor."""
     if kind == "events":
         from rclpy.experimental import EventsExecutor
+
         return EventsExecutor()
     return SingleThreadedExecutor()
 
@@ -240,10 +291,13 @@ def main() -> None:
     parser.add_argument("--ticks", type=int, default=2000)
     parser.add_argument("--no-logger", action="store_true")
     parser.add_argument("--executor", choices=("single", "events"), default="single")
-    parser.add_argument("--sim-time", action="store_true", help="use_sim_time on the node (lockstep graph)")
+    parser.add_argument(
+        "--sim-time", action="store_true", help="use_sim_time on the node (lockstep graph)"
+    )
     args = parser.parse_args()
     rclpy.init(signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
     import gc
+
     gc.freeze()
     out = {"plant": plant, "ecu": ecu, "logger": logger}[args.role](args)
     print(json.dumps(out), flush=True)

@@ -42,8 +42,14 @@ DOMAIN = 90 + os.getpid() % 10
 def graph(seconds: float, clock: str, tmp: Path, name: str, executor: str = "events") -> dict:
     """The full graph coasting for ``seconds`` of simulated time; the plant's timing figures."""
     os.environ[EXECUTOR_ENV] = executor  # the node processes inherit it
-    g = run_graph(plant_overrides={**COAST, "run.max_duration_s": seconds}, ecu_overrides={}, clock=clock,
-                  bag=tmp / name, domain_id=DOMAIN, timeout_s=seconds * 3 + 60)
+    g = run_graph(
+        plant_overrides={**COAST, "run.max_duration_s": seconds},
+        ecu_overrides={},
+        clock=clock,
+        bag=tmp / name,
+        domain_id=DOMAIN,
+        timeout_s=seconds * 3 + 60,
+    )
     t = g.timing()
     meta = read_metadata(g.bag)
     published = sum(sum(c.values()) for n, c in g.published().items() if n != "logger_node")
@@ -58,9 +64,15 @@ def bare(ticks: int, clock: str, with_logger: bool, executor: str = "events") ->
     ex = ["--executor", executor] + (["--sim-time"] if clock == "lockstep" else [])
     helpers = [subprocess.Popen(script + ["ecu"] + ex, env=env, stdout=subprocess.PIPE, text=True)]
     if with_logger:
-        helpers.append(subprocess.Popen(script + ["logger"] + ex, env=env, stdout=subprocess.PIPE, text=True))
-    args = ["plant", "--clock", clock, "--ticks", str(ticks), *ex] + ([] if with_logger else ["--no-logger"])
-    res = subprocess.run(script + args, env=env, capture_output=True, text=True, timeout=ticks / 50 + 120)
+        helpers.append(
+            subprocess.Popen(script + ["logger"] + ex, env=env, stdout=subprocess.PIPE, text=True)
+        )
+    args = ["plant", "--clock", clock, "--ticks", str(ticks), *ex] + (
+        [] if with_logger else ["--no-logger"]
+    )
+    res = subprocess.run(
+        script + args, env=env, capture_output=True, text=True, timeout=ticks / 50 + 120
+    )
     for h in helpers:
         h.send_signal(signal.SIGINT)
     outs = [json.loads(h.communicate(timeout=30)[0].strip().splitlines()[-1]) for h in helpers]
@@ -76,9 +88,21 @@ def logger_rate(rate_hz: float, seconds: float, tmp: Path) -> tuple[int, int]:
     """Blast JointState at ``rate_hz`` into a logger_node; (published, recorded)."""
     env = dict(os.environ, ROS_DOMAIN_ID=str(DOMAIN))
     bag = tmp / f"blast_{int(rate_hz)}"
-    log = subprocess.Popen([sys.executable, "-m", "motoabs_ros.nodes.logger_node", "--ros-args", "-p",
-                            f"bag_path:={bag}", "-p", "topics:=['/bike/wheel_speeds']"], env=env,
-                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    log = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "motoabs_ros.nodes.logger_node",
+            "--ros-args",
+            "-p",
+            f"bag_path:={bag}",
+            "-p",
+            "topics:=['/bike/wheel_speeds']",
+        ],
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     code = f"""
 import time, rclpy
 from sensor_msgs.msg import JointState
@@ -99,8 +123,13 @@ while k < {int(rate_hz * seconds)}:
 print(k, time.perf_counter() - t0)
 time.sleep(1.0)
 """
-    res = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
-                         timeout=seconds * 5 + 60)
+    res = subprocess.run(
+        [sys.executable, "-c", code],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=seconds * 5 + 60,
+    )
     log.send_signal(signal.SIGINT)
     log.wait(timeout=60)
     sent = int(res.stdout.split()[0]) if res.stdout else 0
@@ -115,19 +144,37 @@ def main() -> None:
     rt_s = 10.0 if args.quick else 60.0
     with tempfile.TemporaryDirectory() as tmpdir:
         tmp = Path(tmpdir)
-        print(f"1. lockstep, {lock_s:.0f} s simulated ({int(lock_s * 100)} ticks), median of 3 runs each")
+        print(
+            f"1. lockstep, {lock_s:.0f} s simulated ({int(lock_s * 100)} ticks), median of 3 runs "
+            "each"
+        )
         ticks = int(lock_s * 100)
         for executor in ("single", "events"):
-            runs = [graph(lock_s, "lockstep", tmp, f"lock_{executor}{i}", executor) for i in range(3)]
+            runs = [
+                graph(lock_s, "lockstep", tmp, f"lock_{executor}{i}", executor) for i in range(3)
+            ]
             full = statistics.median(r["ticks_per_s"] for r in runs)
-            with_log = statistics.median(bare(ticks, "lockstep", True, executor)["ticks_per_s"] for _ in range(3))
-            no_log = statistics.median(bare(ticks, "lockstep", False, executor)["ticks_per_s"] for _ in range(3))
+            with_log = statistics.median(
+                bare(ticks, "lockstep", True, executor)["ticks_per_s"] for _ in range(3)
+            )
+            no_log = statistics.median(
+                bare(ticks, "lockstep", False, executor)["ticks_per_s"] for _ in range(3)
+            )
             lost = sum(r["published"] - r["recorded"] for r in runs)
             print(f"   {executor} executor")
-            print(f"     full graph, recording     {full:7.0f} ticks/s  {full / 100:5.1f}x real time   "
-                  f"messages lost {lost}")
-            print(f"     bare pattern, with logger {with_log:7.0f} ticks/s  {with_log / 100:5.1f}x real time")
-            print(f"     bare pattern, no logger   {no_log:7.0f} ticks/s  {no_log / 100:5.1f}x real time")
+            print(
+                f"     full graph, recording     {full:7.0f} ticks/s  {full / 100:5.1f}x real "
+                "time   "
+                f"messages lost {lost}"
+            )
+            print(
+                f"     bare pattern, with logger {with_log:7.0f} ticks/s  {with_log / 100:5.1f}x "
+                "real time"
+            )
+            print(
+                f"     bare pattern, no logger   {no_log:7.0f} ticks/s  {no_log / 100:5.1f}x real "
+                "time"
+            )
             print(f"     full / bare with logger   {full / with_log:7.2f}")
         os.environ[EXECUTOR_ENV] = "events"
 
@@ -135,16 +182,21 @@ def main() -> None:
         g = graph(rt_s, "realtime", tmp, "rt")
         b = bare(int(rt_s * 100), "realtime", True)
         for label, r in (("full graph  ", g), ("bare pattern", b)):
-            print(f"   {label}  latency p50 {r['latency_p50_ms']:5.2f} p99 {r['latency_p99_ms']:5.2f} "
-                  f"max {r['latency_max_ms']:6.2f} ms   jitter p50 {r['jitter_p50_ms']:5.2f} "
-                  f"p99 {r['jitter_p99_ms']:5.2f} max {r['jitter_max_ms']:6.2f} ms")
+            print(
+                f"   {label}  latency p50 {r['latency_p50_ms']:5.2f} p99 "
+                f"{r['latency_p99_ms']:5.2f} "
+                f"max {r['latency_max_ms']:6.2f} ms   jitter p50 {r['jitter_p50_ms']:5.2f} "
+                f"p99 {r['jitter_p99_ms']:5.2f} max {r['jitter_max_ms']:6.2f} ms"
+            )
         print(f"   full graph misses {graph_misses(tmp / 'rt')}, bare misses {b['misses']}")
         print(f"   latency p99 full / bare   {g['latency_p99_ms'] / b['latency_p99_ms']:7.2f}")
 
         print("3. logger alone, JointState for 3 s")
         for rate in (5000, 10000, 20000, 40000):
             sent, got = logger_rate(rate, 3.0, tmp)
-            print(f"   {rate:6d} msg/s offered: {sent} published, {got} recorded, lost {sent - got}")
+            print(
+                f"   {rate:6d} msg/s offered: {sent} published, {got} recorded, lost {sent - got}"
+            )
 
 
 def graph_misses(bag: Path) -> int:

@@ -1,4 +1,5 @@
-"""Real-time factor of one complete 65 km/h stop in-process, beside a bare loop of the same equations,
+"""Real-time factor of one complete 65 km/h stop in-process, beside a bare loop of the same
+equations,
 and what the ECU's monitoring costs of it.
 
 Prints simulated seconds per wall second for (a) the full closed loop (plant with
@@ -34,7 +35,8 @@ from motoabs_ros.sim.closedloop import run_stop
 
 
 def bare_loop(cfg, sim_s: float) -> None:
-    """The tyre and wheel equations alone: a constant brake torque, no ECU, no sensors, no hydraulics."""
+    """The tyre and wheel equations alone: a constant brake torque, no ECU, no sensors, no
+    hydraulics."""
     b, tyre = cfg.params.bike, cfg.surfaces[cfg.scenario.surface]
     h = cfg.params.integration.step_s
     r = b.wheel_radius_m
@@ -66,13 +68,27 @@ def stops(monitor: bool, n: int) -> None:
 
 def instructions(monitor: bool, n: int) -> int:
     """Instructions of a child that runs ``n`` stops, counted by callgrind."""
-    # the interpreter itself (callgrind follows no venv shim), with this one's path and the repository
+    # the interpreter itself (callgrind follows no venv shim), with this one's path and the
+    # repository
     # (an editable install is found through a .pth file, which PYTHONPATH entries do not read)
     repo = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([repo, *(p for p in sys.path if p)]))
     python = os.path.realpath(sys.executable)
-    res = subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null", python, __file__,
-                          "--child", "on" if monitor else "off", str(n)], capture_output=True, text=True, env=env)
+    res = subprocess.run(
+        [
+            "valgrind",
+            "--tool=callgrind",
+            "--callgrind-out-file=/dev/null",
+            python,
+            __file__,
+            "--child",
+            "on" if monitor else "off",
+            str(n),
+        ],
+        capture_output=True,
+        text=True,
+        env=env,
+    )
     m = re.search(r"Collected : (\d+)", res.stderr)
     if m is None or res.returncode != 0:
         raise RuntimeError(f"callgrind gave no count: {res.stderr[-300:]}")
@@ -80,8 +96,10 @@ def instructions(monitor: bool, n: int) -> int:
 
 
 def time_inside_monitor(plant, ecu_cfg: EcuConfig, n: int) -> tuple[float, float]:
-    """(seconds inside the monitor's calls, seconds of the whole stop) of the fastest of ``n`` stops."""
+    """(seconds inside the monitor's calls, seconds of the whole stop) of the fastest of ``n``
+    stops."""
     from motoabs_ros.ecu import monitor
+
     clock = time.perf_counter
     spent = [0.0]
     screen, cross = monitor.Monitor.screen, monitor.Monitor.cross_check
@@ -115,7 +133,9 @@ def time_inside_monitor(plant, ecu_cfg: EcuConfig, n: int) -> tuple[float, float
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=5)
-    ap.add_argument("--pairs", type=int, default=40, help="paired stops for the monitor's wall-clock cost")
+    ap.add_argument(
+        "--pairs", type=int, default=40, help="paired stops for the monitor's wall-clock cost"
+    )
     ap.add_argument("--no-callgrind", action="store_true", help="skip the instruction count")
     ap.add_argument("--child", nargs=2, help=argparse.SUPPRESS)
     args = ap.parse_args()
@@ -141,13 +161,16 @@ def main() -> None:
     print(f"target >= 100x     : {'met' if sim_s / f >= 100 else 'NOT met'}")
 
     inside = time_inside_monitor(plant, ecu_cfg, args.repeat * 4)
-    print(f"monitor, inside its calls: {inside[0] * 1e3:.3f} ms of a {inside[1] * 1e3:.2f} ms stop"
-          f" -> monitoring costs {100 * inside[0] / inside[1]:.1f} % of the stop (best stop of {args.repeat * 4})")
+    print(
+        f"monitor, inside its calls: {inside[0] * 1e3:.3f} ms of a {inside[1] * 1e3:.2f} ms stop"
+        f" -> monitoring costs {100 * inside[0] / inside[1]:.1f} % of the stop (best stop of "
+        f"{args.repeat * 4})"
+    )
     off = without_monitor(ecu_cfg)
     ratios, on_s, off_s = [], [], []
     for i in range(args.pairs):
         pair = {}
-        for cfg in ((ecu_cfg, off) if i % 2 else (off, ecu_cfg)):
+        for cfg in (ecu_cfg, off) if i % 2 else (off, ecu_cfg):
             t0 = time.perf_counter()
             run_stop(plant, cfg.make("smc_pwm"), record=False)
             pair[cfg is ecu_cfg] = time.perf_counter() - t0
@@ -155,18 +178,26 @@ def main() -> None:
         on_s.append(pair[True])
         off_s.append(pair[False])
     q1, med, q3 = statistics.quantiles(ratios, n=4)
-    print(f"monitor, wall clock: with {statistics.median(on_s) * 1e3:.2f} ms, "
-          f"without {statistics.median(off_s) * 1e3:.2f} ms (medians of {args.pairs} pairs); "
-          f"pair ratio median {med:.3f} (quartiles {q1:.3f}-{q3:.3f})"
-          f" -> monitoring costs {100 * (med - 1):+.1f} % of the stop")
+    print(
+        f"monitor, wall clock: with {statistics.median(on_s) * 1e3:.2f} ms, "
+        f"without {statistics.median(off_s) * 1e3:.2f} ms (medians of {args.pairs} pairs); "
+        f"pair ratio median {med:.3f} (quartiles {q1:.3f}-{q3:.3f})"
+        f" -> monitoring costs {100 * (med - 1):+.1f} % of the stop"
+    )
     if not args.no_callgrind and shutil.which("valgrind"):
         n = 3
         on = (instructions(True, n + 1) - instructions(True, 1)) / n
         no = (instructions(False, n + 1) - instructions(False, 1)) / n
-        print(f"monitor, instructions per stop (callgrind): with {on / 1e6:.2f} M, without {no / 1e6:.2f} M"
-              f" -> monitoring costs {100 * (on / no - 1):+.1f} % of the stop")
+        print(
+            f"monitor, instructions per stop (callgrind): with {on / 1e6:.2f} M, without "
+            f"{no / 1e6:.2f} M"
+            f" -> monitoring costs {100 * (on / no - 1):+.1f} % of the stop"
+        )
     else:
-        print("monitor, instructions: skipped (--no-callgrind, or valgrind not installed: apt install valgrind)")
+        print(
+            "monitor, instructions: skipped (--no-callgrind, or valgrind not installed: apt "
+            "install valgrind)"
+        )
     print("target <= 5 %      : see the two figures above")
 
 

@@ -15,8 +15,9 @@ import os
 import re
 import signal
 import sys
+from collections.abc import Sequence
 from pathlib import Path
-from typing import NoReturn, Sequence
+from typing import NoReturn
 
 from .ecu.ecu import EcuConfig, load_ecu_config
 from .errors import ConfigError, MotoabsError
@@ -38,20 +39,30 @@ def _configs(args: argparse.Namespace) -> tuple[PlantConfig, EcuConfig]:
         changes["faults"] = schedule_text(specs)
     controller = getattr(args, "controller", None)
     if controller is not None:
-        ecu.make_controller(controller)  # an empty or unknown name is refused, never replaced by the default
+        ecu.make_controller(
+            controller
+        )  # an empty or unknown name is refused, never replaced by the default
     return plant.with_scenario(**changes), ecu
 
 
 def _writable_file(option: str, value: str, suffix: str) -> Path:
-    """A file path a command will write: refused now (one line) if it cannot be, before any work."""
+    """A file path a command will write: refused now (one line) if it cannot be, before any
+    work."""
     path = Path(value)
     if not value or value.endswith("/") or path.is_dir():
-        raise ConfigError(f"{option}: {value!r} is a folder or empty; give a file path ending in {suffix}")
+        raise ConfigError(
+            f"{option}: {value!r} is a folder or empty; give a file path ending in {suffix}"
+        )
     if path.suffix.lower() != suffix:
-        raise ConfigError(f"{option}: {value!r} does not end in {suffix}; give a file path ending in {suffix}")
+        raise ConfigError(
+            f"{option}: {value!r} does not end in {suffix}; give a file path ending in {suffix}"
+        )
     parent = path.parent if str(path.parent) else Path(".")
     if not parent.is_dir() or not os.access(parent, os.W_OK):
-        raise ConfigError(f"{option}: cannot write {value!r} (no writable folder {str(parent)!r}); pick another path")
+        raise ConfigError(
+            f"{option}: cannot write {value!r} (no writable folder {str(parent)!r}); pick another "
+            "path"
+        )
     return path
 
 
@@ -65,28 +76,41 @@ def _writable_folder(option: str, value: str) -> Path:
     try:
         path.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise ConfigError(f"{option}: cannot create {value!r} ({exc.strerror}); pick a writable place") from None
+        raise ConfigError(
+            f"{option}: cannot create {value!r} ({exc.strerror}); pick a writable place"
+        ) from None
     if not os.access(path, os.W_OK):
         raise ConfigError(f"{option}: {value!r} is not writable; pick a writable place")
     return path
 
 
 def _add_scenario(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--surface", help="road surface (keys of tyre.* in the plant config: asphalt, slippery)")
-    p.add_argument("--v0-kmh", type=float, dest="v0_kmh", help="speed when the lever is gripped, km/h")
+    p.add_argument(
+        "--surface", help="road surface (keys of tyre.* in the plant config: asphalt, slippery)"
+    )
+    p.add_argument(
+        "--v0-kmh", type=float, dest="v0_kmh", help="speed when the lever is gripped, km/h"
+    )
     p.add_argument("--lever", help="lever level (keys of lever.*: low, moderate, high, locked)")
     p.add_argument("--controller", help="smc_pwm, p1r4 or off (default: the ECU config's)")
     p.add_argument("--seed", type=int, help="sensor-noise seed")
-    p.add_argument("--no-noise", action="store_true", help="exact (still quantised) sensor readings")
-    p.add_argument("--fault", action="append", metavar="TARGET:KIND[:ARG]@T_S",
-                   help="inject a fault (repeatable), e.g. front_wheel:zero@0.3, accel:offset:2.0@0.5, "
-                        "modulator:motor_open@0.3 (README, Faults)")
+    p.add_argument(
+        "--no-noise", action="store_true", help="exact (still quantised) sensor readings"
+    )
+    p.add_argument(
+        "--fault",
+        action="append",
+        metavar="TARGET:KIND[:ARG]@T_S",
+        help="inject a fault (repeatable), e.g. front_wheel:zero@0.3, accel:offset:2.0@0.5, "
+        "modulator:motor_open@0.3 (README, Faults)",
+    )
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
     """One stop in-process; print its summary."""
     from .sim.closedloop import run_stop
     from .sim.metrics import summarise, summary_lines
+
     plant, ecu_cfg = _configs(args)
     if args.plot is not None:
         _writable_file("--plot", args.plot, ".png")
@@ -95,16 +119,32 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     sc = plant.scenario
     if args.plot:
         from .sim.plots import plot_run
-        plot_run(run, args.plot, f"{sc.surface}, {sc.v0_kmh:.0f} km/h, {sc.lever} lever, "
-                                 f"{args.controller or ecu_cfg.controller}")
+
+        plot_run(
+            run,
+            args.plot,
+            f"{sc.surface}, {sc.v0_kmh:.0f} km/h, {sc.lever} lever, "
+            f"{args.controller or ecu_cfg.controller}",
+        )
     if args.json:
-        out = {"surface": sc.surface, "v0_kmh": sc.v0_kmh, "lever": sc.lever,
-               "controller": args.controller or ecu_cfg.controller, **s.as_dict()}
+        out = {
+            "surface": sc.surface,
+            "v0_kmh": sc.v0_kmh,
+            "lever": sc.lever,
+            "controller": args.controller or ecu_cfg.controller,
+            **s.as_dict(),
+        }
         print(json.dumps(out))
         return degraded_status(s.as_dict())
-    print(f"{sc.surface}, {sc.v0_kmh:.1f} km/h, {sc.lever} lever, controller {args.controller or ecu_cfg.controller}")
+    print(
+        f"{sc.surface}, {sc.v0_kmh:.1f} km/h, {sc.lever} lever, controller "
+        f"{args.controller or ecu_cfg.controller}"
+    )
     print("\n".join(summary_lines(s.as_dict())))
-    print(f"  speed estimate err {s.speed_est_err_max_mps:8.3f} m/s max, {s.speed_est_err_rms_mps:.3f} m/s rms")
+    print(
+        f"  speed estimate err {s.speed_est_err_max_mps:8.3f} m/s max, "
+        f"{s.speed_est_err_rms_mps:.3f} m/s rms"
+    )
     return degraded_status(s.as_dict())
 
 
@@ -120,6 +160,7 @@ def degraded_status(s: dict) -> int:
 def cmd_paper(args: argparse.Namespace) -> int:
     """Tables 3 and 4: the paper's rows beside ours."""
     from .sim.paper import compare, format_table
+
     plant = load_plant_config(args.plant_config)
     ecu = load_ecu_config(args.ecu_config)
     results = compare(plant, ecu)
@@ -129,7 +170,10 @@ def cmd_paper(args: argparse.Namespace) -> int:
         print(format_table(results))
     bad = [r for r in results if not r["within_bounds"] and not r.get("inconsistent")]
     if bad and not args.json:
-        print(f"{len(bad)} row(s) outside the bounds (3 % distance, 0.05 s time) and not shown inconsistent")
+        print(
+            f"{len(bad)} row(s) outside the bounds (3 % distance, 0.05 s time) and not shown "
+            "inconsistent"
+        )
     return 1 if bad and args.check else 0
 
 
@@ -137,6 +181,7 @@ def cmd_plot(args: argparse.Namespace) -> int:
     """The README figures: adhesion curves per surface and one SMC-PWM stop."""
     from .sim.closedloop import run_stop
     from .sim.plots import plot_adhesion, plot_run
+
     plant, ecu_cfg = _configs(args)
     out = _writable_folder("--out", args.out)
     print(plot_adhesion(plant.surfaces, out / "adhesion.png"))
@@ -144,9 +189,14 @@ def cmd_plot(args: argparse.Namespace) -> int:
     name = args.controller or ecu_cfg.controller
     run = run_stop(plant, ecu_cfg.make(name))
     faults = "".join("_" + re.sub(r"[^a-z0-9]+", "_", f.label()).strip("_") for f in run.faults)
-    print(plot_run(run, out / f"stop_{sc.surface}_{name}{faults}.png",
-                   f"{sc.surface}, {sc.v0_kmh:.0f} km/h, {sc.lever} lever, {name}"
-                   + "".join(f", {f.label()}" for f in run.faults)))
+    print(
+        plot_run(
+            run,
+            out / f"stop_{sc.surface}_{name}{faults}.png",
+            f"{sc.surface}, {sc.v0_kmh:.0f} km/h, {sc.lever} lever, {name}"
+            + "".join(f", {f.label()}" for f in run.faults),
+        )
+    )
     return 0
 
 
@@ -163,10 +213,14 @@ def _domain_id(value: int | None) -> int:
         try:
             value = int(text)
         except ValueError:
-            raise ConfigError(f"ROS_DOMAIN_ID={text!r} is not an integer; set it to 0-232 or pass --domain-id") from None
+            raise ConfigError(
+                f"ROS_DOMAIN_ID={text!r} is not an integer; set it to 0-232 or pass --domain-id"
+            ) from None
     lo, hi = DOMAIN_IDS
     if not lo <= value <= hi:
-        raise ConfigError(f"--domain-id: {value} is out of range; accepted {lo} to {hi} (0-101 on most machines)")
+        raise ConfigError(
+            f"--domain-id: {value} is out of range; accepted {lo} to {hi} (0-101 on most machines)"
+        )
     return value
 
 
@@ -182,36 +236,54 @@ def cmd_run(args: argparse.Namespace) -> int:
     """The main job: one stop through the ROS graph, recorded, summarised from the bag."""
     from .launcher import default_bag, run_graph
     from .sim.metrics import summarise, summary_lines
+
     plant, ecu_cfg = _configs(args)  # bad options end here, before anything starts
     controller = args.controller if args.controller is not None else ecu_cfg.controller
     ecu_cfg.make_controller(controller)
     domain_id = _domain_id(args.domain_id)
     if not math.isfinite(args.timeout) or args.timeout <= 0.0:
-        raise ConfigError(f"--timeout: {args.timeout!r} is not a positive number of seconds; e.g. --timeout 120")
+        raise ConfigError(
+            f"--timeout: {args.timeout!r} is not a positive number of seconds; e.g. --timeout 120"
+        )
     sc = plant.scenario
     plant_overrides = {f"scenario.{k}": getattr(sc, k) for k in sc.__dataclass_fields__}
     if args.bag is not None:
         bag = Path(args.bag)
         if not args.bag:
-            raise ConfigError("--bag: empty; give a new folder, or leave --bag out for one under bags/")
+            raise ConfigError(
+                "--bag: empty; give a new folder, or leave --bag out for one under bags/"
+            )
         if bag.exists() and not bag.is_dir():
             raise ConfigError(f"--bag: {args.bag!r} exists and is not a folder; pick a new folder")
         if bag.is_dir() and any(bag.iterdir()):
-            raise ConfigError(f"--bag: folder {args.bag!r} exists and is not empty; pick a new one")
+            raise ConfigError(
+                f"--bag: folder {args.bag!r} exists and is not empty; pick a new one"
+            )
     else:
         bag = default_bag(sc.surface, controller)
-    _writable_folder("--bag", str(bag))  # made now (empty), so that a place it cannot be is one line
-    title = f"{sc.surface}, {sc.v0_kmh:.1f} km/h, {sc.lever} lever, controller {controller}, {args.clock} clock"
+    _writable_folder(
+        "--bag", str(bag)
+    )  # made now (empty), so that a place it cannot be is one line
+    title = (
+        f"{sc.surface}, {sc.v0_kmh:.1f} km/h, {sc.lever} lever, controller {controller}, "
+        f"{args.clock} clock"
+    )
     print(f"motoabs run: {title}\n  bag {bag}", flush=True)
     # Ctrl-C and SIGTERM end the graph in order; a SIGINT ignored by whoever started us (``&`` in a
     # script) is restored, so there is always a clean way to stop a run.
     signal.signal(signal.SIGINT, signal.default_int_handler)
     signal.signal(signal.SIGTERM, _terminate)
     try:
-        graph = run_graph(plant_overrides=plant_overrides, ecu_overrides={"controller": controller},
-                          clock=args.clock, bag=bag, domain_id=domain_id,
-                          plant_config=args.plant_config and Path(args.plant_config),
-                          ecu_config=args.ecu_config and Path(args.ecu_config), timeout_s=args.timeout)
+        graph = run_graph(
+            plant_overrides=plant_overrides,
+            ecu_overrides={"controller": controller},
+            clock=args.clock,
+            bag=bag,
+            domain_id=domain_id,
+            plant_config=args.plant_config and Path(args.plant_config),
+            ecu_config=args.ecu_config and Path(args.ecu_config),
+            timeout_s=args.timeout,
+        )
     except KeyboardInterrupt:
         print(f"motoabs run: interrupted; nodes ended, bag finished in {bag}", file=sys.stderr)
         return 130
@@ -219,19 +291,33 @@ def cmd_run(args: argparse.Namespace) -> int:
         print(f"motoabs run: terminated; nodes ended, bag finished in {bag}", file=sys.stderr)
         return 143
     from .nodes.bagrun import read_run
+
     recorded = read_run(graph.bag, plant)
     s = summarise(recorded.run).as_dict()
     misses = int(recorded.plant_report.get("misses", "0"))
     print("\n".join(summary_lines(s, misses)))
     timing = graph.timing()
-    print(f"  graph speed        {timing.get('realtime_factor', float('nan')):8.1f} x real time "
-          f"({timing.get('ticks_per_s', float('nan')):.0f} ticks/s)")
-    out = {"surface": sc.surface, "v0_kmh": sc.v0_kmh, "lever": sc.lever, "controller": controller,
-           "clock": args.clock, "bag": str(graph.bag), "misses": misses, **s,
-           "published": graph.published(), "recorded": recorded.counts, "timing": graph.timing()}
+    print(
+        f"  graph speed        {timing.get('realtime_factor', float('nan')):8.1f} x real time "
+        f"({timing.get('ticks_per_s', float('nan')):.0f} ticks/s)"
+    )
+    out = {
+        "surface": sc.surface,
+        "v0_kmh": sc.v0_kmh,
+        "lever": sc.lever,
+        "controller": controller,
+        "clock": args.clock,
+        "bag": str(graph.bag),
+        "misses": misses,
+        **s,
+        "published": graph.published(),
+        "recorded": recorded.counts,
+        "timing": graph.timing(),
+    }
     bag.with_name(bag.name + ".json").write_text(json.dumps(out, indent=1))
     if not args.no_plot:
         from .sim.plots import plot_run
+
         print(f"  figure {plot_run(recorded.run, bag.with_name(bag.name + '.png'), title)}")
     if args.json:
         print(json.dumps(out))
@@ -240,7 +326,14 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 def cmd_faults(args: argparse.Namespace) -> int:
     """The fault campaign, and the healthy stops that must pass without a false alarm."""
-    from .sim.faultcampaign import STOPS, false_alarms, format_campaign, healthy_stops, run_campaign
+    from .sim.faultcampaign import (
+        STOPS,
+        false_alarms,
+        format_campaign,
+        healthy_stops,
+        run_campaign,
+    )
+
     plant = load_plant_config(args.plant_config)
     ecu = load_ecu_config(args.ecu_config)
     surfaces = (args.surface,) if args.surface else tuple(STOPS)
@@ -248,28 +341,50 @@ def cmd_faults(args: argparse.Namespace) -> int:
         if s not in STOPS:
             raise ConfigError(f"--surface: unknown value {s!r}; accepted: {', '.join(STOPS)}")
     rows = run_campaign(plant, ecu, surfaces)
-    stops = [st for st in healthy_stops(args.seeds) if st["surface"] in surfaces] if args.seeds > 0 else []
+    stops = (
+        [st for st in healthy_stops(args.seeds) if st["surface"] in surfaces]
+        if args.seeds > 0
+        else []
+    )
     alarms = false_alarms(plant, ecu, stops)
     lamps = [a for a in alarms if a["lamp_on_s"] is not None or a["failsafe_s"] is not None]
     if args.json:
-        print(json.dumps({"rows": rows, "healthy_stops": len(stops), "false_alarms": lamps,
-                          "unconfirmed_detections": [a for a in alarms if a not in lamps]}, indent=1))
+        print(
+            json.dumps(
+                {
+                    "rows": rows,
+                    "healthy_stops": len(stops),
+                    "false_alarms": lamps,
+                    "unconfirmed_detections": [a for a in alarms if a not in lamps],
+                },
+                indent=1,
+            )
+        )
         return 0
     print(format_campaign(rows))
     if stops:
-        print(f"healthy stops: {len(stops)} ({args.seeds} noise seeds a surface and law, the paper's rows with every "
-              f"law, 10-130 km/h with every lever and law): lamp or fail-safe in {len(lamps)}, "
-              f"a single unconfirmed detection in {len(alarms) - len(lamps)}")
+        print(
+            f"healthy stops: {len(stops)} ({args.seeds} noise seeds a surface and law, the "
+            "paper's rows with every "
+            f"law, 10-130 km/h with every lever and law): lamp or fail-safe in {len(lamps)}, "
+            f"a single unconfirmed detection in {len(alarms) - len(lamps)}"
+        )
     return 0
 
 
 def cmd_bag(args: argparse.Namespace) -> int:
-    """Bag tools: ``check`` verifies a bag (exit 1, a line per problem), ``recover`` makes the bag of
+    """Bag tools: ``check`` verifies a bag (exit 1, a line per problem), ``recover`` makes the bag
+    of
     a killed logger (or a damaged one) readable again."""
     from .bag.reader import check, recover
+
     path = Path(args.path)
     if not path.is_dir():  # bad input: one line, exit 2
-        what = "no such folder" if not path.exists() else "not a folder (pass the bag folder, not a file in it)"
+        what = (
+            "no such folder"
+            if not path.exists()
+            else "not a folder (pass the bag folder, not a file in it)"
+        )
         raise ConfigError(f"bag {args.action} {args.path}: {what}")
     if args.action == "check":
         report, problems = check(args.path)
@@ -277,22 +392,35 @@ def cmd_bag(args: argparse.Namespace) -> int:
             print(f"{args.path}: {line}", file=sys.stderr)
         if problems:
             return 1
-        print(f"{args.path}: ok, {report.messages} messages in {report.chunks} chunks, every CRC and the footer "
-              "verified, metadata.yaml agrees")
+        print(
+            f"{args.path}: ok, {report.messages} messages in {report.chunks} chunks, every CRC "
+            "and the footer "
+            "verified, metadata.yaml agrees"
+        )
         return 0
     r = recover(args.path)
     meta = r.metadata
     if not r.rewritten:
-        print(f"{args.path}: the file was intact; metadata.yaml rebuilt, {meta['message_count']} messages on "
-              f"{len(meta['topics_with_message_count'])} topics")
+        print(
+            f"{args.path}: the file was intact; metadata.yaml rebuilt, {meta['message_count']} "
+            "messages on "
+            f"{len(meta['topics_with_message_count'])} topics"
+        )
         return 0
     lost = []
     if r.damaged_chunks:
         lost.append(f"{r.damaged_chunks} damaged chunk(s) skipped")
     if r.dropped_bytes:
-        lost.append(f"a torn tail of {r.dropped_bytes} bytes (at most the last flush interval) could not be read")
-    print(f"{args.path}: rewritten with {r.kept} messages on {len(meta['topics_with_message_count'])} topics "
-          f"from the intact chunks; {'; '.join(lost) or 'nothing lost'}; the original is kept as {r.original}")
+        lost.append(
+            f"a torn tail of {r.dropped_bytes} bytes (at most the last flush interval) could not "
+            "be read"
+        )
+    print(
+        f"{args.path}: rewritten with {r.kept} messages on "
+        f"{len(meta['topics_with_message_count'])} topics "
+        f"from the intact chunks; {'; '.join(lost) or 'nothing lost'}; the original is kept as "
+        f"{r.original}"
+    )
     return 0
 
 
@@ -315,33 +443,59 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", metavar="PNG", help="also draw the stop's time history")
     p.set_defaults(func=cmd_simulate)
-    p = sub.add_parser("run", help="the main job: one stop through the ROS 2 graph, recorded to a bag")
+    p = sub.add_parser(
+        "run", help="the main job: one stop through the ROS 2 graph, recorded to a bag"
+    )
     _add_scenario(p)
-    p.add_argument("--clock", choices=("lockstep", "realtime"), default="lockstep",
-                   help="lockstep: simulated time, deterministic, fast (default); realtime: 100 Hz wall clock")
+    p.add_argument(
+        "--clock",
+        choices=("lockstep", "realtime"),
+        default="lockstep",
+        help="lockstep: simulated time, deterministic, fast (default); "
+        "realtime: 100 Hz wall clock",
+    )
     p.add_argument("--bag", help="bag folder to write (default: a new folder under bags/)")
-    p.add_argument("--domain-id", type=int, default=None,
-                   help="ROS_DOMAIN_ID of the graph, 0-232 (default: $ROS_DOMAIN_ID or 0)")
-    p.add_argument("--timeout", type=float, default=120.0, help="give up if no stop within this many seconds")
+    p.add_argument(
+        "--domain-id",
+        type=int,
+        default=None,
+        help="ROS_DOMAIN_ID of the graph, 0-232 (default: $ROS_DOMAIN_ID or 0)",
+    )
+    p.add_argument(
+        "--timeout", type=float, default=120.0, help="give up if no stop within this many seconds"
+    )
     p.add_argument("--no-plot", action="store_true", help="skip the PNG beside the bag")
     p.add_argument("--json", action="store_true", help="also print the summary as one JSON object")
     p.set_defaults(func=cmd_run)
     p = sub.add_parser("bag", help="bag tools")
-    p.add_argument("action", choices=("check", "recover"),
-                   help="check: verify CRCs, footer and metadata (exit 1 on a problem); recover: rewrite an "
-                        "unfinished or damaged bag from its intact chunks")
+    p.add_argument(
+        "action",
+        choices=("check", "recover"),
+        help="check: verify CRCs, footer and metadata (exit 1 on a problem); recover: rewrite an "
+        "unfinished or damaged bag from its intact chunks",
+    )
     p.add_argument("path", help="bag folder")
     p.set_defaults(func=cmd_bag)
     p = sub.add_parser("paper", help="Tables 3 and 4 of the paper beside ours")
     p.add_argument("--json", action="store_true", help="print a JSON list of rows")
-    p.add_argument("--check", action="store_true",
-                   help="exit 1 if a row misses its bound without a stated inconsistency")
+    p.add_argument(
+        "--check",
+        action="store_true",
+        help="exit 1 if a row misses its bound without a stated inconsistency",
+    )
     p.set_defaults(func=cmd_paper)
-    p = sub.add_parser("faults", help="the fault campaign: every sensor x kind injected at 0.3 s, and the "
-                                      "healthy stops that must raise no alarm")
+    p = sub.add_parser(
+        "faults",
+        help="the fault campaign: every sensor x kind injected at 0.3 s, and the "
+        "healthy stops that must raise no alarm",
+    )
     p.add_argument("--surface", help="one surface only (asphalt: 65 km/h, slippery: 45 km/h)")
-    p.add_argument("--seeds", type=int, default=100, help="noise seeds a surface and law in the healthy sweep "
-                                                          "(0: skip it; default 100)")
+    p.add_argument(
+        "--seeds",
+        type=int,
+        default=100,
+        help="noise seeds a surface and law in the healthy sweep (0: skip it; default 100)",
+    )
     p.add_argument("--json", action="store_true", help="print the rows and the sweep as JSON")
     p.set_defaults(func=cmd_faults)
     p = sub.add_parser("plot", help="adhesion curves and one stop's time history (PNG)")

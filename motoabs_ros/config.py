@@ -16,9 +16,10 @@ import functools
 import math
 import re
 import typing
+from collections.abc import Mapping
 from dataclasses import field
 from pathlib import Path
-from typing import Any, Mapping, TypeVar
+from typing import Any, TypeVar, cast
 
 import yaml
 
@@ -29,8 +30,12 @@ T = TypeVar("T")
 CONFIG_DIR = Path(__file__).resolve().parent.parent / "config"
 
 
-def param(description: str, lo: float | None = None, hi: float | None = None,
-          choices: tuple[str, ...] | None = None) -> Any:
+def param(
+    description: str,
+    lo: float | None = None,
+    hi: float | None = None,
+    choices: tuple[str, ...] | None = None,
+) -> Any:
     """A dataclass field with the description and range a parameter is declared with (no default:
     every value comes from a parameter file)."""
     return field(metadata={"description": description, "lo": lo, "hi": hi, "choices": choices})
@@ -47,22 +52,27 @@ class _ParamLoader(_SafeLoader):  # type: ignore[misc, valid-type]
     def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
         seen: set[Any] = set()
         for key_node, _ in node.value:
-            key = self.construct_object(key_node, deep=deep)  # type: ignore[no-untyped-call]
+            key = self.construct_object(key_node, deep=deep)
             if key in seen:
                 raise yaml.constructor.ConstructorError(
-                    None, None, f"duplicate key {key!r}; keep one", key_node.start_mark)
+                    None, None, f"duplicate key {key!r}; keep one", key_node.start_mark
+                )
             seen.add(key)
-        return super().construct_mapping(node, deep=deep)
+        return dict(super().construct_mapping(node, deep=deep))
 
 
 _ParamLoader.add_implicit_resolver(
     "tag:yaml.org,2002:float",
-    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+    re.compile(
+        r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
     |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
     |\.[0-9_]+(?:[eE][-+][0-9]+)?
     |[-+]?\.(?:inf|Inf|INF)
-    |\.(?:nan|NaN|NAN))$""", re.X),
-    list("-+0123456789."))
+    |\.(?:nan|NaN|NAN))$""",
+        re.X,
+    ),
+    list("-+0123456789."),
+)
 
 
 def config_dir() -> Path:
@@ -71,6 +81,7 @@ def config_dir() -> Path:
         return CONFIG_DIR
     try:  # installed by colcon: share/motoabs_ros/config
         from ament_index_python.packages import get_package_share_directory
+
         return Path(get_package_share_directory("motoabs_ros")) / "config"
     except Exception:  # noqa: BLE001 - ament index absent or package not indexed
         return CONFIG_DIR
@@ -101,13 +112,17 @@ def load_param_file(path: str | Path, node: str, layout: Layout | None = None) -
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
-        raise ConfigError(f"{path}: no such parameter file; pass an existing --params-file") from None
+        raise ConfigError(
+            f"{path}: no such parameter file; pass an existing --params-file"
+        ) from None
     except IsADirectoryError:
         raise ConfigError(f"{path}: is a folder; pass a parameter file (YAML)") from None
     except UnicodeDecodeError:
         raise ConfigError(f"{path}: not UTF-8 text; save the parameter file as UTF-8") from None
     except OSError as exc:
-        raise ConfigError(f"{path}: cannot be read ({exc.strerror}); check the path and its permissions") from None
+        raise ConfigError(
+            f"{path}: cannot be read ({exc.strerror}); check the path and its permissions"
+        ) from None
     try:
         doc = yaml.load(text, Loader=_ParamLoader)  # noqa: S506 - safe loader subclass
     except yaml.YAMLError as exc:
@@ -136,7 +151,9 @@ def check_known(flat: Mapping[str, Any], layout: Layout, where: str = "") -> Non
         known = [f"{prefix}{leaf}" for prefix, cls in layout for leaf, _, _ in field_specs(cls)]
         # a name under a '*' segment (tyre.<surface>.) is matched with that segment as written
         parts = name.split(".")
-        candidates = [k.replace("*", parts[1]) if "*" in k and len(parts) > 2 else k for k in known]
+        candidates = [
+            k.replace("*", parts[1]) if "*" in k and len(parts) > 2 else k for k in known
+        ]
         close = difflib.get_close_matches(name, candidates, n=1, cutoff=0.6)
         hint = f"; did you mean {close[0]!r}?" if close else "; remove it"
         raise ConfigError(f"{where}{name}: unknown parameter{hint}")
@@ -146,8 +163,14 @@ def check_value(name: str, value: Any, typ: Any, meta: Mapping[str, Any]) -> Any
     """Check one value against its declared type and range; return it or raise ConfigError."""
     if typ is float:
         if isinstance(value, bool) or not isinstance(value, float):
-            hint = f" (write {float(value)!r})" if isinstance(value, int) and not isinstance(value, bool) else ""
-            raise ConfigError(f"{name}: expected a double{hint}, got {type(value).__name__} {value!r}")
+            hint = (
+                f" (write {float(value)!r})"
+                if isinstance(value, int) and not isinstance(value, bool)
+                else ""
+            )
+            raise ConfigError(
+                f"{name}: expected a double{hint}, got {type(value).__name__} {value!r}"
+            )
         if not math.isfinite(value):
             raise ConfigError(f"{name}: expected a finite number, got {value!r}")
     elif typ is int:
@@ -158,8 +181,14 @@ def check_value(name: str, value: Any, typ: Any, meta: Mapping[str, Any]) -> Any
             raise ConfigError(f"{name}: expected true or false, got {value!r}")
     elif typ is str:
         if not isinstance(value, str):
-            hint = " (YAML reads on/off/yes/no as booleans: quote it)" if isinstance(value, bool) else ""
-            raise ConfigError(f"{name}: expected a string{hint}, got {type(value).__name__} {value!r}")
+            hint = (
+                " (YAML reads on/off/yes/no as booleans: quote it)"
+                if isinstance(value, bool)
+                else ""
+            )
+            raise ConfigError(
+                f"{name}: expected a string{hint}, got {type(value).__name__} {value!r}"
+            )
     lo, hi, choices = meta.get("lo"), meta.get("hi"), meta.get("choices")
     if lo is not None and value < lo or hi is not None and value > hi:
         raise ConfigError(f"{name}: {value!r} is out of range; accepted {lo} to {hi}")
@@ -173,15 +202,16 @@ def field_specs(cls: type, prefix: str = "") -> list[tuple[str, Any, Mapping[str
     return [(prefix + name, typ, meta) for name, typ, meta in _leaf_fields(cls)]
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _hints(cls: type) -> dict[str, Any]:
     """The resolved field types of a dataclass (cached: resolving string annotations is slow)."""
     return typing.get_type_hints(cls)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _leaf_fields(cls: type) -> tuple[tuple[str, Any, Mapping[str, Any]], ...]:
-    """The leaves of ``cls`` once: resolving the (string) annotations is slow, and they never change."""
+    """The leaves of ``cls`` once: resolving the (string) annotations is slow, and they never
+    change."""
     hints = _hints(cls)
     out: list[tuple[str, Any, Mapping[str, Any]]] = []
     for f in dataclasses.fields(cls):
@@ -199,29 +229,33 @@ Layout = tuple[tuple[str, type], ...]
 
 
 def lookup_spec(name: str, layout: Layout) -> tuple[Any, Mapping[str, Any]] | None:
-    """(type, metadata) of the flat parameter ``name`` under ``layout``, or None if it has no place."""
+    """(type, metadata) of the flat parameter ``name`` under ``layout``, or None if it has no
+    place."""
     for prefix, cls in layout:
         m = re.match(re.escape(prefix).replace(r"\*", r"[^.]+"), name)
         if m is None:
             continue
         for leaf, typ, meta in field_specs(cls):
-            if leaf == name[m.end():]:
+            if leaf == name[m.end() :]:
                 return typ, meta
     return None
 
 
 def build(cls: type[T], flat: Mapping[str, Any], prefix: str = "", where: str = "") -> T:
-    """Make the dataclass ``cls`` from flat parameters under ``prefix``; raise ConfigError if any is off."""
-    hints = _hints(cls)
+    """Make the dataclass ``cls`` from flat parameters under ``prefix``; raise ConfigError if any
+    is off."""
+    hints = _hints(cast(type, cls))
     kwargs: dict[str, Any] = {}
-    for f in dataclasses.fields(cls):
+    for f in dataclasses.fields(cast(Any, cls)):
         typ = hints[f.name]
         name = f"{prefix}{f.name}"
         if dataclasses.is_dataclass(typ):
-            kwargs[f.name] = build(typ, flat, name + ".", where)
+            kwargs[f.name] = build(cast(type, typ), flat, name + ".", where)
             continue
         if name not in flat:
-            raise ConfigError(f"{where}{name}: missing; add it ({f.metadata.get('description', '')})")
+            raise ConfigError(
+                f"{where}{name}: missing; add it ({f.metadata.get('description', '')})"
+            )
         kwargs[f.name] = check_value(where + name, flat[name], typ, f.metadata)
     obj = cls(**kwargs)
     check = getattr(obj, "validate", None)
@@ -231,8 +265,9 @@ def build(cls: type[T], flat: Mapping[str, Any], prefix: str = "", where: str = 
 
 
 def build_map(cls: type[T], flat: Mapping[str, Any], prefix: str, where: str = "") -> dict[str, T]:
-    """Build one ``cls`` per name found under ``prefix`` (``tyre.asphalt.*`` -> {'asphalt': ...})."""
-    names = sorted({key[len(prefix):].split(".", 1)[0] for key in flat if key.startswith(prefix)})
+    """Build one ``cls`` per name found under ``prefix`` (``tyre.asphalt.*`` -> {'asphalt':
+    ...})."""
+    names = sorted({key[len(prefix) :].split(".", 1)[0] for key in flat if key.startswith(prefix)})
     if not names:
         raise ConfigError(f"{where}{prefix}*: missing; add at least one entry")
     return {n: build(cls, flat, f"{prefix}{n}.", where) for n in names}

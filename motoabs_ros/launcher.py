@@ -1,4 +1,5 @@
-"""``motoabs run``: start plant, ECU and logger as processes, wait for the stop, summarise from the bag.
+"""``motoabs run``: start plant, ECU and logger as processes, wait for the stop, summarise from
+the bag.
 
 The nodes run as separate processes (``python -m motoabs_ros.nodes.<node> --ros-args
 --params-file ...``), each in its own session so that a Ctrl-C reaches the launcher only,
@@ -20,9 +21,10 @@ import signal
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import IO, Callable
+from typing import IO
 
 from .config import config_dir
 from .errors import ConfigError, MotoabsError
@@ -54,8 +56,13 @@ class Proc:
         return self.log_path.read_text(errors="replace").splitlines()
 
     def last_error(self) -> str:
-        """The most telling line of its output: the last error/exception line, else the last line."""
-        lines = [ln for ln in self.lines() if ln.strip() and not ln.startswith((COUNTS_PREFIX, TIMING_PREFIX))]
+        """The most telling line of its output: the last error/exception line, else the last
+        line."""
+        lines = [
+            ln
+            for ln in self.lines()
+            if ln.strip() and not ln.startswith((COUNTS_PREFIX, TIMING_PREFIX))
+        ]
         for ln in reversed(lines):
             if "error" in ln.lower() or "exception" in ln.lower() or "Traceback" in ln:
                 return ln.strip()
@@ -65,7 +72,7 @@ class Proc:
         """The JSON the node printed last on a line starting with ``prefix`` ({} if none)."""
         for ln in reversed(self.lines()):
             if ln.startswith(prefix):
-                return json.loads(ln[len(prefix):])
+                return json.loads(ln[len(prefix) :])
         return {}
 
 
@@ -87,7 +94,8 @@ class GraphRun:
 
 
 def default_bag(surface: str, controller: str) -> Path:
-    """A new folder under ``bags/`` (of the working directory) named by time, surface and controller."""
+    """A new folder under ``bags/`` (of the working directory) named by time, surface and
+    controller."""
     root = Path("bags")
     stamp = time.strftime("%Y%m%d-%H%M%S")
     path = root / f"{stamp}_{surface}_{controller}"
@@ -116,20 +124,32 @@ PR_SET_PDEATHSIG = 1
 
 
 def _die_with_parent(parent_pid: int) -> Callable[[], None]:
-    """A pre-exec hook: SIGTERM this child when the launcher dies (Linux), or end it now if it already has."""
+    """A pre-exec hook: SIGTERM this child when the launcher dies (Linux), or end it now if it
+    already has."""
+
     def hook() -> None:
         try:
             libc = ctypes.CDLL(None, use_errno=True)
             libc.prctl(PR_SET_PDEATHSIG, signal.SIGTERM, 0, 0, 0)
-        except (OSError, AttributeError):  # not Linux: the launcher's own handlers still end the nodes
+        except (
+            OSError,
+            AttributeError,
+        ):  # not Linux: the launcher's own handlers still end the nodes
             return
         if os.getppid() != parent_pid:  # the launcher died before the request took effect
             os._exit(1)
+
     return hook
 
 
-def _start(name: str, module: str, params_file: Path | None, overrides: dict[str, object], logs: Path,
-           env: dict[str, str]) -> Proc:
+def _start(
+    name: str,
+    module: str,
+    params_file: Path | None,
+    overrides: dict[str, object],
+    logs: Path,
+    env: dict[str, str],
+) -> Proc:
     cmd = [sys.executable, "-u", "-m", module, "--ros-args"]
     if params_file is not None:
         cmd += ["--params-file", str(params_file)]
@@ -137,8 +157,14 @@ def _start(name: str, module: str, params_file: Path | None, overrides: dict[str
         cmd += ["-p", f"{k}:={ros_arg_value(v)}"]
     log_path = logs / f"{name}.log"
     log = open(log_path, "wb")  # noqa: SIM115 - closed by the launcher when the node ends
-    popen = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True,
-                             preexec_fn=_die_with_parent(os.getpid()))  # noqa: PLW1509 - no threads here
+    popen = subprocess.Popen(
+        cmd,
+        stdout=log,
+        stderr=subprocess.STDOUT,
+        env=env,
+        start_new_session=True,
+        preexec_fn=_die_with_parent(os.getpid()),
+    )  # noqa: PLW1509 - no threads here
     return Proc(name, popen, log_path, log)
 
 
@@ -155,9 +181,18 @@ def _end(p: Proc) -> None:
     p.log.close()
 
 
-def run_graph(*, plant_overrides: dict[str, object], ecu_overrides: dict[str, object], clock: str, bag: Path,
-              domain_id: int, plant_config: Path | None = None, ecu_config: Path | None = None,
-              logger_config: Path | None = None, timeout_s: float = 120.0) -> GraphRun:
+def run_graph(
+    *,
+    plant_overrides: dict[str, object],
+    ecu_overrides: dict[str, object],
+    clock: str,
+    bag: Path,
+    domain_id: int,
+    plant_config: Path | None = None,
+    ecu_config: Path | None = None,
+    logger_config: Path | None = None,
+    timeout_s: float = 120.0,
+) -> GraphRun:
     """Run one stop through the ROS graph; raise LaunchError if a node fails.
 
     Returns once the plant has reported the stop and every node has ended (bag finished).
@@ -173,46 +208,86 @@ def run_graph(*, plant_overrides: dict[str, object], ecu_overrides: dict[str, ob
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), PYTHONUNBUFFERED="1")
     sim: dict[str, object] = {"use_sim_time": lockstep}
     graph = GraphRun(bag, logs)
-    plant_params = {**sim, **plant_overrides, "run.clock": clock, "run.wait_for_logger": True,
-                    "run.pace_window_ticks": PACE_WINDOW_TICKS if lockstep else 0}
+    plant_params = {
+        **sim,
+        **plant_overrides,
+        "run.clock": clock,
+        "run.wait_for_logger": True,
+        "run.pace_window_ticks": PACE_WINDOW_TICKS if lockstep else 0,
+    }
     try:
-        graph.procs.append(_start("ecu_node", "motoabs_ros.nodes.ecu_node", ecu_config or cfg / "ecu.yaml",
-                                  {**sim, **ecu_overrides}, logs, env))
-        graph.procs.append(_start("logger_node", "motoabs_ros.nodes.logger_node",
-                                  logger_config or cfg / "logger.yaml", {**sim, "bag_path": str(bag)}, logs, env))
-        graph.procs.append(_start("plant_node", "motoabs_ros.nodes.plant_node",
-                                  plant_config or cfg / "plant.yaml", plant_params, logs, env))
+        graph.procs.append(
+            _start(
+                "ecu_node",
+                "motoabs_ros.nodes.ecu_node",
+                ecu_config or cfg / "ecu.yaml",
+                {**sim, **ecu_overrides},
+                logs,
+                env,
+            )
+        )
+        graph.procs.append(
+            _start(
+                "logger_node",
+                "motoabs_ros.nodes.logger_node",
+                logger_config or cfg / "logger.yaml",
+                {**sim, "bag_path": str(bag)},
+                logs,
+                env,
+            )
+        )
+        graph.procs.append(
+            _start(
+                "plant_node",
+                "motoabs_ros.nodes.plant_node",
+                plant_config or cfg / "plant.yaml",
+                plant_params,
+                logs,
+                env,
+            )
+        )
         plant = graph.procs[-1]
         deadline = time.monotonic() + timeout_s
         while True:
             for p in graph.procs:
                 code = p.popen.poll()
                 if code is not None:
-                    raise LaunchError(f"{p.name} exited with status {code}: {p.last_error()} "
-                                      f"(log: {p.log_path})")
+                    raise LaunchError(
+                        f"{p.name} exited with status {code}: {p.last_error()} (log: {p.log_path})"
+                    )
             if any(any(m in ln for m in STOP_MARKERS) for ln in plant.lines()):
                 break
             if time.monotonic() > deadline:
-                raise LaunchError(f"plant_node did not report a stop within {timeout_s:.0f} s: "
-                                  f"{plant.last_error()} (log: {plant.log_path})")
+                raise LaunchError(
+                    f"plant_node did not report a stop within {timeout_s:.0f} s: "
+                    f"{plant.last_error()} (log: {plant.log_path})"
+                )
             time.sleep(0.1)
     finally:
-        # a second Ctrl-C or SIGTERM must not cut the ending short (the logger is finishing the bag)
-        held = [(sig, signal.signal(sig, signal.SIG_IGN)) for sig in (signal.SIGINT, signal.SIGTERM)]
+        # a second Ctrl-C or SIGTERM must not cut the ending short (the logger is finishing the
+        # bag)
+        held = [
+            (sig, signal.signal(sig, signal.SIG_IGN)) for sig in (signal.SIGINT, signal.SIGTERM)
+        ]
         try:
-            for p in sorted(graph.procs, key=lambda q: ["plant_node", "ecu_node", "logger_node"].index(q.name)):
+            for p in sorted(
+                graph.procs, key=lambda q: ["plant_node", "ecu_node", "logger_node"].index(q.name)
+            ):
                 _end(p)
         finally:
             for sig, handler in held:
                 signal.signal(sig, handler)
     logger = next(p for p in graph.procs if p.name == "logger_node")
     if logger.popen.returncode not in (0, -signal.SIGINT):
-        raise LaunchError(f"logger_node ended with status {logger.popen.returncode}: {logger.last_error()}")
+        raise LaunchError(
+            f"logger_node ended with status {logger.popen.returncode}: {logger.last_error()}"
+        )
     return graph
 
 
 def node_pids(node: str, domain_id: int) -> list[int]:
-    """Process ids of ``node`` (e.g. ``ecu_node``) running on ROS domain ``domain_id`` (Linux /proc)."""
+    """Process ids of ``node`` (e.g. ``ecu_node``) running on ROS domain ``domain_id`` (Linux
+    /proc)."""
     pids = []
     for proc in Path("/proc").iterdir():
         if not proc.name.isdigit():
@@ -222,6 +297,9 @@ def node_pids(node: str, domain_id: int) -> list[int]:
             env = (proc / "environ").read_bytes().split(b"\0")
         except OSError:
             continue
-        if f"motoabs_ros.nodes.{node}".encode() in cmdline and f"ROS_DOMAIN_ID={domain_id}".encode() in env:
+        if (
+            f"motoabs_ros.nodes.{node}".encode() in cmdline
+            and f"ROS_DOMAIN_ID={domain_id}".encode() in env
+        ):
             pids.append(int(proc.name))
     return pids

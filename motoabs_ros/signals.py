@@ -10,7 +10,8 @@ from dataclasses import dataclass
 
 @dataclass(frozen=True)
 class SensorSample:
-    """Everything the ECU may read at one tick (never ground truth). ``None``: no reading arrived."""
+    """Everything the ECU may read at one tick (never ground truth). ``None``: no reading
+    arrived."""
 
     stamp_s: float
     front_wheel_radps: float | None

@@ -22,10 +22,14 @@ from pathlib import Path
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--at-s", type=float, default=0.3, help="wall time into the stop when the ECU is stopped")
+    ap.add_argument(
+        "--at-s", type=float, default=0.3, help="wall time into the stop when the ECU is stopped"
+    )
     ap.add_argument("--stall-s", type=float, default=0.5, help="how long it stays stopped")
     ap.add_argument("--v0-kmh", type=float, default=65.0)
-    ap.add_argument("--plant-config", help="plant parameter file (e.g. one with driver.watchdog_home_s: 0.0)")
+    ap.add_argument(
+        "--plant-config", help="plant parameter file (e.g. one with driver.watchdog_home_s: 0.0)"
+    )
     ap.add_argument("--domain-id", type=int, default=90)
     ap.add_argument("--bag", help="bag folder (default: a new temporary folder)")
     args = ap.parse_args()
@@ -33,20 +37,43 @@ def main() -> int:
     cmd = [sys.executable, "-m", "motoabs_ros.cli"]
     if args.plant_config:
         cmd += ["--plant-config", args.plant_config]
-    proc = subprocess.Popen([*cmd, "run", "--bag", str(bag), "--domain-id", str(args.domain_id), "--clock",
-                             "realtime", "--v0-kmh", str(args.v0_kmh), "--json", "--no-plot"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [
+            *cmd,
+            "run",
+            "--bag",
+            str(bag),
+            "--domain-id",
+            str(args.domain_id),
+            "--clock",
+            "realtime",
+            "--v0-kmh",
+            str(args.v0_kmh),
+            "--json",
+            "--no-plot",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     log = bag.with_name(bag.name + ".logs") / "plant_node.log"
     deadline = time.monotonic() + 60
     while not (log.exists() and "graph connected" in log.read_text()):
         if time.monotonic() > deadline or proc.poll() is not None:
-            print(f"ecu_stall: the run did not start: {proc.communicate()[1].strip()}", file=sys.stderr)
+            print(
+                f"ecu_stall: the run did not start: {proc.communicate()[1].strip()}",
+                file=sys.stderr,
+            )
             return 1
         time.sleep(0.002)
     from motoabs_ros.launcher import node_pids
+
     pids = node_pids("ecu_node", args.domain_id)
     if len(pids) != 1:
-        print(f"ecu_stall: expected one ecu_node on domain {args.domain_id}, found {pids}", file=sys.stderr)
+        print(
+            f"ecu_stall: expected one ecu_node on domain {args.domain_id}, found {pids}",
+            file=sys.stderr,
+        )
         proc.send_signal(signal.SIGINT)
         proc.communicate()
         return 1
@@ -57,18 +84,25 @@ def main() -> int:
     out, err = proc.communicate(timeout=300)
     lines = out.strip().splitlines()
     print("\n".join(ln for ln in lines if not ln.startswith("{")))
-    print(f"  exit status        {proc.returncode:8d}" + ("  (3: degraded)" if proc.returncode == 3 else ""))
+    print(
+        f"  exit status        {proc.returncode:8d}"
+        + ("  (3: degraded)" if proc.returncode == 3 else "")
+    )
     summary = json.loads(lines[-1])
     from motoabs_ros.ecu.ecu import load_ecu_config
     from motoabs_ros.model.plant import load_plant_config
     from motoabs_ros.sim.closedloop import run_stop
     from motoabs_ros.sim.metrics import summarise
+
     plant = load_plant_config(args.plant_config).with_scenario(v0_kmh=args.v0_kmh)
     no_abs = summarise(run_stop(plant, load_ecu_config().make("off")))
     codes = [d["code"] for d in summary["detections"] if d["confirmed_s"] is not None]
     print(f"  confirmed codes    {', '.join(codes) or '-'}")
-    print(f"  no-ABS stop        {no_abs.distance_m:8.3f} m from the same start (in-process): this stop is "
-          f"{100 * (summary['distance_m'] / no_abs.distance_m - 1):+.1f} %")
+    print(
+        f"  no-ABS stop        {no_abs.distance_m:8.3f} m from the same start (in-process): this "
+        "stop is "
+        f"{100 * (summary['distance_m'] / no_abs.distance_m - 1):+.1f} %"
+    )
     return 0
 
 

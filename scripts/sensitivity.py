@@ -15,11 +15,15 @@ from motoabs_ros.sim.closedloop import run_stop
 FACTORS = (0.99, 0.999, 1.0, 1.001, 1.01)
 #: value -> (lives in the plant file, controller whose stops it moves)
 VALUES = {
-    "smc_pwm.lambda_s": (False, "smc_pwm"), "smc_pwm.boundary": (False, "smc_pwm"),
-    "p1r4.k1_mps2": (False, "p1r4"), "p1r4.min_slip": (False, "p1r4"),
-    "p1r4.release_duty": (False, "p1r4"), "p1r4.apply_duty": (False, "p1r4"),
+    "smc_pwm.lambda_s": (False, "smc_pwm"),
+    "smc_pwm.boundary": (False, "smc_pwm"),
+    "p1r4.k1_mps2": (False, "p1r4"),
+    "p1r4.min_slip": (False, "p1r4"),
+    "p1r4.release_duty": (False, "p1r4"),
+    "p1r4.apply_duty": (False, "p1r4"),
     "ecu.accel_filter_s": (False, "p1r4"),
-    "tyre.asphalt.mu_max": (True, "smc_pwm"), "tyre.slippery.mu_max": (True, "smc_pwm"),
+    "tyre.asphalt.mu_max": (True, "smc_pwm"),
+    "tyre.slippery.mu_max": (True, "smc_pwm"),
     "modulator.cam_no_load_speed_radps": (True, "smc_pwm"),
 }
 
@@ -34,8 +38,14 @@ def main() -> None:
             fp, fe = dict(plant_flat), dict(ecu_flat)
             (fp if in_plant else fe)[name] *= f
             pc, ec = plant_config_from_params(fp), ecu_config_from_params(fe)
-            d = [run_stop(pc.with_scenario(surface=s, v0_kmh=v, lever="moderate"), ec.make(controller),
-                          record=False).distance_m for s, v in (("asphalt", 65.0), ("slippery", 45.0))]
+            d = [
+                run_stop(
+                    pc.with_scenario(surface=s, v0_kmh=v, lever="moderate"),
+                    ec.make(controller),
+                    record=False,
+                ).distance_m
+                for s, v in (("asphalt", 65.0), ("slippery", 45.0))
+            ]
             cells.append(f"{d[0]:5.2f}/{d[1]:5.2f}")
         print(f"{name + ' (' + controller + ')':36s} " + "  ".join(cells))
 

@@ -25,6 +25,7 @@ def next_domain_id() -> int:
     """A ROS_DOMAIN_ID no other test of this run uses (0-101 is the safe range on Linux; 0 and 1
     are left to users; the process id spreads parallel runs apart)."""
     import os
+
     return 2 + (os.getpid() * 13 + next(_DOMAINS)) % 99
 
 

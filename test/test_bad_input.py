@@ -26,37 +26,44 @@ from motoabs_ros.model.plant import PLANT_FILE_LAYOUT, load_plant_config
 
 CLI_CORPUS: list[tuple[list[str], str]] = [
     # scenario options, on the three commands that take them
-    *[(c + a, w) for c in (["simulate"], ["run"], ["plot", "--out", "/tmp/motoabs-corpus"]) for a, w in [
-        (["--surface", "ice"], "surface: unknown value 'ice'; accepted: asphalt, slippery"),
-        (["--surface", ""], "surface: unknown value ''"),
-        (["--lever", "max"], "lever: unknown value 'max'; accepted:"),
-        (["--lever", ""], "lever: unknown value ''"),
-        (["--controller", "pid"], "controller: unknown value 'pid'; accepted: smc_pwm, p1r4, off"),
-        (["--controller", ""], "controller: unknown value ''"),
-        (["--v0-kmh", "-5"], "v0_kmh: -5.0 is out of range"),
-        (["--v0-kmh", "300"], "v0_kmh: 300.0 is out of range; accepted 0.0 to 144.0"),
-        (["--v0-kmh", "nan"], "v0_kmh: expected a finite number"),
-        (["--v0-kmh", "inf"], "v0_kmh: expected a finite number"),
-        (["--v0-kmh", "fast"], "argument --v0-kmh: invalid float value"),
-        (["--seed", "-1"], "seed: -1 is out of range"),
-        (["--seed", "1.5"], "argument --seed: invalid int value"),
-        (["--seed", str(2**40)], "seed:"),
-        (["--fault", "wheel:zero@0.3"], "unknown target 'wheel'"),
-        (["--fault", "accel:melt@0.3"], "unknown kind 'melt' for accel"),
-        (["--fault", "accel:zero"], "malformed"),
-        (["--fault", "accel:zero@"], "malformed"),
-        (["--fault", "accel:zero@-1"], "must be a finite number of seconds >= 0"),
-        (["--fault", "accel:zero@nan"], "must be a finite number of seconds >= 0"),
-        (["--fault", "accel:zero@99"], "outside the run"),
-        (["--fault", "accel:offset@1"], "offset needs a number"),
-        (["--fault", "accel:gain:x@1"], "argument 'x' is not a number"),
-        (["--fault", "accel:noise:-2@1"], "must be a finite number >= 0"),
-        (["--fault", "accel:nan:3@1"], "nan takes no argument"),
-        (["--fault", "modulator:zero@1"], "accepted: motor_open, motor_stuck"),
-        (["--fault", "accel:zero@1", "--fault", "accel:nan@2"], "already has a fault"),
-        (["--fault", ""], "malformed"),
-        (["--bogus"], "unrecognized arguments: --bogus"),
-    ]],
+    *[
+        (c + a, w)
+        for c in (["simulate"], ["run"], ["plot", "--out", "/tmp/motoabs-corpus"])
+        for a, w in [
+            (["--surface", "ice"], "surface: unknown value 'ice'; accepted: asphalt, slippery"),
+            (["--surface", ""], "surface: unknown value ''"),
+            (["--lever", "max"], "lever: unknown value 'max'; accepted:"),
+            (["--lever", ""], "lever: unknown value ''"),
+            (
+                ["--controller", "pid"],
+                "controller: unknown value 'pid'; accepted: smc_pwm, p1r4, off",
+            ),
+            (["--controller", ""], "controller: unknown value ''"),
+            (["--v0-kmh", "-5"], "v0_kmh: -5.0 is out of range"),
+            (["--v0-kmh", "300"], "v0_kmh: 300.0 is out of range; accepted 0.0 to 144.0"),
+            (["--v0-kmh", "nan"], "v0_kmh: expected a finite number"),
+            (["--v0-kmh", "inf"], "v0_kmh: expected a finite number"),
+            (["--v0-kmh", "fast"], "argument --v0-kmh: invalid float value"),
+            (["--seed", "-1"], "seed: -1 is out of range"),
+            (["--seed", "1.5"], "argument --seed: invalid int value"),
+            (["--seed", str(2**40)], "seed:"),
+            (["--fault", "wheel:zero@0.3"], "unknown target 'wheel'"),
+            (["--fault", "accel:melt@0.3"], "unknown kind 'melt' for accel"),
+            (["--fault", "accel:zero"], "malformed"),
+            (["--fault", "accel:zero@"], "malformed"),
+            (["--fault", "accel:zero@-1"], "must be a finite number of seconds >= 0"),
+            (["--fault", "accel:zero@nan"], "must be a finite number of seconds >= 0"),
+            (["--fault", "accel:zero@99"], "outside the run"),
+            (["--fault", "accel:offset@1"], "offset needs a number"),
+            (["--fault", "accel:gain:x@1"], "argument 'x' is not a number"),
+            (["--fault", "accel:noise:-2@1"], "must be a finite number >= 0"),
+            (["--fault", "accel:nan:3@1"], "nan takes no argument"),
+            (["--fault", "modulator:zero@1"], "accepted: motor_open, motor_stuck"),
+            (["--fault", "accel:zero@1", "--fault", "accel:nan@2"], "already has a fault"),
+            (["--fault", ""], "malformed"),
+            (["--bogus"], "unrecognized arguments: --bogus"),
+        ]
+    ],
     # run
     (["run", "--bag", ""], "--bag: empty"),
     (["run", "--bag", "/etc/hostname"], "--bag: '/etc/hostname' exists and is not a folder"),
@@ -85,7 +92,10 @@ CLI_CORPUS: list[tuple[list[str], str]] = [
     (["bag", "check", "/nowhere/at/all"], "no such folder"),
     (["bag", "fix", "/tmp"], "argument action: invalid choice: 'fix'"),
     (["bag"], "the following arguments are required"),
-    (["faults", "--surface", "ice"], "--surface: unknown value 'ice'; accepted: asphalt, slippery"),
+    (
+        ["faults", "--surface", "ice"],
+        "--surface: unknown value 'ice'; accepted: asphalt, slippery",
+    ),
     (["faults", "--seeds", "x"], "argument --seeds: invalid int value"),
     (["paper", "--rows", "3"], "unrecognized arguments: --rows"),
     ([], "the following arguments are required: command"),
@@ -93,8 +103,14 @@ CLI_CORPUS: list[tuple[list[str], str]] = [
     (["--plant-config", "/nowhere.yaml", "simulate"], "no such parameter file"),
     (["--plant-config", "/tmp", "simulate"], "/tmp: is a folder; pass a parameter file"),
     (["--ecu-config", "/tmp", "simulate"], "/tmp: is a folder; pass a parameter file"),
-    (["--plant-config", "/etc/hostname", "simulate"], "expected 'plant_node: ros__parameters: ...' at the top"),
-    (["--ecu-config", "/etc/hostname", "simulate"], "expected 'ecu_node: ros__parameters: ...' at the top"),
+    (
+        ["--plant-config", "/etc/hostname", "simulate"],
+        "expected 'plant_node: ros__parameters: ...' at the top",
+    ),
+    (
+        ["--ecu-config", "/etc/hostname", "simulate"],
+        "expected 'ecu_node: ros__parameters: ...' at the top",
+    ),
 ]
 
 
@@ -114,9 +130,16 @@ def assert_one_line(status: int, err: str, words: str) -> None:
     assert words in lines[0], f"{words!r} not in {lines[0]!r}"
 
 
-@pytest.mark.parametrize("argv,words", CLI_CORPUS, ids=[" ".join(a) or "(none)" for a, _ in CLI_CORPUS])
-def test_a_bad_command_line_is_one_line_and_exit_2(argv: list[str], words: str, capsys: pytest.CaptureFixture[str],
-                                                  tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+@pytest.mark.parametrize(
+    "argv,words", CLI_CORPUS, ids=[" ".join(a) or "(none)" for a, _ in CLI_CORPUS]
+)
+def test_a_bad_command_line_is_one_line_and_exit_2(
+    argv: list[str],
+    words: str,
+    capsys: pytest.CaptureFixture[str],
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
     monkeypatch.chdir(tmp_path)  # a run refused late would leave bags/ here, not in the repository
     assert_one_line(*run_main(argv, capsys), words)
     assert not (tmp_path / "bags").exists()  # nothing started
@@ -154,73 +177,141 @@ def _file_cases(node: str, name: str, layout: Any) -> list[tuple[str, str, str]]
         typ, meta = spec
         cases.append((f"{name} {key} missing", yaml.safe_dump(without(key)), f"{key}: missing"))
         wrong: Any = "fast" if typ is not str else 3
-        cases.append((f"{name} {key} wrong type", yaml.safe_dump(setting(key, wrong)), f"{key}: expected"))
+        cases.append(
+            (f"{name} {key} wrong type", yaml.safe_dump(setting(key, wrong)), f"{key}: expected")
+        )
         if meta.get("hi") is not None and typ in (int, float):
             big = typ(meta["hi"]) * 2 + 1
-            cases.append((f"{name} {key} too big", yaml.safe_dump(setting(key, big)), f"{key}: {big!r} is out of range"))
+            cases.append(
+                (
+                    f"{name} {key} too big",
+                    yaml.safe_dump(setting(key, big)),
+                    f"{key}: {big!r} is out of range",
+                )
+            )
         leaf = key.rsplit(".", 1)[-1]
         typo = key[: -len(leaf)] + leaf + "x"
         d = setting(typo, value)
-        cases.append((f"{name} {key} typo", yaml.safe_dump(d), f"{typo}: unknown parameter; did you mean {key!r}?"))
+        cases.append(
+            (
+                f"{name} {key} typo",
+                yaml.safe_dump(d),
+                f"{typo}: unknown parameter; did you mean {key!r}?",
+            )
+        )
     cases += [
         (f"{name} duplicate key", text + f"\n{node}:\n  ros__parameters: {{}}\n", "duplicate key"),
         (f"{name} empty", "", "at the top"),
         (f"{name} a list", "- 1\n- 2\n", "at the top"),
-        (f"{name} no section", "other_node:\n  ros__parameters: {}\n", f"no '{node}: ros__parameters:' section"),
+        (
+            f"{name} no section",
+            "other_node:\n  ros__parameters: {}\n",
+            f"no '{node}: ros__parameters:' section",
+        ),
         (f"{name} bad yaml", f"{node}:\n  ros__parameters: [unclosed\n", "line"),
         (f"{name} tab", f"{node}:\n\tros__parameters: 1\n", "line"),
     ]
     return cases
 
 
-FILE_CORPUS = [("plant", *c) for c in _file_cases("plant_node", "plant.yaml", PLANT_FILE_LAYOUT)] + \
-              [("ecu", *c) for c in _file_cases("ecu_node", "ecu.yaml", ECU_FILE_LAYOUT)]
+FILE_CORPUS = [
+    ("plant", *c) for c in _file_cases("plant_node", "plant.yaml", PLANT_FILE_LAYOUT)
+] + [("ecu", *c) for c in _file_cases("ecu_node", "ecu.yaml", ECU_FILE_LAYOUT)]
 
 
 @pytest.mark.parametrize("which,case,text,words", FILE_CORPUS, ids=[c[1] for c in FILE_CORPUS])
-def test_a_broken_parameter_file_is_one_line_and_exit_2(which: str, case: str, text: str, words: str,
-                                                        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_a_broken_parameter_file_is_one_line_and_exit_2(
+    which: str,
+    case: str,
+    text: str,
+    words: str,
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
     f = tmp_path / f"{which}.yaml"
     f.write_text(text)
     assert_one_line(*run_main([f"--{which}-config", str(f), "simulate"], capsys), words)
 
 
-def test_a_parameter_file_that_is_not_utf8_or_has_a_repeated_key_is_refused(tmp_path: Path,
-                                                                             capsys: pytest.CaptureFixture[str]) -> None:
+def test_a_parameter_file_that_is_not_utf8_or_has_a_repeated_key_is_refused(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     f = tmp_path / "p.yaml"
-    f.write_bytes((config_dir() / "plant.yaml").read_bytes().replace(b"# Plant node", b"# Plant \xff\xfe node"))
+    f.write_bytes(
+        (config_dir() / "plant.yaml")
+        .read_bytes()
+        .replace(b"# Plant node", b"# Plant \xff\xfe node")
+    )
     assert_one_line(*run_main(["--plant-config", str(f), "simulate"], capsys), "not UTF-8 text")
     text = (config_dir() / "plant.yaml").read_text()
-    f.write_text(text.replace("      mass_kg: 160.0", "      mass_kg: 160.0\n      mass_kg: 170.0"))
-    assert_one_line(*run_main(["--plant-config", str(f), "simulate"], capsys), "duplicate key 'mass_kg'")
+    f.write_text(
+        text.replace("      mass_kg: 160.0", "      mass_kg: 160.0\n      mass_kg: 170.0")
+    )
+    assert_one_line(
+        *run_main(["--plant-config", str(f), "simulate"], capsys), "duplicate key 'mass_kg'"
+    )
 
 
 def test_the_corpus_is_large_and_counted() -> None:
     n = len(CLI_CORPUS) + len(FILE_CORPUS) + 2
-    print(f"bad-input corpus: {len(CLI_CORPUS)} command lines, {len(FILE_CORPUS) + 2} parameter files, {n} in all")
+    print(
+        f"bad-input corpus: {len(CLI_CORPUS)} command lines, {len(FILE_CORPUS) + 2} parameter "
+        f"files, {n} in all"
+    )
     assert n >= 150
 
 
 # --- property-based: whatever is typed, a result or one line with exit 2 ------------------------
 
-NAMES = st.one_of(st.sampled_from(["asphalt", "slippery", "moderate", "low", "smc_pwm", "off", "p1r4"]),
-                  st.text(alphabet=st.characters(blacklist_categories=("Cs",), blacklist_characters="\x00"),
-                          max_size=12))
-FAULTS = st.one_of(st.text(max_size=30).filter(lambda s: "\x00" not in s),
-                   st.builds(lambda t, k, a, at: f"{t}:{k}{a}@{at}",
-                             st.sampled_from(["front_wheel", "accel", "modulator", "rear", ""]),
-                             st.sampled_from(["zero", "offset", "nan", "motor_open", "spike", "x"]),
-                             st.sampled_from(["", ":1.5", ":-3", ":nan", ":a"]),
-                             st.sampled_from(["0.3", "-1", "nan", "1e9", "x", ""])))
+NAMES = st.one_of(
+    st.sampled_from(["asphalt", "slippery", "moderate", "low", "smc_pwm", "off", "p1r4"]),
+    st.text(
+        alphabet=st.characters(blacklist_categories=("Cs",), blacklist_characters="\x00"),
+        max_size=12,
+    ),
+)
+FAULTS = st.one_of(
+    st.text(max_size=30).filter(lambda s: "\x00" not in s),
+    st.builds(
+        lambda t, k, a, at: f"{t}:{k}{a}@{at}",
+        st.sampled_from(["front_wheel", "accel", "modulator", "rear", ""]),
+        st.sampled_from(["zero", "offset", "nan", "motor_open", "spike", "x"]),
+        st.sampled_from(["", ":1.5", ":-3", ":nan", ":a"]),
+        st.sampled_from(["0.3", "-1", "nan", "1e9", "x", ""]),
+    ),
+)
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
-@given(surface=NAMES, lever=NAMES, controller=NAMES, v0=st.one_of(st.floats(allow_nan=True), st.just(60.0)),
-       fault=st.one_of(st.none(), FAULTS))
-def test_fuzzed_command_lines_run_or_refuse_in_one_line(surface: str, lever: str, controller: str, v0: float,
-                                                        fault: str | None, capsys: pytest.CaptureFixture[str]) -> None:
-    argv = ["simulate", "--surface", surface, "--lever", lever, "--controller", controller, "--v0-kmh", repr(v0),
-            "--json"]
+@settings(
+    max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+@given(
+    surface=NAMES,
+    lever=NAMES,
+    controller=NAMES,
+    v0=st.one_of(st.floats(allow_nan=True), st.just(60.0)),
+    fault=st.one_of(st.none(), FAULTS),
+)
+def test_fuzzed_command_lines_run_or_refuse_in_one_line(
+    surface: str,
+    lever: str,
+    controller: str,
+    v0: float,
+    fault: str | None,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    argv = [
+        "simulate",
+        "--surface",
+        surface,
+        "--lever",
+        lever,
+        "--controller",
+        controller,
+        "--v0-kmh",
+        repr(v0),
+        "--json",
+    ]
     if fault is not None:
         argv += ["--fault", fault]
     status, err = run_main(argv, capsys)
@@ -230,8 +321,14 @@ def test_fuzzed_command_lines_run_or_refuse_in_one_line(surface: str, lever: str
         assert len(err.strip().splitlines()) == 1, err
 
 
-SCALARS = st.one_of(st.none(), st.booleans(), st.integers(-10**6, 10**6), st.floats(allow_nan=True),
-                    st.text(max_size=8), st.lists(st.integers(), max_size=3))
+SCALARS = st.one_of(
+    st.none(),
+    st.booleans(),
+    st.integers(-(10**6), 10**6),
+    st.floats(allow_nan=True),
+    st.text(max_size=8),
+    st.lists(st.integers(), max_size=3),
+)
 
 
 @settings(max_examples=60, deadline=None)

@@ -14,34 +14,62 @@ from motoabs_ros.bag.reader import ScanReport, check, read_messages, read_metada
 from motoabs_ros.bag.writer import BagWriter
 from motoabs_ros.errors import BagError
 
-QOS = [{"history": 1, "depth": 1000, "reliability": 1, "durability": 2, "deadline": {"sec": 0, "nsec": 0},
-        "lifespan": {"sec": 0, "nsec": 0}, "liveliness": 1, "liveliness_lease_duration": {"sec": 0, "nsec": 0},
-        "avoid_ros_namespace_conventions": False}]
+QOS = [
+    {
+        "history": 1,
+        "depth": 1000,
+        "reliability": 1,
+        "durability": 2,
+        "deadline": {"sec": 0, "nsec": 0},
+        "lifespan": {"sec": 0, "nsec": 0},
+        "liveliness": 1,
+        "liveliness_lease_duration": {"sec": 0, "nsec": 0},
+        "avoid_ros_namespace_conventions": False,
+    }
+]
 TYPES = get_typestore(Stores.ROS2_JAZZY)
 
 
 def joint_state_cdr(i: int) -> bytes:
     """A JointState serialised by rosbags' own encoder (independent of rclpy)."""
     js = TYPES.types["sensor_msgs/msg/JointState"]
-    hdr = TYPES.types["std_msgs/msg/Header"](stamp=TYPES.types["builtin_interfaces/msg/Time"](sec=i, nanosec=5),
-                                             frame_id="base_link")
+    hdr = TYPES.types["std_msgs/msg/Header"](
+        stamp=TYPES.types["builtin_interfaces/msg/Time"](sec=i, nanosec=5), frame_id="base_link"
+    )
     import numpy as np
-    msg = js(header=hdr, name=["front_wheel", "rear_wheel"], position=np.array([], dtype=float),
-             velocity=np.array([float(i), 2.0 * i]), effort=np.array([], dtype=float))
+
+    msg = js(
+        header=hdr,
+        name=["front_wheel", "rear_wheel"],
+        position=np.array([], dtype=float),
+        velocity=np.array([float(i), 2.0 * i]),
+        effort=np.array([], dtype=float),
+    )
     return bytes(TYPES.serialize_cdr(msg, "sensor_msgs/msg/JointState"))
 
 
 def test_field_types_skip_constants_and_primitives():
-    text = "uint8 OK=0\nstring NAME = x\nstd_msgs/Header header\nKeyValue[] values\nfloat64[9] cov\nstring<=5 s\n"
-    assert _field_types(text, "diagnostic_msgs") == ["std_msgs/msg/Header", "diagnostic_msgs/msg/KeyValue"]
+    text = (
+        "uint8 OK=0\nstring NAME = x\nstd_msgs/Header header\nKeyValue[] values\n"
+        "float64[9] cov\nstring<=5 s\n"
+    )
+    assert _field_types(text, "diagnostic_msgs") == [
+        "std_msgs/msg/Header",
+        "diagnostic_msgs/msg/KeyValue",
+    ]
 
 
 def test_full_definition_holds_every_nested_type_once():
     text = full_definition("nav_msgs/msg/Odometry")
     deps = [ln[5:] for ln in text.splitlines() if ln.startswith("MSG: ")]
     assert len(deps) == len(set(deps))
-    for t in ("std_msgs/msg/Header", "builtin_interfaces/msg/Time", "geometry_msgs/msg/PoseWithCovariance",
-              "geometry_msgs/msg/Vector3", "geometry_msgs/msg/Quaternion"):
+    for t in (
+        "std_msgs/msg/Header",
+        "builtin_interfaces/msg/Time",
+        "geometry_msgs/msg/PoseWithCovariance",
+        "geometry_msgs/msg/Vector3",
+        "geometry_msgs/msg/Quaternion",
+    ):
         assert t in deps
     assert type_hash("nav_msgs/msg/Odometry").startswith("RIHS01_")
     with pytest.raises(BagError, match="not found"):
@@ -56,7 +84,10 @@ def test_written_bag_reads_back_with_rosbags(tmp_path: Path):
             w.write("/bike/wheel_speeds", joint_state_cdr(i), 1_000 + i * 10_000_000)
     meta = read_metadata(bag)
     assert meta["message_count"] == 20 and meta["storage_identifier"] == "mcap"
-    assert meta["topics_with_message_count"][0]["topic_metadata"]["type"] == "sensor_msgs/msg/JointState"
+    assert (
+        meta["topics_with_message_count"][0]["topic_metadata"]["type"]
+        == "sensor_msgs/msg/JointState"
+    )
     with AnyReader([bag]) as reader:
         got = [reader.deserialize(raw, c.msgtype) for c, _, raw in reader.messages()]
     assert [m.velocity[0] for m in got] == [float(i) for i in range(20)]
@@ -103,14 +134,24 @@ def test_a_cut_off_bag_is_rewritten_from_its_intact_chunks(tmp_path: Path):
         read_metadata(bag)
     scanned = ScanReport()
     kept = [m.data for m in read_messages(bag, report=scanned)]
-    assert not scanned.finished and scanned.chunks >= 2 and scanned.problems()[0].startswith("unfinished")
+    assert (
+        not scanned.finished
+        and scanned.chunks >= 2
+        and scanned.problems()[0].startswith("unfinished")
+    )
     r = recover(bag)
     assert r.rewritten and r.kept == len(kept) and 0 < r.kept < 5000 and r.dropped_bytes > 0
-    assert kept == [joint_state_cdr(i) for i in range(len(kept))]  # every message of every intact chunk, in order
+    assert kept == [
+        joint_state_cdr(i) for i in range(len(kept))
+    ]  # every message of every intact chunk, in order
     assert r.original is not None and r.original.stat().st_size > 0  # nothing thrown away
     assert _rosbags_count(bag) == r.kept  # an independent reader opens it now
-    assert yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]["message_count"] \
+    assert (
+        yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"][
+            "message_count"
+        ]
         == r.kept
+    )
     report, problems = check(bag)
     assert problems == [] and report.intact
 
@@ -120,7 +161,7 @@ def test_a_damaged_chunk_is_found_skipped_with_a_count_and_dropped_by_recovery(t
     mcap = next(bag.glob("*.mcap"))
     data = bytearray(mcap.read_bytes())
     mid = len(data) // 2
-    data[mid: mid + 64] = bytes(64)  # inside the second chunk's messages
+    data[mid : mid + 64] = bytes(64)  # inside the second chunk's messages
     mcap.write_bytes(bytes(data))
     report, problems = check(bag)
     assert report.damaged_chunks == [1] and report.finished
@@ -151,12 +192,25 @@ def test_what_is_not_a_bag_is_refused_in_one_line(tmp_path: Path):
         recover(tmp_path / "nowhere")
 
 
-@pytest.mark.parametrize("content", [b"\x00\xff garbage \x81", b"", b"- just\n- a list\n", b"rosbag2_bagfile_information: 3\n",
-                                     b"rosbag2_bagfile_information:\n  topics_with_message_count: [1]\n", b"key: [unclosed"])
-def test_a_corrupt_metadata_file_is_one_line_that_says_how_to_rebuild_it(tmp_path: Path, content: bytes):
+@pytest.mark.parametrize(
+    "content",
+    [
+        b"\x00\xff garbage \x81",
+        b"",
+        b"- just\n- a list\n",
+        b"rosbag2_bagfile_information: 3\n",
+        b"rosbag2_bagfile_information:\n  topics_with_message_count: [1]\n",
+        b"key: [unclosed",
+    ],
+)
+def test_a_corrupt_metadata_file_is_one_line_that_says_how_to_rebuild_it(
+    tmp_path: Path, content: bytes
+):
     bag = _bag_with(tmp_path, 10)
     (bag / "metadata.yaml").write_bytes(content)
     with pytest.raises(BagError) as exc:
         read_metadata(bag)
     assert "motoabs bag recover" in str(exc.value) and "\n" not in str(exc.value)
-    assert recover(bag).metadata["message_count"] == 10  # the file was intact: metadata rebuilt from it
+    assert (
+        recover(bag).metadata["message_count"] == 10
+    )  # the file was intact: metadata rebuilt from it

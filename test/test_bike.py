@@ -14,10 +14,11 @@ def test_loads_balance_weight_and_pitch_moment(plant_cfg, speed, mu_f):
     assert not ld.lifted
     weight = b.mass_kg * GRAVITY_MPS2
     assert ld.front_n + ld.rear_n == pytest.approx(weight)
-    fw = b.wind_coeff_n_per_m2s2 * speed ** 2
+    fw = b.wind_coeff_n_per_m2s2 * speed**2
     # moments about the rear contact: Nf*L = M g Lb + M a HG - Fw Hw
-    moment = ld.front_n * b.wheelbase_m - (weight * b.cg_to_rear_m + b.mass_kg * ld.decel_mps2 * b.cg_height_m
-                                           - fw * b.wind_height_m)
+    moment = ld.front_n * b.wheelbase_m - (
+        weight * b.cg_to_rear_m + b.mass_kg * ld.decel_mps2 * b.cg_height_m - fw * b.wind_height_m
+    )
     assert moment == pytest.approx(0.0, abs=1e-9)
     # longitudinal balance M a = Fw + Fxf + Fxr
     assert b.mass_kg * ld.decel_mps2 == pytest.approx(fw + mu_f * ld.front_n + 0.01 * ld.rear_n)
@@ -31,7 +32,9 @@ def test_rear_lifts_off_and_never_carries_negative_load(plant_cfg):
     ld = loads(b, 15.0, 1.4, 0.01)
     assert ld.lifted and ld.rear_n == 0.0
     weight = b.mass_kg * GRAVITY_MPS2
-    assert ld.decel_mps2 == pytest.approx((b.wind_coeff_n_per_m2s2 * 225.0 + 1.4 * weight) / b.mass_kg)
+    assert ld.decel_mps2 == pytest.approx(
+        (b.wind_coeff_n_per_m2s2 * 225.0 + 1.4 * weight) / b.mass_kg
+    )
 
 
 def test_lift_off_threshold_is_near_g_la_over_hg(plant_cfg):

@@ -13,17 +13,39 @@ REPO = Path(__file__).resolve().parent.parent
 
 
 def motoabs(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "motoabs_ros.cli", *args], capture_output=True, text=True,
-                          cwd=REPO, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "motoabs_ros.cli", *args],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+        timeout=300,
+    )
 
 
 def test_simulate_prints_the_summary_and_json():
-    res = motoabs("simulate", "--surface", "asphalt", "--v0-kmh", "65", "--lever", "moderate",
-                  "--controller", "smc_pwm")
+    res = motoabs(
+        "simulate",
+        "--surface",
+        "asphalt",
+        "--v0-kmh",
+        "65",
+        "--lever",
+        "moderate",
+        "--controller",
+        "smc_pwm",
+    )
     assert res.returncode == 0, res.stderr
-    for words in ("braking time", "stopping distance", "mean deceleration", "slip in 0.08-0.30", "lift-offs"):
+    for words in (
+        "braking time",
+        "stopping distance",
+        "mean deceleration",
+        "slip in 0.08-0.30",
+        "lift-offs",
+    ):
         assert words in res.stdout
-    res = motoabs("simulate", "--surface", "slippery", "--v0-kmh", "45", "--controller", "p1r4", "--json")
+    res = motoabs(
+        "simulate", "--surface", "slippery", "--v0-kmh", "45", "--controller", "p1r4", "--json"
+    )
     assert res.returncode == 0, res.stderr
     out = json.loads(res.stdout)
     assert out["surface"] == "slippery" and out["controller"] == "p1r4"
@@ -31,13 +53,22 @@ def test_simulate_prints_the_summary_and_json():
     assert out["decel_mps2"] == pytest.approx(45 / 3.6 / out["time_s"], rel=1e-4)
 
 
-@pytest.mark.parametrize("args,words", [
-    (["simulate", "--surface", "ice"], "surface: unknown value 'ice'; accepted: asphalt, slippery"),
-    (["simulate", "--controller", "pid"], "controller: unknown value 'pid'; accepted: smc_pwm, p1r4, off"),
-    (["simulate", "--lever", "max"], "lever: unknown value 'max'; accepted:"),
-    (["simulate", "--v0-kmh", "-5"], "v0_kmh: -5.0 is out of range"),
-    (["--plant-config", "nope.yaml", "simulate"], "no such parameter file"),
-])
+@pytest.mark.parametrize(
+    "args,words",
+    [
+        (
+            ["simulate", "--surface", "ice"],
+            "surface: unknown value 'ice'; accepted: asphalt, slippery",
+        ),
+        (
+            ["simulate", "--controller", "pid"],
+            "controller: unknown value 'pid'; accepted: smc_pwm, p1r4, off",
+        ),
+        (["simulate", "--lever", "max"], "lever: unknown value 'max'; accepted:"),
+        (["simulate", "--v0-kmh", "-5"], "v0_kmh: -5.0 is out of range"),
+        (["--plant-config", "nope.yaml", "simulate"], "no such parameter file"),
+    ],
+)
 def test_bad_input_is_one_line_exit_2_no_traceback(args, words):
     res = motoabs(*args)
     assert res.returncode == 2
@@ -46,11 +77,14 @@ def test_bad_input_is_one_line_exit_2_no_traceback(args, words):
     assert "Traceback" not in res.stderr
 
 
-@pytest.mark.parametrize("old,new,words", [
-    ("mass_kg: 160.0", "mass_kg: -160.0", "bike.mass_kg: -160.0 is out of range"),
-    ("mass_kg: 160.0", "mass_kg: 160", "bike.mass_kg: expected a double (write 160.0)"),
-    ("      wheelbase_m: 1.2        # Table 1: L\n", "", "bike.wheelbase_m: missing"),
-])
+@pytest.mark.parametrize(
+    "old,new,words",
+    [
+        ("mass_kg: 160.0", "mass_kg: -160.0", "bike.mass_kg: -160.0 is out of range"),
+        ("mass_kg: 160.0", "mass_kg: 160", "bike.mass_kg: expected a double (write 160.0)"),
+        ("      wheelbase_m: 1.2        # Table 1: L\n", "", "bike.wheelbase_m: missing"),
+    ],
+)
 def test_bad_config_file_names_the_field(tmp_path, old, new, words):
     text = (REPO / "config" / "plant.yaml").read_text()
     assert old in text

@@ -14,13 +14,19 @@ from motoabs_ros.sim.metrics import summarise
 
 @pytest.mark.parametrize("surface,v0", [("asphalt", 65.0), ("slippery", 45.0)])
 def test_smc_pwm_holds_the_slip_band_on_both_surfaces(plant_cfg, ecu_cfg, surface, v0):
-    run = run_stop(plant_cfg.with_scenario(surface=surface, v0_kmh=v0, lever="moderate"), ecu_cfg.make("smc_pwm"))
+    run = run_stop(
+        plant_cfg.with_scenario(surface=surface, v0_kmh=v0, lever="moderate"),
+        ecu_cfg.make("smc_pwm"),
+    )
     s = summarise(run)
     assert s.abs_active_share > 0.8
     assert s.slip_in_band_share > 0.7
-    # and it is really controlling: the same lever without ABS locks the wheel for much of the stop;
+    # and it is really controlling: the same lever without ABS locks the wheel for much of the
+    # stop;
     # with it, the wheel is locked only briefly in the first cycle on the slippery floor (README)
-    off = run_stop(plant_cfg.with_scenario(surface=surface, v0_kmh=v0, lever="moderate"), ecu_cfg.make("off"))
+    off = run_stop(
+        plant_cfg.with_scenario(surface=surface, v0_kmh=v0, lever="moderate"), ecu_cfg.make("off")
+    )
     assert np.mean(off.array("truths", "slip") > 0.9) > 0.5
     active = run.array("outputs", "abs_active").astype(bool)
     assert np.mean(run.array("truths", "slip")[: active.size][active] > 0.9) < 0.12
@@ -28,7 +34,9 @@ def test_smc_pwm_holds_the_slip_band_on_both_surfaces(plant_cfg, ecu_cfg, surfac
 
 @pytest.mark.parametrize("surface,v0", [("asphalt", 65.0), ("slippery", 45.0)])
 def test_p1r4_cycles_between_release_and_apply(plant_cfg, ecu_cfg, surface, v0):
-    run = run_stop(plant_cfg.with_scenario(surface=surface, v0_kmh=v0, lever="moderate"), ecu_cfg.make("p1r4"))
+    run = run_stop(
+        plant_cfg.with_scenario(surface=surface, v0_kmh=v0, lever="moderate"), ecu_cfg.make("p1r4")
+    )
     u = run.array("outputs", "command")[run.array("outputs", "abs_active").astype(bool)]
     releases = int(np.sum((u[1:] < 0) & (u[:-1] > 0)))
     assert releases >= 3
@@ -51,7 +59,9 @@ def test_abs_stays_off_below_5_kmh(plant_cfg, ecu_cfg, name):
     slow = est * 3.6 < ecu_cfg.params.abs_min_speed_kmh
     assert slow.any() and active.any()
     assert not active[slow].any()
-    assert np.all(run.array("outputs", "command")[slow] == 1.0)  # cam home: the lever acts directly
+    assert np.all(
+        run.array("outputs", "command")[slow] == 1.0
+    )  # cam home: the lever acts directly
     # a stop that starts below 5 km/h never sees ABS at all
     slow_run = run_stop(plant_cfg.with_scenario(v0_kmh=4.0), ecu_cfg.make(name))
     assert not slow_run.array("outputs", "abs_active").any()
@@ -63,8 +73,14 @@ def test_speed_estimate_uses_sensors_only_and_its_error_is_reported(plant_cfg, e
     assert 0.0 < s.speed_est_err_max_mps < 1.0
     assert s.speed_est_err_rms_mps < 0.5
     # the ECU's inputs are SensorSamples: no field of ground truth reaches it
-    assert set(vars(run.samples[0])) == {"stamp_s", "front_wheel_radps", "rear_wheel_radps", "accel_x_mps2",
-                                         "master_pressure_pa", "caliper_pressure_pa"}
+    assert set(vars(run.samples[0])) == {
+        "stamp_s",
+        "front_wheel_radps",
+        "rear_wheel_radps",
+        "accel_x_mps2",
+        "master_pressure_pa",
+        "caliper_pressure_pa",
+    }
 
 
 def test_controller_swap_between_samples_takes_effect_at_once(plant_cfg, ecu_cfg):
@@ -88,7 +104,8 @@ def test_smc_pwm_keeps_the_wheel_off_lock_and_slip_near_target(plant_cfg, ecu_cf
     cfg = plant_cfg.with_scenario(surface=surface, v0_kmh=v0, lever="moderate")
     run = run_stop(cfg, ecu_cfg.make("smc_pwm"))
     off = run_stop(cfg, ecu_cfg.make("off"))
-    # the same lever without ABS keeps the wheel locked for most of the stop; SMC-PWM for under half as long
+    # the same lever without ABS keeps the wheel locked for most of the stop; SMC-PWM for under
+    # half as long
     locked_off = np.mean(off.array("truths", "slip") > 0.9)
     assert locked_off > 0.5
     assert np.mean(run.array("truths", "slip") > 0.9) < 0.5 * locked_off

@@ -1,4 +1,5 @@
-"""The ECU node alone, driven by this test as the plant: live controller swap and refused values."""
+"""The ECU node alone, driven by this test as the plant: live controller swap and refused
+values."""
 
 from __future__ import annotations
 
@@ -27,20 +28,35 @@ NEW_RELEASE_DUTY = 0.5
 
 
 def string_param(name: str, value: str) -> ParameterMsg:
-    return ParameterMsg(name=name, value=ParameterValue(type=ParameterType.PARAMETER_STRING, string_value=value))
+    return ParameterMsg(
+        name=name, value=ParameterValue(type=ParameterType.PARAMETER_STRING, string_value=value)
+    )
 
 
 def double_param(name: str, value: float) -> ParameterMsg:
-    return ParameterMsg(name=name, value=ParameterValue(type=ParameterType.PARAMETER_DOUBLE, double_value=value))
+    return ParameterMsg(
+        name=name, value=ParameterValue(type=ParameterType.PARAMETER_DOUBLE, double_value=value)
+    )
 
 
 @pytest.fixture
 def ecu_graph(domain_id: int):
     """An ecu_node process and a test node (the 'plant') on a domain of their own."""
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id))
-    proc = subprocess.Popen([sys.executable, "-m", "motoabs_ros.nodes.ecu_node", "--ros-args", "--params-file",
-                             str(REPO / "config" / "ecu.yaml")], env=env, stdout=subprocess.PIPE,
-                            stderr=subprocess.STDOUT, text=True)
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "motoabs_ros.nodes.ecu_node",
+            "--ros-args",
+            "--params-file",
+            str(REPO / "config" / "ecu.yaml"),
+        ],
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
     ctx = rclpy.Context()
     rclpy.init(context=ctx, domain_id=domain_id)
     node = rclpy.create_node("test_plant", context=ctx)
@@ -63,7 +79,9 @@ def call(node, client, request, timeout_s: float = 10.0):
     return future.result()
 
 
-def test_controller_and_gains_change_while_running_and_bad_values_are_refused(ecu_graph, plant_cfg, ecu_cfg):
+def test_controller_and_gains_change_while_running_and_bad_values_are_refused(
+    ecu_graph, plant_cfg, ecu_cfg
+):
     node, proc = ecu_graph
     samples = run_stop(plant_cfg, ecu_cfg.make()).samples  # the samples a real stop produced
     # the same samples answered in-process, with the swap at the same sample
@@ -73,7 +91,9 @@ def test_controller_and_gains_change_while_running_and_bad_values_are_refused(ec
         if i == SWAP_AT:
             ecu.select(ecu_cfg.make_controller("p1r4"))
         if i == RETUNE_AT:
-            ecu.select(make_controller("p1r4", {**ecu_cfg.flat, "p1r4.release_duty": NEW_RELEASE_DUTY}))
+            ecu.select(
+                make_controller("p1r4", {**ecu_cfg.flat, "p1r4.release_duty": NEW_RELEASE_DUTY})
+            )
         expected.append(ecu.step(s).command)
     unretuned = ecu_cfg.make("smc_pwm")
     without_retune = []
@@ -81,14 +101,23 @@ def test_controller_and_gains_change_while_running_and_bad_values_are_refused(ec
         if i == SWAP_AT:
             unretuned.select(ecu_cfg.make_controller("p1r4"))
         without_retune.append(unretuned.step(s).command)
-    assert without_retune[RETUNE_AT:] != expected[RETUNE_AT:]  # the new gain does change the commands
+    assert (
+        without_retune[RETUNE_AT:] != expected[RETUNE_AT:]
+    )  # the new gain does change the commands
 
     got: dict[int, float] = {}
-    node.create_subscription(JointState, T.MOTOR_COMMAND.name,
-                             lambda m: got.__setitem__(m.header.stamp.sec * NS + m.header.stamp.nanosec,
-                                                       command_value(m)), T.qos(T.MOTOR_COMMAND))
-    pubs = [node.create_publisher(typ, t.name, T.qos(t))
-            for typ, t in zip((JointState, Imu, FluidPressure, FluidPressure), T.SENSOR_TOPICS)]
+    node.create_subscription(
+        JointState,
+        T.MOTOR_COMMAND.name,
+        lambda m: got.__setitem__(
+            m.header.stamp.sec * NS + m.header.stamp.nanosec, command_value(m)
+        ),
+        T.qos(T.MOTOR_COMMAND),
+    )
+    pubs = [
+        node.create_publisher(typ, t.name, T.qos(t))
+        for typ, t in zip((JointState, Imu, FluidPressure, FluidPressure), T.SENSOR_TOPICS)
+    ]
     set_client = node.create_client(SetParameters, "/ecu_node/set_parameters")
     get_client = node.create_client(GetParameters, "/ecu_node/get_parameters")
     executor = rclpy.executors.SingleThreadedExecutor(context=node.context)
@@ -102,20 +131,45 @@ def test_controller_and_gains_change_while_running_and_bad_values_are_refused(ec
     for i, s in enumerate(samples):
         if i == SWAP_AT:
             executor.remove_node(node)
-            res = call(node, set_client, SetParameters.Request(parameters=[string_param("controller", "bogus")]))
+            res = call(
+                node,
+                set_client,
+                SetParameters.Request(parameters=[string_param("controller", "bogus")]),
+            )
             assert not res.results[0].successful
-            assert "unknown value 'bogus'" in res.results[0].reason and "p1r4" in res.results[0].reason
-            res = call(node, set_client, SetParameters.Request(parameters=[double_param("smc_pwm.boundary", -1.0)]))
+            assert (
+                "unknown value 'bogus'" in res.results[0].reason
+                and "p1r4" in res.results[0].reason
+            )
+            res = call(
+                node,
+                set_client,
+                SetParameters.Request(parameters=[double_param("smc_pwm.boundary", -1.0)]),
+            )
             assert not res.results[0].successful
-            res = call(node, set_client, SetParameters.Request(parameters=[string_param("controller", "p1r4")]))
+            res = call(
+                node,
+                set_client,
+                SetParameters.Request(parameters=[string_param("controller", "p1r4")]),
+            )
             assert res.results[0].successful, res.results[0].reason
-            now = call(node, get_client, GetParameters.Request(names=["controller", "smc_pwm.boundary"]))
-            assert [now.values[0].string_value, now.values[1].double_value] == ["p1r4", ecu_cfg.flat["smc_pwm.boundary"]]
+            now = call(
+                node, get_client, GetParameters.Request(names=["controller", "smc_pwm.boundary"])
+            )
+            assert [now.values[0].string_value, now.values[1].double_value] == [
+                "p1r4",
+                ecu_cfg.flat["smc_pwm.boundary"],
+            ]
             executor.add_node(node)
         if i == RETUNE_AT:
             executor.remove_node(node)
-            res = call(node, set_client, SetParameters.Request(
-                parameters=[double_param("p1r4.release_duty", NEW_RELEASE_DUTY)]))
+            res = call(
+                node,
+                set_client,
+                SetParameters.Request(
+                    parameters=[double_param("p1r4.release_duty", NEW_RELEASE_DUTY)]
+                ),
+            )
             assert res.results[0].successful, res.results[0].reason
             executor.add_node(node)
         stamp_ns = round(s.stamp_s * 1e9)
@@ -127,7 +181,13 @@ def test_controller_and_gains_change_while_running_and_bad_values_are_refused(ec
             executor.spin_once(timeout_sec=0.05)
     assert len(got) == len(samples)  # a command for every sample, none missed across the swap
     # equal up to rounding: stamps travel as integer nanoseconds, so dt differs in the last bits
-    assert [got[round(s.stamp_s * 1e9)] for s in samples] == pytest.approx(expected, rel=1e-9, abs=1e-12)
-    smc_only = ecu_cfg.make("smc_pwm")  # and after the swap they are not what smc_pwm would have given
-    assert [smc_only.step(s).command for s in samples][SWAP_AT:] != pytest.approx(expected[SWAP_AT:], rel=1e-6)
+    assert [got[round(s.stamp_s * 1e9)] for s in samples] == pytest.approx(
+        expected, rel=1e-9, abs=1e-12
+    )
+    smc_only = ecu_cfg.make(
+        "smc_pwm"
+    )  # and after the swap they are not what smc_pwm would have given
+    assert [smc_only.step(s).command for s in samples][SWAP_AT:] != pytest.approx(
+        expected[SWAP_AT:], rel=1e-6
+    )
     assert proc.poll() is None  # refused values did not end the node

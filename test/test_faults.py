@@ -1,4 +1,5 @@
-"""Faults: injection in the plant, the driver's watchdog, the ECU's monitor, lamp and fail-safe (in-process)."""
+"""Faults: injection in the plant, the driver's watchdog, the ECU's monitor, lamp and fail-safe
+(in-process)."""
 
 from __future__ import annotations
 
@@ -9,13 +10,28 @@ import pytest
 
 from motoabs_ros.ecu.monitor import IMPLICATED
 from motoabs_ros.errors import ConfigError
-from motoabs_ros.model.faults import (FULL_SCALE, MODULATOR_KINDS, SENSOR_KINDS, SENSORS, FaultInjector, FaultSpec,
-                                      parse_fault, parse_schedule)
+from motoabs_ros.model.faults import (
+    FULL_SCALE,
+    MODULATOR_KINDS,
+    SENSOR_KINDS,
+    SENSORS,
+    FaultInjector,
+    FaultSpec,
+    parse_fault,
+    parse_schedule,
+)
 from motoabs_ros.model.plant import Plant
 from motoabs_ros.signals import SensorSample
 from motoabs_ros.sim.closedloop import run_stop
-from motoabs_ros.sim.faultcampaign import (FAST_KINDS, FAST_LATENCY_S, NO_ABS_BOUND, STOPS, false_alarms,
-                                           healthy_stops, run_campaign)
+from motoabs_ros.sim.faultcampaign import (
+    FAST_KINDS,
+    FAST_LATENCY_S,
+    NO_ABS_BOUND,
+    STOPS,
+    false_alarms,
+    healthy_stops,
+    run_campaign,
+)
 from motoabs_ros.sim.metrics import summarise
 
 
@@ -26,22 +42,34 @@ def test_a_fault_is_parsed_from_its_written_form():
     spec = parse_fault("caliper_pressure:noise:5e5@0.25")
     assert parse_fault(spec.label()) == spec  # the label reads back as the same fault
     assert parse_schedule("") == ()
-    assert [s.target for s in parse_schedule("rear_wheel:nan@1;accel:stuck@2")] == ["rear_wheel", "accel"]
+    assert [s.target for s in parse_schedule("rear_wheel:nan@1;accel:stuck@2")] == [
+        "rear_wheel",
+        "accel",
+    ]
 
 
-@pytest.mark.parametrize("text,words", [
-    ("wheel:zero@0.3", "unknown target 'wheel'; accepted: front_wheel, rear_wheel, accel, master_pressure, "
-                       "caliper_pressure, modulator"),
-    ("accel:wobble@0.3", "unknown kind 'wobble' for accel; accepted: dropout, stuck, zero, offset"),
-    ("modulator:zero@0.3", "accepted: motor_open, motor_stuck"),
-    ("accel:zero", "malformed; write TARGET:KIND[:ARG]@T_S"),
-    ("accel:zero@soon", "time 'soon' is not a number"),
-    ("accel:zero@-1", "must be a finite number of seconds >= 0"),
-    ("accel:offset@0.3", "offset needs a number"),
-    ("accel:offset:big@0.3", "argument 'big' is not a number"),
-    ("accel:noise:-1@0.3", "must be a finite number >= 0"),
-    ("accel:zero:3@0.3", "zero takes no argument"),
-])
+@pytest.mark.parametrize(
+    "text,words",
+    [
+        (
+            "wheel:zero@0.3",
+            "unknown target 'wheel'; accepted: front_wheel, rear_wheel, accel, master_pressure, "
+            "caliper_pressure, modulator",
+        ),
+        (
+            "accel:wobble@0.3",
+            "unknown kind 'wobble' for accel; accepted: dropout, stuck, zero, offset",
+        ),
+        ("modulator:zero@0.3", "accepted: motor_open, motor_stuck"),
+        ("accel:zero", "malformed; write TARGET:KIND[:ARG]@T_S"),
+        ("accel:zero@soon", "time 'soon' is not a number"),
+        ("accel:zero@-1", "must be a finite number of seconds >= 0"),
+        ("accel:offset@0.3", "offset needs a number"),
+        ("accel:offset:big@0.3", "argument 'big' is not a number"),
+        ("accel:noise:-1@0.3", "must be a finite number >= 0"),
+        ("accel:zero:3@0.3", "zero takes no argument"),
+    ],
+)
 def test_a_bad_fault_is_one_line_naming_what_is_accepted(text, words):
     with pytest.raises(ConfigError) as exc:
         parse_fault(text)
@@ -63,6 +91,7 @@ def _sample(t: float, value: float = 50.0) -> SensorSample:
 @pytest.mark.parametrize("sensor", SENSORS)
 def test_each_sensor_kind_does_what_it_says_from_its_time_on(sensor, kind):
     from motoabs_ros.model.faults import SENSOR_FIELDS
+
     arg = {"offset": 3.0, "gain": 0.5, "noise": 2.0}.get(kind)
     inj = FaultInjector([FaultSpec(sensor, kind, 0.2, arg)], seed=4, pressure_range_pa=1.0e7)
     field = SENSOR_FIELDS[sensor]
@@ -71,9 +100,13 @@ def test_each_sensor_kind_does_what_it_says_from_its_time_on(sensor, kind):
     got = [getattr(s, field) for s in out]
     assert got[:2] == truth[:2]  # untouched before 0.2 s
     for other in set(SENSOR_FIELDS.values()) - {field}:  # and the other sensors never
-        assert [getattr(s, other) for s in out] == [getattr(_sample(0.1 * k, 50.0 + k), other) for k in range(12)]
+        assert [getattr(s, other) for s in out] == [
+            getattr(_sample(0.1 * k, 50.0 + k), other) for k in range(12)
+        ]
     after, true_after = got[2:], truth[2:]
-    full = {"master_pressure": 1.0e7, "caliper_pressure": 1.0e7}.get(sensor, FULL_SCALE.get(sensor))
+    full = {"master_pressure": 1.0e7, "caliper_pressure": 1.0e7}.get(
+        sensor, FULL_SCALE.get(sensor)
+    )
     if kind == "dropout":
         assert all(v is None for v in after)
     elif kind == "stuck":
@@ -88,7 +121,9 @@ def test_each_sensor_kind_does_what_it_says_from_its_time_on(sensor, kind):
         err = np.array(after) - np.array(true_after)
         assert np.all(err != 0.0) and np.std(err) == pytest.approx(2.0, rel=0.8)
     elif kind == "spike":
-        assert after[0] == pytest.approx(true_after[0] + 0.5 * full) and after[1:] == true_after[1:]
+        assert (
+            after[0] == pytest.approx(true_after[0] + 0.5 * full) and after[1:] == true_after[1:]
+        )
     elif kind == "nan":
         assert all(math.isnan(v) for v in after)
     else:
@@ -102,10 +137,14 @@ def test_the_motor_faults(kind):
     commands = [0.3, -0.7, 1.0, -1.0, 0.5]
     got = [inj.apply_command(0.1 * k, u) for k, u in enumerate(commands)]
     assert got[:2] == [0.3, -0.7]
-    assert got[2:] == ([0.0] * 3 if kind == "motor_open" else [-0.7] * 3)  # stuck keeps the duty it had
+    assert got[2:] == (
+        [0.0] * 3 if kind == "motor_open" else [-0.7] * 3
+    )  # stuck keeps the duty it had
 
 
-def test_the_drivers_watchdog_holds_two_ticks_then_turns_the_cam_home_and_switches_the_motor_off(plant_cfg):
+def test_the_drivers_watchdog_holds_two_ticks_then_turns_the_cam_home_and_switches_the_motor_off(
+    plant_cfg,
+):
     plant = Plant(plant_cfg)
     d = plant_cfg.params.driver
     home_ticks = round(d.watchdog_home_s / plant.tick_s)
@@ -113,8 +152,8 @@ def test_the_drivers_watchdog_holds_two_ticks_then_turns_the_cam_home_and_switch
     applied += [plant.drive(None) for _ in range(d.watchdog_ticks + home_ticks + 5)]
     # the stale decompress command is held for watchdog_ticks, never longer
     assert applied[: 1 + d.watchdog_ticks] == [-0.9] * (1 + d.watchdog_ticks)
-    assert applied[1 + d.watchdog_ticks: 1 + d.watchdog_ticks + home_ticks] == [1.0] * home_ticks
-    assert applied[1 + d.watchdog_ticks + home_ticks:] == [0.0] * 5
+    assert applied[1 + d.watchdog_ticks : 1 + d.watchdog_ticks + home_ticks] == [1.0] * home_ticks
+    assert applied[1 + d.watchdog_ticks + home_ticks :] == [0.0] * 5
     assert plant.watchdog_trips == 1 and [e.name for e in plant.events] == ["watchdog_trip"]
     assert plant.drive(0.4) == 0.4 and plant.stale_ticks == 0  # a fresh command is obeyed at once
     for _ in range(d.watchdog_ticks + 1):
@@ -139,7 +178,9 @@ def test_dropout_of_every_sensor_is_still_answered_and_fails_safe(plant_cfg, ecu
     faults = ";".join(f"{s}:dropout@0.5" for s in SENSORS)
     run = run_stop(plant_cfg.with_scenario(faults=faults), ecu_cfg.make())
     assert len(run.outputs) == len(run.samples) and run.stop_time_s is not None
-    assert all(v is None for v in vars(run.samples[-1]).values() if v is not run.samples[-1].stamp_s)
+    assert all(
+        v is None for v in vars(run.samples[-1]).values() if v is not run.samples[-1].stamp_s
+    )
     assert run.lamp_on_s == pytest.approx(0.51) and run.failsafe_s == pytest.approx(0.51)
 
 
@@ -195,8 +236,12 @@ def test_faults_that_the_control_reads_are_caught_within_two_samples(campaign, s
 
 
 def test_after_a_quick_confirmation_the_stop_is_within_3_percent_of_the_no_abs_stop(campaign):
-    quick = [r for r in campaign if r["confirmed_latency_s"] is not None
-             and r["confirmed_latency_s"] <= FAST_LATENCY_S + 1e-9]
+    quick = [
+        r
+        for r in campaign
+        if r["confirmed_latency_s"] is not None
+        and r["confirmed_latency_s"] <= FAST_LATENCY_S + 1e-9
+    ]
     assert len(quick) >= 40
     for r in quick:
         assert r["distance_m"] <= r["no_abs_m"] * (1.0 + NO_ABS_BOUND), r
@@ -218,10 +263,12 @@ def test_what_goes_undetected_leaves_the_stop_as_it_was(campaign):
 
 @pytest.mark.parametrize("surface", list(STOPS))
 def test_no_false_alarm_in_any_healthy_stop(plant_cfg, ecu_cfg, surface):
-    """The paper's rows with every law, 100 noise seeds a law, 10-130 km/h with every lever and law."""
+    """The paper's rows with every law, 100 noise seeds a law, 10-130 km/h with every lever and
+    law."""
     stops = [s for s in healthy_stops(100) if s["surface"] == surface]
     assert len(stops) >= 370
     alarms = false_alarms(plant_cfg, ecu_cfg, stops)
     assert [a for a in alarms if a["lamp_on_s"] is not None or a["failsafe_s"] is not None] == []
-    # a single unconfirmed detection is allowed (and shown by `motoabs faults`), a run of them is not
+    # a single unconfirmed detection is allowed (and shown by `motoabs faults`), a run of them is
+    # not
     assert all(d["count"] == 1 for a in alarms for d in a["detections"]), alarms

@@ -16,26 +16,47 @@ from collections import Counter, defaultdict
 from pathlib import Path
 
 import pytest
+from conftest import next_domain_id
 from rosbags.highlevel import AnyReader
 
-from conftest import next_domain_id
 from motoabs_ros.nodes import topics as T
 from motoabs_ros.sim.closedloop import run_stop
 from motoabs_ros.sim.metrics import summarise
 
 REPO = Path(__file__).resolve().parent.parent
-STAMPED_PER_TICK = [t.name for t in (*T.SENSOR_TOPICS, T.GROUND_TRUTH, T.MOTOR_COMMAND, T.ESTIMATE)]
+STAMPED_PER_TICK = [
+    t.name for t in (*T.SENSOR_TOPICS, T.GROUND_TRUTH, T.MOTOR_COMMAND, T.ESTIMATE)
+]
 
 
-def launch(bag: Path, domain: int, *args: str, timeout: float = 180.0) -> subprocess.CompletedProcess:
+def launch(
+    bag: Path, domain: int, *args: str, timeout: float = 180.0
+) -> subprocess.CompletedProcess:
     """``motoabs run`` as a user starts it."""
-    return subprocess.run([sys.executable, "-m", "motoabs_ros.cli", "run", "--bag", str(bag), "--domain-id",
-                           str(domain), "--json", "--no-plot", *args], capture_output=True, text=True,
-                          cwd=REPO, timeout=timeout)
+    return subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "motoabs_ros.cli",
+            "run",
+            "--bag",
+            str(bag),
+            "--domain-id",
+            str(domain),
+            "--json",
+            "--no-plot",
+            *args,
+        ],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+        timeout=timeout,
+    )
 
 
 def read_bag(bag: Path) -> dict[str, list]:
-    """Per topic: (msgtype, header-or-clock stamp ns, message, canonical CDR) in bag order, via rosbags.
+    """Per topic: (msgtype, header-or-clock stamp ns, message, canonical CDR) in bag order, via
+    rosbags.
 
     The canonical CDR is the message re-encoded by rosbags: the DDS encoder leaves padding
     bytes unset, so raw bytes of equal messages can differ in their padding.
@@ -47,7 +68,9 @@ def read_bag(bag: Path) -> dict[str, list]:
             stamp = msg.clock if conn.topic == "/clock" else getattr(msg, "header", None)
             stamp = getattr(stamp, "stamp", stamp)
             ns = None if stamp is None else stamp.sec * 10**9 + stamp.nanosec
-            out[conn.topic].append((conn.msgtype, ns, msg, bytes(reader.typestore.serialize_cdr(msg, conn.msgtype))))
+            out[conn.topic].append(
+                (conn.msgtype, ns, msg, bytes(reader.typestore.serialize_cdr(msg, conn.msgtype)))
+            )
     return out
 
 
@@ -58,7 +81,9 @@ def lockstep_bags() -> list[Path]:
 
 
 @pytest.fixture(scope="module")
-def lockstep_runs(lockstep_bags: list[Path], tmp_path_factory: pytest.TempPathFactory) -> list[tuple[dict, dict[str, list]]]:
+def lockstep_runs(
+    lockstep_bags: list[Path], tmp_path_factory: pytest.TempPathFactory
+) -> list[tuple[dict, dict[str, list]]]:
     """The default scenario through the launcher, twice (same seed), with its bags read back."""
     runs = []
     for i in range(2):
@@ -70,7 +95,9 @@ def lockstep_runs(lockstep_bags: list[Path], tmp_path_factory: pytest.TempPathFa
     return runs
 
 
-def test_every_design_topic_is_recorded_with_its_type_and_every_message_deserialises(lockstep_runs):
+def test_every_design_topic_is_recorded_with_its_type_and_every_message_deserialises(
+    lockstep_runs,
+):
     summary, topics = lockstep_runs[0]
     for t in T.RECORDED:
         assert t.name in topics, f"{t.name} missing from the bag"
@@ -97,7 +124,9 @@ def test_stamps_strictly_increase_and_every_sample_has_its_command(lockstep_runs
         assert [m[1] for m in topics[t.name]] == sample_stamps
     assert [m[1] for m in topics[T.MOTOR_COMMAND.name]] == sample_stamps
     assert [m[1] for m in topics[T.ESTIMATE.name]] == sample_stamps
-    by_source: dict[str, list[int]] = defaultdict(list)  # two publishers: each in order, interleaved by arrival
+    by_source: dict[str, list[int]] = defaultdict(
+        list
+    )  # two publishers: each in order, interleaved by arrival
     for m in topics[T.DIAGNOSTICS.name]:
         by_source[m[2].status[0].name].append(m[1])
     assert len(by_source) == 2 and all(v == sorted(v) for v in by_source.values())
@@ -108,8 +137,12 @@ def test_lockstep_graph_gives_the_numbers_of_the_in_process_run(lockstep_runs, p
     ref = summarise(run_stop(plant_cfg, ecu_cfg.make()))
     assert summary["misses"] == 0
     # a healthy stop: no lamp, no fail-safe, no watchdog trip, no detection at all
-    assert (summary["lamp_on_s"], summary["failsafe_s"], summary["watchdog_trips"], summary["detections"]) == \
-        (None, None, 0, [])
+    assert (
+        summary["lamp_on_s"],
+        summary["failsafe_s"],
+        summary["watchdog_trips"],
+        summary["detections"],
+    ) == (None, None, 0, [])
     assert abs(summary["distance_m"] - ref.distance_m) / ref.distance_m < 1e-9
     assert abs(summary["time_s"] - ref.time_s) / ref.time_s < 1e-9
     assert summary["slip_in_band_share"] == pytest.approx(ref.slip_in_band_share, abs=1e-6)
@@ -127,12 +160,14 @@ def test_lockstep_is_deterministic_payload_for_payload(lockstep_runs):
             continue
         assert [m[3] for m in a[name]] == [m[3] for m in b[name]], name
 
-    # /diagnostics has two publishers: between them, arrival order is up to DDS; each one's is fixed
+    # /diagnostics has two publishers: between them, arrival order is up to DDS; each one's is
+    # fixed
     def per_source(msgs: list) -> dict[str, list[bytes]]:
         out: dict[str, list[bytes]] = defaultdict(list)
         for m in msgs:
             out[m[2].status[0].name].append(m[3])
         return dict(out)
+
     assert per_source(a[T.DIAGNOSTICS.name]) == per_source(b[T.DIAGNOSTICS.name])
     assert len(per_source(a[T.DIAGNOSTICS.name])) == 2
 
@@ -144,14 +179,28 @@ def test_a_realtime_run_misses_no_command(tmp_path: Path, domain_id: int):
     attempts = []
     for attempt in range(2):
         bag = tmp_path / f"bag{attempt}"
-        res = launch(bag, domain_id, "--clock", "realtime", "--controller", "off", "--lever", "low",
-                     "--v0-kmh", "120")
+        res = launch(
+            bag,
+            domain_id,
+            "--clock",
+            "realtime",
+            "--controller",
+            "off",
+            "--lever",
+            "low",
+            "--v0-kmh",
+            "120",
+        )
         assert res.returncode == 0, res.stderr + res.stdout
         out = json.loads(res.stdout.strip().splitlines()[-1])
         assert out["time_s"] > 2.0 and out["stopped"]
-        assert out["lamp_on_s"] is None and out["failsafe_s"] is None  # no false alarm in realtime either
+        assert (
+            out["lamp_on_s"] is None and out["failsafe_s"] is None
+        )  # no false alarm in realtime either
         topics = read_bag(bag)
-        assert [m[1] for m in topics[T.MOTOR_COMMAND.name]] == [m[1] for m in topics[T.WHEEL_SPEEDS.name]]
+        assert [m[1] for m in topics[T.MOTOR_COMMAND.name]] == [
+            m[1] for m in topics[T.WHEEL_SPEEDS.name]
+        ]
         assert out["timing"]["ticks_per_s"] == pytest.approx(100.0, rel=0.02)
         attempts.append((out["misses"], out["timing"]["latency_max_ms"]))
         if out["misses"] == 0:
@@ -162,12 +211,30 @@ def test_a_realtime_run_misses_no_command(tmp_path: Path, domain_id: int):
 def test_a_node_that_fails_stops_the_run_and_is_named(tmp_path: Path, domain_id: int):
     bad = tmp_path / "ecu.yaml"
     import re
-    text = re.sub(r"^(\s+boundary:) \S+", r"\1 0", (REPO / "config" / "ecu.yaml").read_text(), flags=re.M)
+
+    text = re.sub(
+        r"^(\s+boundary:) \S+", r"\1 0", (REPO / "config" / "ecu.yaml").read_text(), flags=re.M
+    )
     assert "boundary: 0\n" in text or "boundary: 0 " in text
     bad.write_text(text)
-    res = subprocess.run([sys.executable, "-m", "motoabs_ros.cli", "--ecu-config", str(bad), "run", "--bag",
-                          str(tmp_path / "bag"), "--domain-id", str(domain_id)], capture_output=True, text=True,
-                         cwd=REPO, timeout=120)
+    res = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "motoabs_ros.cli",
+            "--ecu-config",
+            str(bad),
+            "run",
+            "--bag",
+            str(tmp_path / "bag"),
+            "--domain-id",
+            str(domain_id),
+        ],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+        timeout=120,
+    )
     assert res.returncode == 2  # caught before anything starts: one line, no traceback
     assert "smc_pwm.boundary" in res.stderr and "Traceback" not in res.stderr
     assert not (tmp_path / "bag").exists()
@@ -177,12 +244,22 @@ def test_a_node_that_fails_stops_the_run_and_is_named(tmp_path: Path, domain_id:
     res = launch(used, domain_id)
     assert res.returncode == 2 and "--bag" in res.stderr and "Traceback" not in res.stderr
     assert [p.name for p in used.iterdir()] == ["keep.txt"]
-    # a node that dies after start: the ECU refuses an unknown controller the launcher did not check
+    # a node that dies after start: the ECU refuses an unknown controller the launcher did not
+    # check
     from motoabs_ros.launcher import LaunchError, run_graph
+
     env_before = dict(os.environ)
-    with pytest.raises(LaunchError, match=r"ecu_node exited with status 2: .*controller: unknown value 'bogus'"):
-        run_graph(plant_overrides={}, ecu_overrides={"controller": "bogus"}, clock="lockstep",
-                  bag=tmp_path / "bag2", domain_id=domain_id, timeout_s=60)
+    with pytest.raises(
+        LaunchError, match=r"ecu_node exited with status 2: .*controller: unknown value 'bogus'"
+    ):
+        run_graph(
+            plant_overrides={},
+            ecu_overrides={"controller": "bogus"},
+            clock="lockstep",
+            bag=tmp_path / "bag2",
+            domain_id=domain_id,
+            timeout_s=60,
+        )
     assert dict(os.environ) == env_before
     with AnyReader([tmp_path / "bag2"]) as reader:  # the bag was finished all the same
         assert reader.message_count >= 0
@@ -190,12 +267,34 @@ def test_a_node_that_fails_stops_the_run_and_is_named(tmp_path: Path, domain_id:
 
 def test_ctrl_c_ends_everything_and_finishes_the_bag(tmp_path: Path, domain_id: int):
     bag = tmp_path / "bag"
-    proc = subprocess.Popen([sys.executable, "-m", "motoabs_ros.cli", "run", "--bag", str(bag), "--domain-id",
-                             str(domain_id), "--clock", "realtime", "--controller", "off", "--lever", "low",
-                             "--no-plot"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=REPO)
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "motoabs_ros.cli",
+            "run",
+            "--bag",
+            str(bag),
+            "--domain-id",
+            str(domain_id),
+            "--clock",
+            "realtime",
+            "--controller",
+            "off",
+            "--lever",
+            "low",
+            "--no-plot",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        cwd=REPO,
+    )
     log = bag.with_name("bag.logs") / "plant_node.log"
     deadline = time.monotonic() + 60
-    while time.monotonic() < deadline and not (log.exists() and "clock realtime" in log.read_text()):
+    while time.monotonic() < deadline and not (
+        log.exists() and "clock realtime" in log.read_text()
+    ):
         time.sleep(0.1)
     time.sleep(1.0)
     proc.send_signal(signal.SIGINT)
@@ -209,9 +308,12 @@ def test_ctrl_c_ends_everything_and_finishes_the_bag(tmp_path: Path, domain_id: 
         assert "motoabs-published" in (bag.with_name("bag.logs") / f"{node}.log").read_text(), node
 
 
-def test_the_player_republishes_the_bag_with_its_timing(lockstep_runs, lockstep_bags, domain_id: int):
+def test_the_player_republishes_the_bag_with_its_timing(
+    lockstep_runs, lockstep_bags, domain_id: int
+):
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
+
     _, recorded = lockstep_runs[0]
     bag = lockstep_bags[0]
     played: dict[str, list[bytes]] = defaultdict(list)
@@ -222,16 +324,36 @@ def test_the_player_republishes_the_bag_with_its_timing(lockstep_runs, lockstep_
     names = [T.WHEEL_SPEEDS.name, T.MOTOR_COMMAND.name, T.GROUND_TRUTH.name]
     for name in names:
         topic = T.BY_NAME[name]
-        node.create_subscription(T.message_class(topic.msgtype), name,
-                                 lambda d, n=name: (played[n].append(bytes(d)), arrival.append(time.monotonic())),
-                                 T.qos(topic), raw=True)
+        node.create_subscription(
+            T.message_class(topic.msgtype),
+            name,
+            lambda d, n=name: (played[n].append(bytes(d)), arrival.append(time.monotonic())),
+            T.qos(topic),
+            raw=True,
+        )
     executor = SingleThreadedExecutor(context=ctx)
     executor.add_node(node)
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id))
-    proc = subprocess.Popen([sys.executable, "-m", "motoabs_ros.nodes.player_node", "--ros-args", "-p",
-                             f"bag_path:={bag}", "-p", f"topics:={names}", "-p", "rate:=2.0", "-p",
-                             "wait_for_subscribers_s:=20.0"], env=env, stdout=subprocess.PIPE,
-                            stderr=subprocess.STDOUT, text=True)
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "motoabs_ros.nodes.player_node",
+            "--ros-args",
+            "-p",
+            f"bag_path:={bag}",
+            "-p",
+            f"topics:={names}",
+            "-p",
+            "rate:=2.0",
+            "-p",
+            "wait_for_subscribers_s:=20.0",
+        ],
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
     try:
         deadline = time.monotonic() + 60
         while proc.poll() is None:
@@ -248,5 +370,9 @@ def test_the_player_republishes_the_bag_with_its_timing(lockstep_runs, lockstep_
         with AnyReader([bag]) as reader:
             raw = [bytes(r) for c, _, r in reader.messages() if c.topic == name]
         assert played[name] == raw, name
-    recorded_span_s = (recorded[T.WHEEL_SPEEDS.name][-1][1] - recorded[T.WHEEL_SPEEDS.name][0][1]) / 1e9
-    assert max(arrival) - min(arrival) == pytest.approx(recorded_span_s / 2.0, rel=0.2)  # rate 2: half the time
+    recorded_span_s = (
+        recorded[T.WHEEL_SPEEDS.name][-1][1] - recorded[T.WHEEL_SPEEDS.name][0][1]
+    ) / 1e9
+    assert max(arrival) - min(arrival) == pytest.approx(
+        recorded_span_s / 2.0, rel=0.2
+    )  # rate 2: half the time

@@ -14,13 +14,13 @@ import time
 from pathlib import Path
 
 import pytest
+from test_graph import REPO, launch, read_bag
 
 from motoabs_ros.launcher import node_pids
 from motoabs_ros.nodes import topics as T
 from motoabs_ros.sim.closedloop import run_stop
 from motoabs_ros.sim.faultcampaign import NO_ABS_BOUND
 from motoabs_ros.sim.metrics import summarise
-from test_graph import REPO, launch, read_bag
 
 DEGRADED = 3
 
@@ -38,8 +38,9 @@ def _lamp_stamps(topics: dict[str, list]) -> list[float]:
 
 
 @pytest.mark.parametrize("clock", ["lockstep", "realtime"])
-def test_a_sensor_topic_that_stops_lights_the_lamp_within_two_ticks(tmp_path: Path, domain_id: int, clock: str,
-                                                                       plant_cfg, ecu_cfg):
+def test_a_sensor_topic_that_stops_lights_the_lamp_within_two_ticks(
+    tmp_path: Path, domain_id: int, clock: str, plant_cfg, ecu_cfg
+):
     bag = tmp_path / "bag"
     res = launch(bag, domain_id, "--clock", clock, "--fault", "accel:dropout@1.0")
     assert res.returncode == DEGRADED, res.stderr + res.stdout
@@ -50,33 +51,68 @@ def test_a_sensor_topic_that_stops_lights_the_lamp_within_two_ticks(tmp_path: Pa
     wheels = [(ns - t0) / 1e9 for _, ns, _, _ in topics[T.WHEEL_SPEEDS.name]]
     assert max(imu) < 1.0 - 1e-6 < max(wheels)  # the topic stopped; the others did not
     commands = [ns for _, ns, _, _ in topics[T.MOTOR_COMMAND.name]]
-    assert commands == [ns for _, ns, _, _ in topics[T.WHEEL_SPEEDS.name]]  # every tick still answered
+    assert commands == [
+        ns for _, ns, _, _ in topics[T.WHEEL_SPEEDS.name]
+    ]  # every tick still answered
     lamp = _lamp_stamps(topics)
     assert lamp and 1.0 - 1e-6 <= lamp[0] <= 1.02 + 1e-6
-    ecu_status = [m[2].status[0] for m in topics[T.DIAGNOSTICS.name] if m[2].status[0].name == "ecu_node: abs"]
+    ecu_status = [
+        m[2].status[0]
+        for m in topics[T.DIAGNOSTICS.name]
+        if m[2].status[0].name == "ecu_node: abs"
+    ]
     last = {kv.key: kv.value for kv in ecu_status[-1].values}
     assert ecu_status[-1].level == 2 and "ACCEL_TIMEOUT" in last["active_codes"]  # ERROR: ABS off
     assert "fault.ACCEL_TIMEOUT" in last and last["warning_lamp"] == "True"
-    assert out["faults"] == [{"sensor": "accel", "kind": "dropout", "arg": None, "injected_s": pytest.approx(1.0),
-                              "detected_s": pytest.approx(1.0), "confirmed_s": pytest.approx(1.01),
-                              "code": "ACCEL_TIMEOUT"}]
+    assert out["faults"] == [
+        {
+            "sensor": "accel",
+            "kind": "dropout",
+            "arg": None,
+            "injected_s": pytest.approx(1.0),
+            "detected_s": pytest.approx(1.0),
+            "confirmed_s": pytest.approx(1.01),
+            "code": "ACCEL_TIMEOUT",
+        }
+    ]
     assert out["lamp_on_s"] == pytest.approx(1.01) and out["failsafe_s"] == pytest.approx(1.01)
     if clock == "lockstep":  # the same stop as in-process, to the last digit
-        ref = summarise(run_stop(plant_cfg.with_scenario(faults="accel:dropout@1.0"), ecu_cfg.make()))
+        ref = summarise(
+            run_stop(plant_cfg.with_scenario(faults="accel:dropout@1.0"), ecu_cfg.make())
+        )
         assert abs(out["distance_m"] - ref.distance_m) / ref.distance_m < 1e-9
         assert out["lamp_on_s"] == ref.lamp_on_s
 
 
-def test_an_ecu_that_stalls_half_a_second_trips_the_watchdog_and_the_bike_still_stops(tmp_path: Path,
-                                                                                         domain_id: int,
-                                                                                         plant_cfg, ecu_cfg):
+def test_an_ecu_that_stalls_half_a_second_trips_the_watchdog_and_the_bike_still_stops(
+    tmp_path: Path, domain_id: int, plant_cfg, ecu_cfg
+):
     bag = tmp_path / "bag"
-    proc = subprocess.Popen([sys.executable, "-m", "motoabs_ros.cli", "run", "--bag", str(bag), "--domain-id",
-                             str(domain_id), "--clock", "realtime", "--json", "--no-plot"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=REPO)
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "motoabs_ros.cli",
+            "run",
+            "--bag",
+            str(bag),
+            "--domain-id",
+            str(domain_id),
+            "--clock",
+            "realtime",
+            "--json",
+            "--no-plot",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        cwd=REPO,
+    )
     log = bag.with_name("bag.logs") / "plant_node.log"
     deadline = time.monotonic() + 60
-    while time.monotonic() < deadline and not (log.exists() and "graph connected" in log.read_text()):
+    while time.monotonic() < deadline and not (
+        log.exists() and "graph connected" in log.read_text()
+    ):
         time.sleep(0.005)
     pids = node_pids("ecu_node", domain_id)
     assert len(pids) == 1
@@ -92,20 +128,27 @@ def test_an_ecu_that_stalls_half_a_second_trips_the_watchdog_and_the_bike_still_
     assert out["lamp_on_s"] is not None and out["failsafe_s"] is not None
     no_abs = summarise(run_stop(plant_cfg, ecu_cfg.make("off")))
     assert out["distance_m"] <= no_abs.distance_m * (1.0 + NO_ABS_BOUND)
-    # in the bag: the plant said its motor was off by the watchdog, and reported the trip as an event
+    # in the bag: the plant said its motor was off by the watchdog, and reported the trip as an
+    # event
     topics = read_bag(bag)
-    plant = [{kv.key: kv.value for kv in m[2].status[0].values} for m in topics[T.DIAGNOSTICS.name]
-             if m[2].status[0].name == "plant_node: bike"]
+    plant = [
+        {kv.key: kv.value for kv in m[2].status[0].values}
+        for m in topics[T.DIAGNOSTICS.name]
+        if m[2].status[0].name == "plant_node: bike"
+    ]
     assert any(p.get("watchdog_holds_motor") == "True" for p in plant)
     assert "watchdog_trip@" in plant[-1]["events"]
     assert "watchdog trips" in stdout and "warning lamp       at" in stdout
 
 
-@pytest.mark.parametrize("fault,words", [
-    ("wheel:zero@0.3", "unknown target 'wheel'"),
-    ("accel:zero", "malformed"),
-    ("accel:zero@99", "outside the run"),
-])
+@pytest.mark.parametrize(
+    "fault,words",
+    [
+        ("wheel:zero@0.3", "unknown target 'wheel'"),
+        ("accel:zero", "malformed"),
+        ("accel:zero@99", "outside the run"),
+    ],
+)
 def test_a_bad_fault_option_starts_nothing(tmp_path: Path, domain_id: int, fault: str, words: str):
     res = launch(tmp_path / "bag", domain_id, "--fault", fault, timeout=60)
     assert res.returncode == 2 and words in res.stderr, res.stderr
@@ -115,21 +158,54 @@ def test_a_bad_fault_option_starts_nothing(tmp_path: Path, domain_id: int, fault
 
 def test_the_plant_node_refuses_a_bad_fault_schedule_in_one_line(domain_id: int):
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id))
-    res = subprocess.run([sys.executable, "-m", "motoabs_ros.nodes.plant_node", "--ros-args", "-p",
-                          'scenario.faults:="front_wheel:melt@0.3"'], capture_output=True, text=True, env=env,
-                         timeout=60)
+    res = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "motoabs_ros.nodes.plant_node",
+            "--ros-args",
+            "-p",
+            'scenario.faults:="front_wheel:melt@0.3"',
+        ],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=60,
+    )
     assert res.returncode == 2
     err = [ln for ln in (res.stdout + res.stderr).splitlines() if "error" in ln]
-    assert len(err) == 1 and "unknown kind 'melt' for front_wheel; accepted: dropout" in err[0], res.stderr
+    assert len(err) == 1 and "unknown kind 'melt' for front_wheel; accepted: dropout" in err[0], (
+        res.stderr
+    )
 
 
 def _start_run(bag: Path, domain_id: int, *args: str) -> subprocess.Popen:
-    proc = subprocess.Popen([sys.executable, "-m", "motoabs_ros.cli", "run", "--bag", str(bag), "--domain-id",
-                             str(domain_id), "--clock", "realtime", "--no-plot", "--json", *args],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=REPO)
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "motoabs_ros.cli",
+            "run",
+            "--bag",
+            str(bag),
+            "--domain-id",
+            str(domain_id),
+            "--clock",
+            "realtime",
+            "--no-plot",
+            "--json",
+            *args,
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        cwd=REPO,
+    )
     log = bag.with_name(bag.name + ".logs") / "plant_node.log"
     deadline = time.monotonic() + 60
-    while time.monotonic() < deadline and not (log.exists() and "graph connected" in log.read_text()):
+    while time.monotonic() < deadline and not (
+        log.exists() and "graph connected" in log.read_text()
+    ):
         time.sleep(0.005)
     assert log.exists(), proc.stderr.read() if proc.stderr else ""
     return proc
@@ -152,6 +228,7 @@ def test_no_node_outlives_the_launcher(tmp_path: Path, domain_id: int, sig: int)
         time.sleep(0.05)
     assert not any(node_pids(n, domain_id) for n in NODES)  # no orphan 2 s later
     from motoabs_ros.bag.reader import check
+
     assert check(bag)[1] == []  # and the logger, told by SIGTERM, finished its bag
     assert read_bag(bag)[T.WHEEL_SPEEDS.name]
 
@@ -159,13 +236,37 @@ def test_no_node_outlives_the_launcher(tmp_path: Path, domain_id: int, sig: int)
 def test_a_run_started_with_sigint_ignored_still_ends_on_ctrl_c(tmp_path: Path, domain_id: int):
     """As from ``motoabs run &`` in a script, which starts it with SIGINT ignored."""
     bag = tmp_path / "bag"
-    proc = subprocess.Popen([sys.executable, "-m", "motoabs_ros.cli", "run", "--bag", str(bag), "--domain-id",
-                             str(domain_id), "--clock", "realtime", "--no-plot", "--controller", "off", "--lever",
-                             "low", "--v0-kmh", "120"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            cwd=REPO, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "motoabs_ros.cli",
+            "run",
+            "--bag",
+            str(bag),
+            "--domain-id",
+            str(domain_id),
+            "--clock",
+            "realtime",
+            "--no-plot",
+            "--controller",
+            "off",
+            "--lever",
+            "low",
+            "--v0-kmh",
+            "120",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        cwd=REPO,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN),
+    )
     log = bag.with_name("bag.logs") / "plant_node.log"
     deadline = time.monotonic() + 60
-    while time.monotonic() < deadline and not (log.exists() and "graph connected" in log.read_text()):
+    while time.monotonic() < deadline and not (
+        log.exists() and "graph connected" in log.read_text()
+    ):
         time.sleep(0.01)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
@@ -174,22 +275,40 @@ def test_a_run_started_with_sigint_ignored_still_ends_on_ctrl_c(tmp_path: Path, 
 
 
 @pytest.mark.parametrize("after_s", [0.5, 1.0, 6.0])
-def test_a_logger_killed_outright_loses_at_most_its_flush_interval(tmp_path: Path, domain_id: int, after_s: float):
+def test_a_logger_killed_outright_loses_at_most_its_flush_interval(
+    tmp_path: Path, domain_id: int, after_s: float
+):
     """SIGKILL of the logger during a 6.9 s realtime stop; then `motoabs bag recover`."""
     from rosbags.highlevel import AnyReader
 
     from motoabs_ros.bag.writer import FLUSH_INTERVAL_S
+
     bag = tmp_path / "bag"
-    proc = _start_run(bag, domain_id, "--surface", "slippery", "--controller", "off", "--lever", "low",
-                      "--v0-kmh", "130")
+    proc = _start_run(
+        bag,
+        domain_id,
+        "--surface",
+        "slippery",
+        "--controller",
+        "off",
+        "--lever",
+        "low",
+        "--v0-kmh",
+        "130",
+    )
     time.sleep(after_s)
     [logger] = node_pids("logger_node", domain_id)
     killed_ns = time.time_ns()
     os.kill(logger, signal.SIGKILL)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 1 and "logger_node exited" in err  # the run is ended and says why
-    res = subprocess.run([sys.executable, "-m", "motoabs_ros.cli", "bag", "recover", str(bag)], capture_output=True,
-                         text=True, cwd=REPO, timeout=60)
+    res = subprocess.run(
+        [sys.executable, "-m", "motoabs_ros.cli", "bag", "recover", str(bag)],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+        timeout=60,
+    )
     assert res.returncode == 0 and "rewritten with" in res.stdout, res.stdout + res.stderr
     with AnyReader([bag]) as reader:  # an independent reader opens the recovered bag
         per_tick = {}
@@ -198,8 +317,17 @@ def test_a_logger_killed_outright_loses_at_most_its_flush_interval(tmp_path: Pat
                 msg = reader.deserialize(raw, conn.msgtype)
                 per_tick[msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec] = log_ns
     stamps = sorted(per_tick)
-    assert stamps and all(b - a == 10_000_000 for a, b in zip(stamps, stamps[1:]))  # no tick missing
+    assert stamps and all(
+        b - a == 10_000_000 for a, b in zip(stamps, stamps[1:])
+    )  # no tick missing
     # every sample logged more than the flush interval (and one tick) before the kill is there
     assert max(per_tick.values()) >= killed_ns - int((FLUSH_INTERVAL_S + 0.05) * 1e9)
-    assert subprocess.run([sys.executable, "-m", "motoabs_ros.cli", "bag", "check", str(bag)], capture_output=True,
-                          cwd=REPO, timeout=60).returncode == 0
+    assert (
+        subprocess.run(
+            [sys.executable, "-m", "motoabs_ros.cli", "bag", "check", str(bag)],
+            capture_output=True,
+            cwd=REPO,
+            timeout=60,
+        ).returncode
+        == 0
+    )

@@ -13,8 +13,12 @@ def results(plant_cfg, ecu_cfg):
 
 
 def _row(results, table, surface, control, lever, v0):
-    return next(r for r in results if (r["table"], r["surface"], r["control"], r["lever"], r["v0_kmh"])
-                == (table, surface, control, lever, v0))
+    return next(
+        r
+        for r in results
+        if (r["table"], r["surface"], r["control"], r["lever"], r["v0_kmh"])
+        == (table, surface, control, lever, v0)
+    )
 
 
 #: Rows the current calibration misses; open work, reported by pytest as xfail (not hidden).
@@ -24,7 +28,11 @@ KNOWN_MISSES: dict[tuple, str] = {}
 def _params():
     for row in ROWS:
         key = (row.table, row.surface, row.control, row.lever, row.v0_kmh)
-        marks = [pytest.mark.xfail(reason=KNOWN_MISSES[key], strict=False)] if key in KNOWN_MISSES else []
+        marks = (
+            [pytest.mark.xfail(reason=KNOWN_MISSES[key], strict=False)]
+            if key in KNOWN_MISSES
+            else []
+        )
         yield pytest.param(key, marks=marks, id="-".join(str(k) for k in key))
 
 
@@ -59,8 +67,14 @@ def test_smc_beats_p1r4_beats_no_abs(results, surface, v0):
     smc = _row(results, 4, surface, "smc_pwm", "moderate", v0)["ours"]["distance_m"]
     p1r4 = _row(results, 4, surface, "p1r4", "moderate", v0)["ours"]["distance_m"]
     locked = _row(results, 4, surface, "off", "locked", v0)["ours"]["distance_m"]
-    moderate_off = next(r for r in results if r["surface"] == surface and r["control"] == "off"
-                        and r["lever"] == "moderate" and r["v0_kmh"] == v0)["ours"]["distance_m"]
+    moderate_off = next(
+        r
+        for r in results
+        if r["surface"] == surface
+        and r["control"] == "off"
+        and r["lever"] == "moderate"
+        and r["v0_kmh"] == v0
+    )["ours"]["distance_m"]
     assert smc < p1r4 < min(locked, moderate_off)
 
 

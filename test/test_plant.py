@@ -49,14 +49,19 @@ def test_free_rolling_wheel_keeps_near_zero_slip_and_slows_by_drag_only(plant_cf
     assert abs(tr.slip) < 0.01
     b, tyre = cfg.params.bike, cfg.surfaces[cfg.scenario.surface]
     v = tr.speed_mps
-    # wind and rear rolling resistance, less the push of the front wheel shedding its spin with the bike
-    spin = b.front_inertia_kgm2 * tr.decel_mps2 / b.wheel_radius_m ** 2
-    drag = (b.wind_coeff_n_per_m2s2 * v * v + (tyre.c1 + tyre.c2 * v) * tr.rear_load_n - spin) / b.mass_kg
+    # wind and rear rolling resistance, less the push of the front wheel shedding its spin with the
+    # bike
+    spin = b.front_inertia_kgm2 * tr.decel_mps2 / b.wheel_radius_m**2
+    drag = (
+        b.wind_coeff_n_per_m2s2 * v * v + (tyre.c1 + tyre.c2 * v) * tr.rear_load_n - spin
+    ) / b.mass_kg
     assert tr.decel_mps2 == pytest.approx(drag, rel=0.03)
 
 
 @pytest.mark.parametrize("controller", ["off", "smc_pwm", "p1r4"])
-def test_full_stop_ends_at_rest_with_the_distance_its_speed_integrates_to(plant_cfg, ecu_cfg, controller):
+def test_full_stop_ends_at_rest_with_the_distance_its_speed_integrates_to(
+    plant_cfg, ecu_cfg, controller
+):
     run = run_stop(plant_cfg, ecu_cfg.make(controller))
     assert run.stop_time_s is not None
     assert run.truths[-1].speed_mps == 0.0 and run.truths[-1].front_wheel_radps == 0.0
@@ -71,6 +76,7 @@ def test_full_stop_ends_at_rest_with_the_distance_its_speed_integrates_to(plant_
 def _ecu_off():
     """An ECU with no ABS, so the comparison sees the plant alone."""
     from motoabs_ros.ecu.ecu import load_ecu_config
+
     return load_ecu_config().make("off")
 
 
@@ -94,7 +100,9 @@ def _scripted_stop(cfg):
 @pytest.mark.parametrize("surface", ["asphalt", "slippery"])
 @pytest.mark.parametrize("lever", ["locked", "low", "moderate", "high", "cycling"])
 def test_halving_the_step_moves_the_stop_by_less_than_0_2_percent(plant_cfg, surface, lever):
-    cfg = plant_cfg.with_scenario(surface=surface, lever="moderate" if lever == "cycling" else lever, noise=False)
+    cfg = plant_cfg.with_scenario(
+        surface=surface, lever="moderate" if lever == "cycling" else lever, noise=False
+    )
     if lever == "cycling":
         a, b = _scripted_stop(cfg), _scripted_stop(_halved(cfg))
     else:
@@ -103,7 +111,9 @@ def test_halving_the_step_moves_the_stop_by_less_than_0_2_percent(plant_cfg, sur
     assert abs(b / a - 1.0) < 0.002
 
 
-@pytest.mark.parametrize("surface,lever", [("asphalt", "low"), ("slippery", "low"), ("asphalt", "moderate")])
+@pytest.mark.parametrize(
+    "surface,lever", [("asphalt", "low"), ("slippery", "low"), ("asphalt", "moderate")]
+)
 def test_slip_has_no_numerical_oscillation_below_5_kmh(plant_cfg, ecu_cfg, surface, lever):
     cfg = plant_cfg.with_scenario(surface=surface, lever=lever, noise=False)
     plant = Plant(cfg)
@@ -117,7 +127,8 @@ def test_slip_has_no_numerical_oscillation_below_5_kmh(plant_cfg, ecu_cfg, surfa
     slips = np.array(slips)
     assert slips.size > 5
     d = np.diff(slips)
-    # a ringing integrator flips the sign of the slip increment every tick; a smooth one hardly ever
+    # a ringing integrator flips the sign of the slip increment every tick; a smooth one hardly
+    # ever
     flips = int(np.sum(np.sign(d[1:]) * np.sign(d[:-1]) < 0))
     assert flips <= 2
     assert np.all((slips >= -0.05) & (slips <= 1.0))
@@ -143,7 +154,7 @@ def test_modulator_decompresses_compresses_and_stays_between_zero_and_master(pla
         tr = plant.truth()
         trace.append(tr.caliper_pressure_pa)
         assert 0.0 <= tr.caliper_pressure_pa <= tr.master_pressure_pa + 1e-6
-    assert min(trace[:40]) < 0.5 * full            # decompression drops it
+    assert min(trace[:40]) < 0.5 * full  # decompression drops it
     assert trace[-1] == pytest.approx(full, rel=0.02)  # compression brings it back to master
 
 
@@ -192,10 +203,14 @@ def test_encoder_reads_the_wheel_speed_to_one_pulse(plant_cfg):
 
 def test_bad_plant_file_values_are_refused_with_the_field_named(tmp_path):
     from motoabs_ros.errors import ConfigError
+
     flat = load_param_file("config/plant.yaml", "plant_node")
-    for key, value, words in [("bike.mass_kg", -160.0, "bike.mass_kg"), ("bike.mass_kg", 160, "double"),
-                              ("scenario.surface", "ice", "accepted: asphalt"),
-                              ("tyre.asphalt.mu_s", 2.0, "mu_s")]:
+    for key, value, words in [
+        ("bike.mass_kg", -160.0, "bike.mass_kg"),
+        ("bike.mass_kg", 160, "double"),
+        ("scenario.surface", "ice", "accepted: asphalt"),
+        ("tyre.asphalt.mu_s", 2.0, "mu_s"),
+    ]:
         bad = {**flat, key: value}
         with pytest.raises(ConfigError, match=words):
             plant_config_from_params(bad)

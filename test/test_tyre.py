@@ -40,7 +40,9 @@ def test_no_nan_and_no_negative_adhesion_on_the_whole_grid(plant_cfg, surface):
 
 def test_asin_argument_is_clipped_when_mu_s_nears_a_falling_d(plant_cfg):
     # mu_s equal to mu_max: D falls with speed (c3 < 0), so mu_s / D passes 1
-    p = dataclasses.replace(plant_cfg.surfaces["slippery"], mu_s=plant_cfg.surfaces["slippery"].mu_max)
+    p = dataclasses.replace(
+        plant_cfg.surfaces["slippery"], mu_s=plant_cfg.surfaces["slippery"].mu_max
+    )
     s, v = np.meshgrid(np.linspace(0.0, 1.0, 101), np.linspace(0.0, 40.0, 81))
     assert np.isfinite(adhesion(p, s, v)).all()
 
@@ -53,7 +55,9 @@ def test_scalar_path_matches_vector_path_and_its_slope(plant_cfg, speed):
         mu, slope = adhesion_and_slope(slip, coeffs)
         assert mu == pytest.approx(float(adhesion(p, slip, speed)), rel=1e-12, abs=1e-12)
         h = 1e-6
-        numeric = (adhesion_and_slope(slip + h, coeffs)[0] - adhesion_and_slope(slip - h, coeffs)[0]) / (2 * h)
+        numeric = (
+            adhesion_and_slope(slip + h, coeffs)[0] - adhesion_and_slope(slip - h, coeffs)[0]
+        ) / (2 * h)
         assert slope == pytest.approx(numeric, rel=1e-4, abs=1e-6)
 
 

@@ -12,13 +12,28 @@ import json
 import os
 import re
 import sys
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 from ..errors import BagError
 
-PRIMITIVES = {"bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16", "int32",
-              "uint32", "int64", "uint64", "string", "wstring"}
+PRIMITIVES = {
+    "bool",
+    "byte",
+    "char",
+    "float32",
+    "float64",
+    "int8",
+    "uint8",
+    "int16",
+    "uint16",
+    "int32",
+    "uint32",
+    "int64",
+    "uint64",
+    "string",
+    "wstring",
+}
 DELIMITER = "=" * 80
 
 
@@ -29,7 +44,7 @@ def _prefixes() -> list[Path]:
     return paths
 
 
-@lru_cache(maxsize=None)
+@cache
 def msg_text(msgtype: str) -> str:
     """The .msg text of ``pkg/msg/Name``; BagError if no installed package has it."""
     return _share_file(msgtype, ".msg").read_text()
@@ -57,13 +72,16 @@ def _share_file(msgtype: str, suffix: str) -> Path:
         path = prefix / "share" / pkg / "msg" / f"{name}{suffix}"
         if path.is_file():
             return path
-    raise BagError(f"message definition {msgtype} not found under {', '.join(map(str, _prefixes()))}; "
-                   "install the message package or set AMENT_PREFIX_PATH")
+    raise BagError(
+        f"message definition {msgtype} not found under {', '.join(map(str, _prefixes()))}; "
+        "install the message package or set AMENT_PREFIX_PATH"
+    )
 
 
-@lru_cache(maxsize=None)
+@cache
 def type_hash(msgtype: str) -> str:
-    """The RIHS01 type-description hash rosbag2 records per topic ('' if the package ships none)."""
+    """The RIHS01 type-description hash rosbag2 records per topic ('' if the package ships
+    none)."""
     try:
         doc = json.loads(_share_file(msgtype, ".json").read_text())
     except BagError:
@@ -74,7 +92,7 @@ def type_hash(msgtype: str) -> str:
     return ""
 
 
-@lru_cache(maxsize=None)
+@cache
 def full_definition(msgtype: str) -> str:
     """The complete ros2msg definition of ``msgtype`` (top-level first, each dependency once)."""
     seen: list[str] = []

@@ -12,9 +12,10 @@ chunks, keeping the original file beside it.
 from __future__ import annotations
 
 import struct
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Iterator
+from typing import IO, Any, cast
 
 import yaml
 from mcap.exceptions import McapError
@@ -26,8 +27,17 @@ from ..errors import BagError
 from .writer import CHUNK_SIZE_BYTES, TopicInfo, build_metadata, write_metadata
 
 #: What a torn or corrupt file raises while it is parsed.
-_READ_ERRORS = (McapError, EOFError, ValueError, struct.error, KeyError, IndexError, UnicodeDecodeError,
-                MemoryError, OverflowError)
+_READ_ERRORS = (
+    McapError,
+    EOFError,
+    ValueError,
+    struct.error,
+    KeyError,
+    IndexError,
+    UnicodeDecodeError,
+    MemoryError,
+    OverflowError,
+)
 
 
 @dataclass(frozen=True)
@@ -47,7 +57,9 @@ class ScanReport:
 
     messages: int = 0
     chunks: int = 0
-    damaged_chunks: list[int] = field(default_factory=list)  # chunk numbers (0-based) whose CRC failed
+    damaged_chunks: list[int] = field(
+        default_factory=list
+    )  # chunk numbers (0-based) whose CRC failed
     finished: bool = False  # the footer was reached: the writer finished the file
     stopped_at: int | None = None  # byte offset where a torn or corrupt record ended the read
     error: str = ""  # what ended it
@@ -62,9 +74,16 @@ class ScanReport:
         """One line per problem (empty when intact)."""
         out = [f"chunk {n}: CRC mismatch, its messages are damaged" for n in self.damaged_chunks]
         if not self.finished:
-            where = f" at byte {self.stopped_at} of {self.file_bytes}" if self.stopped_at is not None else ""
-            out.append(f"unfinished: the file ends{where} before its footer ({self.error or 'no footer'}); "
-                       "was its logger killed? 'motoabs bag recover' rewrites it from its intact chunks")
+            where = (
+                f" at byte {self.stopped_at} of {self.file_bytes}"
+                if self.stopped_at is not None
+                else ""
+            )
+            out.append(
+                f"unfinished: the file ends{where} before its footer "
+                f"({self.error or 'no footer'}); "
+                "was its logger killed? 'motoabs bag recover' rewrites it from its intact chunks"
+            )
         return out
 
 
@@ -74,7 +93,10 @@ def mcap_path(bag: str | Path) -> Path:
     if not bag.exists():
         raise BagError(f"{bag}: no such bag folder; pass the folder the logger wrote")
     if not bag.is_dir():
-        raise BagError(f"{bag}: not a folder; pass the bag folder (the one holding metadata.yaml and the .mcap)")
+        raise BagError(
+            f"{bag}: not a folder; pass the bag folder (the one holding metadata.yaml and the "
+            ".mcap)"
+        )
     files = sorted(p for p in bag.glob("*.mcap") if p.is_file())
     if not files:
         raise BagError(f"{bag}: no .mcap file; pass a bag folder the logger wrote")
@@ -89,7 +111,7 @@ class _Counting:
         self.pos = 0
 
     def read(self, n: int = -1) -> bytes:
-        data = self._f.read(n)
+        data: bytes = self._f.read(n)
         self.pos += len(data)
         return data
 
@@ -102,8 +124,13 @@ def scan(path: Path, report: ScanReport) -> Iterator[tuple[Schema, Channel, Mess
     report.file_bytes = path.stat().st_size
     with open(path, "rb") as raw:
         f = _Counting(raw)
-        records = StreamReader(f, skip_magic=False, emit_chunks=True, validate_crcs=False,  # type: ignore[arg-type]
-                               record_size_limit=64 * 2**20).records
+        records = StreamReader(
+            cast(IO[bytes], f),  # it only reads
+            skip_magic=False,
+            emit_chunks=True,
+            validate_crcs=False,
+            record_size_limit=64 * 2**20,
+        ).records
         good = 0  # bytes up to the end of the last complete record
         while True:
             try:
@@ -113,7 +140,10 @@ def scan(path: Path, report: ScanReport) -> Iterator[tuple[Schema, Channel, Mess
                     report.stopped_at, report.error = good, "the file ends inside a record"
                 return
             except _READ_ERRORS as exc:
-                report.stopped_at, report.error = good, f"{type(exc).__name__}: {exc}".splitlines()[0][:160]
+                report.stopped_at, report.error = (
+                    good,
+                    f"{type(exc).__name__}: {exc}".splitlines()[0][:160],
+                )
                 return
             good = f.pos
             if isinstance(record, Chunk):
@@ -142,8 +172,9 @@ def scan(path: Path, report: ScanReport) -> Iterator[tuple[Schema, Channel, Mess
                     report.finished = True
 
 
-def read_messages(bag: str | Path, topics: set[str] | None = None,
-                  report: ScanReport | None = None) -> Iterator[RawMessage]:
+def read_messages(
+    bag: str | Path, topics: set[str] | None = None, report: ScanReport | None = None
+) -> Iterator[RawMessage]:
     """Every intact message of the bag (optionally only ``topics``), in the order written.
 
     Damaged chunks are skipped and an unfinished file is read to its last complete record;
@@ -154,7 +185,7 @@ def read_messages(bag: str | Path, topics: set[str] | None = None,
             yield RawMessage(ch.topic, sc.name, m.data, m.log_time, m.publish_time)
 
 
-def read_metadata(bag: str | Path) -> dict:
+def read_metadata(bag: str | Path) -> dict[str, Any]:
     """The bag's ``rosbag2_bagfile_information``; a one-line BagError if missing or unreadable."""
     bag = Path(bag)
     if not bag.is_dir():
@@ -168,14 +199,25 @@ def read_metadata(bag: str | Path) -> dict:
     except (UnicodeDecodeError, yaml.YAMLError):
         raise BagError(f"{path}: not a readable metadata file; {fix}") from None
     info = doc.get("rosbag2_bagfile_information") if isinstance(doc, dict) else None
-    if not isinstance(info, dict) or not isinstance(info.get("topics_with_message_count"), list) or not all(
-            isinstance(t, dict) and isinstance(t.get("topic_metadata"), dict) and "name" in t["topic_metadata"]
-            and "type" in t["topic_metadata"] for t in info["topics_with_message_count"]):
-        raise BagError(f"{path}: not a rosbag2 metadata file (no rosbag2_bagfile_information with its topics); {fix}")
+    if (
+        not isinstance(info, dict)
+        or not isinstance(info.get("topics_with_message_count"), list)
+        or not all(
+            isinstance(t, dict)
+            and isinstance(t.get("topic_metadata"), dict)
+            and "name" in t["topic_metadata"]
+            and "type" in t["topic_metadata"]
+            for t in info["topics_with_message_count"]
+        )
+    ):
+        raise BagError(
+            f"{path}: not a rosbag2 metadata file (no rosbag2_bagfile_information with its "
+            f"topics); {fix}"
+        )
     return info
 
 
-def _metadata_from(path: Path) -> dict:
+def _metadata_from(path: Path) -> dict[str, Any]:
     """metadata.yaml content for what the (finished) .mcap ``path`` holds."""
     counts: dict[tuple[str, str], int] = {}
     qos: dict[str, str] = {}
@@ -188,7 +230,10 @@ def _metadata_from(path: Path) -> dict:
         qos.setdefault(ch.topic, ch.metadata.get("offered_qos_profiles", ""))
         first = m.log_time if first is None else min(first, m.log_time)
         last = max(last, m.log_time)
-    topics = [TopicInfo(topic, msgtype, qos.get(topic, ""), 0, n) for (topic, msgtype), n in counts.items()]
+    topics = [
+        TopicInfo(topic, msgtype, qos.get(topic, ""), 0, n)
+        for (topic, msgtype), n in counts.items()
+    ]
     return build_metadata(path.name, topics, first, last)
 
 
@@ -201,7 +246,7 @@ class Recovery:
     dropped_bytes: int  # the torn tail that could not be read (0 if the file was finished)
     rewritten: bool  # False: the file was intact, only metadata.yaml was rebuilt
     original: Path | None  # where the original file was kept
-    metadata: dict
+    metadata: dict[str, Any]
 
 
 def recover(bag: str | Path) -> Recovery:
@@ -216,7 +261,10 @@ def recover(bag: str | Path) -> Recovery:
     report = ScanReport()
     messages = list(scan(path, report))
     if report.file_bytes == 0:
-        raise BagError(f"{path}: the file is empty (its logger died before writing anything); nothing to recover")
+        raise BagError(
+            f"{path}: the file is empty (its logger died before writing anything); nothing to "
+            "recover"
+        )
     if report.messages == 0 and report.stopped_at is not None and report.stopped_at <= 8:
         raise BagError(f"{path}: not an MCAP file ({report.error}); nothing to recover")
     if report.intact:
@@ -233,17 +281,25 @@ def recover(bag: str | Path) -> Recovery:
             if sc.id not in schema_ids:
                 schema_ids[sc.id] = w.register_schema(sc.name, sc.encoding, sc.data)
             if ch.id not in channel_ids:
-                channel_ids[ch.id] = w.register_channel(ch.topic, ch.message_encoding, schema_ids[sc.id], ch.metadata)
+                channel_ids[ch.id] = w.register_channel(
+                    ch.topic, ch.message_encoding, schema_ids[sc.id], ch.metadata
+                )
             w.add_message(channel_ids[ch.id], m.log_time, m.data, m.publish_time, m.sequence)
-        w.finish()
+        w.finish()  # type: ignore[no-untyped-call]
     original = path.with_name(path.name + ".damaged")
     path.replace(original)
     tmp.replace(path)
     meta = _metadata_from(path)
     write_metadata(bag, meta)
     dropped = report.file_bytes - report.stopped_at if report.stopped_at is not None else 0
-    return Recovery(report.messages, len(report.damaged_chunks), dropped, True, original,
-                    meta["rosbag2_bagfile_information"])
+    return Recovery(
+        report.messages,
+        len(report.damaged_chunks),
+        dropped,
+        True,
+        original,
+        meta["rosbag2_bagfile_information"],
+    )
 
 
 def check(bag: str | Path) -> tuple[ScanReport, list[str]]:
@@ -261,11 +317,18 @@ def check(bag: str | Path) -> tuple[ScanReport, list[str]]:
         meta = read_metadata(path.parent)
     except BagError as exc:
         return report, [*problems, str(exc)]
-    listed = {t["topic_metadata"]["name"]: t.get("message_count") for t in meta["topics_with_message_count"]}
+    listed = {
+        t["topic_metadata"]["name"]: t.get("message_count")
+        for t in meta["topics_with_message_count"]
+    }
     for topic in sorted(set(listed) | set(counts)):
         if listed.get(topic) != counts.get(topic, 0):
-            problems.append(f"{topic}: metadata.yaml says {listed.get(topic, 'nothing')}, "
-                            f"the file holds {counts.get(topic, 0)} readable messages")
+            problems.append(
+                f"{topic}: metadata.yaml says {listed.get(topic, 'nothing')}, "
+                f"the file holds {counts.get(topic, 0)} readable messages"
+            )
     if meta.get("relative_file_paths") not in (None, [path.name]):
-        problems.append(f"metadata.yaml lists {meta.get('relative_file_paths')}, the folder holds {path.name}")
+        problems.append(
+            f"metadata.yaml lists {meta.get('relative_file_paths')}, the folder holds {path.name}"
+        )
     return report, problems

@@ -8,8 +8,9 @@ convention: +1 compress (pressure up), -1 decompress (pressure down).
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, ClassVar, Mapping, Protocol
+from typing import Any, ClassVar, Protocol
 
 from ..config import build, choose, param
 
@@ -29,7 +30,11 @@ class Controller(Protocol):
 
     name: ClassVar[str]
     passive: ClassVar[bool]  # True: no ABS at all (the motor stays idle, ECU never activates)
+    Gains: type[Any]  # its gains parameter dataclass (a class attribute)
     sliding: float
+
+    def __init__(self, gains: Any) -> None:
+        """Take the gains (an instance of ``Gains``)."""
 
     def reset(self) -> None:
         """Forget history (called when ABS becomes active)."""
@@ -78,8 +83,12 @@ class SmcPwm:
 class P1R4Gains:
     """Wheel-deceleration rules after Guntur and Ouwerkerk."""
 
-    k1_mps2: float = param("P1: release when the wheel's circumferential deceleration exceeds this", 0.1, 200.0)
-    min_slip: float = param("P1 also needs at least this slip (keeps encoder noise from releasing)", 0.0, 1.0)
+    k1_mps2: float = param(
+        "P1: release when the wheel's circumferential deceleration exceeds this", 0.1, 200.0
+    )
+    min_slip: float = param(
+        "P1 also needs at least this slip (keeps encoder noise from releasing)", 0.0, 1.0
+    )
     release_duty: float = param("PWM duty of the decrease command (U0 = -duty)", 0.0, 1.0)
     apply_duty: float = param("PWM duty of the increase command (U0 = +duty)", 0.0, 1.0)
 
@@ -143,7 +152,8 @@ class Off:
         return 0.0
 
 
-CONTROLLERS: dict[str, Any] = {cls.name: cls for cls in (SmcPwm, P1R4, Off)}
+#: The control laws by name: the one registry the ECU, its node and the CLI choose from.
+CONTROLLERS: dict[str, type[Controller]] = {cls.name: cls for cls in (SmcPwm, P1R4, Off)}
 
 
 def make_controller(name: str, flat: Mapping[str, Any], where: str = "") -> Controller:

@@ -8,14 +8,15 @@ swapped between samples (:meth:`Ecu.select`); the estimator carries on untouched
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 from ..config import Layout, build, check_value, choose, config_dir, load_param_file, param
 from ..errors import ConfigError
 from ..signals import EcuOutput, SensorSample
-from .controllers import CONTROLLERS, Controller, ControlInputs, make_controller
+from .controllers import CONTROLLERS, ControlInputs, Controller, make_controller
 from .monitor import Monitor, MonitorParams
 
 ECU_NODE = "ecu_node"
@@ -28,7 +29,9 @@ class EcuParams:
     wheel_radius_m: float = param("tyre rolling radius the ECU is calibrated for", 0.05, 1.0)
     abs_min_speed_kmh: float = param("ABS does not act below this estimated speed", 0.0, 100.0)
     rear_gain: float = param("share of the rear-wheel speed error corrected per tick", 0.0, 1.0)
-    rear_gate_mps: float = param("rear-wheel readings further than this from the estimate are ignored", 0.01, 50.0)
+    rear_gate_mps: float = param(
+        "rear-wheel readings further than this from the estimate are ignored", 0.01, 50.0
+    )
     accel_filter_s: float = param("time constant of the front-wheel acceleration filter", 0.0, 1.0)
 
 
@@ -86,7 +89,8 @@ class Ecu:
         self._last_command = 0.0
 
     def retune(self, p: EcuParams, monitor: MonitorParams | None = None) -> None:
-        """Take new estimator (and monitor) settings; estimate, filters and fault memory carry on."""
+        """Take new estimator (and monitor) settings; estimate, filters and fault memory carry
+        on."""
         self.p = p
         self.estimator.p = p
         if monitor is not None:
@@ -112,9 +116,19 @@ class Ecu:
             alpha = 1.0 if p.accel_filter_s <= 0.0 else 1.0 - math.exp(-dt / p.accel_filter_s)
             self._wheel_accel += alpha * (raw - self._wheel_accel)
         self._last_wheel = wheel_mps
-        mon.cross_check(clean, speed, slip, p.wheel_radius_m, p.abs_min_speed_kmh / 3.6, self._last_command, dt,
-                        self.estimator.correction_mps)
-        active = not mon.failsafe and not self.controller.passive and speed * 3.6 >= p.abs_min_speed_kmh
+        mon.cross_check(
+            clean,
+            speed,
+            slip,
+            p.wheel_radius_m,
+            p.abs_min_speed_kmh / 3.6,
+            self._last_command,
+            dt,
+            self.estimator.correction_mps,
+        )
+        active = (
+            not mon.failsafe and not self.controller.passive and speed * 3.6 >= p.abs_min_speed_kmh
+        )
         if active and not self._active:
             self.controller.reset()
         self._active = active
@@ -126,32 +140,58 @@ class Ecu:
             # Not acting: the motor returns the cam to idle so the rider's lever acts directly.
             command = 0.0 if self.controller.passive else 1.0
         self._last_command = command
-        return EcuOutput(s.stamp_s, command, speed, slip, self.controller.sliding if active else math.nan,
-                         active, self.controller.name, mon.lamp, mon.failsafe)
+        return EcuOutput(
+            s.stamp_s,
+            command,
+            speed,
+            slip,
+            self.controller.sliding if active else math.nan,
+            active,
+            self.controller.name,
+            mon.lamp,
+            mon.failsafe,
+        )
 
 
 @dataclass(frozen=True)
 class Selection:
     """Which control law answers the samples."""
 
-    controller: str = param("active control law; can be changed while running", choices=tuple(CONTROLLERS))
+    controller: str = param(
+        "active control law; can be changed while running", choices=tuple(CONTROLLERS)
+    )
 
 
 #: Where each ECU parameter lives in the ECU node's flat parameter names.
-ECU_LAYOUT: Layout = (("", Selection), ("ecu.", EcuParams), ("monitor.", MonitorParams),
-                      *((f"{name}.", cls.Gains) for name, cls in CONTROLLERS.items()))
+ECU_LAYOUT: Layout = (
+    ("", Selection),
+    ("ecu.", EcuParams),
+    ("monitor.", MonitorParams),
+    *((f"{name}.", cls.Gains) for name, cls in CONTROLLERS.items()),
+)
 
 
 @dataclass(frozen=True)
 class EcuNodeParams:
     """How the ECU node waits for samples and watches itself (not the ECU's logic)."""
 
-    sample_timeout_s: float = param("realtime: wall time after a tick's first message before it is answered with "
-                                    "what has come", 0.0005, 0.5)
-    lockstep_sample_timeout_s: float = param("lockstep: the same wait (long: the graph is paced by the answers, "
-                                             "and a slow machine must not look like a lost message)", 0.001, 10.0)
-    overrun_s: float = param("realtime: a gap in the ECU's own loop longer than this is an overrun (fail-safe)",
-                             0.02, 10.0)
+    sample_timeout_s: float = param(
+        "realtime: wall time after a tick's first message before it is answered with "
+        "what has come",
+        0.0005,
+        0.5,
+    )
+    lockstep_sample_timeout_s: float = param(
+        "lockstep: the same wait (long: the graph is paced by the answers, "
+        "and a slow machine must not look like a lost message)",
+        0.001,
+        10.0,
+    )
+    overrun_s: float = param(
+        "realtime: a gap in the ECU's own loop longer than this is an overrun (fail-safe)",
+        0.02,
+        10.0,
+    )
     tick_s: float = param("the sample period the ECU expects", 1e-4, 1.0)
 
 
@@ -183,10 +223,17 @@ def ecu_config_from_params(flat: Mapping[str, Any], source: str = "") -> EcuConf
     """Build and check an EcuConfig (every controller's gains included) from flat parameters."""
     where = f"{source}: " if source else ""
     if "controller" not in flat:
-        raise ConfigError(f"{where}controller: missing; add it (accepted: {', '.join(CONTROLLERS)})")
+        raise ConfigError(
+            f"{where}controller: missing; add it (accepted: {', '.join(CONTROLLERS)})"
+        )
     name = check_value(f"{where}controller", flat["controller"], str, {})
-    cfg = EcuConfig(build(EcuParams, flat, "ecu.", where), choose(f"{where}controller", name, CONTROLLERS),
-                    dict(flat), build(MonitorParams, flat, "monitor.", where), source)
+    cfg = EcuConfig(
+        build(EcuParams, flat, "ecu.", where),
+        choose(f"{where}controller", name, CONTROLLERS),
+        dict(flat),
+        build(MonitorParams, flat, "monitor.", where),
+        source,
+    )
     for n in CONTROLLERS:
         cfg.make_controller(n)
     return cfg
@@ -196,5 +243,7 @@ def load_ecu_config(path: str | Path | None = None) -> EcuConfig:
     """Read ``config/ecu.yaml`` (or ``path``) into a checked EcuConfig."""
     path = Path(path) if path is not None else config_dir() / "ecu.yaml"
     flat = load_param_file(path, ECU_NODE, ECU_FILE_LAYOUT)
-    build(EcuNodeParams, flat, "node.", f"{path}: ")  # the node's part too: a file is checked whole
+    build(
+        EcuNodeParams, flat, "node.", f"{path}: "
+    )  # the node's part too: a file is checked whole
     return ecu_config_from_params(flat, str(path))

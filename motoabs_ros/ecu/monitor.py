@@ -8,7 +8,8 @@ estimate and commands. A check that fails for its debounce count in a row *confi
 fault: it is written to the fault memory with its first-detection time, the lamp lights
 and stays lit to the end of the run (no recovery within one ignition cycle), and
 
-- a fault of the rear wheel speed that no other signal can explain *degrades* the ECU: ABS stays on with the speed
+- a fault of the rear wheel speed that no other signal can explain *degrades* the ECU: ABS stays
+on with the speed
   estimate resting on the accelerometer alone (as it already does while the rear wheel
   is lifted); the rear reading only ever corrected that estimate;
 - any other confirmed fault latches *fail-safe*: ABS off, the motor driven home
@@ -29,8 +30,13 @@ from ..config import param
 from ..signals import SensorSample
 
 #: SensorSample field of each monitored signal, in the order of a sample.
-SIGNALS = {"front_wheel": "front_wheel_radps", "rear_wheel": "rear_wheel_radps", "accel": "accel_x_mps2",
-           "master_pressure": "master_pressure_pa", "caliper_pressure": "caliper_pressure_pa"}
+SIGNALS = {
+    "front_wheel": "front_wheel_radps",
+    "rear_wheel": "rear_wheel_radps",
+    "accel": "accel_x_mps2",
+    "master_pressure": "master_pressure_pa",
+    "caliper_pressure": "caliper_pressure_pa",
+}
 _NAMES = tuple(SIGNALS)
 FRONT, REAR, ACCEL, MASTER, CALIPER = range(5)
 #: Signals a cross-check code may point to (a single-signal code points to its own signal).
@@ -52,57 +58,124 @@ class MonitorParams:
     """Thresholds and debounce counts of the checks (config/ecu.yaml says why each value)."""
 
     enabled: bool = param("run the checks (false: a bare control law, no lamp, no fail-safe)")
-    confirm_samples: int = param("failing samples in a row that confirm a missing, invalid, out-of-range "
-                                 "or too-fast reading", 1, 100)
+    confirm_samples: int = param(
+        "failing samples in a row that confirm a missing, invalid, out-of-range "
+        "or too-fast reading",
+        1,
+        100,
+    )
     wheel_max_radps: float = param("highest wheel speed the encoders accept", 1.0, 10000.0)
-    accel_max_mps2: float = param("accelerometer full scale (|reading| beyond it is out of range)", 1.0, 1000.0)
+    accel_max_mps2: float = param(
+        "accelerometer full scale (|reading| beyond it is out of range)", 1.0, 1000.0
+    )
     pressure_max_pa: float = param("pressure transmitters' full scale", 1e5, 1e8)
-    wheel_decel_per_pa_radps2: float = param("front wheel deceleration per pascal of brake pressure at most "
-                                             "(brake gain over wheel inertia)", 0.0, 1.0)
-    wheel_spinup_max_radps2: float = param("fastest the front wheel can spin up (all the tyre's grip)", 1.0, 1e6)
-    rear_drop_max_radps2: float = param("fastest the rear wheel reading can fall (touch-down of a lifted rear)",
-                                        1.0, 1e6)
-    rear_rise_max_radps2: float = param("fastest the unbraked, undriven rear wheel can spin up", 1.0, 1e6)
-    wheel_margin_radps: float = param("allowance for encoder quantisation in the wheel checks", 0.0, 100.0)
-    frozen_samples: int = param("identical front readings in a row, while braking, that mean a frozen sensor",
-                                2, 1000)
-    accel_frozen_samples: int = param("identical accelerometer readings in a row that mean a frozen sensor",
-                                      2, 1000)
-    frozen_min_decel_mps2: float = param("deceleration above which the front reading must change", 0.0, 50.0)
-    frozen_pressure_step_pa: float = param("a caliper change in one sample above which it must change too", 0.0, 1e7)
-    mismatch_samples: int = param("samples in a row with the front wheel faster than the rear", 1, 1000)
-    mismatch_ratio: float = param("front may exceed rear by this share (plus the margin)", 0.0, 1.0)
+    wheel_decel_per_pa_radps2: float = param(
+        "front wheel deceleration per pascal of brake pressure at most "
+        "(brake gain over wheel inertia)",
+        0.0,
+        1.0,
+    )
+    wheel_spinup_max_radps2: float = param(
+        "fastest the front wheel can spin up (all the tyre's grip)", 1.0, 1e6
+    )
+    rear_drop_max_radps2: float = param(
+        "fastest the rear wheel reading can fall (touch-down of a lifted rear)", 1.0, 1e6
+    )
+    rear_rise_max_radps2: float = param(
+        "fastest the unbraked, undriven rear wheel can spin up", 1.0, 1e6
+    )
+    wheel_margin_radps: float = param(
+        "allowance for encoder quantisation in the wheel checks", 0.0, 100.0
+    )
+    frozen_samples: int = param(
+        "identical front readings in a row, while braking, that mean a frozen sensor", 2, 1000
+    )
+    accel_frozen_samples: int = param(
+        "identical accelerometer readings in a row that mean a frozen sensor", 2, 1000
+    )
+    frozen_min_decel_mps2: float = param(
+        "deceleration above which the front reading must change", 0.0, 50.0
+    )
+    frozen_pressure_step_pa: float = param(
+        "a caliper change in one sample above which it must change too", 0.0, 1e7
+    )
+    mismatch_samples: int = param(
+        "samples in a row with the front wheel faster than the rear", 1, 1000
+    )
+    mismatch_ratio: float = param(
+        "front may exceed rear by this share (plus the margin)", 0.0, 1.0
+    )
     accel_jerk_max_mps3: float = param("fastest the accelerometer reading can change", 1.0, 1e6)
-    accel_drop_max_mps2: float = param("largest fall of the deceleration in one sample without the front wheel "
-                                       "spinning up", 0.1, 1000.0)
-    accel_spinup_radps: float = param("front wheel rise in one sample that lets the deceleration fall", 0.0, 100.0)
+    accel_drop_max_mps2: float = param(
+        "largest fall of the deceleration in one sample without the front wheel spinning up",
+        0.1,
+        1000.0,
+    )
+    accel_spinup_radps: float = param(
+        "front wheel rise in one sample that lets the deceleration fall", 0.0, 100.0
+    )
     recovery_slip: float = param("slip above which a released wheel must be spinning up", 0.0, 1.0)
-    recovery_pressure_pa: float = param("caliper pressure below which the wheel counts as released", 0.0, 1e7)
-    recovery_rise_radps: float = param("front wheel rise per sample below which it is not spinning up", 0.0, 100.0)
+    recovery_pressure_pa: float = param(
+        "caliper pressure below which the wheel counts as released", 0.0, 1e7
+    )
+    recovery_rise_radps: float = param(
+        "front wheel rise per sample below which it is not spinning up", 0.0, 100.0
+    )
     recovery_samples: int = param("samples in a row of a released wheel that stays slow", 1, 1000)
-    estimate_margin_mps: float = param("front wheel may exceed the speed estimate by this much", 0.0, 50.0)
-    estimate_samples: int = param("samples in a row with the front wheel faster than the estimate", 1, 1000)
-    lift_decel_mps2: float = param("deceleration below which the rear wheel cannot be lifted (g La / HG, less a "
-                                   "margin)", 0.0, 100.0)
-    reference_margin_mps: float = param("a grounded rear wheel may differ from the speed estimate by this much",
-                                        0.0, 50.0)
-    reference_samples: int = param("samples in a row with a grounded rear wheel away from the estimate", 1, 1000)
-    accel_bias_window_s: float = param("time constant over which the rear wheel's pull on the estimate is "
-                                       "averaged into an accelerometer error", 0.01, 10.0)
-    accel_bias_max_mps2: float = param("largest accelerometer error that average may show", 0.01, 50.0)
+    estimate_margin_mps: float = param(
+        "front wheel may exceed the speed estimate by this much", 0.0, 50.0
+    )
+    estimate_samples: int = param(
+        "samples in a row with the front wheel faster than the estimate", 1, 1000
+    )
+    lift_decel_mps2: float = param(
+        "deceleration below which the rear wheel cannot be lifted (g La / HG, less a margin)",
+        0.0,
+        100.0,
+    )
+    reference_margin_mps: float = param(
+        "a grounded rear wheel may differ from the speed estimate by this much", 0.0, 50.0
+    )
+    reference_samples: int = param(
+        "samples in a row with a grounded rear wheel away from the estimate", 1, 1000
+    )
+    accel_bias_window_s: float = param(
+        "time constant over which the rear wheel's pull on the estimate is "
+        "averaged into an accelerometer error",
+        0.01,
+        10.0,
+    )
+    accel_bias_max_mps2: float = param(
+        "largest accelerometer error that average may show", 0.01, 50.0
+    )
     accel_bias_samples: int = param("samples in a row beyond it", 1, 1000)
-    accel_bias_settle_samples: int = param("samples the rear wheel must have been taken before it counts", 0, 1000)
+    accel_bias_settle_samples: int = param(
+        "samples the rear wheel must have been taken before it counts", 0, 1000
+    )
     caliper_over_master_pa: float = param("caliper may read this much above master", 0.0, 1e7)
     caliper_over_samples: int = param("samples in a row with the caliper above master", 1, 1000)
     cam_speed_radps: float = param("the ECU's model of the cam speed at full duty", 0.1, 1000.0)
-    cam_travel_rad: float = param("the ECU's model of the cam travel from idle to full lift", 0.1, 10.0)
-    modulator_travel_rad: float = param("commanded cam travel after which the caliper must have moved", 0.01, 10.0)
-    modulator_response_pa: float = param("the check applies when the caliper can move at least this much", 0.0, 1e7)
-    modulator_response_share: float = param("share of that room the caliper must cover to count as a response "
-                                            "(the check valve's orifice alone refills a little)", 0.0, 1.0)
-    modulator_samples: int = param("samples in a row without a response that confirm a modulator fault", 1, 1000)
-    failsafe_return_s: float = param("time the motor is driven home on fail-safe before it is switched off",
-                                     0.0, 10.0)
+    cam_travel_rad: float = param(
+        "the ECU's model of the cam travel from idle to full lift", 0.1, 10.0
+    )
+    modulator_travel_rad: float = param(
+        "commanded cam travel after which the caliper must have moved", 0.01, 10.0
+    )
+    modulator_response_pa: float = param(
+        "the check applies when the caliper can move at least this much", 0.0, 1e7
+    )
+    modulator_response_share: float = param(
+        "share of that room the caliper must cover to count as a response "
+        "(the check valve's orifice alone refills a little)",
+        0.0,
+        1.0,
+    )
+    modulator_samples: int = param(
+        "samples in a row without a response that confirm a modulator fault", 1, 1000
+    )
+    failsafe_return_s: float = param(
+        "time the motor is driven home on fail-safe before it is switched off", 0.0, 10.0
+    )
 
 
 @dataclass
@@ -112,13 +185,20 @@ class FaultRecord:
     code: str
     signal: str  # the signal the check points to first
     detected_s: float  # first failing sample
-    confirmed_s: float | None = None  # when the debounce confirmed it (None: seen, never confirmed)
+    confirmed_s: float | None = (
+        None  # when the debounce confirmed it (None: seen, never confirmed)
+    )
     count: int = 0  # failing samples in all
 
     def as_dict(self) -> dict[str, object]:
         """Plain dict for JSON and diagnostics."""
-        return {"code": self.code, "signal": self.signal, "detected_s": self.detected_s,
-                "confirmed_s": self.confirmed_s, "count": self.count}
+        return {
+            "code": self.code,
+            "signal": self.signal,
+            "detected_s": self.detected_s,
+            "confirmed_s": self.confirmed_s,
+            "count": self.count,
+        }
 
 
 class Monitor:
@@ -128,10 +208,36 @@ class Monitor:
     each reading is first tested against its range and rate in one comparison each, and the
     bookkeeping of a check happens only when it fails."""
 
-    __slots__ = ("memory", "lamp_on_s", "failsafe_s", "degraded_s", "modulator_fault", "bad_signals", "_bad",
-                 "_any_bad", "_held", "_streak", "_failed_now", "_frozen", "_raw_front", "_raw_accel", "_prev",
-                 "_prev_rise", "_bias", "_taken", "_cam_est", "_ref_open", "_home", "_last_pressures",
-                 "_last_stamp", "_p", "_limits", "_k", "_kc", "_codes")
+    __slots__ = (
+        "memory",
+        "lamp_on_s",
+        "failsafe_s",
+        "degraded_s",
+        "modulator_fault",
+        "bad_signals",
+        "_bad",
+        "_any_bad",
+        "_held",
+        "_streak",
+        "_failed_now",
+        "_frozen",
+        "_raw_front",
+        "_raw_accel",
+        "_prev",
+        "_prev_rise",
+        "_bias",
+        "_taken",
+        "_cam_est",
+        "_ref_open",
+        "_home",
+        "_last_pressures",
+        "_last_stamp",
+        "_p",
+        "_limits",
+        "_k",
+        "_kc",
+        "_codes",
+    )
 
     def __init__(self, p: MonitorParams) -> None:
         self.memory: dict[str, FaultRecord] = {}
@@ -168,17 +274,52 @@ class Monitor:
     def p(self, p: MonitorParams) -> None:
         self._p = p
         top = p.pressure_max_pa * 1.001
-        self._limits = ((0.0, p.wheel_max_radps), (0.0, p.wheel_max_radps), (-p.accel_max_mps2, p.accel_max_mps2),
-                        (0.0, top), (0.0, top))
-        self._k = (p.wheel_max_radps, p.accel_max_mps2, top, p.wheel_margin_radps, p.wheel_decel_per_pa_radps2,
-                   p.wheel_spinup_max_radps2, p.rear_drop_max_radps2, p.rear_rise_max_radps2, p.accel_jerk_max_mps3)
-        self._kc = (p.mismatch_ratio, p.wheel_margin_radps, p.lift_decel_mps2, p.reference_margin_mps,
-                    p.estimate_margin_mps, p.recovery_slip, p.recovery_pressure_pa, p.recovery_rise_radps,
-                    p.accel_drop_max_mps2, p.accel_spinup_radps, p.caliper_over_master_pa,
-                    p.accel_bias_settle_samples, p.accel_bias_window_s, p.accel_bias_max_mps2, p.cam_speed_radps,
-                    p.cam_travel_rad, p.modulator_travel_rad)
-        self._codes = tuple((f"{n.upper()}_TIMEOUT", f"{n.upper()}_INVALID", f"{n.upper()}_RANGE",
-                             f"{n.upper()}_RATE") for n in _NAMES)
+        self._limits = (
+            (0.0, p.wheel_max_radps),
+            (0.0, p.wheel_max_radps),
+            (-p.accel_max_mps2, p.accel_max_mps2),
+            (0.0, top),
+            (0.0, top),
+        )
+        self._k = (
+            p.wheel_max_radps,
+            p.accel_max_mps2,
+            top,
+            p.wheel_margin_radps,
+            p.wheel_decel_per_pa_radps2,
+            p.wheel_spinup_max_radps2,
+            p.rear_drop_max_radps2,
+            p.rear_rise_max_radps2,
+            p.accel_jerk_max_mps3,
+        )
+        self._kc = (
+            p.mismatch_ratio,
+            p.wheel_margin_radps,
+            p.lift_decel_mps2,
+            p.reference_margin_mps,
+            p.estimate_margin_mps,
+            p.recovery_slip,
+            p.recovery_pressure_pa,
+            p.recovery_rise_radps,
+            p.accel_drop_max_mps2,
+            p.accel_spinup_radps,
+            p.caliper_over_master_pa,
+            p.accel_bias_settle_samples,
+            p.accel_bias_window_s,
+            p.accel_bias_max_mps2,
+            p.cam_speed_radps,
+            p.cam_travel_rad,
+            p.modulator_travel_rad,
+        )
+        self._codes = tuple(
+            (
+                f"{n.upper()}_TIMEOUT",
+                f"{n.upper()}_INVALID",
+                f"{n.upper()}_RANGE",
+                f"{n.upper()}_RATE",
+            )
+            for n in _NAMES
+        )
 
     # --- state -----------------------------------------------------------------------------
     @property
@@ -198,8 +339,11 @@ class Monitor:
 
     def active_codes(self) -> list[str]:
         """Confirmed codes, in the order they were confirmed."""
-        return [r.code for r in sorted(self.memory.values(), key=lambda r: r.confirmed_s or 0.0)
-                if r.confirmed_s is not None]
+        return [
+            r.code
+            for r in sorted(self.memory.values(), key=lambda r: r.confirmed_s or 0.0)
+            if r.confirmed_s is not None
+        ]
 
     # --- bookkeeping -----------------------------------------------------------------------
     def _fail(self, code: str, signal: str, stamp_s: float, confirm: int) -> None:
@@ -238,7 +382,8 @@ class Monitor:
             self.failsafe_s = stamp_s
 
     def report(self, code: str, signal: str, stamp_s: float) -> None:
-        """A fault found outside the sample checks (the node's overrun watch): confirmed at once."""
+        """A fault found outside the sample checks (the node's overrun watch): confirmed at
+        once."""
         self._fail(code, signal, stamp_s, 1)
 
     def command(self, stamp_s: float) -> float:
@@ -256,8 +401,13 @@ class Monitor:
         if not p.enabled:
             return s
         t = s.stamp_s
-        f, r, a, pm, pc = s.front_wheel_radps, s.rear_wheel_radps, s.accel_x_mps2, s.master_pressure_pa, \
-            s.caliper_pressure_pa
+        f, r, a, pm, pc = (
+            s.front_wheel_radps,
+            s.rear_wheel_radps,
+            s.accel_x_mps2,
+            s.master_pressure_pa,
+            s.caliper_pressure_pa,
+        )
         gap = 0.0 if self._last_stamp is None else t - self._last_stamp
         self._last_stamp = t
         wmax, amax, ptop, m, k_pa, spin, rdrop, rrise, jerk = self._k
@@ -266,17 +416,37 @@ class Monitor:
         # Healthy path: every reading present, in range (false for NaN too) and no faster than
         # physics allows in one sample period; then nothing but the held values changes.
         # Front wheel: down by what the brake pressure can do, up by what the tyre can.
-        if (f is not None and r is not None and a is not None and pm is not None and pc is not None
-                and 0.0 <= f <= wmax and 0.0 <= r <= wmax and -amax <= a <= amax
-                and 0.0 <= pm <= ptop and 0.0 <= pc <= ptop and not self._any_bad):
+        if (
+            f is not None
+            and r is not None
+            and a is not None
+            and pm is not None
+            and pc is not None
+            and 0.0 <= f <= wmax
+            and 0.0 <= r <= wmax
+            and -amax <= a <= amax
+            and 0.0 <= pm <= ptop
+            and 0.0 <= pc <= ptop
+            and not self._any_bad
+        ):
             ok = hf is None or f - hf <= spin * gap + m
-            if ok and hf is not None and f - hf < -m:  # slowing by more than the margin: how much may it?
-                if last is not None and pm <= ptop * 0.99 and pc <= ptop * 0.99 and last[0] <= ptop * 0.99 \
-                        and last[1] <= ptop * 0.99:
+            if (
+                ok and hf is not None and f - hf < -m
+            ):  # slowing by more than the margin: how much may it?
+                if (
+                    last is not None
+                    and pm <= ptop * 0.99
+                    and pc <= ptop * 0.99
+                    and last[0] <= ptop * 0.99
+                    and last[1] <= ptop * 0.99
+                ):
                     ok = f - hf >= -(k_pa * max(pm, pc, last[0], last[1]) * gap + m)
                 # else saturated: any pressure may have acted
-            if ok and (hr is None or -(rdrop * gap + m) <= r - hr <= rrise * gap + m) \
-                    and (ha is None or -jerk * gap <= a - ha <= jerk * gap):
+            if (
+                ok
+                and (hr is None or -(rdrop * gap + m) <= r - hr <= rrise * gap + m)
+                and (ha is None or -jerk * gap <= a - ha <= jerk * gap)
+            ):
                 held[0], held[1], held[2], held[3], held[4] = f, r, a, pm, pc
                 # frozen readings (_frozen_checks, unrolled: this runs every sample)
                 if f == self._raw_front and f != 0.0:
@@ -295,19 +465,36 @@ class Monitor:
     def _screen_slow(self, s: SensorSample, t: float, gap: float) -> SensorSample:
         """The same checks one signal at a time, with the bookkeeping of what failed."""
         p = self._p
-        raw = [s.front_wheel_radps, s.rear_wheel_radps, s.accel_x_mps2, s.master_pressure_pa, s.caliper_pressure_pa]
+        raw = [
+            s.front_wheel_radps,
+            s.rear_wheel_radps,
+            s.accel_x_mps2,
+            s.master_pressure_pa,
+            s.caliper_pressure_pa,
+        ]
         m = p.wheel_margin_radps
         held, lim, bad = self._held, self._limits, self._bad
         pm, pc, last = raw[MASTER], raw[CALIPER], self._last_pressures
         top = p.pressure_max_pa * 0.99
-        if (pm is not None and pc is not None and last is not None and pm <= top and pc <= top
-                and last[0] <= top and last[1] <= top and not bad[MASTER] and not bad[CALIPER]):
+        if (
+            pm is not None
+            and pc is not None
+            and last is not None
+            and pm <= top
+            and pc <= top
+            and last[0] <= top
+            and last[1] <= top
+            and not bad[MASTER]
+            and not bad[CALIPER]
+        ):
             p_hi = max(pm, pc, last[0], last[1])
         else:  # missing, NaN or saturated: any pressure may have acted
             p_hi = math.inf
-        bounds = ((p.wheel_decel_per_pa_radps2 * p_hi * gap + m, p.wheel_spinup_max_radps2 * gap + m),
-                  (p.rear_drop_max_radps2 * gap + m, p.rear_rise_max_radps2 * gap + m),
-                  (p.accel_jerk_max_mps3 * gap, p.accel_jerk_max_mps3 * gap))
+        bounds = (
+            (p.wheel_decel_per_pa_radps2 * p_hi * gap + m, p.wheel_spinup_max_radps2 * gap + m),
+            (p.rear_drop_max_radps2 * gap + m, p.rear_rise_max_radps2 * gap + m),
+            (p.accel_jerk_max_mps3 * gap, p.accel_jerk_max_mps3 * gap),
+        )
         for i in range(5):
             v = raw[i]
             lo, hi = lim[i]
@@ -328,7 +515,9 @@ class Monitor:
         self._last_pressures = None if pm_ok is None or pc_ok is None else (pm_ok, pc_ok)
         return SensorSample(t, *raw)
 
-    def _frozen_checks(self, front: float | None, accel: float | None, pc: float | None, t: float) -> None:
+    def _frozen_checks(
+        self, front: float | None, accel: float | None, pc: float | None, t: float
+    ) -> None:
         """Readings that should move and did not change by a single bit (both signals)."""
         if front is not None and front == self._raw_front and front != 0.0:
             self._front_repeats(accel, pc, t)
@@ -346,7 +535,9 @@ class Monitor:
         repeat, unless its brake pressure swings."""
         p = self._p
         last = self._last_pressures
-        moved = pc is not None and last is not None and abs(pc - last[1]) > p.frozen_pressure_step_pa
+        moved = (
+            pc is not None and last is not None and abs(pc - last[1]) > p.frozen_pressure_step_pa
+        )
         if accel is not None and (-accel > p.frozen_min_decel_mps2 or moved):
             self._frozen[0] += 1
             if self._frozen[0] + 1 >= p.frozen_samples:
@@ -361,20 +552,48 @@ class Monitor:
             self._fail("ACCEL_FROZEN", "accel", t, 1)
 
     # --- checks across signals -------------------------------------------------------------
-    def cross_check(self, s: SensorSample, speed_mps: float, slip: float, wheel_radius_m: float,
-                    abs_min_speed_mps: float, last_command: float, dt_s: float,
-                    correction_mps: float | None = None) -> None:
-        """Plausibility of the screened sample against the other signals, the estimate and the commands.
+    def cross_check(
+        self,
+        s: SensorSample,
+        speed_mps: float,
+        slip: float,
+        wheel_radius_m: float,
+        abs_min_speed_mps: float,
+        last_command: float,
+        dt_s: float,
+        correction_mps: float | None = None,
+    ) -> None:
+        """Plausibility of the screened sample against the other signals, the estimate and the
+        commands.
 
-        ``last_command`` is the command the ECU gave one sample ago (what moved the modulator since);
-        ``correction_mps`` the rear wheel's pull on the speed estimate this sample (None: not taken).
+        ``last_command`` is the command the ECU gave one sample ago (what moved the modulator
+        since);
+        ``correction_mps`` the rear wheel's pull on the speed estimate this sample (None: not
+        taken).
         In steady state that pull cancels what the accelerometer gets wrong, so its mean over a
         short window is the accelerometer's error, which must stay near the sensor's bias."""
         p = self._p
         if not p.enabled:
             return
-        (mr, m, lift, ref_m, est_m, rec_slip, rec_pa, rec_rise, drop, spin, over, settle, window, bias_max,
-         cam_speed, travel, mod_travel) = self._kc
+        (
+            mr,
+            m,
+            lift,
+            ref_m,
+            est_m,
+            rec_slip,
+            rec_pa,
+            rec_rise,
+            drop,
+            spin,
+            over,
+            settle,
+            window,
+            bias_max,
+            cam_speed,
+            travel,
+            mod_travel,
+        ) = self._kc
         t = s.stamp_s
         front, rear, accel = s.front_wheel_radps, s.rear_wheel_radps, s.accel_x_mps2
         pm, pc = s.master_pressure_pa, s.caliper_pressure_pa
@@ -383,15 +602,23 @@ class Monitor:
         trusted = self.degraded_s is None
         if rear is not None and trusted:
             if front is not None and front > rear * (1.0 + mr) + m:
-                # Which one? The rear is wrong if it sits below the estimate while the front agrees with it.
+                # Which one? The rear is wrong if it sits below the estimate while the front agrees
+                # with it.
                 est_radps = speed_mps / wheel_radius_m
                 rear_low = rear < est_radps * (1.0 - mr) - m and front <= est_radps * 1.05 + m
-                self._fail("REAR_WHEEL_LOW" if rear_low else "FRONT_WHEEL_HIGH", "rear_wheel" if rear_low else
-                           "front_wheel", t, p.mismatch_samples)
+                self._fail(
+                    "REAR_WHEEL_LOW" if rear_low else "FRONT_WHEEL_HIGH",
+                    "rear_wheel" if rear_low else "front_wheel",
+                    t,
+                    p.mismatch_samples,
+                )
             if accel is not None and moving and -accel < lift:
-                # Braking gently the rear wheel is on the ground and reads the bike's speed: it and the
-                # estimate must agree. Rear too fast: the rear sensor, or an accelerometer that hides a
-                # lift (a too-slow estimate is caught by the front wheel below). Rear too slow while the
+                # Braking gently the rear wheel is on the ground and reads the bike's speed: it and
+                # the
+                # estimate must agree. Rear too fast: the rear sensor, or an accelerometer that
+                # hides a
+                # lift (a too-slow estimate is caught by the front wheel below). Rear too slow
+                # while the
                 # front is slower still: the estimate runs high.
                 rear_mps = rear * wheel_radius_m
                 if rear_mps > speed_mps + ref_m:
@@ -407,10 +634,15 @@ class Monitor:
                 if moving:
                     if slip > rec_slip and pc is not None and pc < rec_pa and rise < rec_rise:
                         self._fail("FRONT_WHEEL_NO_RECOVERY", "front_wheel", t, p.recovery_samples)
-                    # the deceleration falls only when the front tyre lets go, and then the wheel spins
+                    # the deceleration falls only when the front tyre lets go, and then the wheel
+                    # spins
                     # up (the deceleration, a tick's average, trails the wheel by up to a tick)
-                    if accel is not None and prev.accel_x_mps2 is not None and accel - prev.accel_x_mps2 > drop \
-                            and rise + (self._prev_rise or 0.0) < spin:
+                    if (
+                        accel is not None
+                        and prev.accel_x_mps2 is not None
+                        and accel - prev.accel_x_mps2 > drop
+                        and rise + (self._prev_rise or 0.0) < spin
+                    ):
                         self._fail("ACCEL_IMPLAUSIBLE", "accel", t, p.confirm_samples)
         self._prev_rise = rise
         if correction_mps is None or dt_s <= 0.0 or not moving:
@@ -421,7 +653,9 @@ class Monitor:
             self._taken += 1
             if self._taken > settle:
                 k = dt_s / window
-                bias = self._bias = self._bias + (-correction_mps / dt_s - self._bias) * (k if k < 1.0 else 1.0)
+                bias = self._bias = self._bias + (-correction_mps / dt_s - self._bias) * (
+                    k if k < 1.0 else 1.0
+                )
                 if bias > bias_max or bias < -bias_max:
                     self._fail("ACCEL_BIAS", "accel", t, p.accel_bias_samples)
             else:
@@ -429,13 +663,16 @@ class Monitor:
         if pm is not None and pc is not None:
             if pc > pm + over:
                 self._fail("CALIPER_ABOVE_MASTER", "caliper_pressure", t, p.caliper_over_samples)
-            # The modulator, against the ECU's own model of its cam (see _modulator_check; unrolled:
+            # The modulator, against the ECU's own model of its cam (see _modulator_check;
+            # unrolled:
             # this runs every sample)
             before = self._cam_est
             cam = before - last_command * cam_speed * dt_s
             cam = 0.0 if cam < 0.0 else travel if cam > travel else cam
             self._cam_est = cam
-            if cam <= before or self._ref_open[1] != self._ref_open[1]:  # not opening, or no reference (NaN)
+            if (
+                cam <= before or self._ref_open[1] != self._ref_open[1]
+            ):  # not opening, or no reference (NaN)
                 self._ref_open = (cam, pc)
             self._home = self._home + 1 if cam == 0.0 else 0
             if cam - self._ref_open[0] > mod_travel or self._home > p.modulator_samples:
@@ -453,11 +690,15 @@ class Monitor:
         samples: the spool connects lever and caliper, so the caliper must read near the master
         (returning, the cam is helped by the load and is home no later than the model)."""
         p = self._p
-        cam0, p0 = self._ref_open  # where the cam last started to open (lift), and the caliper then
+        cam0, p0 = (
+            self._ref_open
+        )  # where the cam last started to open (lift), and the caliper then
         d = p.modulator_response_pa
         if self._cam_est - cam0 > p.modulator_travel_rad:
             bad = p0 > d and pc > p0 * (1.0 - p.modulator_response_share)
         else:
             bad = pm - pc > d
-        if bad and max(pm, pc, p0) < 0.99 * p.pressure_max_pa:  # a saturated transmitter shows no change
+        if (
+            bad and max(pm, pc, p0) < 0.99 * p.pressure_max_pa
+        ):  # a saturated transmitter shows no change
             self._fail("MODULATOR_NO_RESPONSE", "modulator", t, p.modulator_samples)

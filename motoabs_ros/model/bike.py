@@ -1,4 +1,5 @@
-"""Longitudinal motorcycle body: eq. 4 load transfer with wind, front-only braking (docs/model.md s. 3)."""
+"""Longitudinal motorcycle body: eq. 4 load transfer with wind, front-only braking (docs/model.md
+s. 3)."""
 
 from __future__ import annotations
 
@@ -24,13 +25,17 @@ class BikeParams:
     wind_height_m: float = param("height Hw where the wind load acts", 0.0, 3.0)
     front_inertia_kgm2: float = param("front wheel spin inertia Iw", 0.01, 10.0)
     brake_gain_nm_per_pa: float = param("brake torque gain Kb: Tb = Kb*Ps", 1e-7, 1e-2)
-    rear_spin_down_radps2: float = param("rear wheel spin-down while lifted (bearing drag)", 0.0, 100.0)
+    rear_spin_down_radps2: float = param(
+        "rear wheel spin-down while lifted (bearing drag)", 0.0, 100.0
+    )
 
     def validate(self, where: str) -> None:
         """The CG must lie between the axles."""
         if self.cg_to_rear_m > self.wheelbase_m:
-            raise ConfigError(f"{where}cg_to_rear_m: {self.cg_to_rear_m} exceeds wheelbase_m "
-                              f"{self.wheelbase_m}; the CG must lie between the axles")
+            raise ConfigError(
+                f"{where}cg_to_rear_m: {self.cg_to_rear_m} exceeds wheelbase_m "
+                f"{self.wheelbase_m}; the CG must lie between the axles"
+            )
 
 
 class Loads(NamedTuple):

@@ -24,8 +24,8 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
-from typing import Iterable, Sequence
 
 import numpy as np
 
@@ -43,13 +43,27 @@ SENSOR_FIELDS = {
 SENSORS = tuple(SENSOR_FIELDS)
 _FIELD_ORDER = tuple(SENSOR_FIELDS.values())  # as SensorSample lists them after its stamp
 MODULATOR = "modulator"
-SENSOR_KINDS = ("dropout", "stuck", "zero", "offset", "gain", "noise", "spike", "nan", "out_of_range")
+SENSOR_KINDS = (
+    "dropout",
+    "stuck",
+    "zero",
+    "offset",
+    "gain",
+    "noise",
+    "spike",
+    "nan",
+    "out_of_range",
+)
 MODULATOR_KINDS = ("motor_open", "motor_stuck")
 #: Kinds that need a number after them, and what the number means.
-ARG_KINDS = {"offset": "X, added in the sensor's SI unit", "gain": "X, a factor",
-             "noise": "SIGMA, a standard deviation in the sensor's SI unit"}
+ARG_KINDS = {
+    "offset": "X, added in the sensor's SI unit",
+    "gain": "X, a factor",
+    "noise": "SIGMA, a standard deviation in the sensor's SI unit",
+}
 #: Full scale of each sensor (wheel encoders: the speed the ECU's range check accepts; the pressure
-#: transmitters' full scale is the plant's ``sensors.pressure_range_pa`` and is filled in by the plant).
+# : transmitters' full scale is the plant's ``sensors.pressure_range_pa`` and is filled in by the
+# plant).
 FULL_SCALE = {"front_wheel": 500.0, "rear_wheel": 500.0, "accel": 40.0}
 
 _SYNTAX = "write TARGET:KIND[:ARG]@T_S, e.g. front_wheel:zero@0.3 or accel:offset:2.0@0.5"
@@ -83,30 +97,46 @@ def parse_fault(text: str) -> FaultSpec:
     elif target == MODULATOR:
         kinds = MODULATOR_KINDS
     else:
-        raise ConfigError(f"fault {text!r}: unknown target {target!r}; accepted: {', '.join(SENSORS)}, {MODULATOR}")
+        raise ConfigError(
+            f"fault {text!r}: unknown target {target!r}; accepted: {', '.join(SENSORS)}, "
+            f"{MODULATOR}"
+        )
     if kind not in kinds:
-        raise ConfigError(f"fault {text!r}: unknown kind {kind!r} for {target}; accepted: {', '.join(kinds)}")
+        raise ConfigError(
+            f"fault {text!r}: unknown kind {kind!r} for {target}; accepted: {', '.join(kinds)}"
+        )
     try:
         at_s = float(at_text)
     except ValueError:
-        raise ConfigError(f"fault {text!r}: time {at_text!r} is not a number of seconds; {_SYNTAX}") from None
+        raise ConfigError(
+            f"fault {text!r}: time {at_text!r} is not a number of seconds; {_SYNTAX}"
+        ) from None
     if not math.isfinite(at_s) or at_s < 0.0:
-        raise ConfigError(f"fault {text!r}: time {at_text!r} must be a finite number of seconds >= 0")
+        raise ConfigError(
+            f"fault {text!r}: time {at_text!r} must be a finite number of seconds >= 0"
+        )
     arg: float | None = None
     if kind in ARG_KINDS:
         if arg_text is None:
-            raise ConfigError(f"fault {text!r}: {kind} needs a number ({ARG_KINDS[kind]}), "
-                              f"e.g. {target}:{kind}:0.5@{at_text}")
+            raise ConfigError(
+                f"fault {text!r}: {kind} needs a number ({ARG_KINDS[kind]}), "
+                f"e.g. {target}:{kind}:0.5@{at_text}"
+            )
         try:
             arg = float(arg_text)
         except ValueError:
-            raise ConfigError(f"fault {text!r}: {kind} argument {arg_text!r} is not a number "
-                              f"({ARG_KINDS[kind]})") from None
+            raise ConfigError(
+                f"fault {text!r}: {kind} argument {arg_text!r} is not a number ({ARG_KINDS[kind]})"
+            ) from None
         if not math.isfinite(arg) or (kind == "noise" and arg < 0.0):
-            raise ConfigError(f"fault {text!r}: {kind} argument {arg_text!r} must be a finite number"
-                              + (" >= 0" if kind == "noise" else ""))
+            raise ConfigError(
+                f"fault {text!r}: {kind} argument {arg_text!r} must be a finite number"
+                + (" >= 0" if kind == "noise" else "")
+            )
     elif arg_text is not None:
-        raise ConfigError(f"fault {text!r}: {kind} takes no argument; write {target}:{kind}@{at_text}")
+        raise ConfigError(
+            f"fault {text!r}: {kind} takes no argument; write {target}:{kind}@{at_text}"
+        )
     return FaultSpec(target, kind, at_s, arg)
 
 
@@ -122,12 +152,16 @@ def check_times(specs: Iterable[FaultSpec], max_duration_s: float) -> None:
     """Every fault must act inside the run."""
     for s in specs:
         if s.at_s >= max_duration_s:
-            raise ConfigError(f"fault {s.label()!r}: time {s.at_s} s is outside the run (0 to "
-                              f"{max_duration_s} s); pick an earlier time")
+            raise ConfigError(
+                f"fault {s.label()!r}: time {s.at_s} s is outside the run (0 to "
+                f"{max_duration_s} s); pick an earlier time"
+            )
     seen: set[str] = set()
     for s in specs:
         if s.target in seen:
-            raise ConfigError(f"fault {s.label()!r}: {s.target} already has a fault; one fault per sensor")
+            raise ConfigError(
+                f"fault {s.label()!r}: {s.target} already has a fault; one fault per sensor"
+            )
         seen.add(s.target)
 
 
@@ -143,8 +177,12 @@ class FaultInjector:
         self.specs = tuple(specs)
         self._sensor = {s.target: s for s in self.specs if s.target in SENSOR_FIELDS}
         self._motor = next((s for s in self.specs if s.target == MODULATOR), None)
-        self._full_scale = dict(FULL_SCALE, master_pressure=pressure_range_pa, caliper_pressure=pressure_range_pa)
-        self._rng = np.random.default_rng([seed, 0xFA17])  # its own stream: sensor noise is unchanged
+        self._full_scale = dict(
+            FULL_SCALE, master_pressure=pressure_range_pa, caliper_pressure=pressure_range_pa
+        )
+        self._rng = np.random.default_rng(
+            [seed, 0xFA17]
+        )  # its own stream: sensor noise is unchanged
         self._frozen: dict[str, float | None] = {}
         self._spiked: set[str] = set()
         self._held_command: float | None = None
@@ -165,7 +203,9 @@ class FaultInjector:
             changes[field] = self._corrupt(name, spec, value)
         if not changes:
             return s
-        return SensorSample(s.stamp_s, *(changes[f] if f in changes else getattr(s, f) for f in _FIELD_ORDER))
+        return SensorSample(
+            s.stamp_s, *(changes[f] if f in changes else getattr(s, f) for f in _FIELD_ORDER)
+        )
 
     def _corrupt(self, name: str, spec: FaultSpec, value: float | None) -> float | None:
         kind = spec.kind

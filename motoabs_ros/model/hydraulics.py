@@ -39,11 +39,21 @@ class ModulatorParams:
     cam_travel_rad: float = param("cam angle from idle to full lift", 0.1, 2 * math.pi)
     cam_lift_m: float = param("cam lift h at full travel (harmonic cam law)", 1e-4, 0.05)
     spool_area_m2: float = param("spool/piston area Ah", 1e-6, 1e-2)
-    caliper_compliance_m3_per_pa: float = param("caliper-side fluid volume per pascal", 1e-16, 1e-10)
-    valve_open_lift_m: float = param("lift below which the spool connects master and caliper", 0.0, 0.05)
-    valve_time_const_s: float = param("caliper pressure follows master with this lag when connected", 1e-4, 1.0)
-    orifice_coeff_m3_per_s_sqrt_pa: float = param("check-valve orifice flow q = k*sqrt(Pm - Ps)", 0.0, 1e-6)
-    cam_no_load_speed_radps: float = param("cam speed of the unloaded motor (after the gearbox)", 1.0, 1000.0)
+    caliper_compliance_m3_per_pa: float = param(
+        "caliper-side fluid volume per pascal", 1e-16, 1e-10
+    )
+    valve_open_lift_m: float = param(
+        "lift below which the spool connects master and caliper", 0.0, 0.05
+    )
+    valve_time_const_s: float = param(
+        "caliper pressure follows master with this lag when connected", 1e-4, 1.0
+    )
+    orifice_coeff_m3_per_s_sqrt_pa: float = param(
+        "check-valve orifice flow q = k*sqrt(Pm - Ps)", 0.0, 1e-6
+    )
+    cam_no_load_speed_radps: float = param(
+        "cam speed of the unloaded motor (after the gearbox)", 1.0, 1000.0
+    )
     cam_stall_torque_nm: float = param("motor stall torque referred to the cam", 0.01, 1000.0)
     motor_time_const_s: float = param("motor speed lag", 1e-4, 1.0)
     member_mass_kg: float = param("driven member (spool and follower) mass mc", 0.0, 10.0)
@@ -52,8 +62,10 @@ class ModulatorParams:
     def validate(self, where: str) -> None:
         """The spool must reconnect before the cam reaches full lift."""
         if self.valve_open_lift_m >= self.cam_lift_m:
-            raise ConfigError(f"{where}valve_open_lift_m: {self.valve_open_lift_m} must be below "
-                              f"cam_lift_m {self.cam_lift_m}")
+            raise ConfigError(
+                f"{where}valve_open_lift_m: {self.valve_open_lift_m} must be below "
+                f"cam_lift_m {self.cam_lift_m}"
+            )
 
 
 class Modulator:
@@ -82,12 +94,18 @@ class Modulator:
         return "idle" if self.lift_m() <= self.p.valve_open_lift_m else "hold"
 
     def step(self, drive: float, master_pa: float, dt_s: float) -> float:
-        """Advance by ``dt_s`` with motor drive in [-1, 1] (sign of U0); return caliper pressure, Pa."""
+        """Advance by ``dt_s`` with motor drive in [-1, 1] (sign of U0); return caliper pressure,
+        Pa."""
         p = self.p
-        # Eq. 1-3 without the inertia term: force on the driven member and the torque it takes at the cam.
+        # Eq. 1-3 without the inertia term: force on the driven member and the torque it takes at
+        # the cam.
         dlift = self._k_lift * self._k_angle * math.sin(self._k_angle * self.cam_rad)
         member_mps = dlift * self.cam_radps
-        force_n = p.member_mass_kg * GRAVITY_MPS2 + p.member_damping_ns_per_m * member_mps + self.caliper_pa * p.spool_area_m2
+        force_n = (
+            p.member_mass_kg * GRAVITY_MPS2
+            + p.member_damping_ns_per_m * member_mps
+            + self.caliper_pa * p.spool_area_m2
+        )
         self.cam_torque_nm = force_n * dlift
         # DC motor: lifting (drive < 0) works against the load, returning is helped by it; the
         # gearbox is not back-drivable, so an idle motor holds the cam.
@@ -95,7 +113,9 @@ class Modulator:
         load = self.cam_torque_nm / p.cam_stall_torque_nm
         assist = -load if direction > 0.0 else load
         target = direction * p.cam_no_load_speed_radps * min(1.5, max(0.0, 1.0 + assist))
-        self.cam_radps += (target - self.cam_radps) * (1.0 - math.exp(-dt_s / p.motor_time_const_s))
+        self.cam_radps += (target - self.cam_radps) * (
+            1.0 - math.exp(-dt_s / p.motor_time_const_s)
+        )
         self.cam_rad += self.cam_radps * dt_s
         if self.cam_rad <= 0.0:
             self.cam_rad, self.cam_radps = 0.0, max(self.cam_radps, 0.0)
@@ -111,8 +131,11 @@ class Modulator:
         if lift <= p.valve_open_lift_m:
             # Connected through the spool: exact first-order relaxation toward master pressure.
             target_fluid = master_pa * c + displaced
-            self.fluid_m3 = target_fluid + (self.fluid_m3 - target_fluid) * math.exp(-dt_s / p.valve_time_const_s)
-        # The spool relieves back to the master cylinder: the caliper never exceeds master pressure.
+            self.fluid_m3 = target_fluid + (self.fluid_m3 - target_fluid) * math.exp(
+                -dt_s / p.valve_time_const_s
+            )
+        # The spool relieves back to the master cylinder: the caliper never exceeds master
+        # pressure.
         self.fluid_m3 = min(self.fluid_m3, master_pa * c + displaced)
         self.caliper_pa = max(0.0, (self.fluid_m3 - displaced) / c)
         return self.caliper_pa

@@ -17,9 +17,10 @@ lock; body, hydraulics and rear wheel are explicit or exact.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 from ..config import Layout, build, build_map, choose, config_dir, load_param_file, param
 from ..errors import ConfigError
@@ -39,7 +40,9 @@ TOUCH_DOWN_SHARE = 0.02
 class IntegrationParams:
     """Time base of the plant."""
 
-    tick_s: float = param("sample period of the sensors and the ECU (10 ms in the paper)", 1e-4, 1.0)
+    tick_s: float = param(
+        "sample period of the sensors and the ECU (10 ms in the paper)", 1e-4, 1.0
+    )
     step_s: float = param("internal integration step (a divisor of tick_s)", 1e-6, 1.0)
     slip_speed_floor_mps: float = param("slip denominator floor near standstill", 1e-3, 5.0)
 
@@ -47,18 +50,28 @@ class IntegrationParams:
         """tick_s must be a whole number of steps."""
         n = self.tick_s / self.step_s
         if abs(n - round(n)) > 1e-6 or round(n) < 1:
-            raise ConfigError(f"{where}step_s: {self.step_s} does not divide tick_s {self.tick_s}; "
-                              "pick a divisor")
+            raise ConfigError(
+                f"{where}step_s: {self.step_s} does not divide tick_s {self.tick_s}; "
+                "pick a divisor"
+            )
 
 
 @dataclass(frozen=True)
 class DriverParams:
     """The modulator's motor driver, which applies the ECU's commands."""
 
-    watchdog_ticks: int = param("ticks a command is held when no fresh one arrives; then the watchdog trips "
-                                "(0: at the first missing command)", 0, 1000)
-    watchdog_home_s: float = param("after a trip the driver turns the cam home (compress) this long, then "
-                                   "switches the motor off (0: off at once)", 0.0, 10.0)
+    watchdog_ticks: int = param(
+        "ticks a command is held when no fresh one arrives; then the watchdog trips "
+        "(0: at the first missing command)",
+        0,
+        1000,
+    )
+    watchdog_home_s: float = param(
+        "after a trip the driver turns the cam home (compress) this long, then "
+        "switches the motor off (0: off at once)",
+        0.0,
+        10.0,
+    )
 
 
 @dataclass(frozen=True)
@@ -77,8 +90,12 @@ class Scenario:
     """One braking test: surface, speed when the lever is gripped, lever level, noise seed."""
 
     surface: str = param("road surface, a key of tyre.*")
-    v0_kmh: float = param("vehicle speed when the rider starts braking, km/h (the tyre model is stated to "
-                          "40 m/s = 144 km/h)", 0.0, 144.0)
+    v0_kmh: float = param(
+        "vehicle speed when the rider starts braking, km/h (the tyre model is stated to "
+        "40 m/s = 144 km/h)",
+        0.0,
+        144.0,
+    )
     lever: str = param("lever level, a key of lever.*")
     seed: int = param("seed of the sensor noise", 0, 2**31 - 1)
     noise: bool = param("add sensor noise (false: exact readings, still quantised)")
@@ -99,11 +116,17 @@ class PlantConfig:
     scenario: Scenario
     source: str = ""
 
-    def with_scenario(self, **changes: Any) -> "PlantConfig":
+    def with_scenario(self, **changes: Any) -> PlantConfig:
         """A copy with scenario fields replaced, checked like the file's values."""
         flat = {f"scenario.{k}": getattr(self.scenario, k) for k in Scenario.__dataclass_fields__}
         flat.update({f"scenario.{k}": v for k, v in changes.items() if v is not None})
-        cfg = PlantConfig(self.params, self.surfaces, self.levers, build(Scenario, flat, "scenario."), self.source)
+        cfg = PlantConfig(
+            self.params,
+            self.surfaces,
+            self.levers,
+            build(Scenario, flat, "scenario."),
+            self.source,
+        )
         cfg.check_scenario()
         return cfg
 
@@ -115,7 +138,12 @@ class PlantConfig:
 
 
 #: Where each plant parameter lives in the plant node's flat parameter names.
-PLANT_LAYOUT: Layout = (("", PlantParams), ("tyre.*.", TyreParams), ("lever.*.", LeverLevel), ("scenario.", Scenario))
+PLANT_LAYOUT: Layout = (
+    ("", PlantParams),
+    ("tyre.*.", TyreParams),
+    ("lever.*.", LeverLevel),
+    ("scenario.", Scenario),
+)
 
 CLOCKS = ("lockstep", "realtime")
 
@@ -124,13 +152,23 @@ CLOCKS = ("lockstep", "realtime")
 class RunParams:
     """How the plant node runs (not physics)."""
 
-    clock: str = param("lockstep (simulated time, waits for each command) or realtime (100 Hz wall clock)",
-                       choices=CLOCKS)
-    command_timeout_s: float = param("lockstep: wall time to wait for a command before counting a miss", 0.001, 60.0)
-    pace_window_ticks: int = param("lockstep: ticks the plant may run ahead of the logger (0: do not wait)", 0, 10000)
+    clock: str = param(
+        "lockstep (simulated time, waits for each command) or realtime (100 Hz wall clock)",
+        choices=CLOCKS,
+    )
+    command_timeout_s: float = param(
+        "lockstep: wall time to wait for a command before counting a miss", 0.001, 60.0
+    )
+    pace_window_ticks: int = param(
+        "lockstep: ticks the plant may run ahead of the logger (0: do not wait)", 0, 10000
+    )
     wait_for_logger: bool = param("hold tick 0 until the logger reports ready on /logger/progress")
-    start_timeout_s: float = param("wall time to wait for the ECU (and logger) before giving up", 0.1, 600.0)
-    max_duration_s: float = param("simulated time after which an unfinished stop is cut off", 0.1, 3600.0)
+    start_timeout_s: float = param(
+        "wall time to wait for the ECU (and logger) before giving up", 0.1, 600.0
+    )
+    max_duration_s: float = param(
+        "simulated time after which an unfinished stop is cut off", 0.1, 3600.0
+    )
     diagnostics_period_s: float = param("simulated time between routine diagnostics", 0.01, 60.0)
 
 
@@ -175,7 +213,8 @@ class Event:
     """Something worth reporting during a stop."""
 
     stamp_s: float
-    name: str  # rear_lift_off, rear_touch_down, stopped, watchdog_trip, "fault TARGET:KIND[:ARG]@T_S"
+    # rear_lift_off, rear_touch_down, stopped, watchdog_trip, "fault TARGET:KIND[:ARG]@T_S"
+    name: str
 
 
 @dataclass
@@ -193,7 +232,9 @@ class Plant:
         self.bike = p.bike
         self.modulator = Modulator(p.modulator)
         self.sensors = SensorSuite(p.sensors, cfg.scenario.seed, cfg.scenario.noise)
-        self.faults = FaultInjector(cfg.scenario.fault_specs(), cfg.scenario.seed, p.sensors.pressure_range_pa)
+        self.faults = FaultInjector(
+            cfg.scenario.fault_specs(), cfg.scenario.seed, p.sensors.pressure_range_pa
+        )
         self.watchdog_ticks = p.driver.watchdog_ticks
         self.watchdog_home_s = p.driver.watchdog_home_s
         self.watchdog_trips = 0
@@ -225,8 +266,13 @@ class Plant:
     def sample(self) -> SensorSample:
         """Read the sensors at the current tick (call once per tick: encoders count per window)."""
         front, rear, acc, pm, pc = self.sensors.read(
-            self.front_angle_rad, self.rear_angle_rad, self.tick_s, -self._decel_mps2,
-            self.lever.pressure_pa(self.time_s), self.modulator.caliper_pa)
+            self.front_angle_rad,
+            self.rear_angle_rad,
+            self.tick_s,
+            -self._decel_mps2,
+            self.lever.pressure_pa(self.time_s),
+            self.modulator.caliper_pa,
+        )
         sample = SensorSample(self.time_s, front, rear, acc, pm, pc)
         if self.faults.specs:
             before = len(self.faults.injected_s)
@@ -271,12 +317,28 @@ class Plant:
     def truth(self) -> Truth:
         """Ground truth at the current tick."""
         v = self.speed_mps
-        slip = true_slip(v, self.front_radps, self.bike.wheel_radius_m,
-                         self.config.params.integration.slip_speed_floor_mps)
+        slip = true_slip(
+            v,
+            self.front_radps,
+            self.bike.wheel_radius_m,
+            self.config.params.integration.slip_speed_floor_mps,
+        )
         ld = self._loads
-        return Truth(self.time_s, self.distance_m, v, self._decel_mps2, self.front_radps, slip,
-                     ld.front_n, ld.rear_n, self.lifted, self.lever.pressure_pa(self.time_s),
-                     self.modulator.caliper_pa, self.modulator.cam_rad, self.stopped)
+        return Truth(
+            self.time_s,
+            self.distance_m,
+            v,
+            self._decel_mps2,
+            self.front_radps,
+            slip,
+            ld.front_n,
+            ld.rear_n,
+            self.lifted,
+            self.lever.pressure_pa(self.time_s),
+            self.modulator.caliper_pa,
+            self.modulator.cam_rad,
+            self.stopped,
+        )
 
     def advance(self, command: float | None) -> None:
         """Integrate one tick with the motor driven for |command| of it, direction by sign.
@@ -311,7 +373,12 @@ class Plant:
         self._loads = ld
         # Lift-off is reported with hysteresis: touch-down needs the rear to carry a real load,
         # so a wheel skimming the road at the edge does not flood the events.
-        if ld.lifted and not self.lifted or self.lifted and ld.rear_n > TOUCH_DOWN_SHARE * b.mass_kg * GRAVITY_MPS2:
+        if (
+            ld.lifted
+            and not self.lifted
+            or self.lifted
+            and ld.rear_n > TOUCH_DOWN_SHARE * b.mass_kg * GRAVITY_MPS2
+        ):
             self.lifted = not self.lifted
             self.events.append(Event(t_s, "rear_lift_off" if self.lifted else "rear_touch_down"))
         v_new = v - ld.decel_mps2 * h

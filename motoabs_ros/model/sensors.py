@@ -18,11 +18,14 @@ class SensorParams:
     accel_noise_mps2: float = param("accelerometer white noise, standard deviation", 0.0, 10.0)
     accel_bias_mps2: float = param("accelerometer constant bias", -5.0, 5.0)
     pressure_noise_pa: float = param("pressure transmitter noise, standard deviation", 0.0, 1e6)
-    pressure_range_pa: float = param("pressure transmitter full scale (readings clip here)", 1e5, 1e8)
+    pressure_range_pa: float = param(
+        "pressure transmitter full scale (readings clip here)", 1e5, 1e8
+    )
 
 
 class Encoder:
-    """Counts whole pulses; speed = pulses in the last window times angle per pulse over the window."""
+    """Counts whole pulses; speed = pulses in the last window times angle per pulse over the
+    window."""
 
     def __init__(self, ppr: int) -> None:
         self._rad_per_pulse = 2.0 * math.pi / ppr
@@ -45,8 +48,15 @@ class SensorSuite:
         self._rng = np.random.default_rng(seed)
         self._noise = noise
 
-    def read(self, front_angle_rad: float, rear_angle_rad: float, window_s: float,
-             accel_x_mps2: float, master_pa: float, caliper_pa: float) -> tuple[float, float, float, float, float]:
+    def read(
+        self,
+        front_angle_rad: float,
+        rear_angle_rad: float,
+        window_s: float,
+        accel_x_mps2: float,
+        master_pa: float,
+        caliper_pa: float,
+    ) -> tuple[float, float, float, float, float]:
         """(front rad/s, rear rad/s, accel m/s^2, master Pa, caliper Pa) as the ECU sees them."""
         p = self.p
         if self._noise:
@@ -56,5 +66,10 @@ class SensorSuite:
             pc = caliper_pa + p.pressure_noise_pa * n_pc
         else:
             accel, pm, pc = accel_x_mps2, master_pa, caliper_pa
-        return (self.front.read(front_angle_rad, window_s), self.rear.read(rear_angle_rad, window_s), accel,
-                min(max(pm, 0.0), p.pressure_range_pa), min(max(pc, 0.0), p.pressure_range_pa))
+        return (
+            self.front.read(front_angle_rad, window_s),
+            self.rear.read(rear_angle_rad, window_s),
+            accel,
+            min(max(pm, 0.0), p.pressure_range_pa),
+            min(max(pc, 0.0), p.pressure_range_pa),
+        )

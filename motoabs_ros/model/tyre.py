@@ -1,4 +1,5 @@
-"""Pacejka magic-formula adhesion with speed-dependent parameters (eq. 7, Table 2; docs/model.md s. 5).
+"""Pacejka magic-formula adhesion with speed-dependent parameters (eq. 7, Table 2; docs/model.md
+s. 5).
 
 One formula serves two callers: the plant steps it on plain floats (``math``
 functions, fast per call) and plots/identification evaluate it on numpy
@@ -18,10 +19,26 @@ import numpy as np
 from ..config import param
 from ..errors import ConfigError
 
-SCALAR = SimpleNamespace(sin=math.sin, cos=math.cos, atan=math.atan, asin=math.asin, tan=math.tan,
-                         log1p=math.log1p, minimum=min, maximum=max)
-VECTOR = SimpleNamespace(sin=np.sin, cos=np.cos, atan=np.arctan, asin=np.arcsin, tan=np.tan,
-                         log1p=np.log1p, minimum=np.minimum, maximum=np.maximum)
+SCALAR = SimpleNamespace(
+    sin=math.sin,
+    cos=math.cos,
+    atan=math.atan,
+    asin=math.asin,
+    tan=math.tan,
+    log1p=math.log1p,
+    minimum=min,
+    maximum=max,
+)
+VECTOR = SimpleNamespace(
+    sin=np.sin,
+    cos=np.cos,
+    atan=np.arctan,
+    asin=np.arcsin,
+    tan=np.tan,
+    log1p=np.log1p,
+    minimum=np.minimum,
+    maximum=np.maximum,
+)
 
 #: mu_s / D is clipped here: asin(1) would put C at 1, where tan(pi / 2C) has no finite value.
 MAX_RATIO = 0.995
@@ -48,12 +65,17 @@ class TyreParams:
     def validate(self, where: str) -> None:
         """Cross-field checks that ranges alone cannot express."""
         if self.mu_s > self.mu_max:
-            raise ConfigError(f"{where}mu_s: {self.mu_s} exceeds mu_max {self.mu_max}; "
-                              "the large-slip adhesion must not exceed the peak")
+            raise ConfigError(
+                f"{where}mu_s: {self.mu_s} exceeds mu_max {self.mu_max}; "
+                "the large-slip adhesion must not exceed the peak"
+            )
 
 
-def coefficients(p: TyreParams, speed_mps: Any, xp: SimpleNamespace = SCALAR) -> tuple[Any, Any, Any, Any, Any]:
-    """(D, C, B, E, SH) of eq. 7 at vehicle speed ``speed_mps`` (float with SCALAR, array with VECTOR)."""
+def coefficients(
+    p: TyreParams, speed_mps: Any, xp: SimpleNamespace = SCALAR
+) -> tuple[Any, Any, Any, Any, Any]:
+    """(D, C, B, E, SH) of eq. 7 at vehicle speed ``speed_mps`` (float with SCALAR, array with
+    VECTOR)."""
     v = speed_mps
     f = p.c1 + p.c2 * v
     d = p.mu_max + p.c3 * v
@@ -66,7 +88,9 @@ def coefficients(p: TyreParams, speed_mps: Any, xp: SimpleNamespace = SCALAR) ->
     return d, c, b, xp.minimum(e, MAX_E), sh
 
 
-def adhesion_and_slope(slip: float, coeffs: tuple[float, float, float, float, float]) -> tuple[float, float]:
+def adhesion_and_slope(
+    slip: float, coeffs: tuple[float, float, float, float, float]
+) -> tuple[float, float]:
     """mu_x and d(mu_x)/dS at one slip ratio, for the plant's implicit wheel step."""
     d, c, b, e, sh = coeffs
     s = slip + sh

@@ -56,8 +56,15 @@ def fault_memory(report: dict[str, str]) -> list[FaultRecord]:
         if not key.startswith("fault."):
             continue
         f = dict(item.split("=", 1) for item in value.split(";"))
-        out.append(FaultRecord(key[len("fault."):], f["signal"], float(f["detected_s"]),
-                               _optional_float(f["confirmed_s"]), int(f["count"])))
+        out.append(
+            FaultRecord(
+                key[len("fault.") :],
+                f["signal"],
+                float(f["detected_s"]),
+                _optional_float(f["confirmed_s"]),
+                int(f["count"]),
+            )
+        )
     return out
 
 
@@ -90,7 +97,9 @@ def read_run(bag: str | Path, plant_cfg: PlantConfig) -> BagRun:
             controller = msg.data
         elif m.topic == T.DIAGNOSTICS.name:
             status = _report(msg, PLANT_STATUS)
-            if status and "v0_mps" in status:  # a full report (start, event, stop); the last is the stop's
+            if (
+                status and "v0_mps" in status
+            ):  # a full report (start, event, stop); the last is the stop's
                 report = status
             ecu = _report(msg, ECU_STATUS)
             if ecu:  # every tick; the last one holds the whole fault memory
@@ -100,41 +109,56 @@ def read_run(bag: str | Path, plant_cfg: PlantConfig) -> BagRun:
     if not report:
         raise BagError(f"{bag}: no plant diagnostics; was the plant recorded?")
     run = Run(v0_mps=float(report["v0_mps"]), wheel_radius_m=plant_cfg.params.bike.wheel_radius_m)
-    # every tick the ECU answered, with whatever sensor messages it had (a dropped-out sensor sends none)
+    # every tick the ECU answered, with whatever sensor messages it had (a dropped-out sensor sends
+    # none)
     ticks = {stamp_ns(msg.header.stamp) for msg in truths}
     stamps = sorted(k for k in commands if k in estimates and k in ticks)
     run.samples = [sample_from_msgs(k / NS, *sensors.get(k, [None] * 4)) for k in stamps]
-    run.outputs = [output_from_msgs(commands[k], estimates[k], controller) for k in stamps
-                   if k in commands and k in estimates]
+    run.outputs = [
+        output_from_msgs(commands[k], estimates[k], controller)
+        for k in stamps
+        if k in commands and k in estimates
+    ]
     by_stamp = dict(zip(stamps, run.samples))
     floor = plant_cfg.params.integration.slip_speed_floor_mps
     for msg in truths:
         k = stamp_ns(msg.header.stamp)
         s = by_stamp.get(k)
-        slip = true_slip(msg.twist.twist.linear.x, msg.twist.twist.angular.y, run.wheel_radius_m, floor)
+        slip = true_slip(
+            msg.twist.twist.linear.x, msg.twist.twist.angular.y, run.wheel_radius_m, floor
+        )
         pm = s.master_pressure_pa if s is not None else None
         pc = s.caliper_pressure_pa if s is not None else None
-        run.truths.append(truth_from_odometry(msg, slip, math.nan if pm is None else pm,
-                                              math.nan if pc is None else pc))
+        run.truths.append(
+            truth_from_odometry(
+                msg, slip, math.nan if pm is None else pm, math.nan if pc is None else pc
+            )
+        )
     run.distance_m = float(report["distance_m"])
     run.stop_time_s = float(report["stop_time_s"]) if report.get("stopped") == "True" else None
     for item in filter(None, report.get("events", "").split(";")):
         name, _, at = item.rpartition("@")  # a fault's name holds an '@' of its own
         run.events.append(Event(float(at), name))
     run.faults = parse_schedule(report.get("faults", ""))
-    # The ECU times its faults by the samples' stamps; in realtime those count from the plant's start.
+    # The ECU times its faults by the samples' stamps; in realtime those count from the plant's
+    # start.
     t0 = min(ticks) / NS if ticks else 0.0
     tick = plant_cfg.params.integration.tick_s
 
-    def since(t: float) -> float:  # on the tick: a wall stamp in float seconds carries ~0.2 us of rounding
+    def since(
+        t: float,
+    ) -> float:  # on the tick: a wall stamp in float seconds carries ~0.2 us of rounding
         return round(round((t - t0) / tick) * tick, 9)
 
     def since_opt(t: float | None) -> float | None:
         return None if t is None else since(t)
 
-    run.detections = [dataclasses.replace(d, detected_s=since(d.detected_s), confirmed_s=since_opt(d.confirmed_s))
-                      for d in fault_memory(ecu_report)]
+    run.detections = [
+        dataclasses.replace(
+            d, detected_s=since(d.detected_s), confirmed_s=since_opt(d.confirmed_s)
+        )
+        for d in fault_memory(ecu_report)
+    ]
     run.lamp_on_s = since_opt(_optional_float(ecu_report.get("lamp_on_s")))
     run.failsafe_s = since_opt(_optional_float(ecu_report.get("failsafe_s")))
     return BagRun(run, report, dict(counts), ecu_report)
-

@@ -1,4 +1,5 @@
-"""What every node's ``main()`` shares: the Jazzy init/spin/shutdown pattern and published counts."""
+"""What every node's ``main()`` shares: the Jazzy init/spin/shutdown pattern and published
+counts."""
 
 from __future__ import annotations
 
@@ -8,7 +9,8 @@ import os
 import signal
 import sys
 from collections import Counter
-from typing import Any, Callable, Protocol
+from collections.abc import Callable
+from typing import Any, Protocol
 
 import rclpy
 import rclpy.signals
@@ -33,9 +35,13 @@ class GraphNode(Protocol):
     def close(self) -> None:
         """Finish (flush files, final reports)."""
 
+    def destroy_node(self) -> Any:
+        """rclpy's: release the node's entities."""
+
 
 class CountingPublisher:
-    """A publisher that counts what it sends into a shared Counter (for the bag completeness check)."""
+    """A publisher that counts what it sends into a shared Counter (for the bag completeness
+    check)."""
 
     def __init__(self, node: Node, msg_type: Any, topic: Any, counts: Counter[str]) -> None:
         self._pub = node.create_publisher(msg_type, topic.name, qos(topic))
@@ -66,6 +72,7 @@ def make_executor() -> Executor:
     if kind != "events":
         raise ConfigError(f"{EXECUTOR_ENV}={kind!r}: unknown executor; accepted: events, single")
     from rclpy.experimental import EventsExecutor
+
     return EventsExecutor()
 
 
@@ -80,7 +87,8 @@ def spin_while_up(node: Node, executor: Executor | None = None) -> None:
 
 
 class StopFlag:
-    """Set by SIGINT/SIGTERM for a node that finishes its work itself before the context goes down."""
+    """Set by SIGINT/SIGTERM for a node that finishes its work itself before the context goes
+    down."""
 
     def __init__(self) -> None:
         self.set = False
@@ -91,8 +99,12 @@ class StopFlag:
         self.set = True
 
 
-def main_for(name: str, make: Callable[..., GraphNode], args: list[str] | None = None,
-             own_signals: bool = False) -> int:
+def main_for(
+    name: str,
+    make: Callable[..., GraphNode],
+    args: list[str] | None = None,
+    own_signals: bool = False,
+) -> int:
     """Run one node the Jazzy way; bad parameters end it with one line and status 2.
 
     ``own_signals``: the node is built as ``make(stop_flag)`` and watches the flag itself, so

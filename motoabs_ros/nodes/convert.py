@@ -12,7 +12,14 @@ from ..signals import EcuOutput, SensorSample, Truth
 
 WHEEL_NAMES = ["front_wheel", "rear_wheel"]
 MOTOR_NAME = "modulator_motor"
-ESTIMATE_NAMES = ["vehicle_speed_mps", "front_slip", "sliding_variable", "abs_active", "warning_lamp", "failsafe"]
+ESTIMATE_NAMES = [
+    "vehicle_speed_mps",
+    "front_slip",
+    "sliding_variable",
+    "abs_active",
+    "warning_lamp",
+    "failsafe",
+]
 BASE_FRAME = "base_link"
 NS = 1_000_000_000
 
@@ -46,8 +53,9 @@ class SampleEncoder:
         self.caliper = FluidPressure()
         self.caliper.header.frame_id = "front_caliper"
 
-    def encode(self, s: SensorSample, stamp: Time) -> tuple[JointState | None, Imu | None, FluidPressure | None,
-                                                            FluidPressure | None]:
+    def encode(
+        self, s: SensorSample, stamp: Time
+    ) -> tuple[JointState | None, Imu | None, FluidPressure | None, FluidPressure | None]:
         """The four sensor messages of one sample, all with ``stamp`` (valid until the next call).
 
         A missing reading is not sent: its message is None, and a missing wheel is left out of
@@ -71,22 +79,35 @@ class SampleEncoder:
             self.master.fluid_pressure = s.master_pressure_pa
         if s.caliper_pressure_pa is not None:
             self.caliper.fluid_pressure = s.caliper_pressure_pa
-        return (wheels, self.imu if s.accel_x_mps2 is not None else None,
-                self.master if s.master_pressure_pa is not None else None,
-                self.caliper if s.caliper_pressure_pa is not None else None)
+        return (
+            wheels,
+            self.imu if s.accel_x_mps2 is not None else None,
+            self.master if s.master_pressure_pa is not None else None,
+            self.caliper if s.caliper_pressure_pa is not None else None,
+        )
 
 
-def sample_from_msgs(stamp_s: float, wheels: JointState | None, imu: Imu | None, master: FluidPressure | None,
-                     caliper: FluidPressure | None) -> SensorSample:
-    """The sample carried by one tick's messages; a message (or a wheel) that did not come is None."""
+def sample_from_msgs(
+    stamp_s: float,
+    wheels: JointState | None,
+    imu: Imu | None,
+    master: FluidPressure | None,
+    caliper: FluidPressure | None,
+) -> SensorSample:
+    """The sample carried by one tick's messages; a message (or a wheel) that did not come is
+    None."""
     front = rear = None
     if wheels is not None:
         speeds = dict(zip(wheels.name, wheels.velocity))
         front, rear = speeds.get(WHEEL_NAMES[0]), speeds.get(WHEEL_NAMES[1])
-    return SensorSample(stamp_s, None if front is None else float(front), None if rear is None else float(rear),
-                        None if imu is None else imu.linear_acceleration.x,
-                        None if master is None else master.fluid_pressure,
-                        None if caliper is None else caliper.fluid_pressure)
+    return SensorSample(
+        stamp_s,
+        None if front is None else float(front),
+        None if rear is None else float(rear),
+        None if imu is None else imu.linear_acceleration.x,
+        None if master is None else master.fluid_pressure,
+        None if caliper is None else caliper.fluid_pressure,
+    )
 
 
 class OutputEncoder:
@@ -97,11 +118,18 @@ class OutputEncoder:
         self.estimate = JointState(name=ESTIMATE_NAMES, position=[0.0] * len(ESTIMATE_NAMES))
 
     def encode(self, out: EcuOutput, stamp: Time) -> tuple[JointState, JointState]:
-        """The motor command (effort = U0) and the estimates, stamped with the sample they answer."""
+        """The motor command (effort = U0) and the estimates, stamped with the sample they
+        answer."""
         self.command.header.stamp = self.estimate.header.stamp = stamp
         self.command.effort = [out.command]
-        self.estimate.position = [out.speed_est_mps, out.slip_est, out.sliding, 1.0 if out.abs_active else 0.0,
-                                  1.0 if out.lamp else 0.0, 1.0 if out.failsafe else 0.0]
+        self.estimate.position = [
+            out.speed_est_mps,
+            out.slip_est,
+            out.sliding,
+            1.0 if out.abs_active else 0.0,
+            1.0 if out.lamp else 0.0,
+            1.0 if out.failsafe else 0.0,
+        ]
         return self.command, self.estimate
 
 
@@ -113,9 +141,17 @@ def command_value(msg: JointState) -> float:
 def output_from_msgs(command: JointState, estimate: JointState, controller: str) -> EcuOutput:
     """The ECU output carried by one command and its estimate."""
     values = dict(zip(estimate.name, (float(x) for x in estimate.position)))
-    return EcuOutput(stamp_ns(command.header.stamp) / NS, command_value(command), values["vehicle_speed_mps"],
-                     values["front_slip"], values["sliding_variable"], values["abs_active"] > 0.5, controller,
-                     values.get("warning_lamp", 0.0) > 0.5, values.get("failsafe", 0.0) > 0.5)
+    return EcuOutput(
+        stamp_ns(command.header.stamp) / NS,
+        command_value(command),
+        values["vehicle_speed_mps"],
+        values["front_slip"],
+        values["sliding_variable"],
+        values["abs_active"] > 0.5,
+        controller,
+        values.get("warning_lamp", 0.0) > 0.5,
+        values.get("failsafe", 0.0) > 0.5,
+    )
 
 
 class TruthEncoder:
@@ -139,5 +175,18 @@ class TruthEncoder:
 
 def truth_from_odometry(msg: Odometry, slip: float, master_pa: float, caliper_pa: float) -> Truth:
     """The ground truth a bag holds (fields the topic does not carry are NaN or given)."""
-    return Truth(stamp_ns(msg.header.stamp) / NS, msg.pose.pose.position.x, msg.twist.twist.linear.x, math.nan,
-                 msg.twist.twist.angular.y, slip, math.nan, math.nan, False, master_pa, caliper_pa, math.nan, False)
+    return Truth(
+        stamp_ns(msg.header.stamp) / NS,
+        msg.pose.pose.position.x,
+        msg.twist.twist.linear.x,
+        math.nan,
+        msg.twist.twist.angular.y,
+        slip,
+        math.nan,
+        math.nan,
+        False,
+        master_pa,
+        caliper_pa,
+        math.nan,
+        False,
+    )

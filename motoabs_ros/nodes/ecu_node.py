@@ -26,7 +26,7 @@ from rclpy.node import Node
 from sensor_msgs.msg import FluidPressure, Imu, JointState
 from std_msgs.msg import String
 
-from ..config import Layout, build, config_dir, load_param_file, param
+from ..config import Layout, build, config_dir, load_param_file
 from ..ecu.ecu import ECU_FILE_LAYOUT, ECU_NODE, EcuConfig, EcuNodeParams, ecu_config_from_params
 from ..signals import EcuOutput
 from . import topics as T
@@ -38,7 +38,12 @@ STATUS_NAME = "ecu_node: abs"
 #: Incomplete ticks older than this many newer ones are dropped (a sensor message lost).
 PENDING_LIMIT = 100
 #: Which monitored signals each sensor topic carries (slot order: wheels, imu, master, caliper).
-SLOT_SIGNALS = (("front_wheel", "rear_wheel"), ("accel",), ("master_pressure",), ("caliper_pressure",))
+SLOT_SIGNALS = (
+    ("front_wheel", "rear_wheel"),
+    ("accel",),
+    ("master_pressure",),
+    ("caliper_pressure",),
+)
 
 
 LAYOUT: Layout = ECU_FILE_LAYOUT
@@ -63,8 +68,13 @@ class EcuNode(Node):
     def __init__(self) -> None:
         super().__init__(ECU_NODE)
         self.published: Counter[str] = Counter()
-        self.params = NodeParams(self, LAYOUT, load_param_file(config_dir() / "ecu.yaml", ECU_NODE),
-                                 build_config, self._apply)
+        self.params = NodeParams(
+            self,
+            LAYOUT,
+            load_param_file(config_dir() / "ecu.yaml", ECU_NODE),
+            build_config,
+            self._apply,
+        )
         cfg = self.params.config
         self.ecu = cfg.ecu.make()
         self.node_params = cfg.node
@@ -86,14 +96,23 @@ class EcuNode(Node):
         self._diag: DiagnosticArray | None = None
         self._last_watch: float | None = None
         self.tick_ns = int(round(cfg.node.tick_s * NS))
-        slots = {T.WHEEL_SPEEDS.name: 0, T.IMU.name: 1, T.MASTER_PRESSURE.name: 2, T.CALIPER_PRESSURE.name: 3}
+        slots = {
+            T.WHEEL_SPEEDS.name: 0,
+            T.IMU.name: 1,
+            T.MASTER_PRESSURE.name: 2,
+            T.CALIPER_PRESSURE.name: 3,
+        }
         for topic, typ in zip(T.SENSOR_TOPICS, (JointState, Imu, FluidPressure, FluidPressure)):
-            self.create_subscription(typ, topic.name, functools.partial(self._on_part, slots[topic.name]),
-                                     T.qos(topic))
+            self.create_subscription(
+                typ, topic.name, functools.partial(self._on_part, slots[topic.name]), T.qos(topic)
+            )
         self.pub_controller.publish(String(data=self.ecu.controller.name))
         wall = Clock(clock_type=ClockType.STEADY_TIME)
-        self.create_timer(min(cfg.node.sample_timeout_s, 0.002) if not self.lockstep else 0.005, self._watch,
-                          clock=wall)
+        self.create_timer(
+            min(cfg.node.sample_timeout_s, 0.002) if not self.lockstep else 0.005,
+            self._watch,
+            clock=wall,
+        )
         self.executor_ = make_executor()
         self.executor_.add_node(self)
 
@@ -138,23 +157,33 @@ class EcuNode(Node):
     def _watch(self) -> None:
         """Wall-clock watch: answer ticks whose messages did not all come, and ticks with none."""
         now = time.monotonic()
-        if not self.lockstep and self._last_watch is not None and now - self._last_watch > self.node_params.overrun_s:
+        if (
+            not self.lockstep
+            and self._last_watch is not None
+            and now - self._last_watch > self.node_params.overrun_s
+        ):
             gap = now - self._last_watch
-            # when, in sample time: if the samples that queued up during the stall were answered before
-            # this watch ran, the newest of them; otherwise the last one before the stall plus the gap
+            # when, in sample time: if the samples that queued up during the stall were answered
+            # before
+            # this watch ran, the newest of them; otherwise the last one before the stall plus the
+            # gap
             last = self.last_answered or 0
             if now - self.last_answer_wall > gap / 2:
                 last += int(gap * NS) // self.tick_ns * self.tick_ns
             if "ECU_OVERRUN" not in self.ecu.monitor.memory:
-                self.get_logger().error(f"the ECU loop stalled for {gap:.3f} s: fail-safe, ABS off, lamp on")
+                self.get_logger().error(
+                    f"the ECU loop stalled for {gap:.3f} s: fail-safe, ABS off, lamp on"
+                )
             self.ecu.monitor.report("ECU_OVERRUN", "ecu", max([last, *self.pending]) / NS)
         self._last_watch = now
         timeout = self._timeout_s()
         for key in sorted(self.pending):
             if now - self.first_seen[key] > timeout:
                 self._answer(key)
-        moving = self.last_output is not None and self.last_output.speed_est_mps * 3.6 >= \
-            self.ecu.p.abs_min_speed_kmh
+        moving = (
+            self.last_output is not None
+            and self.last_output.speed_est_mps * 3.6 >= self.ecu.p.abs_min_speed_kmh
+        )
         if self.pending or self.last_answered is None or not moving:
             return  # nothing has come at all: answer the tick that is due, while the bike moves
         if self.lockstep:
@@ -186,30 +215,54 @@ class EcuNode(Node):
         self.publish_diagnostics(out, stamp)
 
     def publish_diagnostics(self, out: EcuOutput, stamp: Any) -> None:
-        """The ABS status every tick, as a workshop tester reads it: level, lamp, ABS state, the fault
+        """The ABS status every tick, as a workshop tester reads it: level, lamp, ABS state, the
+        fault
         memory (code -> signal, first detection, confirmation, count). OK, WARN (degraded, or a
         detection not confirmed), ERROR (fail-safe)."""
         mon = self.ecu.monitor
         if mon.failsafe:
-            level, message = DiagnosticStatus.ERROR, f"ABS off (fail-safe): {', '.join(mon.active_codes())}"
+            level, message = (
+                DiagnosticStatus.ERROR,
+                f"ABS off (fail-safe): {', '.join(mon.active_codes())}",
+            )
         elif mon.lamp:
-            level, message = DiagnosticStatus.WARN, f"ABS degraded: {', '.join(mon.active_codes())}"
+            level, message = (
+                DiagnosticStatus.WARN,
+                f"ABS degraded: {', '.join(mon.active_codes())}",
+            )
         else:
             level = DiagnosticStatus.WARN if mon.memory else DiagnosticStatus.OK
             message = "ABS active" if out.abs_active else "ABS standby"
-        values = {"controller": self.ecu.controller.name, "answered": str(self.answered),
-                  "incomplete_ticks": str(self.incomplete), "late_messages": str(self.late),
-                  "warning_lamp": str(mon.lamp), "lamp_on_s": repr(mon.lamp_on_s),
-                  "failsafe_s": repr(mon.failsafe_s), "degraded_s": repr(mon.degraded_s),
-                  "active_codes": ",".join(mon.active_codes())}
+        values = {
+            "controller": self.ecu.controller.name,
+            "answered": str(self.answered),
+            "incomplete_ticks": str(self.incomplete),
+            "late_messages": str(self.late),
+            "warning_lamp": str(mon.lamp),
+            "lamp_on_s": repr(mon.lamp_on_s),
+            "failsafe_s": repr(mon.failsafe_s),
+            "degraded_s": repr(mon.degraded_s),
+            "active_codes": ",".join(mon.active_codes()),
+        }
         for code, rec in mon.memory.items():
-            values[f"fault.{code}"] = (f"signal={rec.signal};detected_s={rec.detected_s!r};"
-                                       f"confirmed_s={rec.confirmed_s!r};count={rec.count}")
+            values[f"fault.{code}"] = (
+                f"signal={rec.signal};detected_s={rec.detected_s!r};"
+                f"confirmed_s={rec.confirmed_s!r};count={rec.count}"
+            )
         keys = tuple(values)
-        if keys != self._diag_keys or self._diag is None:  # refill one message while the keys stay the same
+        if (
+            keys != self._diag_keys or self._diag is None
+        ):  # refill one message while the keys stay the same
             self._diag_keys = keys
-            self._diag = DiagnosticArray(status=[DiagnosticStatus(
-                name=STATUS_NAME, hardware_id="motoabs_ecu", values=[KeyValue(key=k) for k in keys])])
+            self._diag = DiagnosticArray(
+                status=[
+                    DiagnosticStatus(
+                        name=STATUS_NAME,
+                        hardware_id="motoabs_ecu",
+                        values=[KeyValue(key=k) for k in keys],
+                    )
+                ]
+            )
         status = self._diag.status[0]
         for kv, v in zip(status.values, values.values()):
             kv.value = v

@@ -3,7 +3,8 @@
 Messages are written as received (never re-encoded), log time = receive time on the
 node's clock (simulated in lockstep). The bag is finished on SIGINT, SIGTERM and normal
 exit, and flushed every ``flush_interval_s`` of wall time, so a logger killed outright
-loses at most that much (``motoabs bag recover`` rewrites the rest as a valid bag). Every ``progress_every`` motor commands it publishes ``/logger/progress`` (the stamp
+loses at most that much (``motoabs bag recover`` rewrites the rest as a valid bag). Every
+``progress_every`` motor commands it publishes ``/logger/progress`` (the stamp
 of the last command written); a lockstep plant paces on it, so the queues stay short and
 nothing is dropped however fast the graph runs.
 """
@@ -18,10 +19,10 @@ from collections import Counter
 from pathlib import Path
 from typing import Any
 
+from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from std_msgs.msg import Header
 
 from ..bag.writer import FLUSH_INTERVAL_S, BagWriter
@@ -32,20 +33,30 @@ from .common import CountingPublisher, StopFlag, main_for, make_executor
 LOGGER_NODE = "logger_node"
 #: A CDR header then builtin_interfaces/Time: the stamp of any message that starts with a Header.
 _STAMP = struct.Struct("<iI")
-#: On SIGINT/SIGTERM: keep taking queued messages until none came for this long (at most DRAIN_MAX_S).
+# : On SIGINT/SIGTERM: keep taking queued messages until none came for this long (at most
+# DRAIN_MAX_S).
 DRAIN_QUIET_S = 0.3
 DRAIN_MAX_S = 5.0
 
 
 def qos_dict(q: QoSProfile) -> dict[str, Any]:
     """A QoS profile as rosbag2 writes it in ``offered_qos_profiles``."""
+
     def dur(d: Any) -> dict[str, int]:
         ns = d.nanoseconds
         return {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000}
-    return {"history": int(q.history), "depth": q.depth, "reliability": int(q.reliability),
-            "durability": int(q.durability), "deadline": dur(q.deadline), "lifespan": dur(q.lifespan),
-            "liveliness": int(q.liveliness), "liveliness_lease_duration": dur(q.liveliness_lease_duration),
-            "avoid_ros_namespace_conventions": q.avoid_ros_namespace_conventions}
+
+    return {
+        "history": int(q.history),
+        "depth": q.depth,
+        "reliability": int(q.reliability),
+        "durability": int(q.durability),
+        "deadline": dur(q.deadline),
+        "lifespan": dur(q.lifespan),
+        "liveliness": int(q.liveliness),
+        "liveliness_lease_duration": dur(q.liveliness_lease_duration),
+        "avoid_ros_namespace_conventions": q.avoid_ros_namespace_conventions,
+    }
 
 
 class LoggerNode(Node):
@@ -56,16 +67,41 @@ class LoggerNode(Node):
         self.stop = stop
         self.last_rx = time.monotonic()
         self.published: Counter[str] = Counter()
-        bag = self.declare_parameter("bag_path", "", ParameterDescriptor(
-            description="folder of the bag to write (must not exist or be empty)", read_only=True)).value
-        names = self.declare_parameter("topics", [t.name for t in T.RECORDED], ParameterDescriptor(
-            description="topics to record; '*' adds every other topic that appears", read_only=True)).value
-        self.every = self.declare_parameter("progress_every", 5, ParameterDescriptor(
-            description="motor commands between two /logger/progress messages", read_only=True)).value
-        flush_s = self.declare_parameter("flush_interval_s", FLUSH_INTERVAL_S, ParameterDescriptor(
-            description="longest wall time between two flushes of the bag: what a killed logger can lose at most",
-            floating_point_range=[FloatingPointRange(from_value=0.01, to_value=60.0, step=0.0)],
-            read_only=True)).value
+        bag = self.declare_parameter(
+            "bag_path",
+            "",
+            ParameterDescriptor(
+                description="folder of the bag to write (must not exist or be empty)",
+                read_only=True,
+            ),
+        ).value
+        names = self.declare_parameter(
+            "topics",
+            [t.name for t in T.RECORDED],
+            ParameterDescriptor(
+                description="topics to record; '*' adds every other topic that appears",
+                read_only=True,
+            ),
+        ).value
+        self.every = self.declare_parameter(
+            "progress_every",
+            5,
+            ParameterDescriptor(
+                description="motor commands between two /logger/progress messages", read_only=True
+            ),
+        ).value
+        flush_s = self.declare_parameter(
+            "flush_interval_s",
+            FLUSH_INTERVAL_S,
+            ParameterDescriptor(
+                description="longest wall time between two flushes of the bag: what a killed "
+                "logger can lose at most",
+                floating_point_range=[
+                    FloatingPointRange(from_value=0.01, to_value=60.0, step=0.0)
+                ],
+                read_only=True,
+            ),
+        ).value
         if not bag:
             raise ConfigError("bag_path: missing; pass -p bag_path:=<new folder>")
         if self.every < 1:
@@ -88,13 +124,18 @@ class LoggerNode(Node):
         self.get_logger().info(f"recording to {bag}")
 
     def _record(self, topic: T.Topic, q: QoSProfile | None = None) -> None:
-        """Subscribe one topic raw (with the graph's QoS unless given) and register it in the bag."""
+        """Subscribe one topic raw (with the graph's QoS unless given) and register it in the
+        bag."""
         q = q or T.qos(topic)
         self.bag.add_topic(topic.name, topic.msgtype, [qos_dict(q)])
         is_command = topic.name == T.MOTOR_COMMAND.name
         self.subs[topic.name] = self.create_subscription(
-            T.message_class(topic.msgtype), topic.name,
-            functools.partial(self._on_message, topic.name, is_command=is_command), q, raw=True)
+            T.message_class(topic.msgtype),
+            topic.name,
+            functools.partial(self._on_message, topic.name, is_command=is_command),
+            q,
+            raw=True,
+        )
 
     def _on_message(self, name: str, data: bytes, *, is_command: bool) -> None:
         # Log time is the node's clock: with use_sim_time that is the last /clock, read here from
@@ -109,7 +150,9 @@ class LoggerNode(Node):
             now = self.get_clock().now().nanoseconds
         else:
             now = time.time_ns()
-        self.bag.write(name, data, now)  # publish time = log time: raw callbacks get no message info
+        self.bag.write(
+            name, data, now
+        )  # publish time = log time: raw callbacks get no message info
         self.last_rx = time.monotonic()
         if is_command:
             self.commands += 1
@@ -130,19 +173,27 @@ class LoggerNode(Node):
         return q
 
     def _check_graph(self) -> None:
-        """Pick up topics that appear later; say ready once every recorded topic has its publishers."""
+        """Pick up topics that appear later; say ready once every recorded topic has its
+        publishers."""
         if self.ready and not self.wildcard and len(self.subs) == len(self.wanted):
             return  # nothing left to look for: spare the CPU the graph query costs
         known = dict(self.get_topic_names_and_types())
         for name, types in known.items():
             if name in self.subs or name == T.LOGGER_PROGRESS.name or not types:
                 continue
-            if name in self.wanted or self.wildcard and not name.startswith("/rosout") and \
-                    not name.startswith("/parameter_events"):
+            if (
+                name in self.wanted
+                or self.wildcard
+                and not name.startswith("/rosout")
+                and not name.startswith("/parameter_events")
+            ):
                 self._record(T.Topic(name, types[0], 1), self._matching_qos(name))
         if not self.ready and all(
-                n in self.subs and self.subs[n].get_publisher_count() >= T.BY_NAME.get(n, T.Topic(n, "", 1)).publishers
-                for n in self.wanted):
+            n in self.subs
+            and self.subs[n].get_publisher_count()
+            >= T.BY_NAME.get(n, T.Topic(n, "", 1)).publishers
+            for n in self.wanted
+        ):
             self.ready = True
             self.pub_progress.publish(Header(frame_id="ready"))
             self.get_logger().info("ready: every recorded topic has its publishers")
@@ -161,8 +212,11 @@ class LoggerNode(Node):
         """Finish the bag (summary and metadata.yaml)."""
         self.bag.close()
         counts = ", ".join(f"{k} {v}" for k, v in sorted(self.bag_counts().items()))
-        print(f"{LOGGER_NODE}: bag {self.bag.path} finished at {time.strftime('%H:%M:%S')}: {counts}",
-              flush=True)
+        print(
+            f"{LOGGER_NODE}: bag {self.bag.path} finished at "
+            f"{time.strftime('%H:%M:%S')}: {counts}",
+            flush=True,
+        )
 
     def bag_counts(self) -> dict[str, int]:
         """Messages written per topic."""

@@ -10,12 +10,21 @@ refused with the reason and the node keeps its old value.
 from __future__ import annotations
 
 import math
-from typing import Any, Callable, Generic, Mapping, TypeVar
+from collections.abc import Callable, Mapping
+from typing import Any, Generic, TypeVar
 
-from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor, ParameterType,
-                                SetParametersResult)
-from rclpy.exceptions import (InvalidParameterTypeException, InvalidParameterValueException,
-                              ParameterUninitializedException)
+from rcl_interfaces.msg import (
+    FloatingPointRange,
+    IntegerRange,
+    ParameterDescriptor,
+    ParameterType,
+    SetParametersResult,
+)
+from rclpy.exceptions import (
+    InvalidParameterTypeException,
+    InvalidParameterValueException,
+    ParameterUninitializedException,
+)
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
@@ -24,25 +33,50 @@ from ..errors import ConfigError
 
 C = TypeVar("C")
 
-_PTYPES = {float: ParameterType.PARAMETER_DOUBLE, int: ParameterType.PARAMETER_INTEGER,
-           bool: ParameterType.PARAMETER_BOOL, str: ParameterType.PARAMETER_STRING}
-_RCLPY_TYPES = {float: Parameter.Type.DOUBLE, int: Parameter.Type.INTEGER, bool: Parameter.Type.BOOL,
-                str: Parameter.Type.STRING}
-_TYPE_WORDS = {float: "a double (write it with a decimal point)", int: "an integer", bool: "true or false",
-               str: "a string"}
+_PTYPES = {
+    float: ParameterType.PARAMETER_DOUBLE,
+    int: ParameterType.PARAMETER_INTEGER,
+    bool: ParameterType.PARAMETER_BOOL,
+    str: ParameterType.PARAMETER_STRING,
+}
+_RCLPY_TYPES = {
+    float: Parameter.Type.DOUBLE,
+    int: Parameter.Type.INTEGER,
+    bool: Parameter.Type.BOOL,
+    str: Parameter.Type.STRING,
+}
+_TYPE_WORDS = {
+    float: "a double (write it with a decimal point)",
+    int: "an integer",
+    bool: "true or false",
+    str: "a string",
+}
 
 
-def descriptor(name: str, typ: type, meta: Mapping[str, Any], read_only: bool = False) -> ParameterDescriptor:
+def descriptor(
+    name: str, typ: type, meta: Mapping[str, Any], read_only: bool = False
+) -> ParameterDescriptor:
     """The ParameterDescriptor of one field: description, type, range or accepted values."""
-    d = ParameterDescriptor(name=name, type=_PTYPES[typ], description=meta.get("description", ""),
-                            read_only=read_only)
+    d = ParameterDescriptor(
+        name=name, type=_PTYPES[typ], description=meta.get("description", ""), read_only=read_only
+    )
     lo, hi, choices = meta.get("lo"), meta.get("hi"), meta.get("choices")
     if typ is float and (lo is not None or hi is not None):
-        d.floating_point_range = [FloatingPointRange(from_value=-math.inf if lo is None else float(lo),
-                                                     to_value=math.inf if hi is None else float(hi), step=0.0)]
+        d.floating_point_range = [
+            FloatingPointRange(
+                from_value=-math.inf if lo is None else float(lo),
+                to_value=math.inf if hi is None else float(hi),
+                step=0.0,
+            )
+        ]
     elif typ is int and (lo is not None or hi is not None):
-        d.integer_range = [IntegerRange(from_value=-2**63 if lo is None else int(lo),
-                                        to_value=2**63 - 1 if hi is None else int(hi), step=0)]
+        d.integer_range = [
+            IntegerRange(
+                from_value=-(2**63) if lo is None else int(lo),
+                to_value=2**63 - 1 if hi is None else int(hi),
+                step=0,
+            )
+        ]
     if choices:
         d.additional_constraints = f"one of: {', '.join(choices)}"
     return d
@@ -55,8 +89,14 @@ class NodeParams(Generic[C]):
     ConfigError); ``apply(config, changed)`` hands an accepted change to the node.
     """
 
-    def __init__(self, node: Node, layout: Layout, defaults: Mapping[str, Any], build: Callable[[dict], C],
-                 apply: Callable[[C, set[str]], None] | None = None) -> None:
+    def __init__(
+        self,
+        node: Node,
+        layout: Layout,
+        defaults: Mapping[str, Any],
+        build: Callable[[dict], C],
+        apply: Callable[[C, set[str]], None] | None = None,
+    ) -> None:
         self.node = node
         self.layout = layout
         self._build = build
@@ -68,7 +108,9 @@ class NodeParams(Generic[C]):
         node.add_on_set_parameters_callback(self._on_set)
         node.add_post_set_parameters_callback(self._on_post_set)
         overrides = set(getattr(node, "_parameter_overrides", {}))
-        unknown = sorted(n for n in overrides if lookup_spec(n, layout) is None and not node.has_parameter(n))
+        unknown = sorted(
+            n for n in overrides if lookup_spec(n, layout) is None and not node.has_parameter(n)
+        )
         if unknown:  # a typo in a parameter file is refused, not ignored
             check_known(dict.fromkeys(unknown), layout)
         names = sorted((set(defaults) | overrides) - set(unknown))
@@ -83,9 +125,14 @@ class NodeParams(Generic[C]):
                 node.declare_parameter(name, default, descriptor(name, typ, meta, apply is None))
             except InvalidParameterTypeException:
                 got = node._parameter_overrides[name].value  # noqa: SLF001 - the offending file value
-                hint = " (YAML reads on/off/yes/no as booleans: quote it)" if typ is str and isinstance(got, bool) else ""
-                raise ConfigError(f"{name}: expected {_TYPE_WORDS[typ]}{hint}, got {type(got).__name__} {got!r}") \
-                    from None
+                hint = (
+                    " (YAML reads on/off/yes/no as booleans: quote it)"
+                    if typ is str and isinstance(got, bool)
+                    else ""
+                )
+                raise ConfigError(
+                    f"{name}: expected {_TYPE_WORDS[typ]}{hint}, got {type(got).__name__} {got!r}"
+                ) from None
             except InvalidParameterValueException:
                 raise ConfigError(self._refused or f"{name}: refused") from None
         self._declaring = False

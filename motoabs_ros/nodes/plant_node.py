@@ -1,4 +1,5 @@
-"""``plant_node``: the motorcycle. Publishes one sensor sample per tick, applies the motor commands.
+"""``plant_node``: the motorcycle. Publishes one sensor sample per tick, applies the motor
+commands.
 
 Two clocks (``run.clock``):
 
@@ -24,8 +25,8 @@ import math
 import sys
 import time
 from collections import Counter
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -36,9 +37,16 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import FluidPressure, Imu, JointState
 from std_msgs.msg import Header
 
-from ..config import Layout, build, config_dir, load_param_file, param
+from ..config import Layout, build, config_dir, load_param_file
 from ..errors import ConfigError
-from ..model.plant import PLANT_FILE_LAYOUT, PLANT_NODE, Plant, PlantConfig, RunParams, plant_config_from_params
+from ..model.plant import (
+    PLANT_FILE_LAYOUT,
+    PLANT_NODE,
+    Plant,
+    PlantConfig,
+    RunParams,
+    plant_config_from_params,
+)
 from . import topics as T
 from .common import CountingPublisher, main_for, make_executor
 from .convert import NS, SampleEncoder, TruthEncoder, command_value, stamp_ns, time_msg
@@ -70,7 +78,11 @@ def percentiles_ms(values_s: list[float]) -> dict[str, float]:
     if not values_s:
         return {"p50_ms": math.nan, "p99_ms": math.nan, "max_ms": math.nan}
     a = np.asarray(values_s) * 1e3
-    return {"p50_ms": float(np.percentile(a, 50)), "p99_ms": float(np.percentile(a, 99)), "max_ms": float(a.max())}
+    return {
+        "p50_ms": float(np.percentile(a, 50)),
+        "p99_ms": float(np.percentile(a, 99)),
+        "max_ms": float(a.max()),
+    }
 
 
 class PlantNode(Node):
@@ -79,7 +91,9 @@ class PlantNode(Node):
     def __init__(self) -> None:
         super().__init__(PLANT_NODE)
         self.published: Counter[str] = Counter()
-        self.params = NodeParams(self, LAYOUT, load_param_file(config_dir() / "plant.yaml", PLANT_NODE), build_config)
+        self.params = NodeParams(
+            self, LAYOUT, load_param_file(config_dir() / "plant.yaml", PLANT_NODE), build_config
+        )
         cfg = self.params.config
         self.run_params = cfg.run
         self.plant = Plant(cfg.plant)
@@ -94,13 +108,19 @@ class PlantNode(Node):
         self.pub_caliper = pub(FluidPressure, T.CALIPER_PRESSURE)
         self.pub_truth = pub(Odometry, T.GROUND_TRUTH)
         self.pub_diag = pub(DiagnosticArray, T.DIAGNOSTICS)
-        self.create_subscription(JointState, T.MOTOR_COMMAND.name, self._on_command, T.qos(T.MOTOR_COMMAND))
-        self.create_subscription(Header, T.LOGGER_PROGRESS.name, self._on_progress, T.qos(T.LOGGER_PROGRESS))
+        self.create_subscription(
+            JointState, T.MOTOR_COMMAND.name, self._on_command, T.qos(T.MOTOR_COMMAND)
+        )
+        self.create_subscription(
+            Header, T.LOGGER_PROGRESS.name, self._on_progress, T.qos(T.LOGGER_PROGRESS)
+        )
         self.commands: dict[int, float] = {}
         self.sample_encoder, self.truth_encoder = SampleEncoder(), TruthEncoder()
         self._routine: DiagnosticArray | None = None  # the per-tick status message, refilled
         self.misses = 0
-        self.logger_tick: int | None = None  # last tick the logger has written (-1: ready, nothing yet)
+        self.logger_tick: int | None = (
+            None  # last tick the logger has written (-1: ready, nothing yet)
+        )
         self.sent_wall: dict[int, float] = {}
         self.latency_s: list[float] = []
         self.tick_wall: list[float] = []
@@ -109,7 +129,9 @@ class PlantNode(Node):
         self.stop_reported = False
         self.next_diag_tick = 0
         sc = cfg.plant.scenario
-        self.get_logger().info(f"{sc.surface}, {sc.v0_kmh} km/h, {sc.lever} lever, clock {cfg.run.clock}")
+        self.get_logger().info(
+            f"{sc.surface}, {sc.v0_kmh} km/h, {sc.lever} lever, clock {cfg.run.clock}"
+        )
 
     # --- callbacks -------------------------------------------------------------------------
     def _on_command(self, msg: JointState) -> None:
@@ -119,7 +141,9 @@ class PlantNode(Node):
         self.commands[tick] = command_value(msg)
 
     def _on_progress(self, msg: Header) -> None:
-        self.logger_tick = -1 if msg.frame_id == "ready" else (stamp_ns(msg.stamp) - self.t0_ns) // self.tick_ns
+        self.logger_tick = (
+            -1 if msg.frame_id == "ready" else (stamp_ns(msg.stamp) - self.t0_ns) // self.tick_ns
+        )
 
     # --- publishing ------------------------------------------------------------------------
     def _stamp(self, tick: int) -> int:
@@ -134,45 +158,74 @@ class PlantNode(Node):
         if with_sample:
             wheels, imu, master, caliper = self.sample_encoder.encode(plant.sample(), stamp)
             self.sent_wall[k] = time.perf_counter()
-            for p, m in ((self.pub_wheels, wheels), (self.pub_imu, imu), (self.pub_master, master),
-                         (self.pub_caliper, caliper)):
+            for p, m in (
+                (self.pub_wheels, wheels),
+                (self.pub_imu, imu),
+                (self.pub_master, master),
+                (self.pub_caliper, caliper),
+            ):
                 if m is not None:  # a dropped-out sensor sends nothing
                     p.publish(m)
         self.pub_truth.publish(self.truth_encoder.encode(plant.truth(), stamp))
         event = bool(plant.events) and plant.events[-1].stamp_s >= plant.time_s - plant.tick_s
         if k >= self.next_diag_tick or event:
-            self.next_diag_tick = k + max(1, round(self.run_params.diagnostics_period_s / plant.tick_s))
+            self.next_diag_tick = k + max(
+                1, round(self.run_params.diagnostics_period_s / plant.tick_s)
+            )
             self.publish_diagnostics(plant.events[-1].name if event else "braking", full=event)
 
     def report(self, full: bool = False, final: bool = False) -> dict[str, str]:
         """The figures the plant reports on ``/diagnostics``: a few each tick; all of them when
         ``full`` (start, events, stop); ``final`` adds the wall-clock statistics (realtime)."""
         p = self.plant
-        values: dict[str, object] = {"tick": p.tick, "speed_mps": p.speed_mps, "distance_m": p.distance_m,
-                                     "lifted": p.lifted, "misses": self.misses, "stopped": p.stopped,
-                                     "watchdog_trips": p.watchdog_trips,
-                                     "watchdog_holds_motor": p.stale_ticks > p.watchdog_ticks,
-                                     "faults_acting": ";".join(p.faults.injected_s)}
+        values: dict[str, object] = {
+            "tick": p.tick,
+            "speed_mps": p.speed_mps,
+            "distance_m": p.distance_m,
+            "lifted": p.lifted,
+            "misses": self.misses,
+            "stopped": p.stopped,
+            "watchdog_trips": p.watchdog_trips,
+            "watchdog_holds_motor": p.stale_ticks > p.watchdog_ticks,
+            "faults_acting": ";".join(p.faults.injected_s),
+        }
         if full:
-            values.update({
-                "time_s": p.time_s, "stop_time_s": p.stop_time_s if p.stopped else "",
-                "lift_off_events": sum(e.name == "rear_lift_off" for e in p.events),
-                "events": ";".join(f"{e.name}@{e.stamp_s!r}" for e in p.events),
-                "clock": self.run_params.clock, "v0_mps": self.plant.config.scenario.v0_kmh / 3.6,
-                "faults": self.plant.config.scenario.faults})
-        if final and not self.lockstep:  # lockstep payloads must repeat exactly: no wall-clock figures there
+            values.update(
+                {
+                    "time_s": p.time_s,
+                    "stop_time_s": p.stop_time_s if p.stopped else "",
+                    "lift_off_events": sum(e.name == "rear_lift_off" for e in p.events),
+                    "events": ";".join(f"{e.name}@{e.stamp_s!r}" for e in p.events),
+                    "clock": self.run_params.clock,
+                    "v0_mps": self.plant.config.scenario.v0_kmh / 3.6,
+                    "faults": self.plant.config.scenario.faults,
+                }
+            )
+        if (
+            final and not self.lockstep
+        ):  # lockstep payloads must repeat exactly: no wall-clock figures there
             values.update(self.timing())
         return {k: repr(v) if isinstance(v, float) else str(v) for k, v in values.items()}
 
     def timing(self) -> dict[str, float]:
-        """Wall-clock figures of the run so far: rate, sample-to-command latency, tick period jitter."""
+        """Wall-clock figures of the run so far: rate, sample-to-command latency, tick period
+        jitter."""
         wall = self.tick_wall[-1] - self.tick_wall[0] if len(self.tick_wall) > 1 else math.nan
         periods = np.diff(self.tick_wall) if len(self.tick_wall) > 1 else np.array([])
-        out = {"wall_s": wall, "ticks": float(self.plant.tick), "ticks_per_s": self.plant.tick / wall,
-               "realtime_factor": self.plant.time_s / wall}
+        out = {
+            "wall_s": wall,
+            "ticks": float(self.plant.tick),
+            "ticks_per_s": self.plant.tick / wall,
+            "realtime_factor": self.plant.time_s / wall,
+        }
         out.update({f"latency_{k}": v for k, v in percentiles_ms(self.latency_s).items()})
         if not self.lockstep:
-            out.update({f"jitter_{k}": v for k, v in percentiles_ms(list(np.abs(periods - self.plant.tick_s))).items()})
+            out.update(
+                {
+                    f"jitter_{k}": v
+                    for k, v in percentiles_ms(list(np.abs(periods - self.plant.tick_s))).items()
+                }
+            )
         return out
 
     def publish_diagnostics(self, message: str, full: bool = True) -> None:
@@ -185,13 +238,23 @@ class PlantNode(Node):
         level = DiagnosticStatus.WARN if warn else DiagnosticStatus.OK
         values = self.report(full, message in ("stopped", "cut off"))
         if full:
-            status = DiagnosticStatus(name=STATUS_NAME, hardware_id="motoabs_bike",
-                                      values=[KeyValue(key=k, value=v) for k, v in values.items()])
+            status = DiagnosticStatus(
+                name=STATUS_NAME,
+                hardware_id="motoabs_bike",
+                values=[KeyValue(key=k, value=v) for k, v in values.items()],
+            )
             arr = DiagnosticArray(status=[status])
         else:
             if self._routine is None:
-                self._routine = DiagnosticArray(status=[DiagnosticStatus(
-                    name=STATUS_NAME, hardware_id="motoabs_bike", values=[KeyValue(key=k) for k in values])])
+                self._routine = DiagnosticArray(
+                    status=[
+                        DiagnosticStatus(
+                            name=STATUS_NAME,
+                            hardware_id="motoabs_bike",
+                            values=[KeyValue(key=k) for k in values],
+                        )
+                    ]
+                )
             arr = self._routine
             status = arr.status[0]
             for kv, v in zip(status.values, values.values()):
@@ -222,20 +285,29 @@ class PlantNode(Node):
         timeout = self.run_params.start_timeout_s
 
         def ready() -> bool:
-            subs = all(p.get_subscription_count() >= need for p in
-                       (self.pub_wheels, self.pub_imu, self.pub_master, self.pub_caliper))
+            subs = all(
+                p.get_subscription_count() >= need
+                for p in (self.pub_wheels, self.pub_imu, self.pub_master, self.pub_caliper)
+            )
             return subs and (not logger or self.logger_tick is not None)
 
         if not self.wait_until(ready, timeout):
-            missing = "the logger (no ready on /logger/progress)" if logger and self.logger_tick is None \
+            missing = (
+                "the logger (no ready on /logger/progress)"
+                if logger and self.logger_tick is None
                 else "ecu_node (no subscriber on the sensor topics)"
-            raise ConfigError(f"waited {timeout} s for {missing}; start it, or check ROS_DOMAIN_ID")
+            )
+            raise ConfigError(
+                f"waited {timeout} s for {missing}; start it, or check ROS_DOMAIN_ID"
+            )
         self.publish_diagnostics("ready")
         # Sample 0 goes out now and its answer is awaited: the whole loop is connected before the
         # clock starts (discovery is not symmetric: the ECU may not yet know this node's reader).
         self.publish_tick()
         if not self.wait_until(lambda: 0 in self.commands, timeout):
-            raise ConfigError(f"waited {timeout} s for the command answering sample 0; is ecu_node running?")
+            raise ConfigError(
+                f"waited {timeout} s for the command answering sample 0; is ecu_node running?"
+            )
         self.tick_wall.append(time.perf_counter())
 
     def run(self) -> None:
@@ -251,15 +323,20 @@ class PlantNode(Node):
             self.spin_for(1.0)
 
     def _miss(self, tick: int) -> None:
-        """No command for ``tick`` in time: count it, say so, and let the driver's watchdog decide."""
+        """No command for ``tick`` in time: count it, say so, and let the driver's watchdog
+        decide."""
         self.misses += 1
         trips = self.plant.watchdog_trips
         self.plant.advance(None)
         if self.plant.watchdog_trips > trips:
-            self.get_logger().warning(f"no command for {self.plant.stale_ticks} ticks (tick {tick}): "
-                                      "watchdog switched the motor off")
+            self.get_logger().warning(
+                f"no command for {self.plant.stale_ticks} ticks (tick {tick}): "
+                "watchdog switched the motor off"
+            )
         elif self.misses <= 10 or self.misses % 100 == 0:
-            self.get_logger().warning(f"no command for tick {tick} in time ({self.misses} missed so far)")
+            self.get_logger().warning(
+                f"no command for tick {tick} in time ({self.misses} missed so far)"
+            )
 
     def _done(self) -> bool:
         return self.plant.stopped or self.plant.time_s >= self.run_params.max_duration_s
@@ -272,11 +349,18 @@ class PlantNode(Node):
             k = self.plant.tick
             if k > 0:  # sample 0 went out with the start-up handshake
                 if window > 0:
-                    self.wait_until(lambda: self.logger_tick is not None and k - self.logger_tick <= window,
-                                    timeout)
+
+                    def logged(k: int = k) -> bool:
+                        return self.logger_tick is not None and k - self.logger_tick <= window
+
+                    self.wait_until(logged, timeout)
                 self.publish_tick()
             self.tick_wall.append(time.perf_counter())
-            if self.wait_until(lambda: k in self.commands, timeout):
+
+            def answered(k: int = k) -> bool:
+                return k in self.commands
+
+            if self.wait_until(answered, timeout):
                 self.plant.advance(self.commands.pop(k))
             else:
                 self._miss(k)
@@ -292,7 +376,8 @@ class PlantNode(Node):
         self.publish_tick(with_sample=False)
 
     def _realtime_tick(self) -> None:
-        """Apply the command that answered the previous sample (or the latest one: a miss), publish the next."""
+        """Apply the command that answered the previous sample (or the latest one: a miss),
+        publish the next."""
         if self._done():
             return
         self.tick_wall.append(time.perf_counter())
@@ -312,9 +397,11 @@ class PlantNode(Node):
         p = self.plant
         timing = self.timing()
         print(TIMING_PREFIX + json.dumps(timing), flush=True)
-        self.get_logger().info(f"{'stopped' if p.stopped else 'cut off'} after {p.time_s:.2f} s, "
-                               f"{p.distance_m:.3f} m, misses {self.misses}, "
-                               f"{timing['realtime_factor']:.1f}x real time")
+        self.get_logger().info(
+            f"{'stopped' if p.stopped else 'cut off'} after {p.time_s:.2f} s, "
+            f"{p.distance_m:.3f} m, misses {self.misses}, "
+            f"{timing['realtime_factor']:.1f}x real time"
+        )
 
     def close(self) -> None:
         """Nothing to flush: the counts are printed by main."""

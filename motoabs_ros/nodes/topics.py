@@ -37,7 +37,8 @@ SENSOR_TOPICS = (WHEEL_SPEEDS, IMU, MASTER_PRESSURE, CALIPER_PRESSURE)
 RECORDED = (*SENSOR_TOPICS, GROUND_TRUTH, MOTOR_COMMAND, ESTIMATE, CONTROLLER, DIAGNOSTICS, CLOCK)
 BY_NAME = {t.name: t for t in (*RECORDED, LOGGER_PROGRESS)}
 
-#: Deep enough for a logger that falls a few hundred ticks behind; the plant's pacing keeps it far shorter.
+# : Deep enough for a logger that falls a few hundred ticks behind; the plant's pacing keeps it far
+# shorter.
 DEPTH = 1000
 
 
@@ -48,8 +49,12 @@ def qos(topic: Topic) -> QoSProfile:
     not yet know a reader that already knows it, and what it publishes meanwhile would not
     reach that reader. Kept in the writer's history, it is delivered once the match completes.
     """
-    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1 if topic.latched else DEPTH,
-                      reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_LAST,
+        depth=1 if topic.latched else DEPTH,
+        reliability=ReliabilityPolicy.RELIABLE,
+        durability=DurabilityPolicy.TRANSIENT_LOCAL,
+    )
 
 
 def message_class(msgtype: str) -> Any:
@@ -59,4 +64,7 @@ def message_class(msgtype: str) -> Any:
         return getattr(importlib.import_module(f"{pkg}.msg"), name)
     except (ImportError, AttributeError):
         from ..errors import ConfigError
-        raise ConfigError(f"message type {msgtype} is not installed; install its package") from None
+
+        raise ConfigError(
+            f"message type {msgtype} is not installed; install its package"
+        ) from None

@@ -29,7 +29,9 @@ class Run:
     v0_mps: float = 0.0
     wheel_radius_m: float = 0.0
     faults: tuple[FaultSpec, ...] = ()  # what was injected
-    detections: list[FaultRecord] = field(default_factory=list)  # the ECU's fault memory at the end
+    detections: list[FaultRecord] = field(
+        default_factory=list
+    )  # the ECU's fault memory at the end
     lamp_on_s: float | None = None
     failsafe_s: float | None = None
 
@@ -38,11 +40,16 @@ class Run:
         return np.array([getattr(x, name) for x in getattr(self, source)], dtype=float)
 
 
-def run_stop(plant_cfg: PlantConfig, ecu: Ecu, max_duration_s: float = MAX_DURATION_S, record: bool = True) -> Run:
+def run_stop(
+    plant_cfg: PlantConfig, ecu: Ecu, max_duration_s: float = MAX_DURATION_S, record: bool = True
+) -> Run:
     """Brake from the scenario's speed to rest (or ``max_duration_s``) in lockstep."""
     plant = Plant(plant_cfg)
-    run = Run(v0_mps=plant.speed_mps, wheel_radius_m=plant.bike.wheel_radius_m,
-              faults=plant_cfg.scenario.fault_specs())
+    run = Run(
+        v0_mps=plant.speed_mps,
+        wheel_radius_m=plant.bike.wheel_radius_m,
+        faults=plant_cfg.scenario.fault_specs(),
+    )
     while not plant.stopped and plant.time_s < max_duration_s:
         sample = plant.sample()
         out = ecu.step(sample)

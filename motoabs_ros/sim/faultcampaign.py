@@ -1,4 +1,5 @@
-"""The fault campaign: every sensor x kind (and the motor faults) injected into one SMC-PWM stop a surface.
+"""The fault campaign: every sensor x kind (and the motor faults) injected into one SMC-PWM stop a
+surface.
 
 Each row sets the stop with the fault beside the healthy ABS stop and the stop without ABS
 from the same start and lever, and says whether the ECU detected the fault, how fast, with
@@ -20,11 +21,21 @@ STOPS = {"asphalt": 65.0, "slippery": 45.0}
 INJECT_AT_S = 0.3
 #: The argument of the parametric kinds, per sensor (SI units): a clear fault, not a tolerance.
 ARGS: dict[str, dict[str, float]] = {
-    "offset": {"front_wheel": -10.0, "rear_wheel": -10.0, "accel": 2.0, "master_pressure": 1.0e6,
-               "caliper_pressure": 1.0e6},
+    "offset": {
+        "front_wheel": -10.0,
+        "rear_wheel": -10.0,
+        "accel": 2.0,
+        "master_pressure": 1.0e6,
+        "caliper_pressure": 1.0e6,
+    },
     "gain": {s: 0.7 for s in SENSORS},
-    "noise": {"front_wheel": 5.0, "rear_wheel": 5.0, "accel": 2.0, "master_pressure": 5.0e5,
-              "caliper_pressure": 5.0e5},
+    "noise": {
+        "front_wheel": 5.0,
+        "rear_wheel": 5.0,
+        "accel": 2.0,
+        "master_pressure": 5.0e5,
+        "caliper_pressure": 5.0e5,
+    },
 }
 #: After detection a stop may be this much longer than the no-ABS stop from the same start.
 NO_ABS_BOUND = 0.03
@@ -35,16 +46,27 @@ FAST_LATENCY_S = 0.02
 
 def campaign_specs(at_s: float = INJECT_AT_S) -> list[FaultSpec]:
     """Every sensor x kind, then the modulator's kinds, all at ``at_s``."""
-    specs = [FaultSpec(s, k, at_s, ARGS[k][s] if k in ARGS else None) for s in SENSORS for k in SENSOR_KINDS]
+    specs = [
+        FaultSpec(s, k, at_s, ARGS[k][s] if k in ARGS else None)
+        for s in SENSORS
+        for k in SENSOR_KINDS
+    ]
     return specs + [FaultSpec(MODULATOR, k, at_s) for k in MODULATOR_KINDS]
 
 
-def run_campaign(plant: PlantConfig, ecu: EcuConfig, surfaces: tuple[str, ...] = tuple(STOPS),
-                 specs: list[FaultSpec] | None = None, controller: str = "smc_pwm") -> list[dict[str, Any]]:
+def run_campaign(
+    plant: PlantConfig,
+    ecu: EcuConfig,
+    surfaces: tuple[str, ...] = tuple(STOPS),
+    specs: list[FaultSpec] | None = None,
+    controller: str = "smc_pwm",
+) -> list[dict[str, Any]]:
     """One row per surface and fault."""
     rows = []
     for surface in surfaces:
-        base = plant.with_scenario(surface=surface, v0_kmh=STOPS[surface], lever="moderate", faults="")
+        base = plant.with_scenario(
+            surface=surface, v0_kmh=STOPS[surface], lever="moderate", faults=""
+        )
         healthy = summarise(run_stop(base, ecu.make(controller)))
         no_abs = summarise(run_stop(base, ecu.make("off")))
         for spec in specs if specs is not None else campaign_specs():
@@ -52,13 +74,28 @@ def run_campaign(plant: PlantConfig, ecu: EcuConfig, surfaces: tuple[str, ...] =
             f = s.faults[0]
             detected = f["detected_s"] is not None
             latency = f["detected_s"] - f["injected_s"] if detected else None
-            confirmed = f["confirmed_s"] - f["injected_s"] if f["confirmed_s"] is not None else None
-            row = {"surface": surface, "v0_kmh": STOPS[surface], "sensor": spec.target, "kind": spec.kind,
-                   "arg": spec.arg, "injected_s": f["injected_s"], "detected": detected, "latency_s": latency,
-                   "confirmed_latency_s": confirmed,
-                   "code": f["code"], "lamp_on_s": s.lamp_on_s, "failsafe_s": s.failsafe_s,
-                   "distance_m": s.distance_m, "healthy_m": healthy.distance_m, "no_abs_m": no_abs.distance_m,
-                   "vs_no_abs": s.distance_m / no_abs.distance_m - 1.0, "stopped": s.stopped}
+            confirmed = (
+                f["confirmed_s"] - f["injected_s"] if f["confirmed_s"] is not None else None
+            )
+            row = {
+                "surface": surface,
+                "v0_kmh": STOPS[surface],
+                "sensor": spec.target,
+                "kind": spec.kind,
+                "arg": spec.arg,
+                "injected_s": f["injected_s"],
+                "detected": detected,
+                "latency_s": latency,
+                "confirmed_latency_s": confirmed,
+                "code": f["code"],
+                "lamp_on_s": s.lamp_on_s,
+                "failsafe_s": s.failsafe_s,
+                "distance_m": s.distance_m,
+                "healthy_m": healthy.distance_m,
+                "no_abs_m": no_abs.distance_m,
+                "vs_no_abs": s.distance_m / no_abs.distance_m - 1.0,
+                "stopped": s.stopped,
+            }
             row["within_no_abs_bound"] = row["vs_no_abs"] <= NO_ABS_BOUND
             rows.append(row)
     return rows
@@ -66,42 +103,80 @@ def run_campaign(plant: PlantConfig, ecu: EcuConfig, surfaces: tuple[str, ...] =
 
 def format_campaign(rows: list[dict[str, Any]]) -> str:
     """A plain-text table of the campaign."""
-    head = (f"{'surface':9} {'sensor':17} {'kind':12} {'arg':>8} | {'det':3} {'lat ms':>6} {'conf':>5} {'code':24} "
-            f"{'lamp':>5} | {'dist m':>6} {'ABS m':>6} {'noABS m':>7} {'vs noABS':>8}")
+    head = (
+        f"{'surface':9} {'sensor':17} {'kind':12} {'arg':>8} | {'det':3} {'lat ms':>6} "
+        f"{'conf':>5} {'code':24} "
+        f"{'lamp':>5} | {'dist m':>6} {'ABS m':>6} {'noABS m':>7} {'vs noABS':>8}"
+    )
     lines = [head, "-" * len(head)]
     for r in rows:
         arg = f"{r['arg']:.3g}" if r["arg"] is not None else "-"
         lat = f"{1e3 * r['latency_s']:6.0f}" if r["latency_s"] is not None else f"{'-':>6}"
-        conf = f"{1e3 * r['confirmed_latency_s']:5.0f}" if r["confirmed_latency_s"] is not None else f"{'-':>5}"
+        conf = (
+            f"{1e3 * r['confirmed_latency_s']:5.0f}"
+            if r["confirmed_latency_s"] is not None
+            else f"{'-':>5}"
+        )
         lamp = f"{r['lamp_on_s']:5.2f}" if r["lamp_on_s"] is not None else f"{'off':>5}"
         det = "yes" if r["detected"] else "no"
-        lines.append(f"{r['surface']:9} {r['sensor']:17} {r['kind']:12} {arg:>8} | {det:3} "
-                     f"{lat} {conf} {str(r['code'] or '-'):24} {lamp} | {r['distance_m']:6.2f} {r['healthy_m']:6.2f} "
-                     f"{r['no_abs_m']:7.2f} {100 * r['vs_no_abs']:+7.1f}%")
+        lines.append(
+            f"{r['surface']:9} {r['sensor']:17} {r['kind']:12} {arg:>8} | {det:3} "
+            f"{lat} {conf} {str(r['code'] or '-'):24} {lamp} | {r['distance_m']:6.2f} "
+            f"{r['healthy_m']:6.2f} "
+            f"{r['no_abs_m']:7.2f} {100 * r['vs_no_abs']:+7.1f}%"
+        )
     return "\n".join(lines)
 
 
-def healthy_stops(seeds: int = 100, speeds_kmh: tuple[float, ...] = tuple(range(10, 131, 10))) -> list[dict[str, Any]]:
+def healthy_stops(
+    seeds: int = 100, speeds_kmh: tuple[float, ...] = tuple(range(10, 131, 10))
+) -> list[dict[str, Any]]:
     """The healthy stops a monitor must pass without a false alarm: the paper's rows (every
     controller on its lever), ``seeds`` noise seeds a surface and controller, and a speed sweep."""
     from .paper import ROWS
-    stops = [{"surface": r.surface, "v0_kmh": r.v0_kmh, "lever": r.lever, "controller": c, "seed": 1}
-             for r in ROWS for c in ("smc_pwm", "p1r4", "off")]
-    stops += [{"surface": s, "v0_kmh": STOPS[s], "lever": "moderate", "controller": c, "seed": seed}
-              for s in STOPS for c in ("smc_pwm", "p1r4", "off") for seed in range(seeds)]
-    stops += [{"surface": s, "v0_kmh": float(v), "lever": lever, "controller": c, "seed": 1}
-              for s in STOPS for v in speeds_kmh for lever in ("low", "moderate", "high", "locked")
-              for c in ("smc_pwm", "p1r4", "off")]
+
+    stops = [
+        {"surface": r.surface, "v0_kmh": r.v0_kmh, "lever": r.lever, "controller": c, "seed": 1}
+        for r in ROWS
+        for c in ("smc_pwm", "p1r4", "off")
+    ]
+    stops += [
+        {"surface": s, "v0_kmh": STOPS[s], "lever": "moderate", "controller": c, "seed": seed}
+        for s in STOPS
+        for c in ("smc_pwm", "p1r4", "off")
+        for seed in range(seeds)
+    ]
+    stops += [
+        {"surface": s, "v0_kmh": float(v), "lever": lever, "controller": c, "seed": 1}
+        for s in STOPS
+        for v in speeds_kmh
+        for lever in ("low", "moderate", "high", "locked")
+        for c in ("smc_pwm", "p1r4", "off")
+    ]
     return stops
 
 
-def false_alarms(plant: PlantConfig, ecu: EcuConfig, stops: list[dict[str, Any]]) -> list[dict[str, Any]]:
+def false_alarms(
+    plant: PlantConfig, ecu: EcuConfig, stops: list[dict[str, Any]]
+) -> list[dict[str, Any]]:
     """Every healthy stop in which the monitor saw anything (a detection, the lamp, fail-safe)."""
     out = []
     for st in stops:
-        cfg = plant.with_scenario(surface=st["surface"], v0_kmh=st["v0_kmh"], lever=st["lever"], seed=st["seed"],
-                                  faults="")
+        cfg = plant.with_scenario(
+            surface=st["surface"],
+            v0_kmh=st["v0_kmh"],
+            lever=st["lever"],
+            seed=st["seed"],
+            faults="",
+        )
         s = summarise(run_stop(cfg, ecu.make(st["controller"])))
         if s.detections or s.lamp_on_s is not None or s.failsafe_s is not None:
-            out.append({**st, "lamp_on_s": s.lamp_on_s, "failsafe_s": s.failsafe_s, "detections": s.detections})
+            out.append(
+                {
+                    **st,
+                    "lamp_on_s": s.lamp_on_s,
+                    "failsafe_s": s.failsafe_s,
+                    "detections": s.detections,
+                }
+            )
     return out

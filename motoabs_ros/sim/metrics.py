@@ -16,7 +16,8 @@ GOOD_SLIP_BAND = (0.08, 0.30)
 
 @dataclass(frozen=True)
 class StopSummary:
-    """What a braking test reports (the paper's Table 4 columns plus slip and estimation quality)."""
+    """What a braking test reports (the paper's Table 4 columns plus slip and estimation
+    quality)."""
 
     time_s: float
     distance_m: float
@@ -45,26 +46,50 @@ def fault_rows(run: Run) -> list[dict[str, Any]]:
 
     A detection points to a fault when its code names the fault's sensor (or, for a check that
     compares several signals, when that sensor is one it implicates) and it came no earlier."""
-    injected = {e.name[len("fault "):]: e.stamp_s for e in run.events if e.name.startswith("fault ")}
+    injected = {
+        e.name[len("fault ") :]: e.stamp_s for e in run.events if e.name.startswith("fault ")
+    }
     rows = []
     for spec in run.faults:
         at = injected.get(spec.label())
-        hits = sorted((d for d in run.detections if at is not None and d.detected_s >= at - 1e-6
-                       and (d.signal == spec.target or spec.target in IMPLICATED.get(d.code, ()))),
-                      key=lambda d: d.detected_s)
-        confirmed = sorted((d for d in hits if d.confirmed_s is not None), key=lambda d: d.confirmed_s or 0.0)
-        named = confirmed[0] if confirmed else hits[0] if hits else None  # the code that lit the lamp, if any
-        rows.append({"sensor": spec.target, "kind": spec.kind, "arg": spec.arg, "injected_s": at,
-                     "detected_s": hits[0].detected_s if hits else None,
-                     "confirmed_s": confirmed[0].confirmed_s if confirmed else None,
-                     "code": named.code if named else None})
+        hits = sorted(
+            (
+                d
+                for d in run.detections
+                if at is not None
+                and d.detected_s >= at - 1e-6
+                and (d.signal == spec.target or spec.target in IMPLICATED.get(d.code, ()))
+            ),
+            key=lambda d: d.detected_s,
+        )
+        confirmed = sorted(
+            (d for d in hits if d.confirmed_s is not None), key=lambda d: d.confirmed_s or 0.0
+        )
+        named = (
+            confirmed[0] if confirmed else hits[0] if hits else None
+        )  # the code that lit the lamp, if any
+        rows.append(
+            {
+                "sensor": spec.target,
+                "kind": spec.kind,
+                "arg": spec.arg,
+                "injected_s": at,
+                "detected_s": hits[0].detected_s if hits else None,
+                "confirmed_s": confirmed[0].confirmed_s if confirmed else None,
+                "code": named.code if named else None,
+            }
+        )
     return rows
 
 
 def summarise(run: Run) -> StopSummary:
     """Braking time, distance, mean deceleration, slip statistics of the ABS phase, lift-offs."""
     stopped = run.stop_time_s is not None
-    t: float = run.stop_time_s if run.stop_time_s is not None else (run.truths[-1].stamp_s if run.truths else 0.0)
+    t: float = (
+        run.stop_time_s
+        if run.stop_time_s is not None
+        else (run.truths[-1].stamp_s if run.truths else 0.0)
+    )
     active = run.array("outputs", "abs_active").astype(bool)
     slip = run.array("truths", "slip")[: len(active)]
     in_abs = slip[active]
@@ -80,7 +105,7 @@ def summarise(run: Run) -> StopSummary:
         slip_mean_abs=float(in_abs.mean()) if in_abs.size else math.nan,
         lift_off_events=sum(e.name == "rear_lift_off" for e in run.events),
         speed_est_err_max_mps=float(np.abs(err).max()) if err.size else 0.0,
-        speed_est_err_rms_mps=float(np.sqrt(np.mean(err ** 2))) if err.size else 0.0,
+        speed_est_err_rms_mps=float(np.sqrt(np.mean(err**2))) if err.size else 0.0,
         faults=fault_rows(run),
         lamp_on_s=run.lamp_on_s,
         failsafe_s=run.failsafe_s,
@@ -94,9 +119,11 @@ def _at(t: float | None) -> str:
 
 
 def summary_lines(s: dict[str, Any], misses: int | None = None) -> list[str]:
-    """The summary a stop prints (``simulate`` and ``run``): figures, then faults, lamp and watchdog."""
+    """The summary a stop prints (``simulate`` and ``run``): figures, then faults, lamp and
+    watchdog."""
     lines = [
-        f"  braking time       {s['time_s']:8.3f} s" + ("" if s["stopped"] else "  (did not stop)"),
+        f"  braking time       {s['time_s']:8.3f} s"
+        + ("" if s["stopped"] else "  (did not stop)"),
         f"  stopping distance  {s['distance_m']:8.3f} m",
         f"  mean deceleration  {s['decel_mps2']:8.3f} m/s^2",
         f"  ABS active         {100 * s['abs_active_share']:8.1f} % of the stop",
@@ -106,8 +133,10 @@ def summary_lines(s: dict[str, Any], misses: int | None = None) -> list[str]:
     if misses is not None:
         lines.append(f"  missed commands    {misses:8d}")
     lines.append(f"  watchdog trips     {s['watchdog_trips']:8d}")
-    lines.append(f"  warning lamp       {_at(s['lamp_on_s']):>8}" +
-                 (f", ABS off (fail-safe) {_at(s['failsafe_s'])}" if s["failsafe_s"] is not None else ""))
+    lines.append(
+        f"  warning lamp       {_at(s['lamp_on_s']):>8}"
+        + (f", ABS off (fail-safe) {_at(s['failsafe_s'])}" if s["failsafe_s"] is not None else "")
+    )
     for f in s["faults"]:
         arg = f":{f['arg']}" if f["arg"] is not None else ""
         what = f"{f['sensor']}:{f['kind']}{arg}"
@@ -116,7 +145,11 @@ def summary_lines(s: dict[str, Any], misses: int | None = None) -> list[str]:
         elif f["detected_s"] is None:
             lines.append(f"  fault {what} from {f['injected_s']:.2f} s: not detected")
         else:
-            lines.append(f"  fault {what} from {f['injected_s']:.2f} s: detected at {f['detected_s']:.2f} s "
-                         f"({f['code']}" + (", confirmed" if f["confirmed_s"] is not None else ", not confirmed")
-                         + ")")
+            lines.append(
+                f"  fault {what} from {f['injected_s']:.2f} s: detected at {f['detected_s']:.2f} "
+                "s "
+                f"({f['code']}"
+                + (", confirmed" if f["confirmed_s"] is not None else ", not confirmed")
+                + ")"
+            )
     return lines

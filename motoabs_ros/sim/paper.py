@@ -56,7 +56,8 @@ ROWS = TABLE3 + TABLE4
 
 
 def _scaled(ref: PaperRow, v0_kmh: float) -> float:
-    """The paper's distance ``ref`` scaled to another initial speed at the same mean deceleration."""
+    """The paper's distance ``ref`` scaled to another initial speed at the same mean
+    deceleration."""
     return ref.distance_m * (v0_kmh / ref.v0_kmh) ** 2
 
 
@@ -69,44 +70,77 @@ def inconsistency(row: PaperRow, ours_distance_m: float, ours_locks: bool) -> st
     - with the same lever and surface, a faster stop cannot have a higher mean deceleration
       than a slower one when peak adhesion falls with speed (c3 < 0 in Table 2).
     """
-    if row.control != "off" or row.lever == "locked" or abs(ours_distance_m / row.distance_m - 1.0) <= DISTANCE_TOL:
+    if (
+        row.control != "off"
+        or row.lever == "locked"
+        or abs(ours_distance_m / row.distance_m - 1.0) <= DISTANCE_TOL
+    ):
         return None
     locked = next(r for r in TABLE4 if r.surface == row.surface and r.lever == "locked")
     scaled = _scaled(locked, row.v0_kmh)
     if ours_locks and row.distance_m > scaled * (1.0 + DISTANCE_TOL):
-        return (f"the {row.lever} lever locks the wheel on {row.surface}; the paper's own locked-wheel stop "
-                f"(Table 4, {locked.distance_m:.2f} m from {locked.v0_kmh:.0f} km/h) scales to {scaled:.2f} m, "
-                f"and its {row.distance_m:.2f} m is {100 * (row.distance_m / scaled - 1):.0f}% longer than that; "
-                f"ours: {ours_distance_m:.2f} m")
-    slower = [r for r in ROWS if r.surface == row.surface and r.lever == row.lever and r.control == row.control
-              and r.v0_kmh < row.v0_kmh]
+        return (
+            f"the {row.lever} lever locks the wheel on {row.surface}; the paper's own "
+            "locked-wheel stop "
+            f"(Table 4, {locked.distance_m:.2f} m from {locked.v0_kmh:.0f} km/h) scales to "
+            f"{scaled:.2f} m, "
+            f"and its {row.distance_m:.2f} m is {100 * (row.distance_m / scaled - 1):.0f}% longer "
+            "than that; "
+            f"ours: {ours_distance_m:.2f} m"
+        )
+    slower = [
+        r
+        for r in ROWS
+        if r.surface == row.surface
+        and r.lever == row.lever
+        and r.control == row.control
+        and r.v0_kmh < row.v0_kmh
+    ]
     for ref in slower:
         scaled = _scaled(ref, row.v0_kmh)
         if row.distance_m < scaled * (1.0 - DISTANCE_TOL):
-            return (f"the paper's same-lever stop from {ref.v0_kmh:.0f} km/h ({ref.distance_m:.2f} m) scales to "
-                    f"{scaled:.2f} m at {row.v0_kmh:.0f} km/h; its {row.distance_m:.2f} m needs a "
-                    f"{100 * (scaled / row.distance_m - 1):.0f}% higher mean deceleration at the higher speed, "
-                    f"while Table 2's c3 < 0 lowers the peak adhesion with speed; ours: {ours_distance_m:.2f} m")
+            return (
+                f"the paper's same-lever stop from {ref.v0_kmh:.0f} km/h ({ref.distance_m:.2f} m) "
+                "scales to "
+                f"{scaled:.2f} m at {row.v0_kmh:.0f} km/h; its {row.distance_m:.2f} m needs a "
+                f"{100 * (scaled / row.distance_m - 1):.0f}% higher mean deceleration at the "
+                "higher speed, "
+                "while Table 2's c3 < 0 lowers the peak adhesion with speed; ours: "
+                f"{ours_distance_m:.2f} m"
+            )
     return None
 
 
 def compare_row(row: PaperRow, plant: PlantConfig, ecu: EcuConfig) -> dict[str, Any]:
     """Simulate one row and put the paper's figures beside ours."""
-    run = run_stop(plant.with_scenario(surface=row.surface, v0_kmh=row.v0_kmh, lever=row.lever),
-                   ecu.make(row.control))
+    run = run_stop(
+        plant.with_scenario(surface=row.surface, v0_kmh=row.v0_kmh, lever=row.lever),
+        ecu.make(row.control),
+    )
     s = summarise(run)
     slips = run.array("truths", "slip")
-    ours = {"time_s": round(s.time_s, 4), "distance_m": round(s.distance_m, 4), "decel_mps2": round(s.decel_mps2, 4)}
+    ours = {
+        "time_s": round(s.time_s, 4),
+        "distance_m": round(s.distance_m, 4),
+        "decel_mps2": round(s.decel_mps2, 4),
+    }
     paper = {"distance_m": row.distance_m}
     if row.time_s is not None:
         paper["time_s"] = row.time_s
     if row.decel_mps2 is not None:
         paper["decel_mps2"] = row.decel_mps2
     rel = ours["distance_m"] / row.distance_m - 1.0
-    ok = abs(rel) <= DISTANCE_TOL and (row.time_s is None or abs(ours["time_s"] - row.time_s) <= TIME_TOL_S)
+    ok = abs(rel) <= DISTANCE_TOL and (
+        row.time_s is None or abs(ours["time_s"] - row.time_s) <= TIME_TOL_S
+    )
     out: dict[str, Any] = {
-        "table": row.table, "surface": row.surface, "control": row.control, "lever": row.lever,
-        "v0_kmh": row.v0_kmh, "paper": paper, "ours": ours,
+        "table": row.table,
+        "surface": row.surface,
+        "control": row.control,
+        "lever": row.lever,
+        "v0_kmh": row.v0_kmh,
+        "paper": paper,
+        "ours": ours,
         "distance_rel_err": round(rel, 5),
         "time_err_s": None if row.time_s is None else round(ours["time_s"] - row.time_s, 4),
         "within_bounds": ok,
@@ -118,22 +152,35 @@ def compare_row(row: PaperRow, plant: PlantConfig, ecu: EcuConfig) -> dict[str, 
     return out
 
 
-def compare(plant: PlantConfig, ecu: EcuConfig, rows: tuple[PaperRow, ...] = ROWS) -> list[dict[str, Any]]:
+def compare(
+    plant: PlantConfig, ecu: EcuConfig, rows: tuple[PaperRow, ...] = ROWS
+) -> list[dict[str, Any]]:
     """All rows, Table 3 then Table 4."""
     return [compare_row(r, plant, ecu) for r in rows]
 
 
 def format_table(results: list[dict[str, Any]]) -> str:
     """A plain-text table of paper vs ours with relative errors."""
-    head = (f"{'tbl':>3} {'surface':9} {'control':8} {'lever':9} {'v0':>4} | {'paper d':>7} {'ours d':>7} "
-            f"{'err':>6} | {'paper t':>7} {'ours t':>6} | {'paper a':>7} {'ours a':>6} | note")
+    head = (
+        f"{'tbl':>3} {'surface':9} {'control':8} {'lever':9} {'v0':>4} | {'paper d':>7} "
+        f"{'ours d':>7} "
+        f"{'err':>6} | {'paper t':>7} {'ours t':>6} | {'paper a':>7} {'ours a':>6} | note"
+    )
     lines = [head, "-" * len(head)]
     for r in results:
         p, o = r["paper"], r["ours"]
         pt = f"{p['time_s']:7.2f}" if "time_s" in p else f"{'-':>7}"
         pa = f"{p['decel_mps2']:7.2f}" if "decel_mps2" in p else f"{'-':>7}"
-        note = "inconsistent (see --json why)" if r.get("inconsistent") else ("ok" if r["within_bounds"] else "OUT")
-        lines.append(f"{r['table']:>3} {r['surface']:9} {r['control']:8} {r['lever']:9} {r['v0_kmh']:4.0f} | "
-                     f"{p['distance_m']:7.2f} {o['distance_m']:7.2f} {100 * r['distance_rel_err']:+5.1f}% | "
-                     f"{pt} {o['time_s']:6.2f} | {pa} {o['decel_mps2']:6.2f} | {note}")
+        note = (
+            "inconsistent (see --json why)"
+            if r.get("inconsistent")
+            else ("ok" if r["within_bounds"] else "OUT")
+        )
+        lines.append(
+            f"{r['table']:>3} {r['surface']:9} {r['control']:8} {r['lever']:9} {r['v0_kmh']:4.0f} "
+            "| "
+            f"{p['distance_m']:7.2f} {o['distance_m']:7.2f} {100 * r['distance_rel_err']:+5.1f}% "
+            "| "
+            f"{pt} {o['time_s']:6.2f} | {pa} {o['decel_mps2']:6.2f} | {note}"
+        )
     return "\n".join(lines)

@@ -7,6 +7,7 @@ Plotting stays apart from model and simulation: these functions only read a
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -14,16 +15,21 @@ from ..model.tyre import TyreParams, adhesion
 from .closedloop import Run
 
 
-def _pyplot():
+def _pyplot() -> Any:
     """matplotlib with a file-only backend (no display on these machines)."""
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     return plt
 
 
-def plot_adhesion(surfaces: dict[str, TyreParams], path: str | Path,
-                  speeds_kmh: tuple[float, ...] = (5.0, 15.0, 25.0, 35.0, 45.0, 55.0, 65.0, 75.0, 85.0, 95.0)) -> Path:
+def plot_adhesion(
+    surfaces: dict[str, TyreParams],
+    path: str | Path,
+    speeds_kmh: tuple[float, ...] = (5.0, 15.0, 25.0, 35.0, 45.0, 55.0, 65.0, 75.0, 85.0, 95.0),
+) -> Path:
     """mu_x against slip at several speeds, one panel per surface."""
     plt = _pyplot()
     slip = np.linspace(0.0, 1.0, 201)
@@ -32,8 +38,12 @@ def plot_adhesion(surfaces: dict[str, TyreParams], path: str | Path,
     cmap = plt.get_cmap("viridis")
     for ax, (name, tyre) in zip(axes, surfaces.items()):
         for i, v in enumerate(speeds_kmh):
-            ax.plot(slip, adhesion(tyre, slip, v / 3.6), color=cmap(i / max(1, len(speeds_kmh) - 1)),
-                    label=f"{v:.0f} km/h")
+            ax.plot(
+                slip,
+                adhesion(tyre, slip, v / 3.6),
+                color=cmap(i / max(1, len(speeds_kmh) - 1)),
+                label=f"{v:.0f} km/h",
+            )
         ax.set_title(f"{name}: magic formula, speed-dependent (eq. 7)")
         ax.set_xlabel("slip ratio S")
         ax.grid(True, alpha=0.3)
@@ -55,7 +65,9 @@ def plot_run(run: Run, path: str | Path, title: str = "") -> Path:
     fig, axes = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
     r = run.wheel_radius_m
     axes[0].plot(t, run.array("truths", "speed_mps") * 3.6, label="vehicle (true)")
-    axes[0].plot(ts, run.array("outputs", "speed_est_mps") * 3.6, "--", label="vehicle (ECU estimate)")
+    axes[0].plot(
+        ts, run.array("outputs", "speed_est_mps") * 3.6, "--", label="vehicle (ECU estimate)"
+    )
     axes[0].plot(t, run.array("truths", "front_wheel_radps") * r * 3.6, label="front wheel")
     axes[0].set_ylabel("speed, km/h")
     axes[1].plot(t, run.array("truths", "slip"), label="slip (true)")
@@ -71,15 +83,22 @@ def plot_run(run: Run, path: str | Path, title: str = "") -> Path:
     axes[3].set_ylim(-1.1, 1.1)
     axes[3].set_xlabel("time, s")
     t0 = t[0] if t.size else 0.0  # realtime runs are stamped from the plant's start
-    marks = [(e.stamp_s, "tab:red", ":", e.name) for e in run.events if e.name.startswith("fault ")]
+    marks = [
+        (e.stamp_s, "tab:red", ":", e.name) for e in run.events if e.name.startswith("fault ")
+    ]
     if run.lamp_on_s is not None:
         marks.append((run.lamp_on_s, "tab:orange", "--", "warning lamp"))
     if run.failsafe_s is not None and run.failsafe_s != run.lamp_on_s:
         marks.append((run.failsafe_s, "tab:purple", "--", "ABS off (fail-safe)"))
     for ax in axes:
         for at, colour, style, label in marks:
-            ax.axvline(t0 + at, color=colour, linestyle=style, linewidth=1.0,
-                       label=label if ax is axes[0] else None)
+            ax.axvline(
+                t0 + at,
+                color=colour,
+                linestyle=style,
+                linewidth=1.0,
+                label=label if ax is axes[0] else None,
+            )
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7, loc="upper right")
     if title:
