@@ -33,3 +33,19 @@ def next_domain_id() -> int:
 def domain_id() -> int:
     """A ROS_DOMAIN_ID of this test alone."""
     return next_domain_id()
+
+
+def pytest_terminal_summary(terminalreporter) -> None:  # type: ignore[no-untyped-def]
+    """Count the bad-input corpus in the test output (test_bad_input.py)."""
+    reports = [
+        r
+        for key in ("passed", "failed")
+        for r in terminalreporter.stats.get(key, [])
+        if "test_bad_input.py::test_a_b" in r.nodeid and r.when == "call"
+    ]
+    if reports:
+        ok = sum(r.passed for r in reports)
+        terminalreporter.write_line(
+            f"bad-input corpus: {ok} of {len(reports)} inputs refused in one "
+            "line with exit 2, no traceback"
+        )

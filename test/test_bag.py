@@ -165,7 +165,7 @@ def test_a_damaged_chunk_is_found_skipped_with_a_count_and_dropped_by_recovery(t
     mcap.write_bytes(bytes(data))
     report, problems = check(bag)
     assert report.damaged_chunks == [1] and report.finished
-    assert any("chunk 1: CRC mismatch" in p for p in problems)
+    assert any(p.startswith("chunk 1 (bytes ") and "CRC mismatch" in p for p in problems)
     assert any("metadata.yaml says 6000" in p for p in problems)
     scanned = ScanReport()
     n = sum(1 for _ in read_messages(bag, report=scanned))
@@ -214,3 +214,37 @@ def test_a_corrupt_metadata_file_is_one_line_that_says_how_to_rebuild_it(
     assert (
         recover(bag).metadata["message_count"] == 10
     )  # the file was intact: metadata rebuilt from it
+
+
+@pytest.mark.parametrize("damage", ["zero 4 KB in the middle", "truncate at 50 %", "random bytes"])
+def test_a_damaged_bag_is_never_read_as_a_run_and_never_silently(
+    tmp_path: Path, damage: str
+) -> None:
+    from motoabs_ros.model.plant import load_plant_config
+    from motoabs_ros.nodes.bagrun import read_run
+
+    bag = _bag_with(tmp_path, 8000)
+    mcap = next(bag.glob("*.mcap"))
+    data = bytearray(mcap.read_bytes())
+    if damage.startswith("zero"):  # inside the second chunk (the message indexes between chunks
+        # are not checksummed, and a sequential read does not need them)
+        first, last = check(bag)[0].chunk_spans[1]
+        mid = (first + last) // 2
+        data[mid : mid + 4096] = bytes(4096)
+    elif damage.startswith("truncate"):
+        data = data[: len(data) // 2]
+    else:
+        import random
+
+        data = bytearray(random.Random(1).randbytes(len(data)))
+    mcap.write_bytes(bytes(data))
+    report, problems = check(bag)
+    assert problems  # found, and said
+    scanned = ScanReport()
+    n = sum(1 for _ in read_messages(bag, report=scanned))
+    assert not scanned.intact and n < 8000
+    with pytest.raises(BagError):
+        read_run(bag, load_plant_config())
+    if damage != "random bytes":
+        r = recover(bag)
+        assert r.kept == n and _rosbags_count(bag) == n and check(bag)[1] == []

@@ -57,9 +57,9 @@ class ScanReport:
 
     messages: int = 0
     chunks: int = 0
-    damaged_chunks: list[int] = field(
-        default_factory=list
-    )  # chunk numbers (0-based) whose CRC failed
+    #: chunk numbers (0-based) whose CRC failed, and the byte range of every chunk
+    damaged_chunks: list[int] = field(default_factory=list)
+    chunk_spans: list[tuple[int, int]] = field(default_factory=list)
     finished: bool = False  # the footer was reached: the writer finished the file
     stopped_at: int | None = None  # byte offset where a torn or corrupt record ended the read
     error: str = ""  # what ended it
@@ -72,7 +72,11 @@ class ScanReport:
 
     def problems(self) -> list[str]:
         """One line per problem (empty when intact)."""
-        out = [f"chunk {n}: CRC mismatch, its messages are damaged" for n in self.damaged_chunks]
+        out = [
+            f"chunk {n} (bytes {self.chunk_spans[n][0]}-{self.chunk_spans[n][1]}): CRC mismatch, "
+            "its messages are damaged"
+            for n in self.damaged_chunks
+        ]
         if not self.finished:
             where = (
                 f" at byte {self.stopped_at} of {self.file_bytes}"
@@ -131,7 +135,7 @@ def scan(path: Path, report: ScanReport) -> Iterator[tuple[Schema, Channel, Mess
             validate_crcs=False,
             record_size_limit=64 * 2**20,
         ).records
-        good = 0  # bytes up to the end of the last complete record
+        good = 0  # bytes up to the end of the last complete record (where the next one starts)
         while True:
             try:
                 record = next(records)
@@ -145,8 +149,9 @@ def scan(path: Path, report: ScanReport) -> Iterator[tuple[Schema, Channel, Mess
                     f"{type(exc).__name__}: {exc}".splitlines()[0][:160],
                 )
                 return
-            good = f.pos
+            start, good = good, f.pos
             if isinstance(record, Chunk):
+                report.chunk_spans.append((start, good))
                 n = report.chunks
                 report.chunks += 1
                 try:
