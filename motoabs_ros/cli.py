@@ -409,7 +409,9 @@ def cmd_bag(args: argparse.Namespace) -> int:
         return 0
     lost = []
     if r.damaged_chunks:
-        lost.append(f"{r.damaged_chunks} damaged chunk(s) skipped")
+        lost.append(
+            f"{r.damaged_chunks} damaged chunk(s) skipped, at least {r.damaged_messages} messages"
+        )
     if r.dropped_bytes:
         lost.append(
             f"a torn tail of {r.dropped_bytes} bytes (at most the last flush interval) could not "

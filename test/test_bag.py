@@ -172,6 +172,7 @@ def test_a_damaged_chunk_is_found_skipped_with_a_count_and_dropped_by_recovery(t
     assert scanned.damaged_chunks == [1] and 0 < n < 6000  # skipped and counted, not passed on
     r = recover(bag)
     assert r.rewritten and r.damaged_chunks == 1 and r.kept == n
+    assert r.damaged_messages > 0 and r.kept + r.damaged_messages <= 6000  # at least so many lost
     assert _rosbags_count(bag) == n and check(bag)[1] == []
 
 

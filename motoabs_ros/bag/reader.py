@@ -60,6 +60,7 @@ class ScanReport:
     #: chunk numbers (0-based) whose CRC failed, and the byte range of every chunk
     damaged_chunks: list[int] = field(default_factory=list)
     chunk_spans: list[tuple[int, int]] = field(default_factory=list)
+    damaged_messages: int = 0  # message records found in damaged chunks, at least (not passed on)
     finished: bool = False  # the footer was reached: the writer finished the file
     stopped_at: int | None = None  # byte offset where a torn or corrupt record ended the read
     error: str = ""  # what ended it
@@ -120,6 +121,14 @@ class _Counting:
         return data
 
 
+def _count_messages(chunk: Chunk) -> int:
+    """How many message records a chunk that failed its CRC seems to hold (as far as it parses)."""
+    try:
+        return sum(isinstance(r, Message) for r in breakup_chunk(chunk, validate_crc=False))
+    except _READ_ERRORS:
+        return 0
+
+
 def scan(path: Path, report: ScanReport) -> Iterator[tuple[Schema, Channel, Message]]:
     """Every intact message of one .mcap file, with its schema and channel, in file order;
     ``report`` is filled as the read goes (complete once the iterator is exhausted)."""
@@ -158,6 +167,7 @@ def scan(path: Path, report: ScanReport) -> Iterator[tuple[Schema, Channel, Mess
                     inner = breakup_chunk(record, validate_crc=True)
                 except _READ_ERRORS:
                     report.damaged_chunks.append(n)
+                    report.damaged_messages += _count_messages(record)
                     continue
             else:
                 inner = [record]
@@ -248,6 +258,7 @@ class Recovery:
 
     kept: int  # messages in the rewritten file
     damaged_chunks: int  # chunks skipped for a CRC mismatch
+    damaged_messages: int  # the messages found in them, at least
     dropped_bytes: int  # the torn tail that could not be read (0 if the file was finished)
     rewritten: bool  # False: the file was intact, only metadata.yaml was rebuilt
     original: Path | None  # where the original file was kept
@@ -275,7 +286,7 @@ def recover(bag: str | Path) -> Recovery:
     if report.intact:
         meta = _metadata_from(path)
         write_metadata(bag, meta)
-        return Recovery(report.messages, 0, 0, False, None, meta["rosbag2_bagfile_information"])
+        return Recovery(report.messages, 0, 0, 0, False, None, meta["rosbag2_bagfile_information"])
     tmp = path.with_name(path.name + ".recovering")
     with open(tmp, "wb") as out:
         w = Writer(out, chunk_size=CHUNK_SIZE_BYTES, compression=CompressionType.NONE)
@@ -300,6 +311,7 @@ def recover(bag: str | Path) -> Recovery:
     return Recovery(
         report.messages,
         len(report.damaged_chunks),
+        report.damaged_messages,
         dropped,
         True,
         original,
