@@ -237,6 +237,7 @@ class Monitor:
         "_k",
         "_kc",
         "_codes",
+        "_saturated_pa",
     )
 
     def __init__(self, p: MonitorParams) -> None:
@@ -281,6 +282,8 @@ class Monitor:
             (0.0, top),
             (0.0, top),
         )
+        #: a transmitter at or above this reads its full scale: the true pressure may be higher
+        self._saturated_pa = p.pressure_max_pa * 0.99
         self._k = (
             p.wheel_max_radps,
             p.accel_max_mps2,
@@ -430,18 +433,13 @@ class Monitor:
             and not self._any_bad
         ):
             ok = hf is None or f - hf <= spin * gap + m
-            if (
+            slowing = (
                 ok and hf is not None and f - hf < -m
-            ):  # slowing by more than the margin: how much may it?
-                if (
-                    last is not None
-                    and pm <= ptop * 0.99
-                    and pc <= ptop * 0.99
-                    and last[0] <= ptop * 0.99
-                    and last[1] <= ptop * 0.99
-                ):
-                    ok = f - hf >= -(k_pa * max(pm, pc, last[0], last[1]) * gap + m)
-                # else saturated: any pressure may have acted
+            )  # by more than the margin: how much may it?
+            sat = self._saturated_pa
+            if slowing and last is not None and max(pm, pc, last[0], last[1]) < sat:
+                ok = f - hf >= -(k_pa * max(pm, pc, last[0], last[1]) * gap + m)  # type: ignore[operator]
+            # (saturated, or no earlier pressure: any pressure may have acted)
             if (
                 ok
                 and (hr is None or -(rdrop * gap + m) <= r - hr <= rrise * gap + m)
@@ -475,15 +473,12 @@ class Monitor:
         m = p.wheel_margin_radps
         held, lim, bad = self._held, self._limits, self._bad
         pm, pc, last = raw[MASTER], raw[CALIPER], self._last_pressures
-        top = p.pressure_max_pa * 0.99
+        top = self._saturated_pa
         if (
             pm is not None
             and pc is not None
             and last is not None
-            and pm <= top
-            and pc <= top
-            and last[0] <= top
-            and last[1] <= top
+            and max(pm, pc, last[0], last[1]) < top
             and not bad[MASTER]
             and not bad[CALIPER]
         ):
@@ -698,7 +693,5 @@ class Monitor:
             bad = p0 > d and pc > p0 * (1.0 - p.modulator_response_share)
         else:
             bad = pm - pc > d
-        if (
-            bad and max(pm, pc, p0) < 0.99 * p.pressure_max_pa
-        ):  # a saturated transmitter shows no change
+        if bad and max(pm, pc, p0) < self._saturated_pa:  # a saturated transmitter shows no change
             self._fail("MODULATOR_NO_RESPONSE", "modulator", t, p.modulator_samples)
