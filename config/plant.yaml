@@ -87,7 +87,7 @@ plant_node:
         ramp_s: 0.0
     run:
       clock: lockstep         # lockstep (simulated time, deterministic) | realtime (100 Hz wall clock)
-      command_timeout_s: 1.0  # lockstep: a command later than this counts a miss (the previous one is used)
+      command_timeout_s: 1.0  # lockstep: a command later than this counts a miss (the driver's watchdog decides)
       pace_window_ticks: 0    # lockstep: ticks ahead of the logger allowed; the launcher sets 50 when recording (queues stay far below the depth of 1000)
       wait_for_logger: false  # hold tick 0 for the logger's ready; the launcher sets true
       start_timeout_s: 30.0   # how long to wait for the ECU and logger to come up

@@ -4,11 +4,12 @@ commands.
 Two clocks (``run.clock``):
 
 - ``lockstep``: simulated time. The node publishes ``/clock`` and sample k, then waits for
-  the command that answers k (``run.command_timeout_s``: past it the previous command is
-  used and a miss counted) before integrating to k+1. With ``run.pace_window_ticks`` > 0
+  the command that answers k (``run.command_timeout_s``: past it a miss is counted and the
+  driver's watchdog decides) before integrating to k+1. With ``run.pace_window_ticks`` > 0
   it also never runs more than that many ticks ahead of what the logger has written, so
   the recording loses nothing at full speed.
-- ``realtime``: a 100 Hz wall-clock timer; each tick applies the latest command.
+- ``realtime``: a 100 Hz wall-clock timer; each tick applies the command that answered the
+  previous sample (or, without one, the watchdog's choice).
 
 A tick without a fresh command is passed to the plant as such: the modulator driver's
 watchdog (``driver.watchdog_ticks``) holds the last command that long, then switches the
@@ -367,7 +368,8 @@ class PlantNode(Node):
         self.publish_tick(with_sample=False)
 
     def run_realtime(self) -> None:
-        """A wall-clock timer at the tick rate; each tick applies the latest command received."""
+        """A wall-clock timer at the tick rate; each tick applies the command answering the last
+        sample."""
         wall = Clock(clock_type=ClockType.STEADY_TIME)
         timer = self.create_timer(self.plant.tick_s, self._realtime_tick, clock=wall)
         while not self._done():
