@@ -45,6 +45,8 @@ IMPLICATED = {
     "SPEED_ESTIMATE_LOW": ("accel", "front_wheel"),
     "SPEED_ESTIMATE_HIGH": ("accel", "rear_wheel"),
     "REAR_WHEEL_HIGH": ("rear_wheel", "accel"),
+    # the front faster than the rear and the estimate cannot say which: front high, or rear low
+    "FRONT_WHEEL_HIGH": ("front_wheel", "rear_wheel"),
     "ACCEL_BIAS": ("accel", "rear_wheel"),
     "ACCEL_IMPLAUSIBLE": ("accel",),
     "CALIPER_ABOVE_MASTER": ("caliper_pressure", "master_pressure"),
