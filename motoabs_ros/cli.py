@@ -301,6 +301,9 @@ def cmd_run(args: argparse.Namespace) -> int:
         f"  graph speed        {timing.get('realtime_factor', float('nan')):8.1f} x real time "
         f"({timing.get('ticks_per_s', float('nan')):.0f} ticks/s)"
     )
+    lag = recorded.stamp_lag_ms
+    if args.clock == "realtime" and lag:  # stamps are the node clock when the sample was taken
+        print(f"  stamp to bag       {lag['p99_ms']:8.2f} ms p99 ({lag['p50_ms']:.2f} ms p50)")
     out = {
         "surface": sc.surface,
         "v0_kmh": sc.v0_kmh,
@@ -313,6 +316,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         "published": graph.published(),
         "recorded": recorded.counts,
         "timing": graph.timing(),
+        "stamp_lag_ms": lag,
     }
     bag.with_name(bag.name + ".json").write_text(json.dumps(out, indent=1))
     if not args.no_plot:

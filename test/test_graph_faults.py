@@ -311,17 +311,18 @@ def test_a_logger_killed_outright_loses_at_most_its_flush_interval(
     )
     assert res.returncode == 0 and "rewritten with" in res.stdout, res.stdout + res.stderr
     with AnyReader([bag]) as reader:  # an independent reader opens the recovered bag
-        per_tick = {}
+        logged, ticks = [], []
         for conn, log_ns, raw in reader.messages():
             if conn.topic == T.WHEEL_SPEEDS.name:
-                msg = reader.deserialize(raw, conn.msgtype)
-                per_tick[msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec] = log_ns
-    stamps = sorted(per_tick)
-    assert stamps and all(
-        b - a == 10_000_000 for a, b in zip(stamps, stamps[1:])
-    )  # no tick missing
+                logged.append(log_ns)
+            elif conn.topic == T.DIAGNOSTICS.name:  # the plant counts its ticks on every status
+                status = reader.deserialize(raw, conn.msgtype).status[0]
+                if status.name == "plant_node: bike":
+                    ticks.append(int({kv.key: kv.value for kv in status.values}["tick"]))
+    # no tick missing: the plant's per-tick statuses run without a gap up to the last one kept
+    assert logged and sorted(set(ticks)) == list(range(min(ticks), max(ticks) + 1))
     # every sample logged more than the flush interval (and one tick) before the kill is there
-    assert max(per_tick.values()) >= killed_ns - int((FLUSH_INTERVAL_S + 0.05) * 1e9)
+    assert max(logged) >= killed_ns - int((FLUSH_INTERVAL_S + 0.05) * 1e9)
     assert (
         subprocess.run(
             [sys.executable, "-m", "motoabs_ros.cli", "bag", "check", str(bag)],

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 from rclpy.serialization import deserialize_message
 
 from ..bag.reader import ScanReport, read_messages
@@ -35,6 +36,8 @@ class BagRun:
     plant_report: dict[str, str] = field(default_factory=dict)
     counts: dict[str, int] = field(default_factory=dict)
     ecu_report: dict[str, str] = field(default_factory=dict)
+    #: how long after its stamp each sensor message reached the bag (the logger's receive time), ms
+    stamp_lag_ms: dict[str, float] = field(default_factory=dict)
 
 
 def _report(msg: Any, name: str) -> dict[str, str] | None:
@@ -80,6 +83,7 @@ def read_run(bag: str | Path, plant_cfg: PlantConfig) -> BagRun:
     counts: dict[str, int] = defaultdict(int)
     slot = {t.name: i for i, t in enumerate(T.SENSOR_TOPICS)}
     scanned = ScanReport()
+    lags: list[int] = []
     for m in read_messages(bag, report=scanned):
         counts[m.topic] += 1
         if m.topic not in T.BY_NAME:
@@ -87,6 +91,7 @@ def read_run(bag: str | Path, plant_cfg: PlantConfig) -> BagRun:
         msg = deserialize_message(m.data, T.message_class(m.msgtype))
         if m.topic in slot:
             sensors[stamp_ns(msg.header.stamp)][slot[m.topic]] = msg
+            lags.append(m.log_time_ns - stamp_ns(msg.header.stamp))
         elif m.topic == T.MOTOR_COMMAND.name:
             commands[stamp_ns(msg.header.stamp)] = msg
         elif m.topic == T.ESTIMATE.name:
@@ -161,4 +166,14 @@ def read_run(bag: str | Path, plant_cfg: PlantConfig) -> BagRun:
     ]
     run.lamp_on_s = since_opt(_optional_float(ecu_report.get("lamp_on_s")))
     run.failsafe_s = since_opt(_optional_float(ecu_report.get("failsafe_s")))
-    return BagRun(run, report, dict(counts), ecu_report)
+    lag = np.asarray(lags, dtype=float) / 1e6
+    stamp_lag = (
+        {
+            "p50_ms": float(np.percentile(lag, 50)),
+            "p99_ms": float(np.percentile(lag, 99)),
+            "max_ms": float(lag.max()),
+        }
+        if lag.size
+        else {}
+    )
+    return BagRun(run, report, dict(counts), ecu_report, stamp_lag)

@@ -21,6 +21,7 @@ When the bike is at rest it reports the stop on ``/diagnostics`` and stays up un
 
 from __future__ import annotations
 
+import bisect
 import json
 import math
 import sys
@@ -100,7 +101,9 @@ class PlantNode(Node):
         self.plant = Plant(cfg.plant)
         self.tick_ns = int(round(cfg.plant.params.integration.tick_s * NS))
         self.lockstep = cfg.run.clock == "lockstep"
-        self.t0_ns = 0 if self.lockstep else self.get_clock().now().nanoseconds
+        self.t0_ns = 0  # lockstep stamps count simulated time from 0
+        #: realtime: each tick's stamp, the node clock when its sample was taken (ascending)
+        self.tick_stamps: list[int] = []
         pub = lambda typ, topic: CountingPublisher(self, typ, topic, self.published)  # noqa: E731
         self.pub_clock = pub(ClockMsg, T.CLOCK)
         self.pub_wheels = pub(JointState, T.WHEEL_SPEEDS)
@@ -135,24 +138,42 @@ class PlantNode(Node):
         )
 
     # --- callbacks -------------------------------------------------------------------------
+    def _tick_of(self, stamp: int) -> int:
+        """The tick a stamp belongs to: lockstep by simulated time; realtime the latest tick
+        stamped at or before it (an answer carries its sample's stamp)."""
+        if self.lockstep:
+            return (stamp - self.t0_ns) // self.tick_ns
+        return bisect.bisect_right(self.tick_stamps, stamp) - 1
+
     def _on_command(self, msg: JointState) -> None:
-        tick = (stamp_ns(msg.header.stamp) - self.t0_ns) // self.tick_ns
+        tick = self._tick_of(stamp_ns(msg.header.stamp))
         if tick in self.sent_wall:
             self.latency_s.append(time.perf_counter() - self.sent_wall.pop(tick))
         self.commands[tick] = command_value(msg)
 
     def _on_progress(self, msg: Header) -> None:
-        self.logger_tick = (
-            -1 if msg.frame_id == "ready" else (stamp_ns(msg.stamp) - self.t0_ns) // self.tick_ns
-        )
+        self.logger_tick = -1 if msg.frame_id == "ready" else self._tick_of(stamp_ns(msg.stamp))
 
     # --- publishing ------------------------------------------------------------------------
     def _stamp(self, tick: int) -> int:
-        return self.t0_ns + tick * self.tick_ns
+        """A tick's stamp: lockstep its simulated time; realtime the node clock when its sample
+        was taken (the clock now, for a tick not yet published)."""
+        if self.lockstep:
+            return self.t0_ns + tick * self.tick_ns
+        if tick < len(self.tick_stamps):
+            return self.tick_stamps[tick]
+        return self.get_clock().now().nanoseconds
 
     def publish_tick(self, with_sample: bool = True) -> None:
         """``/clock`` (lockstep), the sensor sample and the ground truth of the current tick."""
         plant, k = self.plant, self.plant.tick
+        if not self.lockstep and k == len(self.tick_stamps):
+            self.tick_stamps.append(
+                max(
+                    self.get_clock().now().nanoseconds,
+                    self.tick_stamps[-1] + 1 if self.tick_stamps else 0,
+                )
+            )
         stamp = time_msg(self._stamp(k))
         if self.lockstep:
             self.pub_clock.publish(ClockMsg(clock=stamp))
