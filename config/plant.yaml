@@ -92,4 +92,6 @@ plant_node:
       wait_for_logger: false  # hold tick 0 for the logger's ready; the launcher sets true
       start_timeout_s: 30.0   # how long to wait for the ECU and logger to come up
       max_duration_s: 30.0    # a stop still rolling after this is cut off
+      exit_after_stop: true   # the run ends with the stop (false: the node stays up until ended)
+      exit_linger_s: 1.0      # after the stop report, at most this long for the logger to say it has it
       diagnostics_period_s: 0.01 # /diagnostics every tick, with the samples (100 Hz), and on every event

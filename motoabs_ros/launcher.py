@@ -31,8 +31,6 @@ from .errors import ConfigError, MotoabsError
 from .nodes.common import COUNTS_PREFIX
 from .nodes.plant_node import TIMING_PREFIX
 
-#: Lines the plant logs when the stop is over.
-STOP_MARKERS = ("] [plant_node]: stopped after", "] [plant_node]: cut off after")
 #: How long a node may take to end after SIGINT before SIGTERM, then SIGKILL.
 END_GRACE_S = 10.0
 PACE_WINDOW_TICKS = 50
@@ -168,6 +166,14 @@ def _start(
     return Proc(name, popen, log_path, log)
 
 
+def _wait(p: Proc, timeout_s: float) -> None:
+    """Give a node up to ``timeout_s`` to end by itself."""
+    try:
+        p.popen.wait(timeout_s)
+    except subprocess.TimeoutExpired:
+        pass
+
+
 def _end(p: Proc) -> None:
     """SIGINT, then SIGTERM, then SIGKILL, each after a grace period."""
     for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
@@ -213,6 +219,7 @@ def run_graph(
         **plant_overrides,
         "run.clock": clock,
         "run.wait_for_logger": True,
+        "run.exit_after_stop": True,
         "run.pace_window_ticks": PACE_WINDOW_TICKS if lockstep else 0,
     }
     try:
@@ -247,15 +254,21 @@ def run_graph(
             )
         )
         plant = graph.procs[-1]
+        logger = graph.procs[1]
         deadline = time.monotonic() + timeout_s
+        # The run ends with the plant: it reports the stop and exits 0; the logger, told by that
+        # report, closes the bag and exits 0 too. Any other exit is a failed node.
         while True:
+            plant_done = plant.popen.poll() == 0
             for p in graph.procs:
                 code = p.popen.poll()
-                if code is not None:
+                normal = code == 0 and (p is plant or (p is logger and plant_done))
+                if code is not None and not normal:
                     raise LaunchError(
                         f"{p.name} exited with status {code}: {p.last_error()} (log: {p.log_path})"
                     )
-            if any(any(m in ln for m in STOP_MARKERS) for ln in plant.lines()):
+            if plant_done:
+                _wait(logger, END_GRACE_S)  # it is closing the bag; past the grace it is told to
                 break
             if time.monotonic() > deadline:
                 raise LaunchError(

@@ -332,3 +332,54 @@ def test_a_logger_killed_outright_loses_at_most_its_flush_interval(
         ).returncode
         == 0
     )
+
+
+def test_the_nodes_started_alone_end_with_the_stop_and_the_bag_is_closed(
+    tmp_path: Path, domain_id: int
+) -> None:
+    """Without the launcher (as with ros2 run): the plant ends after the stop, the logger closes
+    its bag on the plant's stop report; only the ECU is left to be ended."""
+    from motoabs_ros.bag.reader import check
+
+    env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id))
+    bag = tmp_path / "bag"
+    start = [sys.executable, "-m"]
+    ecu = subprocess.Popen(
+        [*start, "motoabs_ros.nodes.ecu_node"],
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    logger = subprocess.Popen(
+        [*start, "motoabs_ros.nodes.logger_node", "--ros-args", "-p", f"bag_path:={bag}"],
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
+    plant = subprocess.Popen(
+        [
+            *start,
+            "motoabs_ros.nodes.plant_node",
+            "--ros-args",
+            "-p",
+            "run.clock:=realtime",
+            "-p",
+            "run.wait_for_logger:=true",
+        ],
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
+    try:
+        assert plant.wait(60) == 0, plant.communicate()[0]
+        assert logger.wait(30) == 0, logger.communicate()[0]
+    finally:
+        ecu.send_signal(signal.SIGINT)
+        ecu.wait(30)
+        for p in (plant, logger):
+            if p.poll() is None:
+                p.kill()
+    report, problems = check(bag)
+    assert problems == [] and report.messages > 1000

@@ -170,6 +170,15 @@ class RunParams:
         "simulated time after which an unfinished stop is cut off", 0.1, 3600.0
     )
     diagnostics_period_s: float = param("simulated time between routine diagnostics", 0.01, 60.0)
+    exit_after_stop: bool = param(
+        "end the node once the stop is reported (false: stay up until ended)"
+    )
+    exit_linger_s: float = param(
+        "wall time the node stays up after reporting the stop, at most, for "
+        "the logger to say it has it (or for any subscriber)",
+        0.0,
+        60.0,
+    )
 
 
 #: Everything a plant parameter file may hold: the plant and how its node runs.

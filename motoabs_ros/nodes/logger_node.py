@@ -19,6 +19,7 @@ from collections import Counter
 from pathlib import Path
 from typing import Any
 
+from diagnostic_msgs.msg import DiagnosticArray
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
@@ -83,6 +84,15 @@ class LoggerNode(Node):
                 read_only=True,
             ),
         ).value
+        close_after_stop = self.declare_parameter(
+            "close_after_stop",
+            True,
+            ParameterDescriptor(
+                description="close the bag and end once the plant reports the stop "
+                "on /diagnostics",
+                read_only=True,
+            ),
+        ).value
         self.every = self.declare_parameter(
             "progress_every",
             5,
@@ -121,6 +131,10 @@ class LoggerNode(Node):
                 self._record(T.BY_NAME[name])
         wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(0.05, self._check_graph, clock=wall)
+        if close_after_stop:
+            self.create_subscription(
+                DiagnosticArray, T.DIAGNOSTICS.name, self._on_status, T.qos(T.DIAGNOSTICS)
+            )
         self.get_logger().info(f"recording to {bag}")
 
     def _record(self, topic: T.Topic, q: QoSProfile | None = None) -> None:
@@ -198,8 +212,16 @@ class LoggerNode(Node):
             self.pub_progress.publish(Header(frame_id="ready"))
             self.get_logger().info("ready: every recorded topic has its publishers")
 
+    def _on_status(self, msg: DiagnosticArray) -> None:
+        """The plant's stop report ends the recording (with ``close_after_stop``)."""
+        if any(s.name == T.PLANT_STATUS and s.message in T.STOP_MESSAGES for s in msg.status):
+            self.get_logger().info("the plant reported the stop: closing the bag")
+            self.pub_progress.publish(Header(frame_id="closing"))
+            self.stop.set = True
+
     def run(self) -> None:
-        """Record until SIGINT/SIGTERM, then take what is still queued."""
+        """Record until SIGINT/SIGTERM or the plant's stop report, then take what is still
+        queued."""
         executor = make_executor()
         executor.add_node(self)
         while not self.stop.set:

@@ -16,7 +16,9 @@ watchdog (``driver.watchdog_ticks``) holds the last command that long, then swit
 motor off. Injected faults (``scenario.faults``) change what is published: a missing
 reading is not sent at all.
 
-When the bike is at rest it reports the stop on ``/diagnostics`` and stays up until ended.
+When the bike is at rest it reports the stop on ``/diagnostics`` and, with
+``run.exit_after_stop`` (the default), ends once the logger says it has the report (at most
+``run.exit_linger_s`` later): a run ends with its stop.
 """
 
 from __future__ import annotations
@@ -54,7 +56,7 @@ from .common import CountingPublisher, main_for, make_executor
 from .convert import NS, SampleEncoder, TruthEncoder, command_value, stamp_ns, time_msg
 from .params import NodeParams
 
-STATUS_NAME = "plant_node: bike"
+STATUS_NAME = T.PLANT_STATUS
 #: The line the plant prints at the stop with its wall-clock figures (JSON), for the launcher.
 TIMING_PREFIX = "motoabs-timing "
 
@@ -122,6 +124,7 @@ class PlantNode(Node):
         self.sample_encoder, self.truth_encoder = SampleEncoder(), TruthEncoder()
         self._routine: DiagnosticArray | None = None  # the per-tick status message, refilled
         self.misses = 0
+        self.logger_closing = False
         self.logger_tick: int | None = (
             None  # last tick the logger has written (-1: ready, nothing yet)
         )
@@ -152,6 +155,9 @@ class PlantNode(Node):
         self.commands[tick] = command_value(msg)
 
     def _on_progress(self, msg: Header) -> None:
+        if msg.frame_id == "closing":  # the logger has the stop report and is closing the bag
+            self.logger_closing = True
+            return
         self.logger_tick = -1 if msg.frame_id == "ready" else self._tick_of(stamp_ns(msg.stamp))
 
     # --- publishing ------------------------------------------------------------------------
@@ -258,7 +264,7 @@ class PlantNode(Node):
         p = self.plant
         warn = p.lifted or bool(p.faults.injected_s) or p.stale_ticks > p.watchdog_ticks
         level = DiagnosticStatus.WARN if warn else DiagnosticStatus.OK
-        values = self.report(full, message in ("stopped", "cut off"))
+        values = self.report(full, message in T.STOP_MESSAGES)
         if full:
             status = DiagnosticStatus(
                 name=STATUS_NAME,
@@ -333,7 +339,7 @@ class PlantNode(Node):
         self.tick_wall.append(time.perf_counter())
 
     def run(self) -> None:
-        """Wait for the graph, then brake to rest on the configured clock; stay up afterwards."""
+        """Wait for the graph, brake to rest on the configured clock, report the stop, end."""
         self.wait_for_graph()
         self.get_logger().info("graph connected: braking")
         if self.lockstep:
@@ -341,8 +347,16 @@ class PlantNode(Node):
         else:
             self.run_realtime()
         self.report_stop()
-        while True:  # at rest: stay up (the stop has been reported) until told to end
-            self.spin_for(1.0)
+        # at rest: stay up until every subscriber has the stop report: the logger says so, else
+        # exit_linger_s; or until ended, without exit_after_stop
+        linger = time.monotonic() + self.run_params.exit_linger_s
+        logger = self.run_params.wait_for_logger
+        while not self.run_params.exit_after_stop or (
+            time.monotonic() < linger and not (logger and self.logger_closing)
+        ):
+            self.spin_for(0.05)
+        if self.run_params.exit_after_stop:
+            self.wait_until(lambda: False, 0.2)  # what is still in flight to the logger
 
     def _miss(self, tick: int) -> None:
         """No command for ``tick`` in time: count it, say so, and let the driver's watchdog
@@ -416,7 +430,8 @@ class PlantNode(Node):
 
     def report_stop(self) -> None:
         """The stop's diagnostics (once) and one log line."""
-        self.publish_diagnostics("stopped" if self.plant.stopped else "cut off")
+        stopped, cut_off = T.STOP_MESSAGES
+        self.publish_diagnostics(stopped if self.plant.stopped else cut_off)
         p = self.plant
         timing = self.timing()
         print(TIMING_PREFIX + json.dumps(timing), flush=True)

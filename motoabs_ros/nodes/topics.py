@@ -32,6 +32,10 @@ CLOCK = Topic("/clock", "rosgraph_msgs/msg/Clock", 1)
 #: The logger's progress: the stamp of the last motor command it wrote (the plant paces on it).
 LOGGER_PROGRESS = Topic("/logger/progress", "std_msgs/msg/Header", 1)
 
+#: The plant's status on /diagnostics, and the messages of its stop report: the run has ended.
+PLANT_STATUS = "plant_node: bike"
+STOP_MESSAGES = ("stopped", "cut off")
+
 SENSOR_TOPICS = (WHEEL_SPEEDS, IMU, MASTER_PRESSURE, CALIPER_PRESSURE)
 #: What the logger records by default: every topic of the graph.
 RECORDED = (*SENSOR_TOPICS, GROUND_TRUTH, MOTOR_COMMAND, ESTIMATE, CONTROLLER, DIAGNOSTICS, CLOCK)
