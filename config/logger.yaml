@@ -12,5 +12,6 @@ logger_node:
       - /abs/controller
       - /diagnostics
       - /clock
+      - /bike/run_state
     progress_every: 5         # motor commands between two /logger/progress messages (the plant paces on it)
     flush_interval_s: 0.5     # a chunk closed and written out at least this often: what a killed logger can lose

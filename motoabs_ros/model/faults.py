@@ -62,8 +62,8 @@ ARG_KINDS = {
     "noise": "SIGMA, a standard deviation in the sensor's SI unit",
 }
 #: Full scale of each sensor (wheel encoders: the speed the ECU's range check accepts; the pressure
-# : transmitters' full scale is the plant's ``sensors.pressure_range_pa`` and is filled in by the
-# plant).
+#: transmitters' full scale is the plant's ``sensors.pressure_range_pa`` and is filled in by the
+#: plant).
 FULL_SCALE = {"front_wheel": 500.0, "rear_wheel": 500.0, "accel": 40.0}
 
 _SYNTAX = "write TARGET:KIND[:ARG]@T_S, e.g. front_wheel:zero@0.3 or accel:offset:2.0@0.5"

@@ -24,7 +24,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sensor_msgs.msg import FluidPressure, Imu, JointState
-from std_msgs.msg import String
+from std_msgs.msg import Header, String
 
 from ..config import Layout, build, config_dir, load_param_file
 from ..ecu.ecu import ECU_FILE_LAYOUT, ECU_NODE, EcuConfig, EcuNodeParams, ecu_config_from_params
@@ -107,6 +107,8 @@ class EcuNode(Node):
                 typ, topic.name, functools.partial(self._on_part, slots[topic.name]), T.qos(topic)
             )
         self.pub_controller.publish(String(data=self.ecu.controller.name))
+        self.plant_stopped = False  # the plant reported the stop: no sample is due any more
+        self.create_subscription(Header, T.RUN_STATE.name, self._on_state, T.qos(T.RUN_STATE))
         wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(
             min(cfg.node.sample_timeout_s, 0.002) if not self.lockstep else 0.005,
@@ -127,6 +129,11 @@ class EcuNode(Node):
             self.ecu.select(cfg.ecu.make_controller(active))
             self.pub_controller.publish(String(data=active))
             self.get_logger().info(f"controller {active}")
+
+    def _on_state(self, msg: Header) -> None:
+        """The plant's run state: once it has stopped, no sample is due any more."""
+        if msg.frame_id in T.STOP_MESSAGES:
+            self.plant_stopped = True
 
     # --- gathering ---------------------------------------------------------------------------
     def _expected(self) -> list[int]:
@@ -184,7 +191,7 @@ class EcuNode(Node):
             self.last_output is not None
             and self.last_output.speed_est_mps * 3.6 >= self.ecu.p.abs_min_speed_kmh
         )
-        if self.pending or self.last_answered is None or not moving:
+        if self.pending or self.last_answered is None or not moving or self.plant_stopped:
             return  # nothing has come at all: answer the tick that is due, while the bike moves
         if self.lockstep:
             due = self.get_clock().now().nanoseconds

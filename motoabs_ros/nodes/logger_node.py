@@ -19,7 +19,6 @@ from collections import Counter
 from pathlib import Path
 from typing import Any
 
-from diagnostic_msgs.msg import DiagnosticArray
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
@@ -34,8 +33,8 @@ from .common import CountingPublisher, StopFlag, main_for, make_executor
 LOGGER_NODE = "logger_node"
 #: A CDR header then builtin_interfaces/Time: the stamp of any message that starts with a Header.
 _STAMP = struct.Struct("<iI")
-# : On SIGINT/SIGTERM: keep taking queued messages until none came for this long (at most
-# DRAIN_MAX_S).
+#: On SIGINT/SIGTERM: keep taking queued messages until none came for this long (at most
+#: DRAIN_MAX_S).
 DRAIN_QUIET_S = 0.3
 DRAIN_MAX_S = 5.0
 
@@ -132,9 +131,7 @@ class LoggerNode(Node):
         wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(0.05, self._check_graph, clock=wall)
         if close_after_stop:
-            self.create_subscription(
-                DiagnosticArray, T.DIAGNOSTICS.name, self._on_status, T.qos(T.DIAGNOSTICS)
-            )
+            self.create_subscription(Header, T.RUN_STATE.name, self._on_state, T.qos(T.RUN_STATE))
         self.get_logger().info(f"recording to {bag}")
 
     def _record(self, topic: T.Topic, q: QoSProfile | None = None) -> None:
@@ -212,9 +209,9 @@ class LoggerNode(Node):
             self.pub_progress.publish(Header(frame_id="ready"))
             self.get_logger().info("ready: every recorded topic has its publishers")
 
-    def _on_status(self, msg: DiagnosticArray) -> None:
-        """The plant's stop report ends the recording (with ``close_after_stop``)."""
-        if any(s.name == T.PLANT_STATUS and s.message in T.STOP_MESSAGES for s in msg.status):
+    def _on_state(self, msg: Header) -> None:
+        """The plant's stop ends the recording (with ``close_after_stop``)."""
+        if msg.frame_id in T.STOP_MESSAGES:
             self.get_logger().info("the plant reported the stop: closing the bag")
             self.pub_progress.publish(Header(frame_id="closing"))
             self.stop.set = True

@@ -23,7 +23,6 @@ When the bike is at rest it reports the stop on ``/diagnostics`` and, with
 
 from __future__ import annotations
 
-import bisect
 import json
 import math
 import sys
@@ -103,9 +102,11 @@ class PlantNode(Node):
         self.plant = Plant(cfg.plant)
         self.tick_ns = int(round(cfg.plant.params.integration.tick_s * NS))
         self.lockstep = cfg.run.clock == "lockstep"
-        self.t0_ns = 0  # lockstep stamps count simulated time from 0
-        #: realtime: each tick's stamp, the node clock when its sample was taken (ascending)
-        self.tick_stamps: list[int] = []
+        # Stamps are the sample's time on the bike's own time base, t0 + k ticks: lockstep from
+        # 0; realtime from the node clock when sample 0 goes out (not when the node started, so
+        # the start-up wait does not show as a lag). Physics and stamps agree to the tick, which
+        # the ECU's estimator needs (it integrates over stamp differences).
+        self.t0_ns: int | None = 0 if self.lockstep else None
         pub = lambda typ, topic: CountingPublisher(self, typ, topic, self.published)  # noqa: E731
         self.pub_clock = pub(ClockMsg, T.CLOCK)
         self.pub_wheels = pub(JointState, T.WHEEL_SPEEDS)
@@ -114,6 +115,7 @@ class PlantNode(Node):
         self.pub_caliper = pub(FluidPressure, T.CALIPER_PRESSURE)
         self.pub_truth = pub(Odometry, T.GROUND_TRUTH)
         self.pub_diag = pub(DiagnosticArray, T.DIAGNOSTICS)
+        self.pub_state = pub(Header, T.RUN_STATE)
         self.create_subscription(
             JointState, T.MOTOR_COMMAND.name, self._on_command, T.qos(T.MOTOR_COMMAND)
         )
@@ -142,11 +144,8 @@ class PlantNode(Node):
 
     # --- callbacks -------------------------------------------------------------------------
     def _tick_of(self, stamp: int) -> int:
-        """The tick a stamp belongs to: lockstep by simulated time; realtime the latest tick
-        stamped at or before it (an answer carries its sample's stamp)."""
-        if self.lockstep:
-            return (stamp - self.t0_ns) // self.tick_ns
-        return bisect.bisect_right(self.tick_stamps, stamp) - 1
+        """The tick a stamp belongs to (an answer carries its sample's stamp)."""
+        return (stamp - (self.t0_ns or 0)) // self.tick_ns
 
     def _on_command(self, msg: JointState) -> None:
         tick = self._tick_of(stamp_ns(msg.header.stamp))
@@ -162,24 +161,14 @@ class PlantNode(Node):
 
     # --- publishing ------------------------------------------------------------------------
     def _stamp(self, tick: int) -> int:
-        """A tick's stamp: lockstep its simulated time; realtime the node clock when its sample
-        was taken (the clock now, for a tick not yet published)."""
-        if self.lockstep:
-            return self.t0_ns + tick * self.tick_ns
-        if tick < len(self.tick_stamps):
-            return self.tick_stamps[tick]
-        return self.get_clock().now().nanoseconds
+        """A tick's stamp: t0 + tick periods (realtime: t0 is set when sample 0 goes out)."""
+        if self.t0_ns is None:
+            self.t0_ns = self.get_clock().now().nanoseconds
+        return self.t0_ns + tick * self.tick_ns
 
     def publish_tick(self, with_sample: bool = True) -> None:
         """``/clock`` (lockstep), the sensor sample and the ground truth of the current tick."""
         plant, k = self.plant, self.plant.tick
-        if not self.lockstep and k == len(self.tick_stamps):
-            self.tick_stamps.append(
-                max(
-                    self.get_clock().now().nanoseconds,
-                    self.tick_stamps[-1] + 1 if self.tick_stamps else 0,
-                )
-            )
         stamp = time_msg(self._stamp(k))
         if self.lockstep:
             self.pub_clock.publish(ClockMsg(clock=stamp))
@@ -431,7 +420,9 @@ class PlantNode(Node):
     def report_stop(self) -> None:
         """The stop's diagnostics (once) and one log line."""
         stopped, cut_off = T.STOP_MESSAGES
-        self.publish_diagnostics(stopped if self.plant.stopped else cut_off)
+        word = stopped if self.plant.stopped else cut_off
+        self.publish_diagnostics(word)
+        self.pub_state.publish(Header(stamp=time_msg(self._stamp(self.plant.tick)), frame_id=word))
         p = self.plant
         timing = self.timing()
         print(TIMING_PREFIX + json.dumps(timing), flush=True)
