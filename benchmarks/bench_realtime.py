@@ -69,8 +69,8 @@ def stops(monitor: bool, n: int) -> None:
 def instructions(monitor: bool, n: int) -> int:
     """Instructions of a child that runs ``n`` stops, counted by callgrind."""
     # the interpreter itself (callgrind follows no venv shim), with this one's path and the
-    # repository
-    # (an editable install is found through a .pth file, which PYTHONPATH entries do not read)
+    # repository (an editable install is found through a .pth file, which PYTHONPATH entries do not
+    # read)
     repo = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([repo, *(p for p in sys.path if p)]))
     python = os.path.realpath(sys.executable)

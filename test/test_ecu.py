@@ -22,8 +22,8 @@ def test_smc_pwm_holds_the_slip_band_on_both_surfaces(plant_cfg, ecu_cfg, surfac
     assert s.abs_active_share > 0.8
     assert s.slip_in_band_share > 0.7
     # and it is really controlling: the same lever without ABS locks the wheel for much of the
-    # stop;
-    # with it, the wheel is locked only briefly in the first cycle on the slippery floor (README)
+    # stop; with it, the wheel is locked only briefly in the first cycle on the slippery floor
+    # (README)
     off = run_stop(
         plant_cfg.with_scenario(surface=surface, v0_kmh=v0, lever="moderate"), ecu_cfg.make("off")
     )

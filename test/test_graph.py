@@ -174,8 +174,8 @@ def test_lockstep_is_deterministic_payload_for_payload(lockstep_runs):
 
 def test_a_realtime_run_misses_no_command(tmp_path: Path, domain_id: int):
     # No ABS, a light lever, 120 km/h: a stop of about three seconds at 100 Hz. The machine is
-    # shared: a stall of another tenant's making can delay one answer past its tick, so one
-    # second attempt is allowed; a graph that misses by itself misses in both.
+    # shared: a stall of another tenant's making can delay one answer past its tick, so one second
+    # attempt is allowed; a graph that misses by itself misses in both.
     attempts = []
     for attempt in range(2):
         bag = tmp_path / f"bag{attempt}"

@@ -419,8 +419,8 @@ class Monitor:
         hf, hr, ha, hm, hc = held = self._held
         last = self._last_pressures
         # Healthy path: every reading present, in range (false for NaN too) and no faster than
-        # physics allows in one sample period; then nothing but the held values changes.
-        # Front wheel: down by what the brake pressure can do, up by what the tyre can.
+        # physics allows in one sample period; then nothing but the held values changes. Front
+        # wheel: down by what the brake pressure can do, up by what the tyre can.
         if (
             f is not None
             and r is not None
@@ -611,12 +611,9 @@ class Monitor:
                 )
             if accel is not None and moving and -accel < lift:
                 # Braking gently the rear wheel is on the ground and reads the bike's speed: it and
-                # the
-                # estimate must agree. Rear too fast: the rear sensor, or an accelerometer that
-                # hides a
-                # lift (a too-slow estimate is caught by the front wheel below). Rear too slow
-                # while the
-                # front is slower still: the estimate runs high.
+                # the estimate must agree. Rear too fast: the rear sensor, or an accelerometer that
+                # hides a lift (a too-slow estimate is caught by the front wheel below). Rear too
+                # slow while the front is slower still: the estimate runs high.
                 rear_mps = rear * wheel_radius_m
                 if rear_mps > speed_mps + ref_m:
                     self._fail("REAR_WHEEL_HIGH", "rear_wheel", t, p.reference_samples)
@@ -632,8 +629,8 @@ class Monitor:
                     if slip > rec_slip and pc is not None and pc < rec_pa and rise < rec_rise:
                         self._fail("FRONT_WHEEL_NO_RECOVERY", "front_wheel", t, p.recovery_samples)
                     # the deceleration falls only when the front tyre lets go, and then the wheel
-                    # spins
-                    # up (the deceleration, a tick's average, trails the wheel by up to a tick)
+                    # spins up (the deceleration, a tick's average, trails the wheel by up to a
+                    # tick)
                     if (
                         accel is not None
                         and prev.accel_x_mps2 is not None
@@ -661,8 +658,7 @@ class Monitor:
             if pc > pm + over:
                 self._fail("CALIPER_ABOVE_MASTER", "caliper_pressure", t, p.caliper_over_samples)
             # The modulator, against the ECU's own model of its cam (see _modulator_check;
-            # unrolled:
-            # this runs every sample)
+            # unrolled: this runs every sample)
             before = self._cam_est
             cam = before - last_command * cam_speed * dt_s
             cam = 0.0 if cam < 0.0 else travel if cam > travel else cam

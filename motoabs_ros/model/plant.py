@@ -380,8 +380,8 @@ class Plant:
         rolling = tyre.c1 + tyre.c2 * v
         ld = loads(b, v, mu, rolling)
         self._loads = ld
-        # Lift-off is reported with hysteresis: touch-down needs the rear to carry a real load,
-        # so a wheel skimming the road at the edge does not flood the events.
+        # Lift-off is reported with hysteresis: touch-down needs the rear to carry a real load, so
+        # a wheel skimming the road at the edge does not flood the events.
         if (
             ld.lifted
             and not self.lifted
@@ -392,8 +392,8 @@ class Plant:
             self.events.append(Event(t_s, "rear_lift_off" if self.lifted else "rear_touch_down"))
         v_new = v - ld.decel_mps2 * h
         # Front wheel: Iw dw/dt = Fx R - Kb Ps, implicit in w and taken against the speed at the
-        # step's end (slip is relative to it), linearised in w (dS/dw = -R/V). The unstable
-        # branch past the peak (positive Jacobian) is taken explicitly.
+        # step's end (slip is relative to it), linearised in w (dS/dw = -R/V). The unstable branch
+        # past the peak (positive Jacobian) is taken explicitly.
         vs_end = max(v_new, floor)
         mu_w, dmu_w = adhesion_and_slope((v_new - w * r) / vs_end, coeffs)
         rate = (ld.front_n * mu_w * r - b.brake_gain_nm_per_pa * caliper_pa) / b.front_inertia_kgm2

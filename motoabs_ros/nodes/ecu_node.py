@@ -171,9 +171,8 @@ class EcuNode(Node):
         ):
             gap = now - self._last_watch
             # when, in sample time: if the samples that queued up during the stall were answered
-            # before
-            # this watch ran, the newest of them; otherwise the last one before the stall plus the
-            # gap
+            # before this watch ran, the newest of them; otherwise the last one before the stall
+            # plus the gap
             last = self.last_answered or 0
             if now - self.last_answer_wall > gap / 2:
                 last += int(gap * NS) // self.tick_ns * self.tick_ns
