@@ -102,11 +102,11 @@ class PlantNode(Node):
         self.plant = Plant(cfg.plant)
         self.tick_ns = int(round(cfg.plant.params.integration.tick_s * NS))
         self.lockstep = cfg.run.clock == "lockstep"
-        # Stamps are the sample's time on the bike's own time base, t0 + k ticks: lockstep from 0;
-        # realtime from the node clock when sample 0 goes out (not when the node started, so the
-        # start-up wait does not show as a lag). Physics and stamps agree to the tick, which the
-        # ECU's estimator needs (it integrates over stamp differences).
-        self.t0_ns: int | None = 0 if self.lockstep else None
+        # Stamps are the sample's time on the bike's own time base, t0 + k ticks: lockstep from 0,
+        # realtime from the node clock when the node started (so the start-up wait shows as a lag:
+        # `stamp_lag_ms` of the run). Physics and stamps agree to the tick, which the ECU's
+        # estimator needs (it integrates over stamp differences).
+        self.t0_ns: int | None = 0 if self.lockstep else self.get_clock().now().nanoseconds
         pub = lambda typ, topic: CountingPublisher(self, typ, topic, self.published)  # noqa: E731
         self.pub_clock = pub(ClockMsg, T.CLOCK)
         self.pub_wheels = pub(JointState, T.WHEEL_SPEEDS)
