@@ -53,6 +53,7 @@ def plant(args: argparse.Namespace) -> dict:
             (T.CALIPER_PRESSURE, FluidPressure),
             (T.GROUND_TRUTH, Odometry),
             (T.DIAGNOSTICS, DiagnosticArray),
+            (T.RUN_STATE, Header),  # the plant's stop, published once at the end like the plant
         )
     }
     got: dict[int, float] = {}
@@ -162,6 +163,7 @@ def plant(args: argparse.Namespace) -> dict:
             ex.spin_once(timeout_sec=0.1)
         timer.cancel()
         wall = time.perf_counter() - t0
+    pubs[T.RUN_STATE.name].publish(Header(frame_id="stopped"))
     lat = np.array(latency) * 1e3
     jit = (
         np.abs(np.diff(ticks_wall) - TICK_NS / NS) * 1e3

@@ -239,7 +239,6 @@ def cmd_run(args: argparse.Namespace) -> int:
 
     plant, ecu_cfg = _configs(args)  # bad options end here, before anything starts
     controller = args.controller if args.controller is not None else ecu_cfg.controller
-    ecu_cfg.make_controller(controller)
     domain_id = _domain_id(args.domain_id)
     if not math.isfinite(args.timeout) or args.timeout <= 0.0:
         raise ConfigError(

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import re
+import tempfile
 from pathlib import Path
 from typing import Any
 
@@ -145,6 +146,23 @@ def test_a_bad_command_line_is_one_line_and_exit_2(
     assert not (tmp_path / "bags").exists()  # nothing started
 
 
+_DELETE = object()
+
+
+def _edited(text: str, node: str, key: str, value: Any = _DELETE) -> dict:
+    """The parameter file ``text`` with ``key`` set to ``value`` (or removed)."""
+    d = yaml.safe_load(text)
+    sect = d[node]["ros__parameters"]
+    *path, leaf = key.split(".")
+    for p in path:
+        sect = sect[p]
+    if value is _DELETE:
+        del sect[leaf]
+    else:
+        sect[leaf] = value
+    return d
+
+
 def _file_cases(node: str, name: str, layout: Any) -> list[tuple[str, str, str]]:
     """(case id, file text, expected words): the shipped file broken one way at a time."""
     text = (config_dir() / name).read_text()
@@ -152,46 +170,34 @@ def _file_cases(node: str, name: str, layout: Any) -> list[tuple[str, str, str]]
     flat = flatten(doc[node]["ros__parameters"])
     cases = []
 
-    def without(key: str) -> dict:
-        d = yaml.safe_load(text)
-        sect = d[node]["ros__parameters"]
-        *path, leaf = key.split(".")
-        for p in path:
-            sect = sect[p]
-        del sect[leaf]
-        return d
-
-    def setting(key: str, value: Any) -> dict:
-        d = yaml.safe_load(text)
-        sect = d[node]["ros__parameters"]
-        *path, leaf = key.split(".")
-        for p in path:
-            sect = sect[p]
-        sect[leaf] = value
-        return d
-
     for key, value in flat.items():
         spec = lookup_spec(key, layout)
         if spec is None:
             continue
         typ, meta = spec
-        cases.append((f"{name} {key} missing", yaml.safe_dump(without(key)), f"{key}: missing"))
+        cases.append(
+            (f"{name} {key} missing", yaml.safe_dump(_edited(text, node, key)), f"{key}: missing")
+        )
         wrong: Any = "fast" if typ is not str else 3
         cases.append(
-            (f"{name} {key} wrong type", yaml.safe_dump(setting(key, wrong)), f"{key}: expected")
+            (
+                f"{name} {key} wrong type",
+                yaml.safe_dump(_edited(text, node, key, wrong)),
+                f"{key}: expected",
+            )
         )
         if meta.get("hi") is not None and typ in (int, float):
             big = typ(meta["hi"]) * 2 + 1
             cases.append(
                 (
                     f"{name} {key} too big",
-                    yaml.safe_dump(setting(key, big)),
+                    yaml.safe_dump(_edited(text, node, key, big)),
                     f"{key}: {big!r} is out of range",
                 )
             )
         leaf = key.rsplit(".", 1)[-1]
         typo = key[: -len(leaf)] + leaf + "x"
-        d = setting(typo, value)
+        d = _edited(text, node, typo, value)
         cases.append(
             (
                 f"{name} {key} typo",
@@ -335,19 +341,18 @@ SCALARS = st.one_of(
 @given(index=st.integers(0, 10**6), value=SCALARS)
 def test_fuzzed_parameter_files_load_or_raise_one_config_error(index: int, value: Any) -> None:
     text = (config_dir() / "plant.yaml").read_text()
-    doc = yaml.safe_load(text)
-    flat = flatten(doc["plant_node"]["ros__parameters"])
+    flat = flatten(yaml.safe_load(text)["plant_node"]["ros__parameters"])
     key = list(flat)[index % len(flat)]
-    sect = doc["plant_node"]["ros__parameters"]
-    *path, leaf = key.split(".")
-    for p in path:
-        sect = sect[p]
-    sect[leaf] = value
-    f = Path(f"/tmp/motoabs-fuzz-{index % 7}.yaml")
-    f.write_text(yaml.safe_dump(doc))
-    try:
-        load_plant_config(f)
-    except ConfigError as exc:
-        assert "\n" not in str(exc) and re.search(r"\w", str(exc))
+    with tempfile.TemporaryDirectory() as tmp:
+        f = Path(tmp) / "plant.yaml"
+        f.write_text(yaml.safe_dump(_edited(text, "plant_node", key, value)))
+        try:
+            load_plant_config(f)
+        except ConfigError as exc:
+            error: str | None = str(exc)
+        else:
+            error = None
+    if error is not None:
+        assert "\n" not in error and re.search(r"\w", error)
     else:  # accepted: then the value was of the right type and in range
         assert not (isinstance(value, float) and not math.isfinite(value))

@@ -14,6 +14,7 @@ import sys
 import time
 from collections import Counter, defaultdict
 from pathlib import Path
+from typing import Any
 
 import pytest
 from conftest import next_domain_id
@@ -52,6 +53,23 @@ def launch(
         cwd=REPO,
         timeout=timeout,
     )
+
+
+def start_run(bag: Path, domain: int, *args: str, **popen: Any) -> subprocess.Popen:
+    """``motoabs run --clock realtime`` in the background, returned once its plant is braking."""
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "motoabs_ros.cli", "run", "--bag", str(bag), "--domain-id",
+         str(domain), "--clock", "realtime", "--no-plot", "--json", *args],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=REPO, **popen,
+    )  # fmt: skip
+    log = bag.with_name(bag.name + ".logs") / "plant_node.log"
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and not (
+        log.exists() and "graph connected" in log.read_text()
+    ):
+        time.sleep(0.005)
+    assert log.exists(), "the run did not start"
+    return proc
 
 
 def read_bag(bag: Path) -> dict[str, list]:
@@ -269,35 +287,7 @@ def test_a_node_that_fails_stops_the_run_and_is_named(tmp_path: Path, domain_id:
 
 def test_ctrl_c_ends_everything_and_finishes_the_bag(tmp_path: Path, domain_id: int):
     bag = tmp_path / "bag"
-    proc = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "motoabs_ros.cli",
-            "run",
-            "--bag",
-            str(bag),
-            "--domain-id",
-            str(domain_id),
-            "--clock",
-            "realtime",
-            "--controller",
-            "off",
-            "--lever",
-            "low",
-            "--no-plot",
-        ],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        cwd=REPO,
-    )
-    log = bag.with_name("bag.logs") / "plant_node.log"
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline and not (
-        log.exists() and "clock realtime" in log.read_text()
-    ):
-        time.sleep(0.1)
+    proc = start_run(bag, domain_id, "--controller", "off", "--lever", "low")
     time.sleep(1.0)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)

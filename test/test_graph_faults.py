@@ -14,7 +14,7 @@ import time
 from pathlib import Path
 
 import pytest
-from test_graph import REPO, launch, read_bag
+from test_graph import REPO, launch, read_bag, start_run
 
 from motoabs_ros.launcher import node_pids
 from motoabs_ros.nodes import topics as T
@@ -88,32 +88,7 @@ def test_an_ecu_that_stalls_half_a_second_trips_the_watchdog_and_the_bike_still_
     tmp_path: Path, domain_id: int, plant_cfg, ecu_cfg
 ):
     bag = tmp_path / "bag"
-    proc = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "motoabs_ros.cli",
-            "run",
-            "--bag",
-            str(bag),
-            "--domain-id",
-            str(domain_id),
-            "--clock",
-            "realtime",
-            "--json",
-            "--no-plot",
-        ],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        cwd=REPO,
-    )
-    log = bag.with_name("bag.logs") / "plant_node.log"
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline and not (
-        log.exists() and "graph connected" in log.read_text()
-    ):
-        time.sleep(0.005)
+    proc = start_run(bag, domain_id)
     pids = node_pids("ecu_node", domain_id)
     assert len(pids) == 1
     time.sleep(0.3)
@@ -179,45 +154,13 @@ def test_the_plant_node_refuses_a_bad_fault_schedule_in_one_line(domain_id: int)
     )
 
 
-def _start_run(bag: Path, domain_id: int, *args: str) -> subprocess.Popen:
-    proc = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "motoabs_ros.cli",
-            "run",
-            "--bag",
-            str(bag),
-            "--domain-id",
-            str(domain_id),
-            "--clock",
-            "realtime",
-            "--no-plot",
-            "--json",
-            *args,
-        ],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        cwd=REPO,
-    )
-    log = bag.with_name(bag.name + ".logs") / "plant_node.log"
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline and not (
-        log.exists() and "graph connected" in log.read_text()
-    ):
-        time.sleep(0.005)
-    assert log.exists(), proc.stderr.read() if proc.stderr else ""
-    return proc
-
-
 NODES = ("plant_node", "ecu_node", "logger_node")
 
 
 @pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM])
 def test_no_node_outlives_the_launcher(tmp_path: Path, domain_id: int, sig: int):
     bag = tmp_path / "bag"
-    proc = _start_run(bag, domain_id, "--controller", "off", "--lever", "low", "--v0-kmh", "120")
+    proc = start_run(bag, domain_id, "--controller", "off", "--lever", "low", "--v0-kmh", "120")
     assert all(node_pids(n, domain_id) for n in NODES)
     time.sleep(0.5)
     proc.send_signal(sig)
@@ -236,38 +179,17 @@ def test_no_node_outlives_the_launcher(tmp_path: Path, domain_id: int, sig: int)
 def test_a_run_started_with_sigint_ignored_still_ends_on_ctrl_c(tmp_path: Path, domain_id: int):
     """As from ``motoabs run &`` in a script, which starts it with SIGINT ignored."""
     bag = tmp_path / "bag"
-    proc = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "motoabs_ros.cli",
-            "run",
-            "--bag",
-            str(bag),
-            "--domain-id",
-            str(domain_id),
-            "--clock",
-            "realtime",
-            "--no-plot",
-            "--controller",
-            "off",
-            "--lever",
-            "low",
-            "--v0-kmh",
-            "120",
-        ],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        cwd=REPO,
+    proc = start_run(
+        bag,
+        domain_id,
+        "--controller",
+        "off",
+        "--lever",
+        "low",
+        "--v0-kmh",
+        "120",
         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN),
     )
-    log = bag.with_name("bag.logs") / "plant_node.log"
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline and not (
-        log.exists() and "graph connected" in log.read_text()
-    ):
-        time.sleep(0.01)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130 and "interrupted" in err
@@ -284,7 +206,7 @@ def test_a_logger_killed_outright_loses_at_most_its_flush_interval(
     from motoabs_ros.bag.writer import FLUSH_INTERVAL_S
 
     bag = tmp_path / "bag"
-    proc = _start_run(
+    proc = start_run(
         bag,
         domain_id,
         "--surface",

@@ -216,7 +216,6 @@ class Monitor:
         "failsafe_s",
         "degraded_s",
         "modulator_fault",
-        "bad_signals",
         "_bad",
         "_any_bad",
         "_held",
@@ -248,7 +247,6 @@ class Monitor:
         self.failsafe_s: float | None = None
         self.degraded_s: float | None = None
         self.modulator_fault = False
-        self.bad_signals: set[str] = set()  # confirmed faulty: no longer read at all
         self._bad = [False] * 5
         self._any_bad = False
         self._held: list[float | None] = [None] * 5  # last accepted reading of each signal
@@ -338,6 +336,11 @@ class Monitor:
         return self.failsafe_s is not None
 
     @property
+    def bad_signals(self) -> set[str]:
+        """The signals confirmed faulty: no longer read at all."""
+        return {name for name, bad in zip(_NAMES, self._bad) if bad}
+
+    @property
     def rear_trusted(self) -> bool:
         """False once a rear-wheel fault is confirmed (the estimator then ignores it)."""
         return self.degraded_s is None
@@ -372,7 +375,6 @@ class Monitor:
     def _confirm(self, signal: str, stamp_s: float, ambiguous: bool = False) -> None:
         """Light the lamp; degrade (a rear-wheel fault only it can explain) or latch fail-safe."""
         if signal in SIGNALS:
-            self.bad_signals.add(signal)
             self._bad[_NAMES.index(signal)] = True
             self._any_bad = True
         if self.lamp_on_s is None:

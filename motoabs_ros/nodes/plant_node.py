@@ -106,7 +106,7 @@ class PlantNode(Node):
         # realtime from the node clock when the node started (so the start-up wait shows as a lag:
         # `stamp_lag_ms` of the run). Physics and stamps agree to the tick, which the ECU's
         # estimator needs (it integrates over stamp differences).
-        self.t0_ns: int | None = 0 if self.lockstep else self.get_clock().now().nanoseconds
+        self.t0_ns = 0 if self.lockstep else self.get_clock().now().nanoseconds
         pub = lambda typ, topic: CountingPublisher(self, typ, topic, self.published)  # noqa: E731
         self.pub_clock = pub(ClockMsg, T.CLOCK)
         self.pub_wheels = pub(JointState, T.WHEEL_SPEEDS)
@@ -145,7 +145,7 @@ class PlantNode(Node):
     # --- callbacks -------------------------------------------------------------------------
     def _tick_of(self, stamp: int) -> int:
         """The tick a stamp belongs to (an answer carries its sample's stamp)."""
-        return (stamp - (self.t0_ns or 0)) // self.tick_ns
+        return (stamp - self.t0_ns) // self.tick_ns
 
     def _on_command(self, msg: JointState) -> None:
         tick = self._tick_of(stamp_ns(msg.header.stamp))
@@ -161,9 +161,7 @@ class PlantNode(Node):
 
     # --- publishing ------------------------------------------------------------------------
     def _stamp(self, tick: int) -> int:
-        """A tick's stamp: t0 + tick periods (realtime: t0 is set when sample 0 goes out)."""
-        if self.t0_ns is None:
-            self.t0_ns = self.get_clock().now().nanoseconds
+        """A tick's stamp: t0 + tick periods."""
         return self.t0_ns + tick * self.tick_ns
 
     def publish_tick(self, with_sample: bool = True) -> None:
