@@ -32,7 +32,9 @@ setup(
             "hypothesis>=6.100,<7",
             "ruff==0.17.7",
             "mypy>=2.4,<3",
-        ]
+        ],
+        # the refit of the values the paper leaves out (scripts/calibrate.py)
+        "calibrate": ["scipy>=1.11,<2"],
     },
     zip_safe=True,
     maintainer="motoabs_ros maintainers",

@@ -35,7 +35,12 @@ from motoabs_ros.launcher import run_graph  # noqa: E402
 from motoabs_ros.nodes.common import EXECUTOR_ENV  # noqa: E402
 
 #: A lever that never squeezes: the bike coasts, so a run lasts exactly as long as asked.
-COAST = {"lever.coast.plateau_pa": 0.0, "lever.coast.ramp_s": 0.0, "scenario.lever": "coast"}
+COAST = {
+    **{
+        f"lever.coast.{k}": 0.0 for k in ("plateau_pa", "ramp_s", "ease_at_s", "hold_pa", "ease_s")
+    },
+    "scenario.lever": "coast",
+}
 DOMAIN = 90 + os.getpid() % 10
 
 

@@ -12,22 +12,30 @@ ecu_node:
       abs_min_speed_kmh: 5.0  # paper: ABS does not act below 5 km/h
       rear_gain: 0.05         # rear encoder pulls the accelerometer integral back gently
       rear_gate_mps: 0.7      # a lifted rear wheel runs away from the estimate: ignore it then
-      accel_filter_s: 0.013790198433070722  # fitted with P1R4: smooths the encoder-difference wheel acceleration
+      accel_filter_s: 0.009389758643695557  # fitted with P1R4: smooths the encoder-difference wheel acceleration
+    lift:                     # rear lift-off mitigation (ecu/lift.py; README "Pitch and the rear lift")
+      enabled: true
+      hold_decel_mps2: 11.673394130633367  # the rear unloads at g La / HG = 11.84 m/s^2 (Table 1): above this the pressure is not raised
+      lift_decel_mps2: 9.0    # a rear faster than the estimate only counts while braking this hard; lifted, released above it, held below
+      rear_margin_mps: 0.3    # a lifted rear spins down at 5 rad/s^2 while the bike slows at ~12 m/s^2: 0.3 m/s in ~30 ms
+      lead_s: 0.04            # above lift_decel the deceleration is judged 40 ms ahead along its rise: the caliper answers within a tick, the pitch builds over a few
+      excess_gain_per_mps2: 0.37927083333883  # released at this duty per m/s^2 beyond the hold level
+      release_duty: 1.0       # full release while the rear is up and the bike still brakes hard: a pitching bike only comes back with less grip
+      clear_samples: 2        # the landed rear reads the estimate again for 20 ms: the rear is down
     smc_pwm:
       target_slip: 0.2        # paper: S* = 0.2
-      lambda_s: 0.01220837544472326   # fitted with the ABS rows and the slip band: weight of dE/dt on the sliding surface
-      boundary: 0.47658575189691277   # fitted with the ABS rows and the slip band: boundary-layer width of the PWM decision
+      lambda_s: 0.033099800232654804  # fitted with the ABS rows and the slip band: weight of dE/dt on the sliding surface
+      boundary: 0.24698453205454166  # fitted with the ABS rows and the slip band: boundary-layer width of the PWM decision
     p1r4:
-      k1_mps2: 6.795131439332629      # fitted: wheel decel that signals a wheel heading for lock
-      min_slip: 0.12093663322755446   # fitted: needs real slip before releasing
-      release_duty: 0.25360812286619394  # fitted: PWM duty while decreasing pressure
-      apply_duty: 0.8623727881733305  # fitted: PWM duty while increasing pressure
+      k1_mps2: 23.65378719184273  # above the vehicle's deceleration on either surface (at most 12 m/s^2 on asphalt): a wheel slowing faster than the bike is heading for lock
+      release_duty: 0.22537425028780145  # fitted: PWM duty while decreasing pressure
+      apply_duty: 0.82732821790902  # fitted: PWM duty while increasing pressure
     monitor:                  # README "Faults and the fail-safe": what each check catches, measured margins
       enabled: true
       confirm_samples: 2      # a missing, NaN, out-of-range or too-fast reading twice in a row confirms (20 ms); once is a rejected glitch
       wheel_max_radps: 500.0  # encoder input limit: 387 km/h at 0.215 m
       accel_max_mps2: 40.0    # a +-4 g MEMS accelerometer
-      pressure_max_pa: 1.0e7  # the 100 bar transmitters (readings clip at full scale)
+      pressure_max_pa: 1.5e7  # the 150 bar transmitters (readings clip at full scale)
       wheel_decel_per_pa_radps2: 0.0002667  # brake gain 8e-5 N m/Pa over wheel inertia 0.3 kg m^2: the brake alone, the tyre only slows it less
       wheel_spinup_max_radps2: 2000.0  # all of 1.4 x 160 kg x g at 0.215 m over 0.3 kg m^2 is 1576; healthy worst 1473
       rear_drop_max_radps2: 10000.0    # a lifted rear wheel lands at road speed: healthy worst 68 rad/s in one tick (130 km/h)
@@ -49,6 +57,7 @@ ecu_node:
       estimate_margin_mps: 0.5     # the braked front wheel never runs faster than the bike: healthy worst +0.13 m/s
       estimate_samples: 3
       lift_decel_mps2: 11.0   # the rear unloads at g La / HG = 11.84 m/s^2 (Table 1); below 11 it is on the ground
+      lift_hold_s: 0.6        # a lifted rear is back down within 0.6 s of the last hard deceleration (the pitch model's healthy stops)
       reference_margin_mps: 1.0    # a grounded rear wheel and the estimate: the rear gate (0.7 m/s) plus noise
       reference_samples: 5
       accel_bias_window_s: 0.2    # the estimator's own pull-in time (10 ms / rear_gain)
@@ -57,10 +66,10 @@ ecu_node:
       accel_bias_settle_samples: 20   # a landing rear wheel pulls in the estimate's drift while lifted: wait 0.2 s
       caliper_over_master_pa: 3.0e5  # the spool relieves the caliper to the master: healthy worst +0.02 MPa (noise)
       caliper_over_samples: 2
-      cam_speed_radps: 10.887 # the modulator's no-load cam speed (the loaded cam is slower: the check waits longer)
+      cam_speed_radps: 22.54  # the modulator's no-load cam speed (the loaded cam is slower: the check waits longer)
       cam_travel_rad: 3.14159
-      modulator_travel_rad: 3.0    # a whole travel commanded (at no-load speed; the loaded cam is slower) and the caliper has not moved 0.3 MPa
+      modulator_travel_rad: 3.0    # a whole travel commanded (at no-load speed; the loaded cam is slower), or to full lift by half of it, and the caliper has not lost half its pressure
       modulator_response_pa: 1.0e6    # room of at least 1 MPa for the caliper to move; home, it reads within 1 MPa of master
       modulator_response_share: 0.5   # and half of it covered (the orifice refills ~3 MPa/s: 0.8 MPa in the 0.28 s of a travel)
       modulator_samples: 3    # and so for three samples in a row (a pressure glitch is not a dead motor)
-      failsafe_return_s: 0.5  # full travel home takes 0.29 s at no load
+      failsafe_return_s: 0.5  # full travel home takes 0.14 s at no load, longer loaded

@@ -6,7 +6,7 @@ plant_node:
     scenario:
       surface: asphalt        # dry asphalt (Table 2 left column); or slippery
       v0_kmh: 65.0            # the paper's asphalt tests start at about 65 km/h
-      lever: moderate         # Table 4's ABS rows use a moderate lever
+      lever: t4_asphalt_65_smc_pwm_moderate  # the rider input of Table 4 "SMC-PWM, moderate lever, asphalt" (the paper rows have their own, below)
       seed: 1                 # sensor noise is seeded so runs repeat
       noise: true             # false gives exact (still quantised) readings
       faults: ""              # none; e.g. "front_wheel:zero@0.3;modulator:motor_open@0.5" (README, Faults)
@@ -21,15 +21,18 @@ plant_node:
       front_inertia_kgm2: 0.3 # not given: 12-13 in scooter wheel with disc and tyre, 0.2-0.5 range
       brake_gain_nm_per_pa: 8.0e-5  # not given: 2 * 0.4 pad mu * 9.8 cm^2 twin pistons * 0.1 m radius
       rear_spin_down_radps2: 5.0    # not given: bearing and air drag of a lifted rear wheel
+      pitch_dof: true         # the bike pitches over the front wheel once the rear unloads (false: front load clamped at the weight, README "Pitch and the rear lift")
+      pitch_inertia_kgm2: 32.0  # not given: 160 kg at a radius of gyration of 0.45 m about the CG (0.37 L; bike-and-rider data sit at 0.3-0.4 L)
     modulator:
       cam_travel_rad: 3.14159 # not given: half a cam turn from idle to full lift
       cam_lift_m: 0.006       # not given: 6 mm lift; with the spool area a full lift drops ~12 MPa
+      cam_law: linear         # not given: constant slope, so the first release acts at once (the harmonic law's zero slope at idle delayed it ~0.1 s and locked the wheel, README "The first cycle")
       spool_area_m2: 8.0e-5   # not given: 10 mm spool
       caliper_compliance_m3_per_pa: 4.0e-14  # not given: 0.2 cm^3 of fluid per 5 MPa (caliper, hose)
       valve_open_lift_m: 0.0003 # not given: the spool reconnects master and caliper in the last 5 % of lift
       valve_time_const_s: 0.003 # not given: a short brake line and an open spool port
       orifice_coeff_m3_per_s_sqrt_pa: 5.0e-11  # not given: refills ~3 MPa in about a second (fail-safe path)
-      cam_no_load_speed_radps: 10.887014749778524  # fitted (ABS rows, slip band): full lift in ~0.3 s
+      cam_no_load_speed_radps: 22.53922143974055  # fitted (ABS rows, slip band, first cycle): full lift in ~0.14 s
       cam_stall_torque_nm: 4.0  # not given: about 2x the peak cam torque at 7 MPa (eq. 3)
       motor_time_const_s: 0.004 # not given: small geared DC motor
       member_mass_kg: 0.05    # not given: spool and follower (mc of eq. 1)
@@ -39,20 +42,20 @@ plant_node:
       accel_noise_mps2: 0.05  # not given: MEMS accelerometer at 100 Hz
       accel_bias_mps2: 0.02   # not given: residual bias after calibration
       pressure_noise_pa: 5000.0     # not given: 0.05 % of a 10 MPa transmitter
-      pressure_range_pa: 1.0e7      # not given: 100 bar transmitters
+      pressure_range_pa: 1.5e7      # not given: 150 bar transmitters, above the 12 MPa a hand gets from the master cylinder (a saturated reading loses the monitor its rate bound)
     driver:
       watchdog_ticks: 2       # a command is held 2 ticks (20 ms) at most without a fresh one, then the watchdog trips
-      watchdog_home_s: 0.35   # and turns the cam home (full travel takes 0.29 s at no load), then the motor off
+      watchdog_home_s: 0.35   # and turns the cam home (full travel takes 0.14 s at no load), then the motor off
     integration:
       tick_s: 0.01            # paper: sensors and controller at 10 ms
       step_s: 0.001           # 10 sub-steps per tick; halving it moves the stop by < 0.2 %
       slip_speed_floor_mps: 0.1     # slip uses max(Vv, this) near standstill
     tyre:
       asphalt:
-        mu_max: 1.3798869584176514    # fitted (README): peak adhesion, set by the ABS rows of Table 4
-        mu_s: 1.0549399897453908      # fitted: large-slip adhesion, set by the locked-wheel row
-        slip_peak: 0.32570388196974265  # fitted: Sm, with the ABS rows and the slip band
-        slip_stiffness: 9.41983247704935  # fitted: cs, with the ABS rows and the slip band
+        mu_max: 1.2685640793841513  # fitted (README, scripts/calibrate.py): peak adhesion
+        mu_s: 0.7144782969740507  # fitted: large-slip adhesion (the locked-wheel row)
+        slip_peak: 0.3496614815054045  # fitted: Sm
+        slip_stiffness: 8.760387331887252  # fitted: cs
         c1: 0.008476          # Table 2
         c2: 0.00071
         c3: -0.001736
@@ -61,10 +64,10 @@ plant_node:
         c6: 0.453304
         c7: -0.0075
       slippery:
-        mu_max: 1.005078183940301     # fitted (README): peak adhesion, set by the ABS rows of Table 4
-        mu_s: 0.7885470436070088      # fitted: large-slip adhesion, set by the locked-wheel row
-        slip_peak: 0.2759662952889942  # fitted: Sm, with the ABS rows and the slip band
-        slip_stiffness: 9.161026684476699  # fitted: cs, with the ABS rows and the slip band
+        mu_max: 0.9768232968851989  # fitted (README, scripts/calibrate.py): peak adhesion
+        mu_s: 0.9020046348987275  # fitted: large-slip adhesion (the locked-wheel row)
+        slip_peak: 0.2753071444945345  # fitted: Sm
+        slip_stiffness: 8.904061005033405  # fitted: cs
         c1: 0.007385          # Table 2
         c2: 0.00038
         c3: -0.002
@@ -73,18 +76,120 @@ plant_node:
         c6: 0.425224
         c7: -0.009061
     lever:
+      # Generic levels for scenarios of one's own (from the earlier one-lever-for-all fit); the
+      # paper rows use their own below. On dry asphalt without ABS, moderate and above pitch the
+      # bike over its front wheel.
       low:
-        plateau_pa: 4688000.0         # fitted to Table 4 "none, low lever" on asphalt (brakes, does not lock)
-        ramp_s: 0.005                 # fitted: a quick squeeze to a light plateau
+        plateau_pa: 4688000.0         # a light squeeze: brakes on asphalt, does not lock
+        ramp_s: 0.005                 # a quick squeeze
+        ease_at_s: 0.0                # holds the peak
+        hold_pa: 4688000.0
+        ease_s: 0.0
       moderate:
-        plateau_pa: 6766000.0         # fitted with the ABS rows of Table 4 and Table 3's moderate rows
-        ramp_s: 0.037904584852561214  # fitted together with the plateau
+        plateau_pa: 6766000.0         # locks the slippery wheel, pitches the bike on asphalt
+        ramp_s: 0.037904584852561214  # a firm squeeze
+        ease_at_s: 0.0                # holds the peak
+        hold_pa: 6766000.0
+        ease_s: 0.0
       high:
-        plateau_pa: 9.0e+6    # chosen above moderate; locks the wheel on both surfaces
-        ramp_s: 0.3           # fitted to Table 3 "asphalt, 65 km/h, high" (14.89 m)
+        plateau_pa: 9.0e+6    # above moderate
+        ramp_s: 0.3           # a slower, harder squeeze
+        ease_at_s: 0.0                # holds the peak
+        hold_pa: 9.0e+6
+        ease_s: 0.0
       locked:
         plateau_pa: 2.0e7     # a step far above lock pressure: Table 4 "wheel locked"
         ramp_s: 0.0
+        ease_at_s: 0.0                # holds the peak
+        hold_pa: 2.0e7
+        ease_s: 0.0
+      # Each paper row's own rider input (motoabs paper), fitted by scripts/calibrate.py within
+      # the bounds it states: ramp >= 30 ms, peak <= 12 MPa, easing off only after the wheel locked
+      # (README, "Reproducing the paper").
+      t3_asphalt_65_off_moderate:
+        plateau_pa: 5312272.590154883
+        ramp_s: 0.03
+        ease_at_s: 0.0
+        hold_pa: 6766000.0
+        ease_s: 0.0
+      t3_asphalt_65_off_high:
+        plateau_pa: 6224105.236259312
+        ramp_s: 0.04363738596189696
+        ease_at_s: 0.7117875181007924
+        hold_pa: 4507468.416842878
+        ease_s: 0.0
+      t3_asphalt_70_off_moderate:
+        plateau_pa: 5312273.508529967
+        ramp_s: 0.03
+        ease_at_s: 0.0
+        hold_pa: 6766000.0
+        ease_s: 0.0
+      t3_slippery_45_off_moderate:
+        plateau_pa: 5911842.058359573
+        ramp_s: 0.15981034493761148
+        ease_at_s: 0.0
+        hold_pa: 6766000.0
+        ease_s: 0.0
+      t3_slippery_45_off_high:
+        plateau_pa: 11968457.815530442
+        ramp_s: 0.5983261936297555
+        ease_at_s: 0.5983261936297555
+        hold_pa: 1871288.6507907587
+        ease_s: 0.0
+      t3_slippery_50_off_moderate:
+        plateau_pa: 3394023.9634622997
+        ramp_s: 0.03899425549251948
+        ease_at_s: 0.0
+        hold_pa: 6766000.0
+        ease_s: 0.0
+      t4_asphalt_65_off_locked:
+        plateau_pa: 6056124.51739321
+        ramp_s: 0.033142338705051996
+        ease_at_s: 0.0
+        hold_pa: 10223338.315017145
+        ease_s: 0.0
+      t4_slippery_45_off_locked:
+        plateau_pa: 6895216.105300094
+        ramp_s: 0.18286491587025683
+        ease_at_s: 0.0
+        hold_pa: 12000000.0
+        ease_s: 0.0
+      t4_asphalt_65_off_low:
+        plateau_pa: 4669008.761048736
+        ramp_s: 0.03
+        ease_at_s: 0.0
+        hold_pa: 4688000.0
+        ease_s: 0.0
+      t4_slippery_45_off_low:
+        plateau_pa: 2334424.197711531
+        ramp_s: 0.03
+        ease_at_s: 0.0
+        hold_pa: 4688000.0
+        ease_s: 0.0
+      t4_asphalt_65_p1r4_moderate:
+        plateau_pa: 8097227.034480317
+        ramp_s: 0.0717465037225268
+        ease_at_s: 0.0
+        hold_pa: 6766000.0
+        ease_s: 0.0
+      t4_slippery_45_p1r4_moderate:
+        plateau_pa: 7345664.153389336
+        ramp_s: 0.11129117618631597
+        ease_at_s: 0.0
+        hold_pa: 6766000.0
+        ease_s: 0.0
+      t4_asphalt_65_smc_pwm_moderate:
+        plateau_pa: 10887427.05839691
+        ramp_s: 0.10353242934412776
+        ease_at_s: 0.0
+        hold_pa: 6766000.0
+        ease_s: 0.0
+      t4_slippery_45_smc_pwm_moderate:
+        plateau_pa: 4167858.908252986
+        ramp_s: 0.1243210767115204
+        ease_at_s: 0.0
+        hold_pa: 6766000.0
+        ease_s: 0.0
     run:
       clock: lockstep         # lockstep (simulated time, deterministic) | realtime (100 Hz wall clock)
       command_timeout_s: 1.0  # lockstep: a command later than this counts a miss (the driver's watchdog decides)

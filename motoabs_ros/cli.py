@@ -159,20 +159,23 @@ def degraded_status(s: dict) -> int:
 
 def cmd_paper(args: argparse.Namespace) -> int:
     """Tables 3 and 4: the paper's rows beside ours."""
-    from .sim.paper import compare, format_table
+    from .sim.paper import DISTANCE_TOL, TIME_TOL_S, compare, format_table
 
+    if not 1 <= args.seeds <= 1000:
+        raise ConfigError(f"--seeds: {args.seeds} is out of range; give 1 to 1000")
     plant = load_plant_config(args.plant_config)
     ecu = load_ecu_config(args.ecu_config)
-    results = compare(plant, ecu)
+    results = compare(plant, ecu, seeds=args.seeds)
     if args.json:
         print(json.dumps(results, indent=1))
     else:
         print(format_table(results))
-    bad = [r for r in results if not r["within_bounds"] and not r.get("inconsistent")]
+    bad = [r for r in results if not r["within_bounds"] and not r["beyond_tip_over"]]
     if bad and not args.json:
         print(
-            f"{len(bad)} row(s) outside the bounds (3 % distance, 0.05 s time) and not shown "
-            "inconsistent"
+            f"{len(bad)} row(s) outside the bounds ({100 * DISTANCE_TOL:.0f} % distance, "
+            f"{TIME_TOL_S} s time) whose paper figures the bike can reach without tipping; "
+            f"ABS rows are medians over {args.seeds} noise seed(s)"
         )
     return 1 if bad and args.check else 0
 
@@ -486,7 +489,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--check",
         action="store_true",
-        help="exit 1 if a row misses its bound without a stated inconsistency",
+        help="exit 1 if a row misses its bound while its paper figures lie within the "
+        "tip-over limit",
+    )
+    p.add_argument(
+        "--seeds",
+        type=int,
+        default=20,
+        help="noise seeds each ABS row is the median of (1: the single stop of seed 1; "
+        "default 20)",
     )
     p.set_defaults(func=cmd_paper)
     p = sub.add_parser(

@@ -34,6 +34,7 @@ class EcuOutput:
     controller: str
     lamp: bool = False  # the ABS warning lamp
     failsafe: bool = False  # ABS switched off by the monitor (latched to the end of the run)
+    lift_guard: bool = False  # the rear-lift guard capped the law's command (ecu/lift.py)
 
 
 @dataclass(frozen=True)
@@ -53,3 +54,4 @@ class Truth:
     caliper_pressure_pa: float
     cam_rad: float
     stopped: bool
+    pitch_rad: float  # nose down positive (the rear wheel up); 0 with both wheels on the road

@@ -1,7 +1,8 @@
 """How much the ABS stops move when one fitted value moves by 0.1 % or 1 % (a developer tool).
 
-Prints, per value, the asphalt/slippery stopping distances (m) of the moderate-lever stop
-of the controller it belongs to, at factors 0.99, 0.999, 1, 1.001 and 1.01.
+Prints, per value, the asphalt/slippery stopping distances (m) of the paper's Table 4 stop of
+the controller it belongs to (its own rider input, noise seed 1), at factors 0.99, 0.999, 1,
+1.001 and 1.01.
 Usage: python scripts/sensitivity.py
 """
 
@@ -18,13 +19,13 @@ VALUES = {
     "smc_pwm.lambda_s": (False, "smc_pwm"),
     "smc_pwm.boundary": (False, "smc_pwm"),
     "p1r4.k1_mps2": (False, "p1r4"),
-    "p1r4.min_slip": (False, "p1r4"),
     "p1r4.release_duty": (False, "p1r4"),
     "p1r4.apply_duty": (False, "p1r4"),
     "ecu.accel_filter_s": (False, "p1r4"),
     "tyre.asphalt.mu_max": (True, "smc_pwm"),
     "tyre.slippery.mu_max": (True, "smc_pwm"),
     "modulator.cam_no_load_speed_radps": (True, "smc_pwm"),
+    "lift.hold_decel_mps2": (False, "smc_pwm"),
 }
 
 
@@ -40,7 +41,9 @@ def main() -> None:
             pc, ec = plant_config_from_params(fp), ecu_config_from_params(fe)
             d = [
                 run_stop(
-                    pc.with_scenario(surface=s, v0_kmh=v, lever="moderate"),
+                    pc.with_scenario(
+                        surface=s, v0_kmh=v, lever=f"t4_{s}_{v:.0f}_{controller}_moderate"
+                    ),
                     ec.make(controller),
                     record=False,
                 ).distance_m

@@ -1,10 +1,12 @@
-"""Eq. 4: load transfer with wind, front-only braking, rear lift-off."""
+"""Eq. 4: load transfer with wind, front-only braking, rear lift-off; pitch once it lifts."""
 
 from __future__ import annotations
 
+import math
+
 import pytest
 
-from motoabs_ros.model.bike import GRAVITY_MPS2, loads
+from motoabs_ros.model.bike import GRAVITY_MPS2, loads, pitched
 
 
 @pytest.mark.parametrize("speed,mu_f", [(0.0, 0.0), (10.0, 0.5), (18.0, 1.0), (25.0, 1.15)])
@@ -44,3 +46,52 @@ def test_lift_off_threshold_is_near_g_la_over_hg(plant_cfg):
     first = next(mu for mu in mus if loads(b, 0.0, mu, 0.0).lifted)
     just_below = loads(b, 0.0, first - 0.001, 0.0)
     assert just_below.decel_mps2 == pytest.approx(GRAVITY_MPS2 * la / b.cg_height_m, rel=0.01)
+
+
+# --- pitch about the front contact patch ------------------------------------------------------
+
+
+def test_pitch_starts_smoothly_where_the_rear_just_unloads(plant_cfg):
+    # at th = th' = 0 and the mu that just unloads the rear, the pitched body has th'' = 0 and the
+    # same front load and deceleration as eq. 4: the motion continues without a jump
+    b = plant_cfg.params.bike
+    mus = [1.0 + 1e-4 * i for i in range(5000)]
+    mu = next(m for m in mus if loads(b, 10.0, m, 0.0).lifted)
+    grounded = loads(b, 10.0, mu - 1e-4, 0.0)
+    ld, acc = pitched(b, 10.0, mu, 0.0, 0.0)
+    assert acc == pytest.approx(0.0, abs=0.02)
+    assert ld.front_n == pytest.approx(grounded.front_n, rel=1e-3)
+    assert ld.decel_mps2 == pytest.approx(grounded.decel_mps2, rel=1e-3)
+
+
+def test_pitched_body_obeys_newton_about_the_cg(plant_cfg):
+    # independent check of the closed form: the vertical and pitch equations with its answer
+    b = plant_cfg.params.bike
+    th, om, mu, v = 0.12, 0.8, 1.3, 12.0
+    ld, acc = pitched(b, v, mu, th, om)
+    la, hg = b.wheelbase_m - b.cg_to_rear_m, b.cg_height_m
+    x = la * math.cos(th) - hg * math.sin(th)
+    z = la * math.sin(th) + hg * math.cos(th)
+    z_acc = acc * x - om * om * z  # the CG's vertical acceleration with P on the road
+    assert ld.front_n - b.mass_kg * GRAVITY_MPS2 == pytest.approx(b.mass_kg * z_acc)
+    fw = b.wind_coeff_n_per_m2s2 * v * v
+    moment = mu * ld.front_n * z - ld.front_n * x - fw * (b.wind_height_m - hg) * math.cos(th)
+    assert b.pitch_inertia_kgm2 * acc == pytest.approx(moment)
+
+
+def test_a_released_brake_lets_the_pitched_bike_fall_back(plant_cfg):
+    b = plant_cfg.params.bike
+    for th in (0.05, 0.3, 0.8):
+        _, acc = pitched(b, 10.0, 0.0, th, 0.0)
+        assert acc < 0.0
+
+
+def test_tip_over_angle_is_the_cg_over_the_front_contact(plant_cfg):
+    b = plant_cfg.params.bike
+    la = b.wheelbase_m - b.cg_to_rear_m
+    assert math.degrees(b.tip_over_rad) == pytest.approx(
+        math.degrees(math.atan(la / b.cg_height_m))
+    )
+    # just past it gravity pitches the bike further even with no grip at all
+    _, acc = pitched(b, 5.0, 0.0, b.tip_over_rad + 0.01, 0.0)
+    assert acc > 0.0

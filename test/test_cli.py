@@ -97,13 +97,30 @@ def test_bad_config_file_names_the_field(tmp_path, old, new, words):
 
 
 def test_paper_json_lists_every_row():
-    res = motoabs("paper", "--json", "--check")
+    res = motoabs("paper", "--json", "--check", "--seeds", "3")
     rows = json.loads(res.stdout)
     assert len(rows) == 14
     assert {r["table"] for r in rows} == {3, 4}
-    # exit 1 exactly when a row misses its bound without being shown inconsistent
-    missed = [r for r in rows if not r["within_bounds"] and not r.get("inconsistent")]
+    assert {r["ours"]["stops"] for r in rows if r["control"] != "off"} == {3}
+    # exit 1 exactly when a row misses its bound while its paper figures are within the limit
+    missed = [r for r in rows if not r["within_bounds"] and not r["beyond_tip_over"]]
     assert res.returncode == (1 if missed else 0), res.stderr
+
+
+def test_paper_table_prints_the_road_test_and_the_no_pitch_figure():
+    res = motoabs("paper", "--seeds", "1")
+    assert res.returncode == 0, res.stderr
+    head = res.stdout.splitlines()[0]
+    assert "exp d" in head and "nopitch" in head and "exp t" in head
+    assert "13.27" in res.stdout  # Table 4's SMC-PWM road test on asphalt
+
+
+@pytest.mark.parametrize("seeds", ["0", "1001", "-3"])
+def test_paper_refuses_a_seed_count_out_of_range(seeds):
+    res = motoabs("paper", "--seeds", seeds)
+    assert res.returncode == 2
+    assert "--seeds" in res.stderr and "1 to 1000" in res.stderr
+    assert len(res.stderr.strip().splitlines()) == 1
 
 
 def test_plot_writes_the_figures(tmp_path):

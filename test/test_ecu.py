@@ -12,31 +12,45 @@ from motoabs_ros.sim.closedloop import run_stop
 from motoabs_ros.sim.metrics import summarise
 
 
-@pytest.mark.parametrize("surface,v0", [("asphalt", 65.0), ("slippery", 45.0)])
-def test_smc_pwm_holds_the_slip_band_on_both_surfaces(plant_cfg, ecu_cfg, surface, v0):
-    run = run_stop(
-        plant_cfg.with_scenario(surface=surface, v0_kmh=v0, lever="moderate"),
-        ecu_cfg.make("smc_pwm"),
-    )
-    s = summarise(run)
-    assert s.abs_active_share > 0.8
-    assert s.slip_in_band_share > 0.7
-    # and it is really controlling: the same lever without ABS locks the wheel for much of the
-    # stop; with it, the wheel is locked only briefly in the first cycle on the slippery floor
-    # (README)
-    off = run_stop(
-        plant_cfg.with_scenario(surface=surface, v0_kmh=v0, lever="moderate"), ecu_cfg.make("off")
-    )
-    assert np.mean(off.array("truths", "slip") > 0.9) > 0.5
-    active = run.array("outputs", "abs_active").astype(bool)
-    assert np.mean(run.array("truths", "slip")[: active.size][active] > 0.9) < 0.12
+def _abs_row(plant_cfg, surface, controller, seed=1):
+    """The paper's Table 4 stop of ``controller`` on ``surface``, with its rider input."""
+    v0 = 65.0 if surface == "asphalt" else 45.0
+    lever = f"t4_{surface}_{v0:.0f}_{controller}_moderate"
+    return plant_cfg.with_scenario(surface=surface, v0_kmh=v0, lever=lever, seed=seed)
 
 
-@pytest.mark.parametrize("surface,v0", [("asphalt", 65.0), ("slippery", 45.0)])
-def test_p1r4_cycles_between_release_and_apply(plant_cfg, ecu_cfg, surface, v0):
-    run = run_stop(
-        plant_cfg.with_scenario(surface=surface, v0_kmh=v0, lever="moderate"), ecu_cfg.make("p1r4")
-    )
+def _first_cycle(run):
+    """Highest slip and lowest caliper pressure in the 0.5 s after the caliper passed 1 MPa."""
+    t = run.array("truths", "stamp_s")
+    slip, pc = run.array("truths", "slip"), run.array("truths", "caliper_pressure_pa")
+    start = t[np.argmax(pc > 1e6)]
+    window = (t >= start) & (t <= start + 0.5)
+    return slip[window].max(), pc[window].min()
+
+
+@pytest.mark.parametrize("surface", ["asphalt", "slippery"])
+def test_smc_pwm_holds_the_slip_band_and_never_locks_the_first_cycle(plant_cfg, ecu_cfg, surface):
+    bands = []
+    for seed in range(1, 6):
+        run = run_stop(_abs_row(plant_cfg, surface, "smc_pwm", seed), ecu_cfg.make("smc_pwm"))
+        s = summarise(run)
+        assert s.abs_active_share > 0.8
+        bands.append(s.slip_in_band_share)
+        # the first cycle: no lock (slip above 0.9), and the caliper is not dumped to zero
+        peak, low = _first_cycle(run)
+        assert peak < 0.9 and low > 2e5, (seed, peak, low)
+        active = run.array("outputs", "abs_active").astype(bool)
+        assert not (run.array("truths", "slip")[: active.size][active] > 0.9).any()
+    assert np.median(bands) >= 0.85, bands
+    # and it is really controlling: the same rider without ABS locks the wheel (slippery) or
+    # goes over the front wheel (asphalt)
+    off = run_stop(_abs_row(plant_cfg, surface, "smc_pwm"), ecu_cfg.make("off"))
+    assert off.outcome == "tipped over" or np.mean(off.array("truths", "slip") > 0.9) > 0.5
+
+
+@pytest.mark.parametrize("surface", ["asphalt", "slippery"])
+def test_p1r4_cycles_between_release_and_apply(plant_cfg, ecu_cfg, surface):
+    run = run_stop(_abs_row(plant_cfg, surface, "p1r4"), ecu_cfg.make("p1r4"))
     u = run.array("outputs", "command")[run.array("outputs", "abs_active").astype(bool)]
     releases = int(np.sum((u[1:] < 0) & (u[:-1] > 0)))
     assert releases >= 3
@@ -110,3 +124,40 @@ def test_smc_pwm_keeps_the_wheel_off_lock_and_slip_near_target(plant_cfg, ecu_cf
     assert locked_off > 0.5
     assert np.mean(run.array("truths", "slip") > 0.9) < 0.5 * locked_off
     assert 0.1 < summarise(run).slip_mean_abs < 0.45
+
+
+def _p1r4(k1=15.0):
+    from motoabs_ros.ecu.controllers import P1R4, P1R4Gains
+
+    law = P1R4(P1R4Gains(k1_mps2=k1, release_duty=0.4, apply_duty=0.9))
+    law.reset()
+    return law
+
+
+def _inputs(accel):
+    from motoabs_ros.ecu.controllers import ControlInputs
+
+    return ControlInputs(0.01, 0.0, 10.0, accel)
+
+
+def test_p1r4_is_the_two_rules_and_nothing_else():
+    law = _p1r4()
+    # R4 (d2omega/dt2 < 0) applies, whatever the slip: the law reads no slip at all
+    assert law.command(_inputs(-2.0)) == 0.9
+    assert law.command(_inputs(-5.0)) == 0.9
+    # P1: wheel deceleration beyond k1 releases, and wins over R4 (still falling here)
+    assert law.command(_inputs(-16.0)) == -0.4
+    assert law.command(_inputs(-20.0)) == -0.4
+    # below k1 and spinning up ever faster (d2omega/dt2 > 0): neither rule, the release holds
+    assert law.command(_inputs(-10.0)) == -0.4
+    assert law.command(_inputs(5.0)) == -0.4
+    # the spin-up past its peak (d2omega/dt2 < 0): R4 applies again
+    assert law.command(_inputs(3.0)) == 0.9
+
+
+def test_p1r4_threshold_sits_above_the_vehicle_deceleration(ecu_cfg, plant_cfg):
+    # a wheel that merely follows the bike (at most ~12 m/s^2 here) never trips P1
+    from motoabs_ros.sim.paper import sustained_limit_mps2
+
+    k1 = ecu_cfg.make("p1r4").controller.gains.k1_mps2
+    assert k1 > sustained_limit_mps2(plant_cfg.params.bike, 65.0)

@@ -51,6 +51,13 @@ def ecu_graph(domain_id: int):
             "--ros-args",
             "--params-file",
             str(REPO / "config" / "ecu.yaml"),
+            # lockstep, paced by the samples: the test pauses between two of them to change
+            # parameters, and a realtime ECU would answer the tick that falls due meanwhile on
+            # its own, from held readings (as it must when a plant goes quiet)
+            "-p",
+            "use_sim_time:=true",
+            "-p",
+            "node.lockstep_sample_timeout_s:=5.0",
         ],
         env=env,
         stdout=subprocess.PIPE,

@@ -9,14 +9,15 @@ import pytest
 
 from motoabs_ros.config import load_param_file
 from motoabs_ros.model.bike import GRAVITY_MPS2
-from motoabs_ros.model.hydraulics import LeverLevel
+from motoabs_ros.model.hydraulics import LeverProgramme
 from motoabs_ros.model.plant import Plant, plant_config_from_params
 from motoabs_ros.model.tyre import adhesion
 from motoabs_ros.sim.closedloop import run_stop
+from motoabs_ros.sim.paper import ROWS
 
 
 def _with_lever(cfg, name, plateau_pa, ramp_s=0.0):
-    levers = {**cfg.levers, name: LeverLevel(plateau_pa, ramp_s)}
+    levers = {**cfg.levers, name: LeverProgramme(plateau_pa, ramp_s, 0.0, plateau_pa, 0.0)}
     return dataclasses.replace(cfg, levers=levers).with_scenario(lever=name)
 
 
@@ -62,7 +63,13 @@ def test_free_rolling_wheel_keeps_near_zero_slip_and_slows_by_drag_only(plant_cf
 def test_full_stop_ends_at_rest_with_the_distance_its_speed_integrates_to(
     plant_cfg, ecu_cfg, controller
 ):
-    run = run_stop(plant_cfg, ecu_cfg.make(controller))
+    # the slippery floor: without ABS the asphalt rider input pitches the bike over the front
+    run = run_stop(
+        plant_cfg.with_scenario(
+            surface="slippery", v0_kmh=45.0, lever="t4_slippery_45_smc_pwm_moderate"
+        ),
+        ecu_cfg.make(controller),
+    )
     assert run.stop_time_s is not None
     assert run.truths[-1].speed_mps == 0.0 and run.truths[-1].front_wheel_radps == 0.0
     t = run.array("truths", "stamp_s")
@@ -90,45 +97,61 @@ def _scripted_stop(cfg):
     """Brake to rest under a fixed ABS-like command pattern (release 8 ticks, apply 8)."""
     plant = Plant(cfg)
     k = 0
-    while not plant.stopped:
+    while not plant.ended:
         plant.sample()
         plant.advance(-1.0 if (k // 8) % 2 else 1.0)
         k += 1
-    return plant.distance_m
+    return plant.outcome, plant.distance_m
 
 
-@pytest.mark.parametrize("surface", ["asphalt", "slippery"])
-@pytest.mark.parametrize("lever", ["locked", "low", "moderate", "high", "cycling"])
-def test_halving_the_step_moves_the_stop_by_less_than_0_2_percent(plant_cfg, surface, lever):
-    cfg = plant_cfg.with_scenario(
-        surface=surface, lever="moderate" if lever == "cycling" else lever, noise=False
-    )
-    if lever == "cycling":
-        a, b = _scripted_stop(cfg), _scripted_stop(_halved(cfg))
+_NO_ABS = [r.programme for r in ROWS if r.control == "off"]
+
+
+@pytest.mark.parametrize("lever", [*_NO_ABS, "cycling-asphalt", "cycling-slippery"])
+def test_halving_the_step_moves_the_stop_by_less_than_0_2_percent(plant_cfg, lever):
+    # every stop of the paper without ABS (stoppies included), and a scripted ABS-like cycle
+    if lever.startswith("cycling"):
+        surface = lever.split("-")[1]
+        row = next(r for r in ROWS if r.surface == surface and r.control == "smc_pwm")
+        cfg = plant_cfg.with_scenario(
+            surface=surface, v0_kmh=row.v0_kmh, lever=row.programme, noise=False
+        )
+        (oa, a), (ob, b) = _scripted_stop(cfg), _scripted_stop(_halved(cfg))
     else:
-        a = run_stop(cfg, _ecu_off(), record=False).distance_m
-        b = run_stop(_halved(cfg), _ecu_off(), record=False).distance_m
+        row = next(r for r in ROWS if r.programme == lever)
+        cfg = plant_cfg.with_scenario(
+            surface=row.surface, v0_kmh=row.v0_kmh, lever=lever, noise=False
+        )
+        ra, rb = run_stop(cfg, _ecu_off(), record=False), run_stop(_halved(cfg), _ecu_off())
+        (oa, a), (ob, b) = (ra.outcome, ra.distance_m), (rb.outcome, rb.distance_m)
+    assert oa == ob == "stopped"
     assert abs(b / a - 1.0) < 0.002
 
 
 @pytest.mark.parametrize(
-    "surface,lever", [("asphalt", "low"), ("slippery", "low"), ("asphalt", "moderate")]
+    "surface,lever",
+    [
+        ("asphalt", "t4_asphalt_65_off_low"),
+        ("slippery", "t4_slippery_45_off_low"),
+        ("asphalt", "t3_asphalt_65_off_moderate"),
+    ],
 )
 def test_slip_has_no_numerical_oscillation_below_5_kmh(plant_cfg, ecu_cfg, surface, lever):
     cfg = plant_cfg.with_scenario(surface=surface, lever=lever, noise=False)
     plant = Plant(cfg)
     slips = []
-    while not plant.stopped:
+    while not plant.ended:
         plant.sample()
         plant.advance(0.0)
         tr = plant.truth()
         if 0.0 < tr.speed_mps < 5.0 / 3.6:
             slips.append(tr.slip)
     slips = np.array(slips)
-    assert slips.size > 5
+    assert plant.outcome == "stopped" and slips.size > 5
     d = np.diff(slips)
     # a ringing integrator flips the sign of the slip increment every tick; a smooth one hardly
-    # ever
+    # ever (increments below 1e-4 are a plateau's creep, not a swing)
+    d = d[np.abs(d) > 1e-4]
     flips = int(np.sum(np.sign(d[1:]) * np.sign(d[:-1]) < 0))
     assert flips <= 2
     assert np.all((slips >= -0.05) & (slips <= 1.0))
@@ -179,7 +202,12 @@ def test_sensor_noise_is_seeded_and_can_be_switched_off(plant_cfg):
     a = samples(plant_cfg.with_scenario(seed=7))
     assert a == samples(plant_cfg.with_scenario(seed=7))
     assert a != samples(plant_cfg.with_scenario(seed=8))
-    clean = Plant(plant_cfg.with_scenario(noise=False))
+    # a light squeeze (the slippery ABS row's)
+    clean = Plant(
+        plant_cfg.with_scenario(
+            noise=False, surface="slippery", v0_kmh=45.0, lever="t4_slippery_45_smc_pwm_moderate"
+        )
+    )
     for _ in range(30):
         s = clean.sample()
         clean.advance(0.0)
@@ -217,3 +245,49 @@ def test_bad_plant_file_values_are_refused_with_the_field_named(tmp_path):
     missing = {k: v for k, v in flat.items() if k != "bike.wheel_radius_m"}
     with pytest.raises(ConfigError, match="bike.wheel_radius_m: missing"):
         plant_config_from_params(missing)
+
+
+def test_lever_programme_ramps_holds_and_eases_off():
+    lever = LeverProgramme(8.0e6, 0.1, 0.6, 3.0e6, 0.2)
+    assert lever.pressure_pa(0.0) == 0.0
+    assert lever.pressure_pa(0.05) == pytest.approx(4.0e6)
+    assert lever.pressure_pa(0.1) == lever.pressure_pa(0.6) == 8.0e6
+    assert lever.pressure_pa(0.7) == pytest.approx(5.5e6)
+    assert lever.pressure_pa(0.8) == lever.pressure_pa(5.0) == 3.0e6
+    held = LeverProgramme(8.0e6, 0.1, 0.0, 1.0e6, 0.2)
+    assert held.pressure_pa(5.0) == 8.0e6  # ease_at_s 0: the rider holds the peak
+
+
+@pytest.mark.parametrize(
+    "fields,message",
+    [
+        ((8.0e6, 0.3, 0.2, 3.0e6, 0.1), "ease_at_s: 0.2 comes before the peak"),
+        ((8.0e6, 0.1, 0.5, 9.0e6, 0.1), "hold_pa: 9000000.0 exceeds plateau_pa"),
+    ],
+)
+def test_lever_programme_refuses_an_ease_off_that_is_no_ease_off(fields, message):
+    from motoabs_ros.errors import ConfigError
+
+    with pytest.raises(ConfigError, match=message):
+        LeverProgramme(*fields).validate("")
+
+
+@pytest.mark.parametrize("law", ["harmonic", "linear"])
+def test_cam_law_lift_and_its_slope_agree(plant_cfg, law):
+    from motoabs_ros.model.hydraulics import Modulator
+
+    p = dataclasses.replace(plant_cfg.params.modulator, cam_law=law)
+    m = Modulator(p)
+    for angle in (0.0, 0.3, 1.0, 2.5):
+        m.cam_rad = angle + 1e-6
+        hi = m.lift_m()
+        m.cam_rad = angle - 1e-6 if angle > 0.0 else 0.0
+        lo = m.lift_m()
+        m.cam_rad = angle
+        step = 2e-6 if angle > 0.0 else 1e-6
+        assert (hi - lo) / step == pytest.approx(m.lift_slope_m_per_rad(), rel=1e-4, abs=1e-8)
+    m.cam_rad = p.cam_travel_rad
+    assert m.lift_m() == pytest.approx(p.cam_lift_m)
+    m.cam_rad = 0.0
+    # the linear cam has its full slope at idle; the harmonic one none (the slow first release)
+    assert (m.lift_slope_m_per_rad() > 0.0) == (law == "linear")

@@ -23,10 +23,13 @@ def test_peak_sits_at_sm_with_height_d_at_low_speed(plant_cfg, surface):
 
 
 @pytest.mark.parametrize("surface", ["asphalt", "slippery"])
-def test_free_rolling_adhesion_is_the_rolling_resistance(plant_cfg, surface):
+@pytest.mark.parametrize("speed", [0.0, 5.0, 18.0, 40.0])
+def test_free_rolling_adhesion_is_the_rolling_resistance(plant_cfg, surface, speed):
+    # SH = f / (B*C*D) with B at this speed (MODEL.md's reading): with SH = f / cs instead, mu at
+    # zero slip was 0.065 at 18 m/s and 0.21 at 40 m/s against f = 0.021 and 0.037
     p = plant_cfg.surfaces[surface]
-    f = p.c1 + p.c2 * 0.0
-    assert adhesion(p, 0.0, 0.0) == pytest.approx(f, rel=0.02)
+    f = p.c1 + p.c2 * speed
+    assert adhesion(p, 0.0, speed) == pytest.approx(f, rel=0.02)
 
 
 @pytest.mark.parametrize("surface", ["asphalt", "slippery"])

@@ -84,20 +84,23 @@ class P1R4Gains:
     """Wheel-deceleration rules after Guntur and Ouwerkerk."""
 
     k1_mps2: float = param(
-        "P1: release when the wheel's circumferential deceleration exceeds this", 0.1, 200.0
-    )
-    min_slip: float = param(
-        "P1 also needs at least this slip (keeps encoder noise from releasing)", 0.0, 1.0
+        "P1: release when the wheel's circumferential deceleration exceeds this (above the "
+        "vehicle's own deceleration: a wheel slowing faster than the bike is heading for lock)",
+        0.1,
+        200.0,
     )
     release_duty: float = param("PWM duty of the decrease command (U0 = -duty)", 0.0, 1.0)
     apply_duty: float = param("PWM duty of the increase command (U0 = +duty)", 0.0, 1.0)
 
 
 class P1R4:
-    """P1: -domega/dt * R > k1 -> decrease pressure; R4: d2omega/dt2 < 0 -> increase.
+    """P1: -domega/dt * R > k1 -> decrease pressure; R4: d2omega/dt2 < 0 -> increase; nothing
+    else (MODEL.md s. 6).
 
-    Between the two events the last decision holds, so the law cycles: apply until the
-    wheel decelerates too hard, release until its re-acceleration peaks, apply again.
+    P1 wins when both hold; when neither does the last decision holds, so the law cycles:
+    apply until the wheel decelerates too hard, release until its re-acceleration peaks,
+    apply again. Which tick a threshold law switches on depends on the encoder's quantisation
+    and noise, so its stops are reported as medians over noise seeds.
     """
 
     name: ClassVar[str] = "p1r4"
@@ -121,9 +124,9 @@ class P1R4:
         accel = x.wheel_accel_mps2
         falling = self._last_accel is not None and accel < self._last_accel  # d2omega/dt2 < 0
         self._last_accel = accel
-        if not self.releasing:
-            self.releasing = -accel > g.k1_mps2 and x.slip > g.min_slip
-        elif accel > 0.0 and falling:
+        if -accel > g.k1_mps2:  # P1
+            self.releasing = True
+        elif falling:  # R4
             self.releasing = False
         return -g.release_duty if self.releasing else g.apply_duty
 

@@ -17,6 +17,7 @@ from ..config import Layout, build, check_value, choose, config_dir, load_param_
 from ..errors import ConfigError
 from ..signals import EcuOutput, SensorSample
 from .controllers import CONTROLLERS, ControlInputs, Controller, make_controller
+from .lift import LiftGuard, LiftParams
 from .monitor import Monitor, MonitorParams
 
 ECU_NODE = "ecu_node"
@@ -75,26 +76,34 @@ class SpeedEstimator:
 
 
 class Ecu:
-    """One ECU: monitor, estimator, wheel-acceleration filter and the active control law."""
+    """One ECU: monitor, estimator, wheel-acceleration filter, the active control law and the
+    rear-lift guard."""
 
-    def __init__(self, p: EcuParams, controller: Controller, monitor: MonitorParams) -> None:
+    def __init__(
+        self, p: EcuParams, controller: Controller, monitor: MonitorParams, lift: LiftParams
+    ) -> None:
         self.p = p
         self.controller = controller
         self.estimator = SpeedEstimator(p)
         self.monitor = Monitor(monitor)
+        self.lift = LiftGuard(lift)
         self._last_stamp: float | None = None
         self._last_wheel: float | None = None
         self._wheel_accel = 0.0
         self._active = False
         self._last_command = 0.0
 
-    def retune(self, p: EcuParams, monitor: MonitorParams | None = None) -> None:
-        """Take new estimator (and monitor) settings; estimate, filters and fault memory carry
-        on."""
+    def retune(
+        self, p: EcuParams, monitor: MonitorParams | None = None, lift: LiftParams | None = None
+    ) -> None:
+        """Take new estimator (and monitor, lift-guard) settings; estimate, filters and fault
+        memory carry on."""
         self.p = p
         self.estimator.p = p
         if monitor is not None:
             self.monitor.p = monitor
+        if lift is not None:
+            self.lift.p = lift
 
     def select(self, controller: Controller) -> None:
         """Swap the control law; the next sample is answered by it."""
@@ -131,11 +140,17 @@ class Ecu:
         )
         if active and not self._active:
             self.controller.reset()
+            self.lift.reset()
         self._active = active
+        decel = -(clean.accel_x_mps2 or 0.0)
+        rear = clean.rear_wheel_radps if mon.rear_trusted else None
+        self.lift.update(decel, None if rear is None else rear * p.wheel_radius_m, speed, dt)
+        self.lift.acted = False
         if mon.failsafe:
             command = mon.command(s.stamp_s)
         elif active and dt > 0.0:
             command = self.controller.command(ControlInputs(dt, slip, speed, self._wheel_accel))
+            command = self.lift.limit(command, decel)
         else:
             # Not acting: the motor returns the cam to idle so the rider's lever acts directly.
             command = 0.0 if self.controller.passive else 1.0
@@ -150,6 +165,7 @@ class Ecu:
             self.controller.name,
             mon.lamp,
             mon.failsafe,
+            self.lift.acted,
         )
 
 
@@ -167,6 +183,7 @@ ECU_LAYOUT: Layout = (
     ("", Selection),
     ("ecu.", EcuParams),
     ("monitor.", MonitorParams),
+    ("lift.", LiftParams),
     *((f"{name}.", cls.Gains) for name, cls in CONTROLLERS.items()),
 )
 
@@ -207,11 +224,17 @@ class EcuConfig:
     controller: str
     flat: Mapping[str, Any]
     monitor: MonitorParams
+    lift: LiftParams
     source: str = ""
 
     def make(self, controller: str | None = None) -> Ecu:
         """A fresh ECU with ``controller`` (or the configured one)."""
-        return Ecu(self.params, self.make_controller(controller or self.controller), self.monitor)
+        return Ecu(
+            self.params,
+            self.make_controller(controller or self.controller),
+            self.monitor,
+            self.lift,
+        )
 
     def make_controller(self, name: str) -> Controller:
         """Controller ``name`` with the gains of this configuration."""
@@ -232,6 +255,7 @@ def ecu_config_from_params(flat: Mapping[str, Any], source: str = "") -> EcuConf
         choose(f"{where}controller", name, CONTROLLERS),
         dict(flat),
         build(MonitorParams, flat, "monitor.", where),
+        build(LiftParams, flat, "lift.", where),
         source,
     )
     for n in CONTROLLERS:

@@ -135,6 +135,12 @@ class MonitorParams:
         0.0,
         100.0,
     )
+    lift_hold_s: float = param(
+        "after the deceleration was last above lift_decel_mps2 the rear may still be in the "
+        "air this long (the bike pitches back under gravity)",
+        0.0,
+        10.0,
+    )
     reference_margin_mps: float = param(
         "a grounded rear wheel may differ from the speed estimate by this much", 0.0, 50.0
     )
@@ -226,6 +232,7 @@ class Monitor:
         "_raw_accel",
         "_prev",
         "_prev_rise",
+        "_hard_braking_s",
         "_bias",
         "_taken",
         "_cam_est",
@@ -257,6 +264,7 @@ class Monitor:
         self._raw_accel: float | None = None
         self._prev: SensorSample | None = None  # the previous screened sample
         self._prev_rise: float | None = None
+        self._hard_braking_s: float | None = None  # last sample braking hard enough to lift
         self._bias = 0.0  # the accelerometer's error as the rear wheel sees it, m/s^2 (low-passed)
         self._taken = 0  # samples in a row the estimator took the rear wheel
         self._cam_est = 0.0
@@ -599,6 +607,11 @@ class Monitor:
         prev, self._prev = self._prev, s
         moving = speed_mps > abs_min_speed_mps
         trusted = self.degraded_s is None
+        if accel is not None and -accel >= lift:
+            self._hard_braking_s = t
+        grounded = accel is not None and (
+            self._hard_braking_s is None or t - self._hard_braking_s > p.lift_hold_s
+        )
         if rear is not None and trusted:
             if front is not None and front > rear * (1.0 + mr) + m:
                 # Which one? The rear is wrong if it sits below the estimate while the front agrees
@@ -611,7 +624,7 @@ class Monitor:
                     t,
                     p.mismatch_samples,
                 )
-            if accel is not None and moving and -accel < lift:
+            if grounded and moving and -(accel or 0.0) < lift:
                 # Braking gently the rear wheel is on the ground and reads the bike's speed: it and
                 # the estimate must agree. Rear too fast: the rear sensor, or an accelerometer that
                 # hides a lift (a too-slow estimate is caught by the front wheel below). Rear too
@@ -641,7 +654,9 @@ class Monitor:
                     ):
                         self._fail("ACCEL_IMPLAUSIBLE", "accel", t, p.confirm_samples)
         self._prev_rise = rise
-        if correction_mps is None or dt_s <= 0.0 or not moving:
+        if correction_mps is None or dt_s <= 0.0 or not moving or not grounded:
+            # (braking hard enough to lift, or just after: the rear may be up, its pull is no
+            # measure of the accelerometer)
             self._taken = 0
         else:
             # from a window after the rear wheel is taken again: a landing pulls in what the
@@ -670,7 +685,15 @@ class Monitor:
             ):  # not opening, or no reference (NaN)
                 self._ref_open = (cam, pc)
             self._home = self._home + 1 if cam == 0.0 else 0
-            if cam - self._ref_open[0] > mod_travel or self._home > p.modulator_samples:
+            opened = cam - self._ref_open[0]
+            # a whole travel, or to full lift from part-way (a cam caught mid-travel by a fault
+            # cannot open a whole travel any more)
+            if (
+                opened > mod_travel
+                or cam >= travel
+                and opened > 0.5 * mod_travel
+                or self._home > p.modulator_samples
+            ):
                 self._modulator_check(t, pm, pc)
         if self._streak:
             self._end_sample()
@@ -680,8 +703,9 @@ class Monitor:
         speed, advanced in :meth:`cross_check`; called when that model has opened a whole travel
         or has been home for a few samples).
 
-        Opened a whole travel: the caliper must have lost a good part of its pressure (the loaded
-        cam is slower than the model, so a whole modelled travel is less in fact). Home for a few
+        Opened a whole travel, or to full lift from part-way by at least half of one: the caliper
+        must have lost a good part of its pressure (the loaded cam is slower than the model, so a
+        modelled travel is less in fact). Home for a few
         samples: the spool connects lever and caliper, so the caliper must read near the master
         (returning, the cam is helped by the load and is home no later than the model)."""
         p = self._p
@@ -689,7 +713,7 @@ class Monitor:
             self._ref_open
         )  # where the cam last started to open (lift), and the caliper then
         d = p.modulator_response_pa
-        if self._cam_est - cam0 > p.modulator_travel_rad:
+        if self._cam_est - cam0 > 0.5 * p.modulator_travel_rad:
             bad = p0 > d and pc > p0 * (1.0 - p.modulator_response_share)
         else:
             bad = pm - pc > d

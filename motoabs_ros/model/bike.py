@@ -1,8 +1,9 @@
-"""Longitudinal motorcycle body: eq. 4 load transfer with wind, front-only braking (docs/model.md
-s. 3)."""
+"""Longitudinal motorcycle body: eq. 4 load transfer with wind, front-only braking, and the pitch
+about the front contact patch once the rear unloads (docs/model.md s. 3)."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -28,6 +29,11 @@ class BikeParams:
     rear_spin_down_radps2: float = param(
         "rear wheel spin-down while lifted (bearing drag)", 0.0, 100.0
     )
+    pitch_dof: bool = param(
+        "the bike pitches about the front contact patch once the rear unloads (false: the "
+        "front load is clamped at the weight and the body does not rotate)"
+    )
+    pitch_inertia_kgm2: float = param("pitch inertia of bike and rider about the CG", 1.0, 500.0)
 
     def validate(self, where: str) -> None:
         """The CG must lie between the axles."""
@@ -36,6 +42,17 @@ class BikeParams:
                 f"{where}cg_to_rear_m: {self.cg_to_rear_m} exceeds wheelbase_m "
                 f"{self.wheelbase_m}; the CG must lie between the axles"
             )
+
+    @property
+    def cg_to_front_m(self) -> float:
+        """La = L - Lb, the CG's distance behind the front axle."""
+        return self.wheelbase_m - self.cg_to_rear_m
+
+    @property
+    def tip_over_rad(self) -> float:
+        """Pitch at which the CG stands over the front contact patch: past it gravity no longer
+        brings the rear back (the bike goes over the front wheel)."""
+        return math.atan2(self.cg_to_front_m, self.cg_height_m)
 
 
 class Loads(NamedTuple):
@@ -66,3 +83,40 @@ def loads(p: BikeParams, speed_mps: float, mu_front: float, mu_rear: float) -> L
         if nf < weight:
             return Loads(nf, weight - nf, a, False)
     return Loads(weight, 0.0, (fw + mu_front * weight) / m, True)
+
+
+def pitched(
+    p: BikeParams, speed_mps: float, mu_front: float, pitch_rad: float, pitch_radps: float
+) -> tuple[Loads, float]:
+    """Loads, deceleration of the front contact and pitch acceleration with the rear in the air.
+
+    The body rotates about the front contact patch P (``pitch_rad`` > 0 nose down, rear up). With
+    the CG at x = La cos(th) - HG sin(th) behind and z = La sin(th) + HG cos(th) above P, and the
+    wind load Fw acting (Hw - HG) above the CG:
+
+    - vertical, P on the road:        Nf = M (g + x th'' - z th'^2)
+    - pitch about the CG:             Ip th'' = mu Nf z - Nf x - Fw (Hw - HG) cos(th)
+    - horizontal, CG:                 M a_cg = mu Nf + Fw, and P decelerates by
+                                      a_P = a_cg + z th'' + x th'^2 (the body turns about P).
+
+    Solved in closed form for th'' (linear in it). At th = th' = 0 and the rear's load just zero,
+    th'' = 0: the motion continues smoothly from :func:`loads`. Where Ip <= (mu z - x) M x the
+    grip's pull on the rising front outgrows the body's inertia: the rigid pitch diverges, and
+    th'' is returned as +inf (the plant counts it a tip-over).
+    """
+    m, g = p.mass_kg, GRAVITY_MPS2
+    c, s = math.cos(pitch_rad), math.sin(pitch_rad)
+    la, hg = p.cg_to_front_m, p.cg_height_m
+    x = la * c - hg * s
+    z = la * s + hg * c
+    fw = p.wind_coeff_n_per_m2s2 * speed_mps * speed_mps
+    wind_moment = fw * (p.wind_height_m - hg) * c
+    q = mu_front * z - x
+    base = g - pitch_radps * pitch_radps * z
+    den = p.pitch_inertia_kgm2 - q * m * x
+    if den <= 0.0:
+        return Loads(m * base, 0.0, (mu_front * m * base + fw) / m, True), math.inf
+    acc = (q * m * base - wind_moment) / den
+    nf = max(0.0, m * (base + x * acc))
+    a_cg = (mu_front * nf + fw) / m
+    return Loads(nf, 0.0, a_cg + z * acc + x * pitch_radps * pitch_radps, True), acc

@@ -17,19 +17,46 @@ from .bike import GRAVITY_MPS2
 
 
 @dataclass(frozen=True)
-class LeverLevel:
-    """Master-cylinder pressure the rider applies: a linear ramp to a plateau."""
+class LeverProgramme:
+    """Master-cylinder pressure the rider applies: a ramp to a peak, held, or eased off to a lower
+    hold level after a while (a rider who feels the front tyre go, or simply squeezes less)."""
 
-    plateau_pa: float = param("master-cylinder pressure held once the lever is squeezed", 0.0, 3e7)
-    ramp_s: float = param("time from first touch to the plateau (0 = a step)", 0.0, 5.0)
+    plateau_pa: float = param("peak master-cylinder pressure the squeeze reaches", 0.0, 3e7)
+    ramp_s: float = param("time from first touch to the peak (0 = a step)", 0.0, 5.0)
+    ease_at_s: float = param(
+        "time from first touch when the rider starts to ease off (0: holds the peak)", 0.0, 30.0
+    )
+    hold_pa: float = param("master pressure the rider eases off to", 0.0, 3e7)
+    ease_s: float = param("time the easing-off takes (0 = at once)", 0.0, 5.0)
+
+    def validate(self, where: str) -> None:
+        """Easing off comes after the peak and goes down to the hold level."""
+        if self.ease_at_s > 0.0 and self.ease_at_s < self.ramp_s:
+            raise ConfigError(
+                f"{where}ease_at_s: {self.ease_at_s} comes before the peak at ramp_s "
+                f"{self.ramp_s}; ease off after the ramp (or 0: never)"
+            )
+        if self.ease_at_s > 0.0 and self.hold_pa > self.plateau_pa:
+            raise ConfigError(
+                f"{where}hold_pa: {self.hold_pa} exceeds plateau_pa {self.plateau_pa}; "
+                "easing off lowers the pressure"
+            )
 
     def pressure_pa(self, t_s: float) -> float:
         """Master pressure at time ``t_s`` after the rider starts to brake."""
         if t_s <= 0.0:
             return 0.0
-        if t_s >= self.ramp_s:
+        if t_s < self.ramp_s:
+            return self.plateau_pa * t_s / self.ramp_s
+        if self.ease_at_s <= 0.0 or t_s <= self.ease_at_s:
             return self.plateau_pa
-        return self.plateau_pa * t_s / self.ramp_s
+        if t_s >= self.ease_at_s + self.ease_s:
+            return self.hold_pa
+        share = (t_s - self.ease_at_s) / self.ease_s
+        return self.plateau_pa + (self.hold_pa - self.plateau_pa) * share
+
+
+CAM_LAWS = ("harmonic", "linear")
 
 
 @dataclass(frozen=True)
@@ -37,7 +64,12 @@ class ModulatorParams:
     """DC motor, plate cam, spool and the two master-to-caliper paths."""
 
     cam_travel_rad: float = param("cam angle from idle to full lift", 0.1, 2 * math.pi)
-    cam_lift_m: float = param("cam lift h at full travel (harmonic cam law)", 1e-4, 0.05)
+    cam_lift_m: float = param("cam lift h at full travel", 1e-4, 0.05)
+    cam_law: str = param(
+        "cam profile: harmonic (zero slope at both ends: the first release starts slowly) or "
+        "linear (constant slope: the pressure falls at once when the motor turns)",
+        choices=CAM_LAWS,
+    )
     spool_area_m2: float = param("spool/piston area Ah", 1e-6, 1e-2)
     caliper_compliance_m3_per_pa: float = param(
         "caliper-side fluid volume per pascal", 1e-16, 1e-10
@@ -80,10 +112,19 @@ class Modulator:
         self.cam_torque_nm = 0.0
         self._k_lift = p.cam_lift_m * 0.5
         self._k_angle = math.pi / p.cam_travel_rad
+        self._linear = p.cam_law == "linear"
 
     def lift_m(self) -> float:
-        """Cam lift h(theta): harmonic law, zero slope at both ends."""
+        """Cam lift h(theta): harmonic law (zero slope at both ends) or linear."""
+        if self._linear:
+            return self.p.cam_lift_m * self.cam_rad / self.p.cam_travel_rad
         return self._k_lift * (1.0 - math.cos(self._k_angle * self.cam_rad))
+
+    def lift_slope_m_per_rad(self) -> float:
+        """dh/dtheta at the present cam angle."""
+        if self._linear:
+            return self.p.cam_lift_m / self.p.cam_travel_rad
+        return self._k_lift * self._k_angle * math.sin(self._k_angle * self.cam_rad)
 
     def state_name(self) -> str:
         """idle (connected to master), decompress or compress, as in docs/model.md s. 1."""
@@ -99,7 +140,7 @@ class Modulator:
         p = self.p
         # Eq. 1-3 without the inertia term: force on the driven member and the torque it takes at
         # the cam.
-        dlift = self._k_lift * self._k_angle * math.sin(self._k_angle * self.cam_rad)
+        dlift = self.lift_slope_m_per_rad()
         member_mps = dlift * self.cam_radps
         force_n = (
             p.member_mass_kg * GRAVITY_MPS2

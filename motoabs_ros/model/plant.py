@@ -3,7 +3,7 @@
 Usage, the same in-process and in the plant node::
 
     plant = Plant(config, scenario)
-    while not plant.stopped:
+    while not plant.ended:
         sample = plant.sample()        # sensors at tick k
         command = ecu.step(sample)     # answer to sample k
         plant.advance(command.command) # integrate k -> k+1 under that command
@@ -25,15 +25,20 @@ from typing import Any
 from ..config import Layout, build, build_map, choose, config_dir, load_param_file, param
 from ..errors import ConfigError
 from ..signals import SensorSample, Truth
-from .bike import GRAVITY_MPS2, BikeParams, loads
+from .bike import GRAVITY_MPS2, BikeParams, Loads, loads, pitched
 from .faults import FaultInjector, FaultSpec, parse_schedule
-from .hydraulics import LeverLevel, Modulator, ModulatorParams
+from .hydraulics import LeverProgramme, Modulator, ModulatorParams
 from .sensors import SensorParams, SensorSuite
 from .tyre import TyreParams, adhesion_and_slope, coefficients
 
 PLANT_NODE = "plant_node"
-#: Share of the weight the rear must carry again before a lift-off counts as over.
+#: Share of the weight the rear must carry again before a lift-off counts as over (no pitch).
 TOUCH_DOWN_SHARE = 0.02
+#: With pitch: the rear wheel must rise this far before a lift-off is reported (it lands at 0), so
+#: a wheel skimming the road at the edge does not flood the events.
+LIFT_OFF_HEIGHT_M = 0.002
+#: How a stop ends: at rest, or over the front wheel (a named outcome: no stopping distance).
+STOPPED, TIPPED_OVER = "stopped", "tipped over"
 
 
 @dataclass(frozen=True)
@@ -112,7 +117,7 @@ class PlantConfig:
 
     params: PlantParams
     surfaces: dict[str, TyreParams]
-    levers: dict[str, LeverLevel]
+    levers: dict[str, LeverProgramme]
     scenario: Scenario
     source: str = ""
 
@@ -141,7 +146,7 @@ class PlantConfig:
 PLANT_LAYOUT: Layout = (
     ("", PlantParams),
     ("tyre.*.", TyreParams),
-    ("lever.*.", LeverLevel),
+    ("lever.*.", LeverProgramme),
     ("scenario.", Scenario),
 )
 
@@ -191,7 +196,7 @@ def plant_config_from_params(flat: Mapping[str, Any], source: str = "") -> Plant
     cfg = PlantConfig(
         params=build(PlantParams, flat, "", where),
         surfaces=build_map(TyreParams, flat, "tyre.", where),
-        levers=build_map(LeverLevel, flat, "lever.", where),
+        levers=build_map(LeverProgramme, flat, "lever.", where),
         scenario=build(Scenario, flat, "scenario.", where),
         source=source,
     )
@@ -222,7 +227,8 @@ class Event:
     """Something worth reporting during a stop."""
 
     stamp_s: float
-    # rear_lift_off, rear_touch_down, stopped, watchdog_trip, "fault TARGET:KIND[:ARG]@T_S"
+    # rear_lift_off, rear_touch_down, stopped, tip_over, watchdog_trip,
+    # "fault TARGET:KIND[:ARG]@T_S"
     name: str
 
 
@@ -262,15 +268,28 @@ class Plant:
         self.front_angle_rad = self.front_radps * self.tick_s
         self.rear_angle_rad = self.rear_radps * self.tick_s
         self.stop_time_s: float | None = None if self.speed_mps > 0.0 else 0.0
+        #: STOPPED or TIPPED_OVER once the stop has ended, None while it goes on.
+        self.outcome: str | None = None if self.speed_mps > 0.0 else STOPPED
+        self.tip_over_s: float | None = None
         self._decel_mps2 = 0.0
         self._tick_start_speed = self.speed_mps
         self._loads = loads(p.bike, self.speed_mps, 0.0, 0.0)
         self.lifted = False
+        self.pitch_rad = 0.0  # nose down positive: the rear is up by L sin(pitch)
+        self.pitch_radps = 0.0
+        self.pitch_max_rad = 0.0
+        self.lifted_s = 0.0  # time with the rear wheel in the air
+        self._lift_rad = math.asin(min(1.0, LIFT_OFF_HEIGHT_M / p.bike.wheelbase_m))
 
     @property
     def stopped(self) -> bool:
         """True once the vehicle is at rest."""
         return self.stop_time_s is not None
+
+    @property
+    def ended(self) -> bool:
+        """True once the stop is over: at rest or tipped over."""
+        return self.outcome is not None
 
     def sample(self) -> SensorSample:
         """Read the sensors at the current tick (call once per tick: encoders count per window)."""
@@ -347,6 +366,7 @@ class Plant:
             self.modulator.caliper_pa,
             self.modulator.cam_rad,
             self.stopped,
+            self.pitch_rad,
         )
 
     def advance(self, command: float | None) -> None:
@@ -362,7 +382,7 @@ class Plant:
             drive = sign * min(1.0, max(0.0, (on_s - i * h) / h))
             t_end = self.time_s + (i + 1) * h
             caliper_pa = self.modulator.step(drive, self.lever.pressure_pa(t_end), h)
-            if self.stop_time_s is None:
+            if self.outcome is None:
                 self._step_motion(caliper_pa, h, self.time_s + i * h)
         self.tick += 1
         self.time_s = self.tick * self.tick_s
@@ -378,18 +398,9 @@ class Plant:
         coeffs = coefficients(tyre, v)
         mu, _ = adhesion_and_slope((v - w * r) / vs, coeffs)
         rolling = tyre.c1 + tyre.c2 * v
-        ld = loads(b, v, mu, rolling)
-        self._loads = ld
-        # Lift-off is reported with hysteresis: touch-down needs the rear to carry a real load, so
-        # a wheel skimming the road at the edge does not flood the events.
-        if (
-            ld.lifted
-            and not self.lifted
-            or self.lifted
-            and ld.rear_n > TOUCH_DOWN_SHARE * b.mass_kg * GRAVITY_MPS2
-        ):
-            self.lifted = not self.lifted
-            self.events.append(Event(t_s, "rear_lift_off" if self.lifted else "rear_touch_down"))
+        ld = self._body(v, mu, rolling, h, t_s)
+        if ld is None:
+            return
         v_new = v - ld.decel_mps2 * h
         # Front wheel: Iw dw/dt = Fx R - Kb Ps, implicit in w and taken against the speed at the
         # step's end (slip is relative to it), linearised in w (dS/dw = -R/V). The unstable branch
@@ -405,6 +416,7 @@ class Plant:
             self.front_angle_rad += 0.5 * w * frac * h
             self.speed_mps = self.front_radps = self.rear_radps = 0.0
             self.stop_time_s = t_s + frac * h
+            self.outcome = STOPPED
             self.events.append(Event(self.stop_time_s, "stopped"))
             return
         self.distance_m += 0.5 * (v + v_new) * h
@@ -415,3 +427,51 @@ class Plant:
         else:
             self.rear_radps = v_new / r
         self.rear_angle_rad += self.rear_radps * h
+
+    def _body(self, v: float, mu: float, rolling: float, h: float, t_s: float) -> Loads | None:
+        """Loads and deceleration of one sub-step; pitch integrated while the rear is up.
+
+        None: the bike tipped over the front wheel in this sub-step (the stop has ended)."""
+        b = self.bike
+        ld = loads(b, v, mu, rolling)
+        if not b.pitch_dof:
+            # No rotation: the front load is clamped at the weight. Lift-off is reported with
+            # hysteresis: touch-down needs the rear to carry a real load.
+            if (
+                ld.lifted
+                and not self.lifted
+                or self.lifted
+                and ld.rear_n > TOUCH_DOWN_SHARE * b.mass_kg * GRAVITY_MPS2
+            ):
+                self.lifted = not self.lifted
+                self.events.append(
+                    Event(t_s, "rear_lift_off" if self.lifted else "rear_touch_down")
+                )
+            if ld.lifted:
+                self.lifted_s += h
+            self._loads = ld
+            return ld
+        if self.pitch_rad <= 0.0 and not ld.lifted:
+            self._loads = ld
+            return ld
+        ld, acc = pitched(b, v, mu, self.pitch_rad, self.pitch_radps)
+        self.pitch_radps += acc * h
+        self.pitch_rad += self.pitch_radps * h
+        self.lifted_s += h
+        self._loads = ld
+        if self.pitch_rad <= 0.0:
+            # The rear wheel lands; its tyre and suspension take the pitch rate.
+            self.pitch_rad = self.pitch_radps = 0.0
+            if self.lifted:
+                self.lifted = False
+                self.events.append(Event(t_s + h, "rear_touch_down"))
+            return ld
+        self.pitch_max_rad = max(self.pitch_max_rad, min(self.pitch_rad, b.tip_over_rad))
+        if not self.lifted and self.pitch_rad >= self._lift_rad:
+            self.lifted = True
+            self.events.append(Event(t_s + h, "rear_lift_off"))
+        if self.pitch_rad >= b.tip_over_rad or math.isinf(acc):
+            self.outcome, self.tip_over_s = TIPPED_OVER, t_s + h
+            self.events.append(Event(t_s + h, "tip_over"))
+            return None
+        return ld

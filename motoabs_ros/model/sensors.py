@@ -25,28 +25,33 @@ class SensorParams:
 
 class Encoder:
     """Counts whole pulses; speed = pulses in the last window times angle per pulse over the
-    window."""
+    window. ``phase`` (0 to 1 pulse) is where the wheel stood within a pulse when braking began:
+    unknown in a road test, it decides on which ticks the counts step."""
 
-    def __init__(self, ppr: int) -> None:
+    def __init__(self, ppr: int, phase: float = 0.0) -> None:
         self._rad_per_pulse = 2.0 * math.pi / ppr
-        self._last = 0
+        self._phase = phase
+        self._last = math.floor(phase)
 
     def read(self, angle_rad: float, window_s: float) -> float:
         """Angular speed, rad/s, from the pulses counted since the previous read."""
-        count = math.floor(angle_rad / self._rad_per_pulse)
+        count = math.floor(angle_rad / self._rad_per_pulse + self._phase)
         pulses, self._last = count - self._last, count
         return pulses * self._rad_per_pulse / window_s
 
 
 class SensorSuite:
-    """All sensors of the bike, with one seeded random stream so a run is repeatable."""
+    """All sensors of the bike, with one seeded random stream so a run is repeatable. With noise
+    on, the seed also sets the encoders' starting phase within a pulse (without, both start on a
+    pulse edge)."""
 
     def __init__(self, p: SensorParams, seed: int, noise: bool) -> None:
         self.p = p
-        self.front = Encoder(p.encoder_ppr)
-        self.rear = Encoder(p.encoder_ppr)
         self._rng = np.random.default_rng(seed)
         self._noise = noise
+        front, rear = self._rng.random(2).tolist() if noise else (0.0, 0.0)
+        self.front = Encoder(p.encoder_ppr, front)
+        self.rear = Encoder(p.encoder_ppr, rear)
 
     def read(
         self,

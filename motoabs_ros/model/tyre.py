@@ -81,8 +81,10 @@ def coefficients(
     d = p.mu_max + p.c3 * v
     ratio = xp.minimum(p.mu_s / d, MAX_RATIO)
     c = 2.0 - (2.0 / math.pi) * xp.asin(ratio) + p.c4 * xp.log1p(v / p.c5)
-    sh = f / p.slip_stiffness
     b = p.slip_stiffness / (c * d) + p.c6 * v
+    # SH = f / (B*C*D) with the speed-dependent B: the curve's slope at zero slip is B*C*D, so mu
+    # at zero slip is the rolling resistance f (docs/model.md s. 5).
+    sh = f / (b * c * d)
     bsm = b * (p.slip_peak + sh)
     e = (bsm - xp.tan(math.pi / (2.0 * c))) / (bsm - xp.atan(bsm)) + p.c7 * v
     return d, c, b, xp.minimum(e, MAX_E), sh

@@ -141,6 +141,10 @@ def read_run(bag: str | Path, plant_cfg: PlantConfig) -> BagRun:
         )
     run.distance_m = float(report["distance_m"])
     run.stop_time_s = float(report["stop_time_s"]) if report.get("stopped") == "True" else None
+    run.outcome = report.get("outcome") or None
+    run.tip_over_s = _optional_float(report.get("tip_over_s"))
+    run.pitch_max_rad = float(report.get("pitch_max_rad", 0.0))
+    run.rear_lifted_s = float(report.get("rear_lifted_s", 0.0))
     for item in filter(None, report.get("events", "").split(";")):
         name, _, at = item.rpartition("@")  # a fault's name holds an '@' of its own
         run.events.append(Event(float(at), name))

@@ -19,6 +19,7 @@ ESTIMATE_NAMES = [
     "abs_active",
     "warning_lamp",
     "failsafe",
+    "lift_guard",
 ]
 BASE_FRAME = "base_link"
 NS = 1_000_000_000
@@ -129,6 +130,7 @@ class OutputEncoder:
             1.0 if out.abs_active else 0.0,
             1.0 if out.lamp else 0.0,
             1.0 if out.failsafe else 0.0,
+            1.0 if out.lift_guard else 0.0,
         ]
         return self.command, self.estimate
 
@@ -151,12 +153,14 @@ def output_from_msgs(command: JointState, estimate: JointState, controller: str)
         controller,
         values.get("warning_lamp", 0.0) > 0.5,
         values.get("failsafe", 0.0) > 0.5,
+        values.get("lift_guard", 0.0) > 0.5,
     )
 
 
 class TruthEncoder:
     """Ground truth into one Odometry, refilled each tick (see SampleEncoder): distance along x,
-    speed in twist.linear.x, front wheel spin in twist.angular.y."""
+    pitch as the orientation (about y, nose down positive as REP 103 has it), speed in
+    twist.linear.x, front wheel spin in twist.angular.y."""
 
     def __init__(self) -> None:
         self.msg = Odometry()
@@ -168,6 +172,8 @@ class TruthEncoder:
         m = self.msg
         m.header.stamp = stamp
         m.pose.pose.position.x = t.distance_m
+        half = 0.5 * t.pitch_rad
+        m.pose.pose.orientation.y, m.pose.pose.orientation.w = math.sin(half), math.cos(half)
         m.twist.twist.linear.x = t.speed_mps
         m.twist.twist.angular.y = t.front_wheel_radps
         return m
@@ -189,4 +195,5 @@ def truth_from_odometry(msg: Odometry, slip: float, master_pa: float, caliper_pa
         caliper_pa,
         math.nan,
         False,
+        2.0 * math.atan2(msg.pose.pose.orientation.y, msg.pose.pose.orientation.w),
     )

@@ -120,8 +120,8 @@ class EcuNode(Node):
 
     def _apply(self, cfg: NodeConfig, changed: set[str]) -> None:
         """Take accepted parameter changes between two samples."""
-        if any(n.startswith(("ecu.", "monitor.")) for n in changed):
-            self.ecu.retune(cfg.ecu.params, cfg.ecu.monitor)
+        if any(n.startswith(("ecu.", "monitor.", "lift.")) for n in changed):
+            self.ecu.retune(cfg.ecu.params, cfg.ecu.monitor, cfg.ecu.lift)
         if any(n.startswith("node.") for n in changed):
             self.node_params = cfg.node
         active = cfg.ecu.controller

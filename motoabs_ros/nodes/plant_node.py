@@ -200,6 +200,8 @@ class PlantNode(Node):
             "lifted": p.lifted,
             "misses": self.misses,
             "stopped": p.stopped,
+            "outcome": p.outcome or "",
+            "pitch_rad": p.pitch_rad,
             "watchdog_trips": p.watchdog_trips,
             "watchdog_holds_motor": p.stale_ticks > p.watchdog_ticks,
             "faults_acting": ";".join(p.faults.injected_s),
@@ -210,6 +212,9 @@ class PlantNode(Node):
                     "time_s": p.time_s,
                     "stop_time_s": p.stop_time_s if p.stopped else "",
                     "lift_off_events": sum(e.name == "rear_lift_off" for e in p.events),
+                    "tip_over_s": p.tip_over_s if p.tip_over_s is not None else "",
+                    "pitch_max_rad": p.pitch_max_rad,
+                    "rear_lifted_s": p.lifted_s,
                     "events": ";".join(f"{e.name}@{e.stamp_s!r}" for e in p.events),
                     "clock": self.run_params.clock,
                     "v0_mps": self.plant.config.scenario.v0_kmh / 3.6,
@@ -362,7 +367,7 @@ class PlantNode(Node):
             )
 
     def _done(self) -> bool:
-        return self.plant.stopped or self.plant.time_s >= self.run_params.max_duration_s
+        return self.plant.ended or self.plant.time_s >= self.run_params.max_duration_s
 
     def run_lockstep(self) -> None:
         """Sample k, wait for its command, integrate to k+1; as fast as the graph answers."""
@@ -417,15 +422,15 @@ class PlantNode(Node):
 
     def report_stop(self) -> None:
         """The stop's diagnostics (once) and one log line."""
-        stopped, cut_off = T.STOP_MESSAGES
-        word = stopped if self.plant.stopped else cut_off
+        stopped, cut_off, tipped = T.STOP_MESSAGES
+        word = stopped if self.plant.stopped else tipped if self.plant.ended else cut_off
         self.publish_diagnostics(word)
         self.pub_state.publish(Header(stamp=time_msg(self._stamp(self.plant.tick)), frame_id=word))
         p = self.plant
         timing = self.timing()
         print(TIMING_PREFIX + json.dumps(timing), flush=True)
         self.get_logger().info(
-            f"{'stopped' if p.stopped else 'cut off'} after {p.time_s:.2f} s, "
+            f"{word} after {p.time_s:.2f} s, "
             f"{p.distance_m:.3f} m, misses {self.misses}, "
             f"{timing['realtime_factor']:.1f}x real time"
         )

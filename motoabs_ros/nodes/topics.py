@@ -29,15 +29,15 @@ ESTIMATE = Topic("/abs/estimate", "sensor_msgs/msg/JointState", 1)
 CONTROLLER = Topic("/abs/controller", "std_msgs/msg/String", 1, latched=True)
 DIAGNOSTICS = Topic("/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", 2)
 CLOCK = Topic("/clock", "rosgraph_msgs/msg/Clock", 1)
-#: The plant's run state, latched: ``frame_id`` "stopped" or "cut off" once the stop is over, the
-#: stamp that of its last tick. ECU and logger end their part of the run on it.
+#: The plant's run state, latched: ``frame_id`` "stopped", "cut off" or "tipped over" once the stop
+#: is over, the stamp that of its last tick. ECU and logger end their part of the run on it.
 RUN_STATE = Topic("/bike/run_state", "std_msgs/msg/Header", 1, latched=True)
 #: The logger's progress: the stamp of the last motor command it wrote (the plant paces on it).
 LOGGER_PROGRESS = Topic("/logger/progress", "std_msgs/msg/Header", 1)
 
 #: The plant's status on /diagnostics, and the words of its stop report (also on RUN_STATE).
 PLANT_STATUS = "plant_node: bike"
-STOP_MESSAGES = ("stopped", "cut off")
+STOP_MESSAGES = ("stopped", "cut off", "tipped over")
 
 SENSOR_TOPICS = (WHEEL_SPEEDS, IMU, MASTER_PRESSURE, CALIPER_PRESSURE)
 #: What the logger records by default: every topic of the graph.

@@ -25,6 +25,10 @@ class Run:
     truths: list[Truth] = field(default_factory=list)
     events: list[Event] = field(default_factory=list)
     stop_time_s: float | None = None
+    outcome: str | None = None  # "stopped", "tipped over", or None (cut off)
+    tip_over_s: float | None = None
+    pitch_max_rad: float = 0.0
+    rear_lifted_s: float = 0.0
     distance_m: float = 0.0
     v0_mps: float = 0.0
     wheel_radius_m: float = 0.0
@@ -50,7 +54,7 @@ def run_stop(
         wheel_radius_m=plant.bike.wheel_radius_m,
         faults=plant_cfg.scenario.fault_specs(),
     )
-    while not plant.stopped and plant.time_s < max_duration_s:
+    while not plant.ended and plant.time_s < max_duration_s:
         sample = plant.sample()
         out = ecu.step(sample)
         if record:
@@ -61,6 +65,8 @@ def run_stop(
     if record:
         run.truths.append(plant.truth())
     run.stop_time_s = plant.stop_time_s
+    run.outcome, run.tip_over_s = plant.outcome, plant.tip_over_s
+    run.pitch_max_rad, run.rear_lifted_s = plant.pitch_max_rad, plant.lifted_s
     run.distance_m = plant.distance_m
     run.events = list(plant.events)
     run.detections = list(ecu.monitor.memory.values())

@@ -1,5 +1,5 @@
 """The fault campaign: every sensor x kind (and the motor faults) injected into one SMC-PWM stop a
-surface.
+surface (the paper's Table 4 row, with its rider input).
 
 Each row sets the stop with the fault beside the healthy ABS stop and the stop without ABS
 from the same start and lever, and says whether the ECU detected the fault, how fast, with
@@ -14,10 +14,19 @@ from ..ecu.ecu import EcuConfig
 from ..model.faults import MODULATOR, MODULATOR_KINDS, SENSOR_KINDS, SENSORS, FaultSpec
 from ..model.plant import PlantConfig
 from .closedloop import run_stop
-from .metrics import summarise
+from .metrics import StopSummary, summarise
 
 #: The two stops of the campaign: surface -> start speed, km/h (the paper's ABS rows).
 STOPS = {"asphalt": 65.0, "slippery": 45.0}
+
+
+def abs_lever(surface: str) -> str:
+    """The rider input of the paper's SMC-PWM row on ``surface`` (Table 4): the campaign's stop."""
+    from .paper import ROWS
+
+    return next(r for r in ROWS if r.surface == surface and r.control == "smc_pwm").programme
+
+
 INJECT_AT_S = 0.3
 #: The argument of the parametric kinds, per sensor (SI units): a clear fault, not a tolerance.
 ARGS: dict[str, dict[str, float]] = {
@@ -65,7 +74,7 @@ def run_campaign(
     rows = []
     for surface in surfaces:
         base = plant.with_scenario(
-            surface=surface, v0_kmh=STOPS[surface], lever="moderate", faults=""
+            surface=surface, v0_kmh=STOPS[surface], lever=abs_lever(surface), faults=""
         )
         healthy = summarise(run_stop(base, ecu.make(controller)))
         no_abs = summarise(run_stop(base, ecu.make("off")))
@@ -91,14 +100,32 @@ def run_campaign(
                 "lamp_on_s": s.lamp_on_s,
                 "failsafe_s": s.failsafe_s,
                 "distance_m": s.distance_m,
+                "outcome": s.outcome,
                 "healthy_m": healthy.distance_m,
                 "no_abs_m": no_abs.distance_m,
-                "vs_no_abs": s.distance_m / no_abs.distance_m - 1.0,
+                "no_abs_outcome": no_abs.outcome,
+                "vs_no_abs": None
+                if s.distance_m is None or no_abs.distance_m is None
+                else s.distance_m / no_abs.distance_m - 1.0,
                 "stopped": s.stopped,
             }
-            row["within_no_abs_bound"] = row["vs_no_abs"] <= NO_ABS_BOUND
+            row["within_no_abs_bound"] = no_worse_than_no_abs(s, no_abs)
             rows.append(row)
     return rows
+
+
+def no_worse_than_no_abs(s: StopSummary, no_abs: StopSummary) -> bool:
+    """A stop no worse than the no-ABS stop from the same start: within NO_ABS_BOUND of its
+    distance, or at rest where no ABS goes over the front wheel; over the front wheel only where
+    no ABS goes over too."""
+    if s.distance_m is None:
+        return no_abs.distance_m is None
+    return no_abs.distance_m is None or s.distance_m <= no_abs.distance_m * (1.0 + NO_ABS_BOUND)
+
+
+def _metres(x: float | None, width: int) -> str:
+    """A distance, or TIP where the stop went over the front wheel."""
+    return f"{'TIP':>{width}}" if x is None else f"{x:{width}.2f}"
 
 
 def format_campaign(rows: list[dict[str, Any]]) -> str:
@@ -121,9 +148,9 @@ def format_campaign(rows: list[dict[str, Any]]) -> str:
         det = "yes" if r["detected"] else "no"
         lines.append(
             f"{r['surface']:9} {r['sensor']:17} {r['kind']:12} {arg:>8} | {det:3} "
-            f"{lat} {conf} {str(r['code'] or '-'):24} {lamp} | {r['distance_m']:6.2f} "
-            f"{r['healthy_m']:6.2f} "
-            f"{r['no_abs_m']:7.2f} {100 * r['vs_no_abs']:+7.1f}%"
+            f"{lat} {conf} {str(r['code'] or '-'):24} {lamp} | {_metres(r['distance_m'], 6)} "
+            f"{_metres(r['healthy_m'], 6)} {_metres(r['no_abs_m'], 7)} "
+            + (f"{'-':>8}" if r["vs_no_abs"] is None else f"{100 * r['vs_no_abs']:+7.1f}%")
         )
     return "\n".join(lines)
 
@@ -136,12 +163,18 @@ def healthy_stops(
     from .paper import ROWS
 
     stops = [
-        {"surface": r.surface, "v0_kmh": r.v0_kmh, "lever": r.lever, "controller": c, "seed": 1}
+        {
+            "surface": r.surface,
+            "v0_kmh": r.v0_kmh,
+            "lever": r.programme,
+            "controller": c,
+            "seed": 1,
+        }
         for r in ROWS
         for c in ("smc_pwm", "p1r4", "off")
     ]
     stops += [
-        {"surface": s, "v0_kmh": STOPS[s], "lever": "moderate", "controller": c, "seed": seed}
+        {"surface": s, "v0_kmh": STOPS[s], "lever": abs_lever(s), "controller": c, "seed": seed}
         for s in STOPS
         for c in ("smc_pwm", "p1r4", "off")
         for seed in range(seeds)
@@ -170,6 +203,10 @@ def false_alarms(
             faults="",
         )
         s = summarise(run_stop(cfg, ecu.make(st["controller"])))
+        if s.outcome == "tipped over":
+            # over the front wheel the body flips and the accelerometer leaves its range for
+            # real: an accident, not a healthy stop (counted by ``tipped_over_stops``)
+            continue
         if s.detections or s.lamp_on_s is not None or s.failsafe_s is not None:
             out.append(
                 {

@@ -16,17 +16,22 @@ GOOD_SLIP_BAND = (0.08, 0.30)
 
 @dataclass(frozen=True)
 class StopSummary:
-    """What a braking test reports (the paper's Table 4 columns plus slip and estimation
-    quality)."""
+    """What a braking test reports (the paper's Table 4 columns plus slip, pitch and estimation
+    quality). A stop that went over the front wheel has no braking time, distance or mean
+    deceleration (None): its outcome says what happened, and when."""
 
-    time_s: float
-    distance_m: float
-    decel_mps2: float
+    time_s: float | None
+    distance_m: float | None
+    decel_mps2: float | None
     stopped: bool
+    outcome: str  # "stopped", "tipped over" or "cut off"
+    tip_over_s: float | None
     abs_active_share: float
     slip_in_band_share: float
     slip_mean_abs: float
     lift_off_events: int
+    pitch_max_deg: float
+    rear_lifted_s: float
     speed_est_err_max_mps: float
     speed_est_err_rms_mps: float
     faults: list[dict[str, Any]] = field(default_factory=list)
@@ -95,15 +100,20 @@ def summarise(run: Run) -> StopSummary:
     in_abs = slip[active]
     band = (in_abs >= GOOD_SLIP_BAND[0]) & (in_abs <= GOOD_SLIP_BAND[1])
     err = run.array("outputs", "speed_est_mps") - run.array("truths", "speed_mps")[: len(active)]
+    tipped = run.outcome == "tipped over"
     return StopSummary(
-        time_s=t,
-        distance_m=run.distance_m,
-        decel_mps2=run.v0_mps / t if t > 0 else 0.0,
+        time_s=None if tipped else t,
+        distance_m=None if tipped else run.distance_m,
+        decel_mps2=None if tipped else run.v0_mps / t if t > 0 else 0.0,
         stopped=stopped,
+        outcome="stopped" if stopped else "tipped over" if tipped else "cut off",
+        tip_over_s=run.tip_over_s,
         abs_active_share=float(active.mean()) if active.size else 0.0,
         slip_in_band_share=float(band.mean()) if in_abs.size else math.nan,
         slip_mean_abs=float(in_abs.mean()) if in_abs.size else math.nan,
         lift_off_events=sum(e.name == "rear_lift_off" for e in run.events),
+        pitch_max_deg=math.degrees(run.pitch_max_rad),
+        rear_lifted_s=run.rear_lifted_s,
         speed_est_err_max_mps=float(np.abs(err).max()) if err.size else 0.0,
         speed_est_err_rms_mps=float(np.sqrt(np.mean(err**2))) if err.size else 0.0,
         faults=fault_rows(run),
@@ -121,14 +131,22 @@ def _at(t: float | None) -> str:
 def summary_lines(s: dict[str, Any], misses: int | None = None) -> list[str]:
     """The summary a stop prints (``simulate`` and ``run``): figures, then faults, lamp and
     watchdog."""
-    lines = [
-        f"  braking time       {s['time_s']:8.3f} s"
-        + ("" if s["stopped"] else "  (did not stop)"),
-        f"  stopping distance  {s['distance_m']:8.3f} m",
-        f"  mean deceleration  {s['decel_mps2']:8.3f} m/s^2",
+    if s["outcome"] == "tipped over":
+        lines = [
+            f"  TIPPED OVER        at {s['tip_over_s']:.3f} s: the bike went over the front wheel"
+        ]
+    else:
+        lines = [
+            f"  braking time       {s['time_s']:8.3f} s"
+            + ("" if s["stopped"] else "  (did not stop)"),
+            f"  stopping distance  {s['distance_m']:8.3f} m",
+            f"  mean deceleration  {s['decel_mps2']:8.3f} m/s^2",
+        ]
+    lines += [
         f"  ABS active         {100 * s['abs_active_share']:8.1f} % of the stop",
         f"  slip in 0.08-0.30  {100 * s['slip_in_band_share']:8.1f} % of the ABS phase",
-        f"  rear lift-offs     {s['lift_off_events']:8d}",
+        f"  rear lift-offs     {s['lift_off_events']:8d}, in the air {s['rear_lifted_s']:.3f} s, "
+        f"pitch at most {s['pitch_max_deg']:.1f} deg",
     ]
     if misses is not None:
         lines.append(f"  missed commands    {misses:8d}")

@@ -1,28 +1,36 @@
 """The paper's published rows (the paper's Tables 3 and 4) and our simulation of each.
 
-A row whose paper value lies outside the bound and that conflicts with the paper's
-own other rows is flagged ``inconsistent`` with the argument in numbers, rather
-than bending the model to it (see README, "Reproducing the paper").
+A row whose paper deceleration lies beyond what the bike can sustain without going over its
+front wheel (Table 1's geometry: the rear unloads at g La / HG) is marked ``beyond_tip_over``
+from the paper's own numbers, and shown beside the same stop without the pitch model (README,
+"Pitch and the rear lift"); it is still compared, never hidden. ABS rows are medians over noise
+seeds: a threshold law switches on ticks that the encoder's quantisation decides.
 """
 
 from __future__ import annotations
 
+import dataclasses
+import math
+import statistics
 from dataclasses import dataclass
 from typing import Any
 
 from ..ecu.ecu import EcuConfig
+from ..model.bike import GRAVITY_MPS2, BikeParams
 from ..model.plant import PlantConfig
-from .closedloop import run_stop
+from .closedloop import Run, run_stop
 from .metrics import summarise
 
 #: Relative bound on stopping distance, and absolute bound on braking time, for a row to pass.
-DISTANCE_TOL = 0.03
-TIME_TOL_S = 0.05
+DISTANCE_TOL = 0.01
+TIME_TOL_S = 0.03
+#: Noise seeds an ABS row is the median of (``motoabs paper --seeds``).
+DEFAULT_SEEDS = 20
 
 
 @dataclass(frozen=True)
 class PaperRow:
-    """One simulation row of the paper."""
+    """One simulation row of the paper, with the road test beside it where the paper gives one."""
 
     table: int
     surface: str
@@ -32,106 +40,120 @@ class PaperRow:
     time_s: float | None
     distance_m: float
     decel_mps2: float | None
+    #: the road test's (time_s, distance_m, decel_mps2); Table 3 gives the distance only
+    experiment: tuple[float | None, float, float | None] | None = None
+
+    @property
+    def programme(self) -> str:
+        """The key of this row's own rider input in ``lever.*`` (config/plant.yaml): the paper
+        measured master pressure in every test, and no two tests were squeezed alike."""
+        return f"t{self.table}_{self.surface}_{self.v0_kmh:.0f}_{self.control}_{self.lever}"
+
+    def mean_decel_mps2(self) -> float:
+        """The paper's mean deceleration: its column, or v0^2 / 2d where it gives none."""
+        if self.decel_mps2 is not None:
+            return self.decel_mps2
+        v0 = self.v0_kmh / 3.6
+        return v0 * v0 / (2.0 * self.distance_m)
 
 
 TABLE3 = (
-    PaperRow(3, "asphalt", "off", "moderate", 65.0, None, 13.45, None),
-    PaperRow(3, "asphalt", "off", "high", 65.0, None, 14.89, None),
-    PaperRow(3, "asphalt", "off", "moderate", 70.0, None, 15.70, None),
-    PaperRow(3, "slippery", "off", "moderate", 45.0, None, 13.02, None),
-    PaperRow(3, "slippery", "off", "high", 45.0, None, 15.83, None),
-    PaperRow(3, "slippery", "off", "moderate", 50.0, None, 15.16, None),
+    PaperRow(3, "asphalt", "off", "moderate", 65.0, None, 13.45, None, (None, 13.44, None)),
+    PaperRow(3, "asphalt", "off", "high", 65.0, None, 14.89, None, (None, 14.85, None)),
+    PaperRow(3, "asphalt", "off", "moderate", 70.0, None, 15.70, None, (None, 15.78, None)),
+    PaperRow(3, "slippery", "off", "moderate", 45.0, None, 13.02, None, (None, 13.13, None)),
+    PaperRow(3, "slippery", "off", "high", 45.0, None, 15.83, None, (None, 15.63, None)),
+    PaperRow(3, "slippery", "off", "moderate", 50.0, None, 15.16, None, (None, 15.29, None)),
 )
 TABLE4 = (
     PaperRow(4, "asphalt", "off", "locked", 65.0, 1.55, 14.04, 11.61),
     PaperRow(4, "slippery", "off", "locked", 45.0, 2.06, 12.9, 6.08),
-    PaperRow(4, "asphalt", "off", "low", 65.0, 1.74, 15.75, 10.35),
-    PaperRow(4, "slippery", "off", "low", 45.0, 2.39, 14.94, 5.23),
-    PaperRow(4, "asphalt", "p1r4", "moderate", 65.0, 1.50, 13.54, 12.03),
-    PaperRow(4, "slippery", "p1r4", "moderate", 45.0, 1.94, 12.12, 6.44),
-    PaperRow(4, "asphalt", "smc_pwm", "moderate", 65.0, 1.48, 13.36, 12.22),
-    PaperRow(4, "slippery", "smc_pwm", "moderate", 45.0, 1.84, 11.51, 6.80),
+    PaperRow(4, "asphalt", "off", "low", 65.0, 1.74, 15.75, 10.35, (1.74, 15.71, 10.37)),
+    PaperRow(4, "slippery", "off", "low", 45.0, 2.39, 14.94, 5.23, (2.36, 14.75, 5.30)),
+    PaperRow(4, "asphalt", "p1r4", "moderate", 65.0, 1.50, 13.54, 12.03, (1.49, 13.45, 12.12)),
+    PaperRow(4, "slippery", "p1r4", "moderate", 45.0, 1.94, 12.12, 6.44, (1.95, 12.19, 6.41)),
+    PaperRow(4, "asphalt", "smc_pwm", "moderate", 65.0, 1.48, 13.36, 12.22, (1.47, 13.27, 12.27)),
+    PaperRow(4, "slippery", "smc_pwm", "moderate", 45.0, 1.84, 11.51, 6.80, (1.86, 11.63, 6.72)),
 )
 ROWS = TABLE3 + TABLE4
 
 
-def _scaled(ref: PaperRow, v0_kmh: float) -> float:
-    """The paper's distance ``ref`` scaled to another initial speed at the same mean
-    deceleration."""
-    return ref.distance_m * (v0_kmh / ref.v0_kmh) ** 2
+def sustained_limit_mps2(bike: BikeParams, v0_kmh: float) -> float:
+    """The highest mean deceleration a stop from ``v0_kmh`` can have with the rear on the road.
 
-
-def inconsistency(row: PaperRow, ours_distance_m: float, ours_locks: bool) -> str | None:
-    """Why a no-ABS row that misses the bound contradicts the paper's own other rows, or None.
-
-    Two arguments, each in the paper's own numbers:
-    - a lever that locks the wheel cannot give a stop much longer than the paper's own
-      locked-wheel stop scaled to the same speed (a harder or earlier lock only shortens it);
-    - with the same lever and surface, a faster stop cannot have a higher mean deceleration
-      than a slower one when peak adhesion falls with speed (c3 < 0 in Table 2).
+    The rear unloads when M a HG = M g La + Fw Hw (moments about the front contact patch), so
+    a = g La / HG + k v^2 Hw / (M HG); over a stop at steady deceleration the time-mean of v^2 is
+    v0^2 / 3. A stop whose mean exceeds it must spend time with the rear in the air, and a
+    sustained lift only pitches further (the limit falls with pitch): it ends over the bars.
     """
-    if (
-        row.control != "off"
-        or row.lever == "locked"
-        or abs(ours_distance_m / row.distance_m - 1.0) <= DISTANCE_TOL
-    ):
-        return None
-    locked = next(r for r in TABLE4 if r.surface == row.surface and r.lever == "locked")
-    scaled = _scaled(locked, row.v0_kmh)
-    if ours_locks and row.distance_m > scaled * (1.0 + DISTANCE_TOL):
-        return (
-            f"the {row.lever} lever locks the wheel on {row.surface}; the paper's own "
-            "locked-wheel stop "
-            f"(Table 4, {locked.distance_m:.2f} m from {locked.v0_kmh:.0f} km/h) scales to "
-            f"{scaled:.2f} m, "
-            f"and its {row.distance_m:.2f} m is {100 * (row.distance_m / scaled - 1):.0f}% longer "
-            "than that; "
-            f"ours: {ours_distance_m:.2f} m"
-        )
-    slower = [
-        r
-        for r in ROWS
-        if r.surface == row.surface
-        and r.lever == row.lever
-        and r.control == row.control
-        and r.v0_kmh < row.v0_kmh
-    ]
-    for ref in slower:
-        scaled = _scaled(ref, row.v0_kmh)
-        if row.distance_m < scaled * (1.0 - DISTANCE_TOL):
-            return (
-                f"the paper's same-lever stop from {ref.v0_kmh:.0f} km/h ({ref.distance_m:.2f} m) "
-                "scales to "
-                f"{scaled:.2f} m at {row.v0_kmh:.0f} km/h; its {row.distance_m:.2f} m needs a "
-                f"{100 * (scaled / row.distance_m - 1):.0f}% higher mean deceleration at the "
-                "higher speed, "
-                "while Table 2's c3 < 0 lowers the peak adhesion with speed; ours: "
-                f"{ours_distance_m:.2f} m"
-            )
-    return None
-
-
-def compare_row(row: PaperRow, plant: PlantConfig, ecu: EcuConfig) -> dict[str, Any]:
-    """Simulate one row and put the paper's figures beside ours."""
-    run = run_stop(
-        plant.with_scenario(surface=row.surface, v0_kmh=row.v0_kmh, lever=row.lever),
-        ecu.make(row.control),
+    v0 = v0_kmh / 3.6
+    wind = bike.wind_coeff_n_per_m2s2 * v0 * v0 / 3.0 * bike.wind_height_m
+    return GRAVITY_MPS2 * bike.cg_to_front_m / bike.cg_height_m + wind / (
+        bike.mass_kg * bike.cg_height_m
     )
-    s = summarise(run)
-    slips = run.array("truths", "slip")
-    ours = {
-        "time_s": round(s.time_s, 4),
-        "distance_m": round(s.distance_m, 4),
-        "decel_mps2": round(s.decel_mps2, 4),
-    }
-    paper = {"distance_m": row.distance_m}
+
+
+def without_pitch(plant: PlantConfig) -> PlantConfig:
+    """The same plant with the body clamped (the front load at most the weight, no rotation)."""
+    bike = dataclasses.replace(plant.params.bike, pitch_dof=False)
+    return dataclasses.replace(plant, params=dataclasses.replace(plant.params, bike=bike))
+
+
+def row_stops(row: PaperRow, plant: PlantConfig, ecu: EcuConfig, seeds: int) -> list[Run]:
+    """The row's stop, once per noise seed for an ABS row (seeds 1..N), once otherwise."""
+    n = seeds if row.control != "off" else 1
+    return [
+        run_stop(
+            plant.with_scenario(
+                surface=row.surface, v0_kmh=row.v0_kmh, lever=row.programme, seed=seed
+            ),
+            ecu.make(row.control),
+        )
+        for seed in range(1, n + 1)
+    ]
+
+
+def _figures(runs: list[Run]) -> dict[str, Any]:
+    """Median time, distance and deceleration of the stops that ended at rest, their spread,
+    and how many went over the front wheel instead (those have no stopping distance)."""
+    done = [r for r in runs if r.outcome == "stopped" and r.stop_time_s]
+    tipped = sum(r.outcome == "tipped over" for r in runs)
+    out: dict[str, Any] = {"stops": len(runs), "tipped_over": tipped}
+    if done:
+        dist = [r.distance_m for r in done]
+        times = [r.stop_time_s or 0.0 for r in done]
+        out.update(
+            time_s=round(statistics.median(times), 4),
+            distance_m=round(statistics.median(dist), 4),
+            decel_mps2=round(statistics.median(r.v0_mps / t for r, t in zip(done, times)), 4),
+            distance_spread_m=[round(min(dist), 4), round(max(dist), 4)],
+            slip_in_band_share=round(
+                statistics.median(summarise(r).slip_in_band_share for r in done), 4
+            ),
+            pitch_max_deg=round(math.degrees(max(r.pitch_max_rad for r in runs)), 2),
+            rear_lifted_s=round(statistics.median(r.rear_lifted_s for r in runs), 4),
+        )
+    return out
+
+
+def compare_row(
+    row: PaperRow, plant: PlantConfig, ecu: EcuConfig, seeds: int = DEFAULT_SEEDS
+) -> dict[str, Any]:
+    """Simulate one row (with and without pitch) and put the paper's figures beside ours."""
+    ours = _figures(row_stops(row, plant, ecu, seeds))
+    clamped = _figures(row_stops(row, without_pitch(plant), ecu, seeds))
+    paper: dict[str, Any] = {"distance_m": row.distance_m}
     if row.time_s is not None:
         paper["time_s"] = row.time_s
     if row.decel_mps2 is not None:
         paper["decel_mps2"] = row.decel_mps2
-    rel = ours["distance_m"] / row.distance_m - 1.0
-    ok = abs(rel) <= DISTANCE_TOL and (
-        row.time_s is None or abs(ours["time_s"] - row.time_s) <= TIME_TOL_S
+    limit = sustained_limit_mps2(plant.params.bike, row.v0_kmh)
+    rel = ours["distance_m"] / row.distance_m - 1.0 if "distance_m" in ours else None
+    ok = (
+        rel is not None
+        and ours["tipped_over"] == 0
+        and abs(rel) <= DISTANCE_TOL
+        and (row.time_s is None or abs(ours["time_s"] - row.time_s) <= TIME_TOL_S)
     )
     out: dict[str, Any] = {
         "table": row.table,
@@ -140,47 +162,62 @@ def compare_row(row: PaperRow, plant: PlantConfig, ecu: EcuConfig) -> dict[str, 
         "lever": row.lever,
         "v0_kmh": row.v0_kmh,
         "paper": paper,
+        "experiment": None
+        if row.experiment is None
+        else dict(zip(("time_s", "distance_m", "decel_mps2"), row.experiment)),
         "ours": ours,
-        "distance_rel_err": round(rel, 5),
-        "time_err_s": None if row.time_s is None else round(ours["time_s"] - row.time_s, 4),
+        "without_pitch": clamped,
+        "distance_rel_err": None if rel is None else round(rel, 5),
+        "time_err_s": None
+        if row.time_s is None or "time_s" not in ours
+        else round(ours["time_s"] - row.time_s, 4),
         "within_bounds": ok,
+        "sustained_limit_mps2": round(limit, 3),
+        "beyond_tip_over": row.mean_decel_mps2() > limit,
     }
-    why = inconsistency(row, s.distance_m, bool((slips > 0.99).any()))
-    if why is not None:
-        out["inconsistent"] = True
-        out["why"] = why
     return out
 
 
 def compare(
-    plant: PlantConfig, ecu: EcuConfig, rows: tuple[PaperRow, ...] = ROWS
+    plant: PlantConfig,
+    ecu: EcuConfig,
+    rows: tuple[PaperRow, ...] = ROWS,
+    seeds: int = DEFAULT_SEEDS,
 ) -> list[dict[str, Any]]:
     """All rows, Table 3 then Table 4."""
-    return [compare_row(r, plant, ecu) for r in rows]
+    return [compare_row(r, plant, ecu, seeds) for r in rows]
+
+
+def _cell(x: float | None, fmt: str, width: int) -> str:
+    return f"{'-':>{width}}" if x is None else f"{x:{width}{fmt}}"
 
 
 def format_table(results: list[dict[str, Any]]) -> str:
-    """A plain-text table of paper vs ours with relative errors."""
+    """A plain-text table of paper vs ours (median over seeds for ABS rows), the road test, and
+    the same stop without pitch."""
     head = (
-        f"{'tbl':>3} {'surface':9} {'control':8} {'lever':9} {'v0':>4} | {'paper d':>7} "
-        f"{'ours d':>7} "
-        f"{'err':>6} | {'paper t':>7} {'ours t':>6} | {'paper a':>7} {'ours a':>6} | note"
+        f"{'tbl':>3} {'surface':8} {'control':7} {'lever':8} {'v0':>3} | {'exp d':>5} "
+        f"{'paper d':>7} {'ours d':>7} {'err':>6} {'nopitch':>7} | {'exp t':>5} {'paper t':>7} "
+        f"{'ours t':>6} | {'paper a':>7} {'ours a':>6} | note"
     )
     lines = [head, "-" * len(head)]
     for r in results:
-        p, o = r["paper"], r["ours"]
-        pt = f"{p['time_s']:7.2f}" if "time_s" in p else f"{'-':>7}"
-        pa = f"{p['decel_mps2']:7.2f}" if "decel_mps2" in p else f"{'-':>7}"
-        note = (
-            "inconsistent (see --json why)"
-            if r.get("inconsistent")
-            else ("ok" if r["within_bounds"] else "OUT")
-        )
+        p, o, e, c = r["paper"], r["ours"], r["experiment"] or {}, r["without_pitch"]
+        err = r["distance_rel_err"]
+        notes = []
+        if o["tipped_over"]:
+            notes.append(f"tipped over {o['tipped_over']}/{o['stops']}")
+        if r["beyond_tip_over"]:
+            notes.append(f"paper beyond tip-over limit {r['sustained_limit_mps2']:.2f} m/s^2")
+        notes.insert(0, "ok" if r["within_bounds"] else "OUT")
         lines.append(
-            f"{r['table']:>3} {r['surface']:9} {r['control']:8} {r['lever']:9} {r['v0_kmh']:4.0f} "
-            "| "
-            f"{p['distance_m']:7.2f} {o['distance_m']:7.2f} {100 * r['distance_rel_err']:+5.1f}% "
-            "| "
-            f"{pt} {o['time_s']:6.2f} | {pa} {o['decel_mps2']:6.2f} | {note}"
+            f"{r['table']:>3} {r['surface']:8} {r['control']:7} {r['lever']:8} "
+            f"{r['v0_kmh']:3.0f} | {_cell(e.get('distance_m'), '.2f', 5)} "
+            f"{p['distance_m']:7.2f} {_cell(o.get('distance_m'), '.2f', 7)} "
+            f"{'     -' if err is None else f'{100 * err:+5.1f}%'} "
+            f"{_cell(c.get('distance_m'), '.2f', 7)} | {_cell(e.get('time_s'), '.2f', 5)} "
+            f"{_cell(p.get('time_s'), '.2f', 7)} {_cell(o.get('time_s'), '.2f', 6)} | "
+            f"{_cell(p.get('decel_mps2'), '.2f', 7)} {_cell(o.get('decel_mps2'), '.2f', 6)} | "
+            + "; ".join(notes)
         )
     return "\n".join(lines)

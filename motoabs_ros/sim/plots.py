@@ -57,12 +57,12 @@ def plot_adhesion(
 
 
 def plot_run(run: Run, path: str | Path, title: str = "") -> Path:
-    """Vehicle and wheel speed, slip, pressures and motor command of one stop; injected faults,
-    the warning lamp and the fail-safe as vertical lines."""
+    """Vehicle and wheel speed, slip, pressures, motor command and pitch of one stop; injected
+    faults, the warning lamp, the fail-safe and a tip-over as vertical lines."""
     plt = _pyplot()
     t = run.array("truths", "stamp_s")
     ts = run.array("samples", "stamp_s")
-    fig, axes = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
+    fig, axes = plt.subplots(5, 1, figsize=(8, 10.5), sharex=True)
     r = run.wheel_radius_m
     axes[0].plot(t, run.array("truths", "speed_mps") * 3.6, label="vehicle (true)")
     axes[0].plot(
@@ -81,7 +81,21 @@ def plot_run(run: Run, path: str | Path, title: str = "") -> Path:
     axes[3].step(ts, run.array("outputs", "command"), where="post", label="U0")
     axes[3].set_ylabel("motor command U0")
     axes[3].set_ylim(-1.1, 1.1)
-    axes[3].set_xlabel("time, s")
+    guard = run.array("outputs", "lift_guard")
+    if guard.any():
+        axes[3].fill_between(
+            ts,
+            -1.1,
+            1.1,
+            where=guard > 0.5,
+            step="post",
+            color="tab:orange",
+            alpha=0.15,
+            label="rear-lift guard acting",
+        )
+    axes[4].plot(t, np.degrees(run.array("truths", "pitch_rad")), label="pitch (nose down)")
+    axes[4].set_ylabel("pitch, deg")
+    axes[4].set_xlabel("time, s")
     t0 = t[0] if t.size else 0.0  # realtime runs are stamped from the plant's start
     marks = [
         (e.stamp_s, "tab:red", ":", e.name) for e in run.events if e.name.startswith("fault ")
@@ -90,6 +104,8 @@ def plot_run(run: Run, path: str | Path, title: str = "") -> Path:
         marks.append((run.lamp_on_s, "tab:orange", "--", "warning lamp"))
     if run.failsafe_s is not None and run.failsafe_s != run.lamp_on_s:
         marks.append((run.failsafe_s, "tab:purple", "--", "ABS off (fail-safe)"))
+    if run.tip_over_s is not None:
+        marks.append((run.tip_over_s, "black", "-", "tipped over"))
     for ax in axes:
         for at, colour, style, label in marks:
             ax.axvline(

@@ -1,0 +1,150 @@
+"""The bike pitching over its front wheel: lift-off, touch-down, tip-over, and the ECU's guard."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import pytest
+
+from motoabs_ros.ecu.ecu import ecu_config_from_params
+from motoabs_ros.ecu.lift import LiftGuard, LiftParams
+from motoabs_ros.model.hydraulics import LeverProgramme
+from motoabs_ros.sim.closedloop import run_stop
+from motoabs_ros.sim.metrics import summarise, summary_lines
+
+
+def _plant(cfg, mu_max=None, plateau_pa=6.0e6, ramp_s=0.05, pitch=True, surface="asphalt"):
+    """A stop from 65 km/h with one squeeze, optionally a grippier tyre or no pitch model."""
+    tyre = cfg.surfaces[surface]
+    if mu_max is not None:
+        tyre = dataclasses.replace(tyre, mu_max=mu_max)
+    bike = dataclasses.replace(cfg.params.bike, pitch_dof=pitch)
+    cfg = dataclasses.replace(
+        cfg,
+        params=dataclasses.replace(cfg.params, bike=bike),
+        surfaces={**cfg.surfaces, surface: tyre},
+        levers={**cfg.levers, "squeeze": LeverProgramme(plateau_pa, ramp_s, 0.0, plateau_pa, 0.0)},
+    )
+    return cfg.with_scenario(surface=surface, v0_kmh=65.0, lever="squeeze", faults="")
+
+
+def _guard(ecu_cfg, enabled):
+    flat = dict(ecu_cfg.flat)
+    flat["lift.enabled"] = enabled
+    return ecu_config_from_params(flat)
+
+
+def test_a_grippy_front_tyre_without_abs_tips_the_bike_over(plant_cfg, ecu_cfg):
+    # peak adhesion 1.45 > La / HG = 1.21: holding the tyre near its peak pitches the bike over
+    run = run_stop(_plant(plant_cfg, mu_max=1.45), ecu_cfg.make("off"))
+    assert run.outcome == "tipped over"
+    names = [e.name for e in run.events]
+    assert names.index("rear_lift_off") < names.index("tip_over")
+    assert "stopped" not in names
+    s = summarise(run)
+    # a tip-over is an outcome, never a stopping distance
+    assert s.distance_m is None and s.time_s is None and s.outcome == "tipped over"
+    assert s.tip_over_s == pytest.approx(run.events[-1].stamp_s)
+    assert s.pitch_max_deg == pytest.approx(
+        math.degrees(plant_cfg.params.bike.tip_over_rad), rel=1e-6
+    )
+    assert any("TIPPED OVER" in line for line in summary_lines(s.as_dict()))
+
+
+def test_without_the_pitch_model_the_same_stop_ends_at_rest(plant_cfg, ecu_cfg):
+    run = run_stop(_plant(plant_cfg, mu_max=1.45, pitch=False), ecu_cfg.make("off"))
+    assert run.outcome == "stopped"
+    assert run.pitch_max_rad == 0.0
+    assert run.rear_lifted_s > 0.1  # the clamp model lets the rear float without rotating
+
+
+def test_a_short_lift_lands_again_and_is_reported(plant_cfg, ecu_cfg):
+    # a quick squeeze beyond the lift limit, eased off: the rear rises and comes down
+    cfg = _plant(plant_cfg, mu_max=1.45, plateau_pa=6.0e6, ramp_s=0.03)
+    lever = LeverProgramme(6.0e6, 0.03, 0.15, 3.0e6, 0.02)
+    cfg = dataclasses.replace(cfg, levers={**cfg.levers, "squeeze": lever})
+    run = run_stop(cfg.with_scenario(lever="squeeze"), ecu_cfg.make("off"))
+    assert run.outcome == "stopped"
+    names = [e.name for e in run.events]
+    assert "rear_lift_off" in names and "rear_touch_down" in names
+    assert names.index("rear_lift_off") < names.index("rear_touch_down")
+    assert 0.0 < run.pitch_max_rad < plant_cfg.params.bike.tip_over_rad
+    lifted = [t for t in run.truths if t.pitch_rad > 0.0]
+    assert lifted and all(t.rear_load_n == 0.0 for t in lifted)
+    assert run.truths[-1].pitch_rad == 0.0
+
+
+@pytest.mark.parametrize("controller", ["smc_pwm", "p1r4"])
+def test_the_lift_guard_keeps_the_rear_down_where_the_bare_law_tips_over(
+    plant_cfg, ecu_cfg, controller
+):
+    cfg = _plant(plant_cfg, mu_max=1.45, plateau_pa=7.0e6, ramp_s=0.05)
+    on = run_stop(cfg, _guard(ecu_cfg, True).make(controller))
+    off = run_stop(cfg, _guard(ecu_cfg, False).make(controller))
+    assert off.outcome == "tipped over"
+    assert on.outcome == "stopped" and on.lamp_on_s is None
+    assert math.degrees(on.pitch_max_rad) < 5.0
+    assert any(o.lift_guard for o in on.outputs)
+    assert not any(o.lift_guard for o in off.outputs)
+
+
+def test_the_lift_guard_leaves_a_slippery_stop_alone(plant_cfg, ecu_cfg):
+    cfg = _plant(plant_cfg, plateau_pa=6.0e6, surface="slippery")
+    cfg = cfg.with_scenario(v0_kmh=45.0)
+    on = run_stop(cfg, _guard(ecu_cfg, True).make("smc_pwm"))
+    off = run_stop(cfg, _guard(ecu_cfg, False).make("smc_pwm"))
+    assert not any(o.lift_guard for o in on.outputs)
+    assert on.distance_m == off.distance_m
+
+
+def _params(**changes):
+    base = dict(
+        enabled=True,
+        hold_decel_mps2=11.0,
+        lift_decel_mps2=9.0,
+        rear_margin_mps=0.3,
+        lead_s=0.0,
+        excess_gain_per_mps2=0.5,
+        release_duty=1.0,
+        clear_samples=2,
+    )
+    base.update(changes)
+    return LiftParams(**base)
+
+
+def test_guard_caps_the_law_in_proportion_to_the_excess_deceleration():
+    g = LiftGuard(_params())
+    g.update(10.0, 15.0, 15.0, 0.01)
+    assert g.limit(1.0, 10.0) == 1.0 and not g.acted  # below the hold level: the law's command
+    g.update(11.0 + 1.0, 15.0, 15.0, 0.01)
+    assert g.limit(1.0, 12.0) == pytest.approx(-0.5) and g.acted
+    assert g.limit(-0.8, 12.0) == -0.8  # a deeper release of the law stands
+
+
+def test_guard_sees_a_lifted_rear_from_the_rear_wheel_and_clears_on_landing():
+    g = LiftGuard(_params())
+    g.update(11.5, 15.5, 15.0, 0.01)  # rear faster than the estimate while braking hard
+    assert g.lifted
+    assert g.limit(1.0, 11.5) == -1.0
+    assert g.limit(1.0, 8.0) == 0.0  # still up, braking gently: held, not dumped
+    g.update(8.0, 15.0, 15.0, 0.01)  # the rear reads the estimate again: one sample
+    assert g.lifted
+    g.update(8.0, 15.0, 15.0, 0.01)  # two: down
+    assert not g.lifted
+
+
+def test_guard_leads_a_rising_deceleration():
+    g = LiftGuard(_params(lead_s=0.02))
+    g.update(6.0, 15.0, 15.0, 0.01)
+    g.update(8.0, 15.0, 15.0, 0.01)  # rising fast but far below the lift: as measured
+    assert g.ahead_mps2 == 8.0 and g.limit(1.0, 8.0) == 1.0
+    g.update(10.0, 15.0, 15.0, 0.01)  # rising 200 m/s^3: 14 m/s^2 judged 20 ms ahead
+    assert g.ahead_mps2 == pytest.approx(14.0)
+    assert g.limit(1.0, 10.0) == pytest.approx(-1.0)
+
+
+def test_a_disabled_guard_never_acts():
+    g = LiftGuard(_params(enabled=False))
+    g.update(20.0, 30.0, 15.0, 0.01)
+    assert not g.lifted and g.limit(1.0, 20.0) == 1.0
