@@ -83,12 +83,16 @@ def main() -> int:
     os.kill(pids[0], signal.SIGCONT)
     out, err = proc.communicate(timeout=300)
     lines = out.strip().splitlines()
-    print("\n".join(ln for ln in lines if not ln.startswith("{")))
+    start = next((i for i, ln in enumerate(lines) if ln.startswith("{")), None)  # --json summary
+    if start is None:
+        print(f"ecu_stall: the run printed no summary (exit {proc.returncode}): {err.strip()}")
+        return 1
+    print("\n".join(lines[:start]))
     print(
         f"  exit status        {proc.returncode:8d}"
         + ("  (3: degraded)" if proc.returncode == 3 else "")
     )
-    summary = json.loads(lines[-1])
+    summary = json.loads("\n".join(lines[start:]))
     from motoabs_ros.ecu.ecu import load_ecu_config
     from motoabs_ros.model.plant import load_plant_config
     from motoabs_ros.sim.closedloop import run_stop
@@ -98,11 +102,14 @@ def main() -> int:
     no_abs = summarise(run_stop(plant, load_ecu_config().make("off")))
     codes = [d["code"] for d in summary["detections"] if d["confirmed_s"] is not None]
     print(f"  confirmed codes    {', '.join(codes) or '-'}")
-    print(
-        f"  no-ABS stop        {no_abs.distance_m:8.3f} m from the same start (in-process): this "
-        "stop is "
-        f"{100 * (summary['distance_m'] / no_abs.distance_m - 1):+.1f} %"
-    )
+    if no_abs.distance_m is None or summary["distance_m"] is None:
+        print(f"  no-ABS stop        {no_abs.outcome}; this stop {summary['outcome']}")
+    else:
+        print(
+            f"  no-ABS stop        {no_abs.distance_m:8.3f} m from the same start (in-process): "
+            "this stop is "
+            f"{100 * (summary['distance_m'] / no_abs.distance_m - 1):+.1f} %"
+        )
     return 0
 
 

@@ -84,11 +84,17 @@ def test_a_sensor_topic_that_stops_lights_the_lamp_within_two_ticks(
         assert out["lamp_on_s"] == ref.lamp_on_s
 
 
+SLIPPERY_ABS_LEVER = "t4_slippery_45_smc_pwm_moderate"
+
+
 def test_an_ecu_that_stalls_half_a_second_trips_the_watchdog_and_the_bike_still_stops(
     tmp_path: Path, domain_id: int, plant_cfg, ecu_cfg
 ):
+    # the slippery floor: on dry asphalt the hard squeeze of the default rider, back on the
+    # caliper once the cam is home, can pitch the bike over (README, "Watchdogs on both sides")
     bag = tmp_path / "bag"
-    proc = start_run(bag, domain_id)
+    scenario = ("--surface", "slippery", "--v0-kmh", "45", "--lever", SLIPPERY_ABS_LEVER)
+    proc = start_run(bag, domain_id, *scenario)
     pids = node_pids("ecu_node", domain_id)
     assert len(pids) == 1
     time.sleep(0.3)
@@ -101,7 +107,9 @@ def test_an_ecu_that_stalls_half_a_second_trips_the_watchdog_and_the_bike_still_
     assert out["watchdog_trips"] >= 1 and out["misses"] >= 30  # 50 ticks without an answer
     assert "ECU_OVERRUN" in [d["code"] for d in out["detections"]]
     assert out["lamp_on_s"] is not None and out["failsafe_s"] is not None
-    no_abs = summarise(run_stop(plant_cfg, ecu_cfg.make("off")))
+    start = plant_cfg.with_scenario(surface="slippery", v0_kmh=45.0, lever=SLIPPERY_ABS_LEVER)
+    no_abs = summarise(run_stop(start, ecu_cfg.make("off")))
+    assert out["outcome"] == "stopped"
     assert out["distance_m"] <= no_abs.distance_m * (1.0 + NO_ABS_BOUND)
     # in the bag: the plant said its motor was off by the watchdog, and reported the trip as an
     # event

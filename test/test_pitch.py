@@ -50,6 +50,16 @@ def test_a_grippy_front_tyre_without_abs_tips_the_bike_over(plant_cfg, ecu_cfg):
         math.degrees(plant_cfg.params.bike.tip_over_rad), rel=1e-6
     )
     assert any("TIPPED OVER" in line for line in summary_lines(s.as_dict()))
+    # the last state is finite and goes on the ground-truth topic (a divergent pitch once sent
+    # an infinite angle to the encoder and ended the plant node)
+    last = run.truths[-1]
+    assert math.isfinite(last.pitch_rad) and last.pitch_rad <= plant_cfg.params.bike.tip_over_rad
+    from builtin_interfaces.msg import Time
+
+    from motoabs_ros.nodes.convert import TruthEncoder, truth_from_odometry
+
+    msg = TruthEncoder().encode(last, Time())
+    assert truth_from_odometry(msg, 0.0, 0.0, 0.0).pitch_rad == pytest.approx(last.pitch_rad)
 
 
 def test_without_the_pitch_model_the_same_stop_ends_at_rest(plant_cfg, ecu_cfg):

@@ -471,6 +471,10 @@ class Plant:
             self.lifted = True
             self.events.append(Event(t_s + h, "rear_lift_off"))
         if self.pitch_rad >= b.tip_over_rad or math.isinf(acc):
+            # the state at the tip-over (a divergent pitch leaves no finite one of its own)
+            self.pitch_rad = min(self.pitch_rad, b.tip_over_rad)
+            if not math.isfinite(self.pitch_radps):
+                self.pitch_radps = 0.0
             self.outcome, self.tip_over_s = TIPPED_OVER, t_s + h
             self.events.append(Event(t_s + h, "tip_over"))
             return None
