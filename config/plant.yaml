@@ -77,8 +77,8 @@ plant_node:
         c7: -0.009061
     lever:
       # Generic levels for scenarios of one's own (from the earlier one-lever-for-all fit); the
-      # paper rows use their own below. On dry asphalt without ABS, moderate and above pitch the
-      # bike over its front wheel.
+      # paper rows use their own below. On dry asphalt without ABS, moderate and high pitch the
+      # bike over its front wheel from 40-50 km/h (from 65 km/h they lock the wheel first).
       low:
         plateau_pa: 4688000.0         # a light squeeze: brakes on asphalt, does not lock
         ramp_s: 0.005                 # a quick squeeze
