@@ -41,7 +41,6 @@ the first lock to the stop (98 % of the samples).
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 import math
 import random
@@ -211,20 +210,17 @@ class Fit:
         fp, fe = self.flats(x)
         return {k: fe[k] if k in fe else fp[k] for k in x}
 
-    def runs(self, x: dict[str, float], row: PaperRow, step_factor: float = 1.0) -> list[Run]:
-        pc, ec = self.configs(x)
+    def runs(self, pc: Any, ec: Any, row: PaperRow, step_factor: float = 1.0) -> list[Run]:
         if step_factor != 1.0:
-            p = pc.params
-            integ = dataclasses.replace(p.integration, step_s=p.integration.step_s * step_factor)
-            pc = dataclasses.replace(pc, params=dataclasses.replace(p, integration=integ))
+            pc = pc.with_step(pc.params.integration.step_s * step_factor)
         return row_stops(row, pc, ec, self.seeds)
 
     def row_score(
         self, x: dict[str, float], row: PaperRow, verbose: bool = False
     ) -> tuple[float, float | None]:
         """(score, median distance) of one row."""
-        runs = self.runs(x, row)
-        pc, _ = self.configs(x)
+        pc, ec = self.configs(x)
+        runs = self.runs(pc, ec, row)
         weight = (
             0.2
             if row.mean_decel_mps2() > sustained_limit_mps2(pc.params.bike, row.v0_kmh)
@@ -267,7 +263,7 @@ class Fit:
             err += STEEP * max(0, MIN_CYCLES - min(cycles))
             # a threshold law must not hang on the integration step: its median with the step
             # halved within STEP_TOL
-            fine = [r.distance_m for r in self.runs(x, row, 0.5) if r.outcome == "stopped"]
+            fine = [r.distance_m for r in self.runs(pc, ec, row, 0.5) if r.outcome == "stopped"]
             moved = statistics.median(fine) / d - 1.0 if fine else 1.0
             err += STEEP * max(0.0, (abs(moved) - 0.6 * STEP_TOL) / (0.1 * STEP_TOL)) ** 2
             extra += f" cycles {min(cycles)} step-halved {100 * moved:+.2f} %"
@@ -278,9 +274,7 @@ class Fit:
             err += STEEP * max(0.0, (0.98 - share) / 0.01) ** 2
             extra += f" locked {100 * share:.0f} % after the first lock"
         if easing(row):
-            k = f"lever.{row.programme}."
-            pcfg, _ = self.configs(x)
-            ease = pcfg.levers[row.programme].ease_at_s
+            ease = pc.levers[row.programme].ease_at_s
             if ease > 0.0:
                 # the rider feels the front lock, or the rear rise
                 slip = done[0].array("truths", "slip")
@@ -292,7 +286,6 @@ class Fit:
                     late = ease - (first if first is not None else 10.0) - EASE_AFTER_LOCK_S
                     err += STEEP * (1.0 + (late / 0.05) ** 2)
                 extra += f" eases at {ease:.2f} s (lock or lift at {first})"
-            del k
         if verbose:
             print(
                 f"{row.programme:32s} d {d:6.3f} vs {row.distance_m:6.2f}  t {t:5.3f} vs "

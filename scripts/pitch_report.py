@@ -11,24 +11,24 @@ pitch and the time with the rear in the air.
 from __future__ import annotations
 
 import argparse
-import math
-import statistics
 
 from motoabs_ros.ecu.ecu import ecu_config_from_params, load_ecu_config
 from motoabs_ros.model.plant import PlantConfig, load_plant_config
-from motoabs_ros.sim.paper import ROWS, PaperRow, row_stops, sustained_limit_mps2, without_pitch
+from motoabs_ros.sim.paper import (
+    ROWS,
+    PaperRow,
+    row_stops,
+    stop_figures,
+    sustained_limit_mps2,
+    without_pitch,
+)
 
 
 def _cell(plant: PlantConfig, ecu, row: PaperRow, seeds: int) -> str:
-    runs = row_stops(row, plant, ecu, seeds)
-    n = len(runs)
-    tipped = sum(r.outcome == "tipped over" for r in runs)
-    done = [r.distance_m for r in runs if r.outcome == "stopped"]
-    dist = f"{statistics.median(done):6.2f}" if done else f"{'TIP':>6}"
-    pitch = max(math.degrees(r.pitch_max_rad) for r in runs)
-    lifted = statistics.median(r.rear_lifted_s for r in runs)
-    tip = f" tip {tipped}/{n}" if tipped else ""
-    return f"{dist} {pitch:5.1f} {lifted:5.2f}{tip:9}"
+    f = stop_figures(row_stops(row, plant, ecu, seeds))
+    dist = f"{f['distance_m']:6.2f}" if "distance_m" in f else f"{'TIP':>6}"
+    tip = f" tip {f['tipped_over']}/{f['stops']}" if f["tipped_over"] else ""
+    return f"{dist} {f['pitch_max_deg']:5.1f} {f['rear_lifted_s']:5.2f}{tip:9}"
 
 
 def main() -> None:

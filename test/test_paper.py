@@ -3,8 +3,6 @@ over noise seeds, the rows beyond the tip-over limit marked from the paper's own
 
 from __future__ import annotations
 
-import dataclasses
-
 import pytest
 
 from motoabs_ros.model.bike import GRAVITY_MPS2, loads
@@ -189,13 +187,7 @@ def test_json_rows_carry_the_documented_fields(results):
 
 def test_halving_the_step_moves_every_row_by_under_half_a_percent(plant_cfg, ecu_cfg):
     # closed-loop rows included, as medians over the same seeds
-    p = plant_cfg.params
-    fine = dataclasses.replace(
-        plant_cfg,
-        params=dataclasses.replace(
-            p, integration=dataclasses.replace(p.integration, step_s=p.integration.step_s / 2)
-        ),
-    )
+    fine = plant_cfg.with_step(plant_cfg.params.integration.step_s / 2)
     coarse_rows = compare(plant_cfg, ecu_cfg, seeds=5)
     fine_rows = compare(fine, ecu_cfg, seeds=5)
     for a, b in zip(coarse_rows, fine_rows):

@@ -88,9 +88,7 @@ def _ecu_off():
 
 
 def _halved(cfg):
-    p = cfg.params
-    integ = dataclasses.replace(p.integration, step_s=p.integration.step_s / 2)
-    return dataclasses.replace(cfg, params=dataclasses.replace(p, integration=integ))
+    return cfg.with_step(cfg.params.integration.step_s / 2)
 
 
 def _scripted_stop(cfg):

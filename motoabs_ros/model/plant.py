@@ -16,6 +16,7 @@ lock; body, hydraulics and rear wheel are explicit or exact.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -134,6 +135,12 @@ class PlantConfig:
         )
         cfg.check_scenario()
         return cfg
+
+    def with_step(self, step_s: float) -> PlantConfig:
+        """A copy integrating with sub-step ``step_s`` (the convergence checks halve it)."""
+        p = self.params
+        integ = dataclasses.replace(p.integration, step_s=step_s)
+        return dataclasses.replace(self, params=dataclasses.replace(p, integration=integ))
 
     def check_scenario(self) -> None:
         """Surface and lever must name configured entries."""

@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import math
+from typing import Any
 
 from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import FluidPressure, Imu, JointState
 
@@ -197,3 +199,34 @@ def truth_from_odometry(msg: Odometry, slip: float, master_pa: float, caliper_pa
         False,
         2.0 * math.atan2(msg.pose.pose.orientation.y, msg.pose.pose.orientation.w),
     )
+
+
+class StatusEncoder:
+    """One node's status into one DiagnosticArray, refilled while its keys stay the same (see
+    SampleEncoder), built anew when they change."""
+
+    def __init__(self, name: str, hardware_id: str) -> None:
+        self.name, self.hardware_id = name, hardware_id
+        self._keys: tuple[str, ...] = ()
+        self.msg: DiagnosticArray | None = None
+
+    def encode(self, values: dict[str, str], level: bytes, message: str, stamp: Time) -> Any:
+        """The status message (valid until the next call)."""
+        keys = tuple(values)
+        if self.msg is None or keys != self._keys:
+            self._keys = keys
+            self.msg = DiagnosticArray(
+                status=[
+                    DiagnosticStatus(
+                        name=self.name,
+                        hardware_id=self.hardware_id,
+                        values=[KeyValue(key=k) for k in keys],
+                    )
+                ]
+            )
+        status = self.msg.status[0]
+        for kv, v in zip(status.values, values.values()):
+            kv.value = v
+        status.level, status.message = level, message
+        self.msg.header.stamp = stamp
+        return self.msg

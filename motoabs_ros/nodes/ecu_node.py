@@ -20,7 +20,7 @@ from collections import Counter
 from dataclasses import dataclass
 from typing import Any
 
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sensor_msgs.msg import FluidPressure, Imu, JointState
@@ -31,7 +31,7 @@ from ..ecu.ecu import ECU_FILE_LAYOUT, ECU_NODE, EcuConfig, EcuNodeParams, ecu_c
 from ..signals import EcuOutput
 from . import topics as T
 from .common import CountingPublisher, main_for, make_executor, spin_while_up
-from .convert import NS, OutputEncoder, sample_from_msgs, stamp_ns, time_msg
+from .convert import NS, OutputEncoder, StatusEncoder, sample_from_msgs, stamp_ns, time_msg
 from .params import NodeParams
 
 STATUS_NAME = "ecu_node: abs"
@@ -92,8 +92,7 @@ class EcuNode(Node):
         self.last_answered: int | None = None  # stamp, ns
         self.last_answer_wall = time.monotonic()
         self.last_output: EcuOutput | None = None
-        self._diag_keys: tuple[str, ...] = ()
-        self._diag: DiagnosticArray | None = None
+        self.status_encoder = StatusEncoder(STATUS_NAME, "motoabs_ecu")
         self._last_watch: float | None = None
         self.tick_ns = int(round(cfg.node.tick_s * NS))
         slots = {
@@ -255,26 +254,7 @@ class EcuNode(Node):
                 f"signal={rec.signal};detected_s={rec.detected_s!r};"
                 f"confirmed_s={rec.confirmed_s!r};count={rec.count}"
             )
-        keys = tuple(values)
-        if (
-            keys != self._diag_keys or self._diag is None
-        ):  # refill one message while the keys stay the same
-            self._diag_keys = keys
-            self._diag = DiagnosticArray(
-                status=[
-                    DiagnosticStatus(
-                        name=STATUS_NAME,
-                        hardware_id="motoabs_ecu",
-                        values=[KeyValue(key=k) for k in keys],
-                    )
-                ]
-            )
-        status = self._diag.status[0]
-        for kv, v in zip(status.values, values.values()):
-            kv.value = v
-        status.level, status.message = level, message
-        self._diag.header.stamp = stamp
-        self.pub_diag.publish(self._diag)
+        self.pub_diag.publish(self.status_encoder.encode(values, level, message, stamp))
 
     def run(self) -> None:
         """Answer samples until shutdown."""

@@ -32,7 +32,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
@@ -52,7 +52,15 @@ from ..model.plant import (
 )
 from . import topics as T
 from .common import CountingPublisher, main_for, make_executor
-from .convert import NS, SampleEncoder, TruthEncoder, command_value, stamp_ns, time_msg
+from .convert import (
+    NS,
+    SampleEncoder,
+    StatusEncoder,
+    TruthEncoder,
+    command_value,
+    stamp_ns,
+    time_msg,
+)
 from .params import NodeParams
 
 STATUS_NAME = T.PLANT_STATUS
@@ -124,7 +132,7 @@ class PlantNode(Node):
         )
         self.commands: dict[int, float] = {}
         self.sample_encoder, self.truth_encoder = SampleEncoder(), TruthEncoder()
-        self._routine: DiagnosticArray | None = None  # the per-tick status message, refilled
+        self.status_encoder = StatusEncoder(STATUS_NAME, "motoabs_bike")
         self.misses = 0
         self.logger_closing = False
         self.logger_tick: int | None = (
@@ -252,36 +260,14 @@ class PlantNode(Node):
         """One status of the bike: OK; WARN while the rear wheel is lifted, a fault acts or the
         watchdog holds the motor off.
 
-        The per-tick status refills one message (its keys never change); full reports are built."""
+        The per-tick status refills one message (its keys never change); a full report, with
+        other keys, is a message of its own."""
         p = self.plant
         warn = p.lifted or bool(p.faults.injected_s) or p.stale_ticks > p.watchdog_ticks
         level = DiagnosticStatus.WARN if warn else DiagnosticStatus.OK
         values = self.report(full, message in T.STOP_MESSAGES)
-        if full:
-            status = DiagnosticStatus(
-                name=STATUS_NAME,
-                hardware_id="motoabs_bike",
-                values=[KeyValue(key=k, value=v) for k, v in values.items()],
-            )
-            arr = DiagnosticArray(status=[status])
-        else:
-            if self._routine is None:
-                self._routine = DiagnosticArray(
-                    status=[
-                        DiagnosticStatus(
-                            name=STATUS_NAME,
-                            hardware_id="motoabs_bike",
-                            values=[KeyValue(key=k) for k in values],
-                        )
-                    ]
-                )
-            arr = self._routine
-            status = arr.status[0]
-            for kv, v in zip(status.values, values.values()):
-                kv.value = v
-        status.level, status.message = level, message
-        arr.header.stamp = time_msg(self._stamp(self.plant.tick))
-        self.pub_diag.publish(arr)
+        stamp = time_msg(self._stamp(self.plant.tick))
+        self.pub_diag.publish(self.status_encoder.encode(values, level, message, stamp))
 
     # --- running ---------------------------------------------------------------------------
     def spin_for(self, timeout_s: float) -> None:

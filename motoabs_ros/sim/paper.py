@@ -113,12 +113,17 @@ def row_stops(row: PaperRow, plant: PlantConfig, ecu: EcuConfig, seeds: int) -> 
     ]
 
 
-def _figures(runs: list[Run]) -> dict[str, Any]:
+def stop_figures(runs: list[Run]) -> dict[str, Any]:
     """Median time, distance and deceleration of the stops that ended at rest, their spread,
-    and how many went over the front wheel instead (those have no stopping distance)."""
+    how many went over the front wheel instead (those have no stopping distance), the largest
+    pitch and the median time with the rear in the air."""
     done = [r for r in runs if r.outcome == "stopped" and r.stop_time_s]
-    tipped = sum(r.outcome == "tipped over" for r in runs)
-    out: dict[str, Any] = {"stops": len(runs), "tipped_over": tipped}
+    out: dict[str, Any] = {
+        "stops": len(runs),
+        "tipped_over": sum(r.outcome == "tipped over" for r in runs),
+        "pitch_max_deg": round(math.degrees(max(r.pitch_max_rad for r in runs)), 2),
+        "rear_lifted_s": round(statistics.median(r.rear_lifted_s for r in runs), 4),
+    }
     if done:
         dist = [r.distance_m for r in done]
         times = [r.stop_time_s or 0.0 for r in done]
@@ -130,8 +135,6 @@ def _figures(runs: list[Run]) -> dict[str, Any]:
             slip_in_band_share=round(
                 statistics.median(summarise(r).slip_in_band_share for r in done), 4
             ),
-            pitch_max_deg=round(math.degrees(max(r.pitch_max_rad for r in runs)), 2),
-            rear_lifted_s=round(statistics.median(r.rear_lifted_s for r in runs), 4),
         )
     return out
 
@@ -140,8 +143,8 @@ def compare_row(
     row: PaperRow, plant: PlantConfig, ecu: EcuConfig, seeds: int = DEFAULT_SEEDS
 ) -> dict[str, Any]:
     """Simulate one row (with and without pitch) and put the paper's figures beside ours."""
-    ours = _figures(row_stops(row, plant, ecu, seeds))
-    clamped = _figures(row_stops(row, without_pitch(plant), ecu, seeds))
+    ours = stop_figures(row_stops(row, plant, ecu, seeds))
+    clamped = stop_figures(row_stops(row, without_pitch(plant), ecu, seeds))
     paper: dict[str, Any] = {"distance_m": row.distance_m}
     if row.time_s is not None:
         paper["time_s"] = row.time_s
