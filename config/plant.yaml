@@ -85,24 +85,32 @@ plant_node:
         ease_at_s: 0.0                # holds the peak
         hold_pa: 4688000.0
         ease_s: 0.0
+        pulse_period_s: 0.0           # one squeeze (identification tests pulse, below)
+        pulse_release_s: 0.0
       moderate:
         plateau_pa: 6766000.0         # locks the slippery wheel, pitches the bike on asphalt
         ramp_s: 0.037904584852561214  # a firm squeeze
         ease_at_s: 0.0                # holds the peak
         hold_pa: 6766000.0
         ease_s: 0.0
+        pulse_period_s: 0.0
+        pulse_release_s: 0.0
       high:
         plateau_pa: 9.0e+6    # above moderate
         ramp_s: 0.3           # a slower, harder squeeze
         ease_at_s: 0.0                # holds the peak
         hold_pa: 9.0e+6
         ease_s: 0.0
+        pulse_period_s: 0.0
+        pulse_release_s: 0.0
       locked:
         plateau_pa: 2.0e7     # a step far above lock pressure: Table 4 "wheel locked"
         ramp_s: 0.0
         ease_at_s: 0.0                # holds the peak
         hold_pa: 2.0e7
         ease_s: 0.0
+        pulse_period_s: 0.0
+        pulse_release_s: 0.0
       # Each paper row's own rider input (motoabs paper), fitted by scripts/calibrate.py within
       # the bounds it states: ramp >= 30 ms, peak <= 12 MPa, easing off only after the wheel locked
       # (README, "Reproducing the paper").
@@ -112,84 +120,132 @@ plant_node:
         ease_at_s: 0.0
         hold_pa: 6766000.0
         ease_s: 0.0
+        pulse_period_s: 0.0
+        pulse_release_s: 0.0
       t3_asphalt_65_off_high:
         plateau_pa: 6224105.236259312
         ramp_s: 0.04363738596189696
         ease_at_s: 0.7117875181007924
         hold_pa: 4507468.416842878
         ease_s: 0.0
+        pulse_period_s: 0.0
+        pulse_release_s: 0.0
       t3_asphalt_70_off_moderate:
         plateau_pa: 5312273.508529967
         ramp_s: 0.03
         ease_at_s: 0.0
         hold_pa: 6766000.0
         ease_s: 0.0
+        pulse_period_s: 0.0
+        pulse_release_s: 0.0
       t3_slippery_45_off_moderate:
         plateau_pa: 5911842.058359573
         ramp_s: 0.15981034493761148
         ease_at_s: 0.0
         hold_pa: 6766000.0
         ease_s: 0.0
+        pulse_period_s: 0.0
+        pulse_release_s: 0.0
       t3_slippery_45_off_high:
         plateau_pa: 11968457.815530442
         ramp_s: 0.5983261936297555
         ease_at_s: 0.5983261936297555
         hold_pa: 1871288.6507907587
         ease_s: 0.0
+        pulse_period_s: 0.0
+        pulse_release_s: 0.0
       t3_slippery_50_off_moderate:
         plateau_pa: 3394023.9634622997
         ramp_s: 0.03899425549251948
         ease_at_s: 0.0
         hold_pa: 6766000.0
         ease_s: 0.0
+        pulse_period_s: 0.0
+        pulse_release_s: 0.0
       t4_asphalt_65_off_locked:
         plateau_pa: 6056124.51739321
         ramp_s: 0.033142338705051996
         ease_at_s: 0.0
         hold_pa: 10223338.315017145
         ease_s: 0.0
+        pulse_period_s: 0.0
+        pulse_release_s: 0.0
       t4_slippery_45_off_locked:
         plateau_pa: 6895216.105300094
         ramp_s: 0.18286491587025683
         ease_at_s: 0.0
         hold_pa: 12000000.0
         ease_s: 0.0
+        pulse_period_s: 0.0
+        pulse_release_s: 0.0
       t4_asphalt_65_off_low:
         plateau_pa: 4669008.761048736
         ramp_s: 0.03
         ease_at_s: 0.0
         hold_pa: 4688000.0
         ease_s: 0.0
+        pulse_period_s: 0.0
+        pulse_release_s: 0.0
       t4_slippery_45_off_low:
         plateau_pa: 2334424.197711531
         ramp_s: 0.03
         ease_at_s: 0.0
         hold_pa: 4688000.0
         ease_s: 0.0
+        pulse_period_s: 0.0
+        pulse_release_s: 0.0
       t4_asphalt_65_p1r4_moderate:
         plateau_pa: 8097227.034480317
         ramp_s: 0.0717465037225268
         ease_at_s: 0.0
         hold_pa: 6766000.0
         ease_s: 0.0
+        pulse_period_s: 0.0
+        pulse_release_s: 0.0
       t4_slippery_45_p1r4_moderate:
         plateau_pa: 7345664.153389336
         ramp_s: 0.11129117618631597
         ease_at_s: 0.0
         hold_pa: 6766000.0
         ease_s: 0.0
+        pulse_period_s: 0.0
+        pulse_release_s: 0.0
       t4_asphalt_65_smc_pwm_moderate:
         plateau_pa: 10887427.05839691
         ramp_s: 0.10353242934412776
         ease_at_s: 0.0
         hold_pa: 6766000.0
         ease_s: 0.0
+        pulse_period_s: 0.0
+        pulse_release_s: 0.0
       t4_slippery_45_smc_pwm_moderate:
         plateau_pa: 4167858.908252986
         ramp_s: 0.1243210767115204
         ease_at_s: 0.0
         hold_pa: 6766000.0
         ease_s: 0.0
+        pulse_period_s: 0.0
+        pulse_release_s: 0.0
+      # Tyre identification tests (motoabs identify-test, README "Identifying a tyre"): the rider
+      # squeezes to well past lock, holds, lets go, and again, every half second, so that each cycle
+      # sweeps the slip 0 -> 1 on the stable branch (the slow ramp) and 1 -> 0 as the wheel spins
+      # back up, at the speed the bike has then.
+      identify_asphalt:
+        plateau_pa: 8.0e+6            # locks the asphalt wheel at any speed of the test
+        ramp_s: 0.3                   # slow enough that the wheel walks the curve up to its peak
+        ease_at_s: 0.0
+        hold_pa: 8.0e+6
+        ease_s: 0.0
+        pulse_period_s: 0.5           # about 6 km/h of speed lost per cycle on asphalt
+        pulse_release_s: 0.12         # long enough for the wheel to spin back up to rolling
+      identify_slippery:
+        plateau_pa: 7.0e+6            # locks the slippery wheel at any speed of the test
+        ramp_s: 0.3
+        ease_at_s: 0.0
+        hold_pa: 7.0e+6
+        ease_s: 0.0
+        pulse_period_s: 0.5
+        pulse_release_s: 0.12
     run:
       clock: lockstep         # lockstep (simulated time, deterministic) | realtime (100 Hz wall clock)
       command_timeout_s: 1.0  # lockstep: a command later than this counts a miss (the driver's watchdog decides)

@@ -292,7 +292,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     except Terminated:
         print(f"motoabs run: terminated; nodes ended, bag finished in {bag}", file=sys.stderr)
         return 143
-    from .nodes.bagrun import read_run
+    from .bag.run import read_run
 
     recorded = read_run(graph.bag, plant)
     s = summarise(recorded.run).as_dict()

@@ -221,8 +221,8 @@ def test_a_corrupt_metadata_file_is_one_line_that_says_how_to_rebuild_it(
 def test_a_damaged_bag_is_never_read_as_a_run_and_never_silently(
     tmp_path: Path, damage: str
 ) -> None:
+    from motoabs_ros.bag.run import read_run
     from motoabs_ros.model.plant import load_plant_config
-    from motoabs_ros.nodes.bagrun import read_run
 
     bag = _bag_with(tmp_path, 8000)
     mcap = next(bag.glob("*.mcap"))

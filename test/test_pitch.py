@@ -24,7 +24,10 @@ def _plant(cfg, mu_max=None, plateau_pa=6.0e6, ramp_s=0.05, pitch=True, surface=
         cfg,
         params=dataclasses.replace(cfg.params, bike=bike),
         surfaces={**cfg.surfaces, surface: tyre},
-        levers={**cfg.levers, "squeeze": LeverProgramme(plateau_pa, ramp_s, 0.0, plateau_pa, 0.0)},
+        levers={
+            **cfg.levers,
+            "squeeze": LeverProgramme(plateau_pa, ramp_s, 0.0, plateau_pa, 0.0, 0.0, 0.0),
+        },
     )
     return cfg.with_scenario(surface=surface, v0_kmh=65.0, lever="squeeze", faults="")
 
@@ -72,7 +75,7 @@ def test_without_the_pitch_model_the_same_stop_ends_at_rest(plant_cfg, ecu_cfg):
 def test_a_short_lift_lands_again_and_is_reported(plant_cfg, ecu_cfg):
     # a quick squeeze beyond the lift limit, eased off: the rear rises and comes down
     cfg = _plant(plant_cfg, mu_max=1.45, plateau_pa=6.0e6, ramp_s=0.03)
-    lever = LeverProgramme(6.0e6, 0.03, 0.15, 3.0e6, 0.02)
+    lever = LeverProgramme(6.0e6, 0.03, 0.15, 3.0e6, 0.02, 0.0, 0.0)
     cfg = dataclasses.replace(cfg, levers={**cfg.levers, "squeeze": lever})
     run = run_stop(cfg.with_scenario(lever="squeeze"), ecu_cfg.make("off"))
     assert run.outcome == "stopped"

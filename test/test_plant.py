@@ -17,7 +17,10 @@ from motoabs_ros.sim.paper import ROWS
 
 
 def _with_lever(cfg, name, plateau_pa, ramp_s=0.0):
-    levers = {**cfg.levers, name: LeverProgramme(plateau_pa, ramp_s, 0.0, plateau_pa, 0.0)}
+    levers = {
+        **cfg.levers,
+        name: LeverProgramme(plateau_pa, ramp_s, 0.0, plateau_pa, 0.0, 0.0, 0.0),
+    }
     return dataclasses.replace(cfg, levers=levers).with_scenario(lever=name)
 
 
@@ -246,21 +249,35 @@ def test_bad_plant_file_values_are_refused_with_the_field_named(tmp_path):
 
 
 def test_lever_programme_ramps_holds_and_eases_off():
-    lever = LeverProgramme(8.0e6, 0.1, 0.6, 3.0e6, 0.2)
+    lever = LeverProgramme(8.0e6, 0.1, 0.6, 3.0e6, 0.2, 0.0, 0.0)
     assert lever.pressure_pa(0.0) == 0.0
     assert lever.pressure_pa(0.05) == pytest.approx(4.0e6)
     assert lever.pressure_pa(0.1) == lever.pressure_pa(0.6) == 8.0e6
     assert lever.pressure_pa(0.7) == pytest.approx(5.5e6)
     assert lever.pressure_pa(0.8) == lever.pressure_pa(5.0) == 3.0e6
-    held = LeverProgramme(8.0e6, 0.1, 0.0, 1.0e6, 0.2)
+    held = LeverProgramme(8.0e6, 0.1, 0.0, 1.0e6, 0.2, 0.0, 0.0)
     assert held.pressure_pa(5.0) == 8.0e6  # ease_at_s 0: the rider holds the peak
+
+
+def test_a_pulsing_lever_squeezes_holds_and_lets_go_every_cycle():
+    lever = LeverProgramme(8.0e6, 0.2, 0.0, 8.0e6, 0.0, 0.5, 0.1)
+    lever.validate("")
+    for cycle in range(4):
+        t0 = 0.5 * cycle
+        assert lever.pressure_pa(t0 + 0.1) == pytest.approx(4.0e6)  # half way up the ramp
+        assert lever.pressure_pa(t0 + 0.3) == 8.0e6  # held
+        assert lever.pressure_pa(t0 + 0.41) == 0.0  # let go for the last 0.1 s
+        assert lever.pressure_pa(t0 + 0.49) == 0.0
 
 
 @pytest.mark.parametrize(
     "fields,message",
     [
-        ((8.0e6, 0.3, 0.2, 3.0e6, 0.1), "ease_at_s: 0.2 comes before the peak"),
-        ((8.0e6, 0.1, 0.5, 9.0e6, 0.1), "hold_pa: 9000000.0 exceeds plateau_pa"),
+        ((8.0e6, 0.3, 0.2, 3.0e6, 0.1, 0.0, 0.0), "ease_at_s: 0.2 comes before the peak"),
+        ((8.0e6, 0.1, 0.5, 9.0e6, 0.1, 0.0, 0.0), "hold_pa: 9000000.0 exceeds plateau_pa"),
+        ((8.0e6, 0.1, 0.5, 3.0e6, 0.1, 0.5, 0.1), "a pulsing rider lets go instead of easing"),
+        ((8.0e6, 0.3, 0.0, 8.0e6, 0.0, 0.5, 0.2), "leaves no squeeze in a cycle of 0.5 s"),
+        ((8.0e6, 0.3, 0.0, 8.0e6, 0.0, 0.5, 0.0), "leaves no squeeze in a cycle"),
     ],
 )
 def test_lever_programme_refuses_an_ease_off_that_is_no_ease_off(fields, message):

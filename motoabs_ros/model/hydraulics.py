@@ -19,7 +19,12 @@ from .bike import GRAVITY_MPS2
 @dataclass(frozen=True)
 class LeverProgramme:
     """Master-cylinder pressure the rider applies: a ramp to a peak, held, or eased off to a lower
-    hold level after a while (a rider who feels the front tyre go, or simply squeezes less)."""
+    hold level after a while (a rider who feels the front tyre go, or simply squeezes less).
+
+    With ``pulse_period_s`` > 0 the rider squeezes and lets go again and again (the tyre
+    identification test: the wheel locks, is released and spins back up, so the samples sweep
+    the slip from 0 to 1 and back at every speed the bike passes): each cycle ramps to the peak,
+    holds it, and drops to zero for the cycle's last ``pulse_release_s``."""
 
     plateau_pa: float = param("peak master-cylinder pressure the squeeze reaches", 0.0, 3e7)
     ramp_s: float = param("time from first touch to the peak (0 = a step)", 0.0, 5.0)
@@ -28,6 +33,12 @@ class LeverProgramme:
     )
     hold_pa: float = param("master pressure the rider eases off to", 0.0, 3e7)
     ease_s: float = param("time the easing-off takes (0 = at once)", 0.0, 5.0)
+    pulse_period_s: float = param(
+        "squeeze-and-release cycle of an identification test (0: one squeeze, no release)",
+        0.0,
+        10.0,
+    )
+    pulse_release_s: float = param("time the rider lets go in each cycle", 0.0, 10.0)
 
     def validate(self, where: str) -> None:
         """Easing off comes after the peak and goes down to the hold level."""
@@ -41,11 +52,28 @@ class LeverProgramme:
                 f"{where}hold_pa: {self.hold_pa} exceeds plateau_pa {self.plateau_pa}; "
                 "easing off lowers the pressure"
             )
+        if self.pulse_period_s > 0.0:
+            if self.ease_at_s > 0.0:
+                raise ConfigError(
+                    f"{where}ease_at_s: {self.ease_at_s} with pulse_period_s "
+                    f"{self.pulse_period_s}; a pulsing rider lets go instead of easing off "
+                    "(set one of them to 0)"
+                )
+            if not 0.0 < self.pulse_release_s < self.pulse_period_s - self.ramp_s:
+                raise ConfigError(
+                    f"{where}pulse_release_s: {self.pulse_release_s} leaves no squeeze in a "
+                    f"cycle of {self.pulse_period_s} s with ramp_s {self.ramp_s}; give "
+                    "0 < pulse_release_s < pulse_period_s - ramp_s"
+                )
 
     def pressure_pa(self, t_s: float) -> float:
         """Master pressure at time ``t_s`` after the rider starts to brake."""
         if t_s <= 0.0:
             return 0.0
+        if self.pulse_period_s > 0.0:
+            t_s = math.fmod(t_s, self.pulse_period_s)
+            if t_s >= self.pulse_period_s - self.pulse_release_s:
+                return 0.0
         if t_s < self.ramp_s:
             return self.plateau_pa * t_s / self.ramp_s
         if self.ease_at_s <= 0.0 or t_s <= self.ease_at_s:

@@ -34,7 +34,7 @@ def time_msg(stamp_ns: int) -> Time:
 
 def stamp_ns(t: Time) -> int:
     """Integer nanoseconds of a builtin_interfaces/Time."""
-    return t.sec * NS + t.nanosec
+    return int(t.sec * NS + t.nanosec)
 
 
 class SampleEncoder:

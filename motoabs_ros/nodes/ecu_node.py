@@ -34,7 +34,7 @@ from .common import CountingPublisher, main_for, make_executor, spin_while_up
 from .convert import NS, OutputEncoder, StatusEncoder, sample_from_msgs, stamp_ns, time_msg
 from .params import NodeParams
 
-STATUS_NAME = "ecu_node: abs"
+STATUS_NAME = T.ECU_STATUS
 #: Incomplete ticks older than this many newer ones are dropped (a sensor message lost).
 PENDING_LIMIT = 100
 #: Which monitored signals each sensor topic carries (slot order: wheels, imu, master, caliper).

@@ -226,6 +226,8 @@ class PlantNode(Node):
                     "events": ";".join(f"{e.name}@{e.stamp_s!r}" for e in p.events),
                     "clock": self.run_params.clock,
                     "v0_mps": self.plant.config.scenario.v0_kmh / 3.6,
+                    "surface": self.plant.config.scenario.surface,
+                    "lever": self.plant.config.scenario.lever,
                     "faults": self.plant.config.scenario.faults,
                 }
             )

@@ -1,12 +1,16 @@
-"""The graph's topics, their types and who publishes them: the graph's contract in one place."""
+"""The graph's topics, their types and who publishes them: the graph's contract in one place.
+
+Importable without rclpy (the bag-to-run reader and the identification use the names); only
+:func:`qos` needs it."""
 
 from __future__ import annotations
 
 import importlib
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+if TYPE_CHECKING:
+    from rclpy.qos import QoSProfile
 
 
 @dataclass(frozen=True)
@@ -37,6 +41,8 @@ LOGGER_PROGRESS = Topic("/logger/progress", "std_msgs/msg/Header", 1)
 
 #: The plant's status on /diagnostics, and the words of its stop report (also on RUN_STATE).
 PLANT_STATUS = "plant_node: bike"
+#: The ECU's status on /diagnostics (its fault memory, lamp and fail-safe).
+ECU_STATUS = "ecu_node: abs"
 STOP_MESSAGES = ("stopped", "cut off", "tipped over")
 
 SENSOR_TOPICS = (WHEEL_SPEEDS, IMU, MASTER_PRESSURE, CALIPER_PRESSURE)
@@ -65,7 +71,9 @@ def qos(topic: Topic) -> QoSProfile:
     not yet know a reader that already knows it, and what it publishes meanwhile would not
     reach that reader. Kept in the writer's history, it is delivered once the match completes.
     """
-    return QoSProfile(
+    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+    return QoSProfile(  # type: ignore[no-untyped-call]
         history=HistoryPolicy.KEEP_LAST,
         depth=1 if topic.latched else DEPTH,
         reliability=ReliabilityPolicy.RELIABLE,

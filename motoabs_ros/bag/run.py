@@ -1,12 +1,15 @@
 """A recorded stop read back from its bag as a :class:`~motoabs_ros.sim.closedloop.Run`.
 
 The summary and the figure of a graph run come from here, so they show what the bag
-holds, computed by the same code as an in-process run.
+holds, computed by the same code as an in-process run; so do the tyre identification's points
+(``identify/points.py``). Pure: the CDR messages are decoded by rosbags' type store (the
+Jazzy message definitions), so no rclpy is needed to read a run back.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from collections import defaultdict
 from dataclasses import dataclass, field
@@ -14,18 +17,41 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from rclpy.serialization import deserialize_message
 
-from ..bag.reader import ScanReport, read_messages
 from ..ecu.monitor import FaultRecord
 from ..errors import BagError
 from ..model.faults import parse_schedule
 from ..model.plant import Event, PlantConfig, true_slip
+from ..nodes import topics as T
+from ..nodes.convert import (
+    NS,
+    output_from_msgs,
+    sample_from_msgs,
+    stamp_ns,
+    truth_from_odometry,
+)
 from ..sim.closedloop import Run
-from . import topics as T
-from .convert import NS, output_from_msgs, sample_from_msgs, stamp_ns, truth_from_odometry
-from .ecu_node import STATUS_NAME as ECU_STATUS
-from .plant_node import STATUS_NAME as PLANT_STATUS
+from .reader import ScanReport, read_messages
+
+PLANT_STATUS, ECU_STATUS = T.PLANT_STATUS, T.ECU_STATUS
+
+
+@functools.cache
+def _typestore() -> Any:
+    """rosbags' store of the Jazzy message definitions (built once: it generates the decoders)."""
+    from rosbags.typesys import Stores, get_typestore
+
+    return get_typestore(Stores.ROS2_JAZZY)
+
+
+def decode(data: bytes, msgtype: str) -> Any:
+    """One CDR message of type ``pkg/msg/Name`` as an object with the message's fields."""
+    try:
+        return _typestore().deserialize_cdr(data, msgtype)
+    except Exception as exc:  # noqa: BLE001 - rosbags raises several kinds on bad bytes
+        raise BagError(
+            f"a {msgtype} message cannot be decoded ({exc}); is the bag damaged?"
+        ) from None
 
 
 @dataclass
@@ -88,7 +114,7 @@ def read_run(bag: str | Path, plant_cfg: PlantConfig) -> BagRun:
         counts[m.topic] += 1
         if m.topic not in T.BY_NAME:
             continue
-        msg = deserialize_message(m.data, T.message_class(m.msgtype))
+        msg = decode(m.data, m.msgtype)
         if m.topic in slot:
             sensors[stamp_ns(msg.header.stamp)][slot[m.topic]] = msg
             lags.append(m.log_time_ns - stamp_ns(msg.header.stamp))
@@ -99,7 +125,7 @@ def read_run(bag: str | Path, plant_cfg: PlantConfig) -> BagRun:
         elif m.topic == T.GROUND_TRUTH.name:
             truths.append(msg)
         elif m.topic == T.CONTROLLER.name:
-            controller = msg.data
+            controller = str(msg.data)
         elif m.topic == T.DIAGNOSTICS.name:
             status = _report(msg, PLANT_STATUS)
             if (
