@@ -19,6 +19,9 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-mcap</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+  <!-- rosbags (decoding recorded stops) and pygad (the tyre identification's genetic algorithm)
+       have no rosdep key: they come from PyPI (requirements.txt, setup.py install_requires). -->
 
   <test_depend>python3-pytest</test_depend>
 

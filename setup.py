@@ -21,20 +21,22 @@ setup(
         "PyYAML>=6,<7",
         "matplotlib>=3.7,<4",
         "mcap>=1.2,<2",
+        # rosbags: the Jazzy message definitions that decode a recorded stop without rclpy
+        "rosbags>=0.10,<0.12",
+        # the tyre identification: pygad (the genetic algorithm), scipy (the least-squares fit)
+        "pygad>=3.3,<4",
+        "scipy>=1.11,<2",
     ],
-    # rosbags: an independent bag reader for the tests; colcon: the build test of the ROS package;
+    # rosbags is also the tests' independent bag reader; colcon: the build test of the ROS package;
     # hypothesis: fuzzing of bad input; ruff and mypy: lint and types, run by the suite.
     extras_require={
         "test": [
             "pytest>=8,<10",
-            "rosbags>=0.10,<0.12",
             "colcon-common-extensions>=0.3,<0.4",
             "hypothesis>=6.100,<7",
             "ruff==0.17.7",
             "mypy>=2.4,<3",
         ],
-        # the refit of the values the paper leaves out (scripts/calibrate.py)
-        "calibrate": ["scipy>=1.11,<2"],
     },
     zip_safe=True,
     maintainer="motoabs_ros maintainers",

@@ -238,6 +238,14 @@ plant_node:
         ease_s: 0.0
         pulse_period_s: 0.5           # about 6 km/h of speed lost per cycle on asphalt
         pulse_release_s: 0.12         # long enough for the wheel to spin back up to rolling
+      identify_asphalt_grab:
+        plateau_pa: 1.0e+7            # a hard grab: the wheel is past the peak in ~30 ms, before the rear has lifted, and locks where the locked tyre holds the bike down (above ~40 km/h)
+        ramp_s: 0.03                  # the quickest squeeze a hand makes
+        ease_at_s: 0.0
+        hold_pa: 1.0e+7
+        ease_s: 0.0
+        pulse_period_s: 0.4
+        pulse_release_s: 0.12
       identify_slippery:
         plateau_pa: 7.0e+6            # locks the slippery wheel at any speed of the test
         ramp_s: 0.3

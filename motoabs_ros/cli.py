@@ -17,13 +17,16 @@ import signal
 import sys
 from collections.abc import Sequence
 from pathlib import Path
-from typing import NoReturn
+from typing import TYPE_CHECKING, NoReturn
 
 from .ecu.ecu import EcuConfig, load_ecu_config
-from .errors import ConfigError, MotoabsError
+from .errors import ConfigError, IdentifyError, MotoabsError
 from .model.faults import check_times, parse_fault, schedule_text
 from .model.plant import PlantConfig, load_plant_config
 from .sim.closedloop import MAX_DURATION_S
+
+if TYPE_CHECKING:
+    from .launcher import GraphRun
 
 
 def _configs(args: argparse.Namespace) -> tuple[PlantConfig, EcuConfig]:
@@ -235,20 +238,44 @@ def _terminate(signum: int, frame: object) -> None:
     raise Terminated
 
 
+def graph_stop(
+    plant: PlantConfig, controller: str, bag: Path, args: argparse.Namespace, domain_id: int
+) -> GraphRun:
+    """One stop of ``plant``'s scenario through the ROS graph, recorded to ``bag``."""
+    from .launcher import run_graph
+
+    sc = plant.scenario
+    return run_graph(
+        plant_overrides={f"scenario.{k}": getattr(sc, k) for k in sc.__dataclass_fields__},
+        ecu_overrides={"controller": controller},
+        clock=args.clock,
+        bag=bag,
+        domain_id=domain_id,
+        plant_config=[Path(f) for f in args.plant_config] if args.plant_config else None,
+        ecu_config=args.ecu_config and Path(args.ecu_config),
+        timeout_s=args.timeout,
+    )
+
+
+def check_timeout(value: float) -> float:
+    """--timeout: a positive number of seconds."""
+    if not math.isfinite(value) or value <= 0.0:
+        raise ConfigError(
+            f"--timeout: {value!r} is not a positive number of seconds; e.g. --timeout 120"
+        )
+    return value
+
+
 def cmd_run(args: argparse.Namespace) -> int:
     """The main job: one stop through the ROS graph, recorded, summarised from the bag."""
-    from .launcher import default_bag, run_graph
+    from .launcher import default_bag
     from .sim.metrics import summarise, summary_lines
 
     plant, ecu_cfg = _configs(args)  # bad options end here, before anything starts
     controller = args.controller if args.controller is not None else ecu_cfg.controller
     domain_id = _domain_id(args.domain_id)
-    if not math.isfinite(args.timeout) or args.timeout <= 0.0:
-        raise ConfigError(
-            f"--timeout: {args.timeout!r} is not a positive number of seconds; e.g. --timeout 120"
-        )
+    check_timeout(args.timeout)
     sc = plant.scenario
-    plant_overrides = {f"scenario.{k}": getattr(sc, k) for k in sc.__dataclass_fields__}
     if args.bag is not None:
         bag = Path(args.bag)
         if not args.bag:
@@ -276,16 +303,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     signal.signal(signal.SIGINT, signal.default_int_handler)
     signal.signal(signal.SIGTERM, _terminate)
     try:
-        graph = run_graph(
-            plant_overrides=plant_overrides,
-            ecu_overrides={"controller": controller},
-            clock=args.clock,
-            bag=bag,
-            domain_id=domain_id,
-            plant_config=args.plant_config and Path(args.plant_config),
-            ecu_config=args.ecu_config and Path(args.ecu_config),
-            timeout_s=args.timeout,
-        )
+        graph = graph_stop(plant, controller, bag, args, domain_id)
     except KeyboardInterrupt:
         print(f"motoabs run: interrupted; nodes ended, bag finished in {bag}", file=sys.stderr)
         return 130
@@ -443,7 +461,14 @@ class _Parser(argparse.ArgumentParser):
 def build_parser() -> argparse.ArgumentParser:
     """The ``motoabs`` argument parser."""
     parser = _Parser(prog="motoabs", description=__doc__.splitlines()[0])
-    parser.add_argument("--plant-config", help="plant parameter file (default: config/plant.yaml)")
+    parser.add_argument(
+        "--plant-config",
+        action="append",
+        metavar="FILE",
+        help="plant parameter file (default: config/plant.yaml); repeat it to lay further files "
+        "over the first, e.g. an identified tyre: --plant-config config/plant.yaml "
+        "--plant-config tyre.yaml",
+    )
     parser.add_argument("--ecu-config", help="ECU parameter file (default: config/ecu.yaml)")
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("simulate", help="one stop in-process")
@@ -518,6 +543,9 @@ def build_parser() -> argparse.ArgumentParser:
     _add_scenario(p)
     p.add_argument("--out", default="docs", help="output folder (default: docs)")
     p.set_defaults(func=cmd_plot)
+    from .cli_identify import add_identify_commands
+
+    add_identify_commands(sub)
     return parser
 
 
@@ -526,7 +554,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
-    except ConfigError as exc:
+    except (ConfigError, IdentifyError) as exc:
         print(f"motoabs: error: {exc}", file=sys.stderr)
         return 2
     except MotoabsError as exc:

@@ -16,3 +16,8 @@ class ConfigError(MotoabsError, ValueError):
 
 class BagError(MotoabsError):
     """A bag cannot be written or read as a rosbag2 MCAP bag."""
+
+
+class IdentifyError(MotoabsError, ValueError):
+    """Points or a tyre cannot be identified from the input given (no sensor topics, too few
+    points, a malformed CSV). Bad input: the CLI exits 2 and writes nothing."""

@@ -143,14 +143,15 @@ def _die_with_parent(parent_pid: int) -> Callable[[], None]:
 def _start(
     name: str,
     module: str,
-    params_file: Path | None,
+    params_files: Path | list[Path] | None,
     overrides: dict[str, object],
     logs: Path,
     env: dict[str, str],
 ) -> Proc:
     cmd = [sys.executable, "-u", "-m", module, "--ros-args"]
-    if params_file is not None:
-        cmd += ["--params-file", str(params_file)]
+    files = [params_files] if isinstance(params_files, Path) else params_files or []
+    for f in files:  # later files override earlier ones (ROS 2 semantics)
+        cmd += ["--params-file", str(f)]
     for k, v in overrides.items():
         cmd += ["-p", f"{k}:={ros_arg_value(v)}"]
     log_path = logs / f"{name}.log"
@@ -194,7 +195,7 @@ def run_graph(
     clock: str,
     bag: Path,
     domain_id: int,
-    plant_config: Path | None = None,
+    plant_config: list[Path] | None = None,
     ecu_config: Path | None = None,
     logger_config: Path | None = None,
     timeout_s: float = 120.0,
@@ -247,7 +248,7 @@ def run_graph(
             _start(
                 "plant_node",
                 "motoabs_ros.nodes.plant_node",
-                plant_config or cfg / "plant.yaml",
+                plant_config or [cfg / "plant.yaml"],
                 plant_params,
                 logs,
                 env,

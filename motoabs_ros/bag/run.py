@@ -30,6 +30,7 @@ from ..nodes.convert import (
     stamp_ns,
     truth_from_odometry,
 )
+from ..signals import SensorSample
 from ..sim.closedloop import Run
 from .reader import ScanReport, read_messages
 
@@ -207,3 +208,36 @@ def read_run(bag: str | Path, plant_cfg: PlantConfig) -> BagRun:
         else {}
     )
     return BagRun(run, report, dict(counts), ecu_report, stamp_lag)
+
+
+@dataclass
+class SensorRecord:
+    """What the sensors of a recorded stop read, tick by tick, and the plant's stop report (empty
+    when the bag holds none: a bag from a real bike with the same topics)."""
+
+    samples: list[SensorSample]
+    plant_report: dict[str, str]
+    counts: dict[str, int]
+
+
+def read_sensors(bag: str | Path) -> SensorRecord:
+    """The sensor samples of ``bag`` in stamp order, from the four sensor topics alone (never the
+    ground truth: the tyre identification makes its points from these)."""
+    sensors: dict[int, list[Any]] = defaultdict(lambda: [None] * 4)
+    slot = {t.name: i for i, t in enumerate(T.SENSOR_TOPICS)}
+    counts: dict[str, int] = defaultdict(int)
+    report: dict[str, str] = {}
+    scanned = ScanReport()
+    for m in read_messages(bag, report=scanned):
+        counts[m.topic] += 1
+        if m.topic in slot:
+            msg = decode(m.data, m.msgtype)
+            sensors[stamp_ns(msg.header.stamp)][slot[m.topic]] = msg
+        elif m.topic == T.DIAGNOSTICS.name:
+            status = _report(decode(m.data, m.msgtype), PLANT_STATUS)
+            if status and "v0_mps" in status:
+                report = status
+    if not scanned.intact:
+        raise BagError(f"{bag}: {scanned.problems()[0]}")
+    samples = [sample_from_msgs(k / NS, *sensors[k]) for k in sorted(sensors)]
+    return SensorRecord(samples, report, dict(counts))

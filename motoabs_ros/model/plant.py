@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -214,12 +214,23 @@ def plant_config_from_params(flat: Mapping[str, Any], source: str = "") -> Plant
     return cfg
 
 
-def load_plant_config(path: str | Path | None = None) -> PlantConfig:
-    """Read ``config/plant.yaml`` (or ``path``) into a checked PlantConfig."""
-    path = Path(path) if path is not None else config_dir() / "plant.yaml"
-    flat = load_param_file(path, PLANT_NODE, PLANT_FILE_LAYOUT)
-    build(RunParams, flat, "run.", f"{path}: ")  # the node's part too: a file is checked whole
-    return plant_config_from_params(flat, str(path))
+def load_plant_config(path: str | Path | Sequence[str | Path] | None = None) -> PlantConfig:
+    """Read ``config/plant.yaml`` (or ``path``) into a checked PlantConfig.
+
+    Several files: the first is a whole plant config, each further one is laid over it (as ROS 2
+    reads several ``--params-file``), e.g. an identified tyre section over the shipped file."""
+    if path is None:
+        paths = [config_dir() / "plant.yaml"]
+    elif isinstance(path, (str, Path)):
+        paths = [Path(path)]
+    else:
+        paths = [Path(p) for p in path] or [config_dir() / "plant.yaml"]
+    flat: dict[str, Any] = {}
+    for p in paths:
+        flat.update(load_param_file(p, PLANT_NODE, PLANT_FILE_LAYOUT))
+    source = " + ".join(str(p) for p in paths)
+    build(RunParams, flat, "run.", f"{source}: ")  # the node's part too: a file is checked whole
+    return plant_config_from_params(flat, source)
 
 
 def true_slip(speed_mps: float, wheel_radps: float, radius_m: float, floor_mps: float) -> float:

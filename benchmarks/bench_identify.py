@@ -1,0 +1,242 @@
+"""Tyre identification, both surfaces, from test sets recorded through the ROS graph.
+
+For each surface: records the shipped test set (``motoabs identify-test``, sensor noise on) unless
+its bags are already under ``--bags``; makes the points (sensors only); then
+- the GA (the shipped config, seed 1) and least squares from the same start: eq. 8 error, rms,
+  wall time, the curve against the plant's own over the covered region, the Table 4 SMC-PWM and
+  locked stops on both tyres;
+- points to yaml (``motoabs identify``'s whole work) timed;
+- repeatability: the GA over ``--seeds`` seeds (the spread of the curves over the covered region,
+  and of each gene), least squares from as many jittered starts;
+- robustness: 5 % of the points replaced by outliers (uniform mu 0-1.5), the GA again;
+- the GA's population evaluated at once with numpy against a plain loop over its individuals,
+  timed in the same run.
+Usage: python benchmarks/bench_identify.py [--bags DIR] [--seeds N] [--surface S] [--json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from motoabs_ros.ecu.ecu import load_ecu_config
+from motoabs_ros.identify.chain import bag_folders, clean, points_from_bags, tyre_document
+from motoabs_ros.identify.compare import covered, curve_difference, table4_stops
+from motoabs_ros.identify.config import GENES, load_identify_config
+from motoabs_ros.identify.fit import Objective, fit_ga, fit_lsq, measure_shape, tyre_of
+from motoabs_ros.identify.points import Points
+from motoabs_ros.model.plant import load_plant_config
+from motoabs_ros.model.tyre import adhesion
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+def record(surface: str, out: Path) -> None:
+    """The shipped test set of ``surface`` through the graph."""
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "motoabs_ros.cli",
+            "identify-test",
+            "--surface",
+            surface,
+            "--out",
+            str(out),
+            "--domain-id",
+            "87",
+        ],
+        check=True,
+        cwd=REPO,
+        stdout=subprocess.DEVNULL,
+    )
+
+
+def spread(tyres: list, region) -> float:
+    """Largest difference in mu between any two of ``tyres`` over the region."""
+    s, v = region.grid()
+    mus = np.array([adhesion(t, s, v) for t in tyres])
+    return float((mus.max(axis=0) - mus.min(axis=0)).max())
+
+
+def loop_cost(obj: Objective, genes: np.ndarray) -> np.ndarray:
+    """The population's cost one individual at a time (the plain loop the batch replaces)."""
+    out = np.empty(len(genes))
+    k = obj.k
+    for i, x in enumerate(genes):
+        r = np.abs((np.asarray(adhesion(tyre_of(x), obj.s, obj.v)) - obj.mu) / obj.sigma)
+        out[i] = np.where(r <= k, 0.5 * r * r, k * r - 0.5 * k * k).sum()
+    return out
+
+
+def surface_report(surface: str, bags_root: Path, seeds: int) -> dict:
+    plant, ecu, cfg = load_plant_config(), load_ecu_config(), load_identify_config()
+    truth = plant.surfaces[surface]
+    folder = bags_root / surface
+    if not folder.is_dir() or not any(folder.iterdir()):
+        t0 = time.perf_counter()
+        record(surface, folder)
+        print(f"{surface}: recorded the test set in {time.perf_counter() - t0:.1f} s", flush=True)
+    t0 = time.perf_counter()
+    points, recorded = points_from_bags(bag_folders([folder]), plant, cfg)
+    t_points = time.perf_counter() - t0
+    region = covered(points, cfg.cover, cfg.points.min_speed_kmh / 3.6)
+    shape = measure_shape(points)
+    out: dict = {
+        "surface": surface,
+        "bags": len(bag_folders([folder])),
+        "points": len(points),
+        "left_out": dict(points.left_out),
+        "region": {**points.region(), **region.as_dict()},
+        "measured_first": {
+            g: getattr(shape, g) for g in ("mu_max", "mu_s", "slip_peak", "slip_stiffness")
+        },
+        "points_s": t_points,
+    }
+    fits = {}
+    for method in ("ga", "lsq"):
+        f = fit_ga(points, cfg) if method == "ga" else fit_lsq(points, cfg)
+        fits[method] = f
+        out[method] = {
+            "eq8_sum": f.eq8_sum,
+            "rms": f.rms,
+            "cost": f.cost,
+            "seconds": f.seconds,
+            "against_truth": curve_difference(f.tyre, truth, region),
+            "table4_stops": table4_stops(plant, ecu, surface, f.tyre, 5),
+            "values": f.values(),
+        }
+        print(f"{surface} {method}: {json.dumps(clean(out[method]))}", flush=True)
+    out["truth_values"] = {g: getattr(truth, g) for g in GENES}
+    out["points_to_yaml_s"] = t_points + fits["ga"].seconds + _yaml_s(surface, fits["ga"], points)
+    # repeatability
+    ga_runs = [fit_ga(points, cfg, seed) for seed in range(1, seeds + 1)]
+    genes = np.array([f.genes for f in ga_runs])
+    out["ga_seeds"] = {
+        "seeds": seeds,
+        "curve_spread": spread([f.tyre for f in ga_runs], region),
+        "max_against_truth": max(
+            curve_difference(f.tyre, truth, region)["max_abs"] for f in ga_runs
+        ),
+        "rms_against_truth": max(curve_difference(f.tyre, truth, region)["rms"] for f in ga_runs),
+        "cost": [f.cost for f in ga_runs],
+        "gene_sd_share_of_box": {
+            g: float(np.std(genes[:, i]) / (cfg.box[g].hi - cfg.box[g].lo))
+            for i, g in enumerate(GENES)
+        },
+        "gene_range": {
+            g: [float(genes[:, i].min()), float(genes[:, i].max())] for i, g in enumerate(GENES)
+        },
+    }
+    rng = np.random.default_rng(1)
+    lo = np.array([cfg.box[g].lo for g in GENES])
+    hi = np.array([cfg.box[g].hi for g in GENES])
+    lsq_runs = [fits["lsq"]] + [
+        fit_lsq(points, cfg, lo + (hi - lo) * rng.random(len(GENES))) for _ in range(seeds - 1)
+    ]
+    out["lsq_starts"] = {
+        "starts": seeds,
+        "curve_spread": spread([f.tyre for f in lsq_runs], region),
+        "max_against_truth": max(
+            curve_difference(f.tyre, truth, region)["max_abs"] for f in lsq_runs
+        ),
+        "cost": [f.cost for f in lsq_runs],
+    }
+    print(f"{surface} repeatability: {json.dumps(clean(out['ga_seeds']))}", flush=True)
+    # robustness: 5 % outliers
+    bad = rng.choice(len(points), len(points) // 20, replace=False)
+    mu = points.mu.copy()
+    mu[bad] = rng.uniform(0.0, 1.5, bad.size)
+    noisy = dataclasses.replace(points, mu=mu)
+    f = fit_ga(noisy, cfg)
+    out["outliers_5pct"] = {
+        "replaced": int(bad.size),
+        "ga_against_truth": curve_difference(f.tyre, truth, region),
+        "lsq_against_truth": curve_difference(fit_lsq(noisy, cfg).tyre, truth, region),
+    }
+    # vectorised population against a plain loop
+    obj = Objective(points, cfg)
+    obj.reweight(fits["ga"].genes)
+    pop = lo + (hi - lo) * np.random.default_rng(2).random((cfg.ga.population, len(GENES)))
+    t0 = time.perf_counter()
+    for _ in range(5):
+        batch = obj.cost(pop)
+    t_batch = (time.perf_counter() - t0) / 5
+    t0 = time.perf_counter()
+    plain = loop_cost(obj, pop)
+    t_loop = time.perf_counter() - t0
+    ok = np.isfinite(plain) & (batch < 1e11)
+    out["population_eval"] = {
+        "individuals": len(pop),
+        "batch_ms": 1e3 * t_batch,
+        "loop_ms": 1e3 * t_loop,
+        "speedup": t_loop / t_batch,
+        "same_costs": bool(np.allclose(batch[ok], plain[ok], rtol=1e-9)),
+    }
+    print(
+        f"{surface} robustness and speed: "
+        f"{json.dumps(clean({k: out[k] for k in ('outliers_5pct', 'population_eval')}))}",
+        flush=True,
+    )
+    return out
+
+
+def _yaml_s(name: str, fit, points: Points) -> float:
+    t0 = time.perf_counter()
+    tyre_document(name, fit, points, "benchmark")
+    return time.perf_counter() - t0
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--bags", default=str(REPO / "bags" / "identify"), help="test sets (DIR/S)")
+    ap.add_argument("--seeds", type=int, default=10)
+    ap.add_argument("--surface", action="append", help="asphalt, slippery (default: both)")
+    ap.add_argument("--json", help="also write the figures to this file")
+    args = ap.parse_args()
+    results = [
+        surface_report(s, Path(args.bags), args.seeds)
+        for s in (args.surface or ["asphalt", "slippery"])
+    ]
+    for r in results:
+        ga, lsq, pe = r["ga"], r["lsq"], r["population_eval"]
+        print(
+            f"\n{r['surface']}: {r['points']} points from {r['bags']} bags "
+            f"({sum(r['left_out'].values())} samples left out); covered "
+            f"{r['region']['covered_cells']} of {r['region']['cells_in_span']} cells\n"
+            f"  GA   eq8 {ga['eq8_sum']:.3f} rms {ga['rms']:.4f}  {ga['seconds']:.1f} s  vs truth "
+            f"max {ga['against_truth']['max_abs']:.4f} rms {ga['against_truth']['rms']:.4f}\n"
+            f"  LSQ  eq8 {lsq['eq8_sum']:.3f} rms {lsq['rms']:.4f}  {lsq['seconds']:.1f} s  vs "
+            f"truth max {lsq['against_truth']['max_abs']:.4f} rms "
+            f"{lsq['against_truth']['rms']:.4f}\n"
+            f"  points to yaml {r['points_to_yaml_s']:.1f} s; {r['ga_seeds']['seeds']} GA seeds: "
+            f"curves within {r['ga_seeds']['curve_spread']:.4f}, worst vs truth "
+            f"{r['ga_seeds']['max_against_truth']:.4f}; LSQ from {r['lsq_starts']['starts']} "
+            f"starts: within {r['lsq_starts']['curve_spread']:.4f}\n"
+            f"  5 % outliers: GA vs truth max "
+            f"{r['outliers_5pct']['ga_against_truth']['max_abs']:.4f}; population of "
+            f"{pe['individuals']} at once "
+            f"{pe['batch_ms']:.1f} ms against {pe['loop_ms']:.1f} ms in a loop "
+            f"({pe['speedup']:.0f}x)"
+        )
+        for key in ("ga", "lsq"):
+            for row in r[key]["table4_stops"]:
+                print(
+                    f"  {key:3s} Table 4 {row['row']:8s} identified "
+                    f"{row['identified_tyre_m']:.2f} m, true {row['true_tyre_m']:.2f} m "
+                    f"({100 * row['relative']:+.2f} %)"
+                )
+    if args.json:
+        Path(args.json).write_text(json.dumps(clean(results), indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
