@@ -33,7 +33,7 @@ from motoabs_ros.identify.config import GENES, load_identify_config
 from motoabs_ros.identify.fit import Objective, fit_ga, fit_lsq, measure_shape, tyre_of
 from motoabs_ros.identify.points import Points
 from motoabs_ros.model.plant import load_plant_config
-from motoabs_ros.model.tyre import adhesion
+from motoabs_ros.model.tyre import adhesion, adhesion_and_slope, coefficients
 
 REPO = Path(__file__).resolve().parent.parent
 
@@ -67,12 +67,24 @@ def spread(tyres: list, region) -> float:
 
 
 def loop_cost(obj: Objective, genes: np.ndarray) -> np.ndarray:
-    """The population's cost one individual at a time (the plain loop the batch replaces)."""
+    """The population's cost one individual at a time (each still an array over the points)."""
+    return np.array([obj.cost(x[None, :])[0] for x in genes])
+
+
+def scalar_cost(obj: Objective, genes: np.ndarray) -> np.ndarray:
+    """The plain loop: every individual at every point with the scalar tyre functions (the
+    plant's), no arrays at all."""
     out = np.empty(len(genes))
     k = obj.k
     for i, x in enumerate(genes):
-        r = np.abs((np.asarray(adhesion(tyre_of(x), obj.s, obj.v)) - obj.mu) / obj.sigma)
-        out[i] = np.where(r <= k, 0.5 * r * r, k * r - 0.5 * k * k).sum()
+        p = tyre_of(x)
+        total = 0.0
+        for s, v, mu, sigma in zip(
+            obj.s.tolist(), obj.v.tolist(), obj.mu.tolist(), obj.sigma.tolist()
+        ):
+            r = abs((adhesion_and_slope(s, coefficients(p, v))[0] - mu) / sigma)
+            total += 0.5 * r * r if r <= k else k * r - 0.5 * k * k
+        out[i] = total + 1e6 * max(0.0, p.mu_s - p.mu_max)
     return out
 
 
@@ -165,20 +177,27 @@ def surface_report(surface: str, bags_root: Path, seeds: int) -> dict:
     obj = Objective(points, cfg)
     obj.reweight(fits["ga"].genes)
     pop = lo + (hi - lo) * np.random.default_rng(2).random((cfg.ga.population, len(GENES)))
-    t0 = time.perf_counter()
-    for _ in range(5):
-        batch = obj.cost(pop)
-    t_batch = (time.perf_counter() - t0) / 5
-    t0 = time.perf_counter()
-    plain = loop_cost(obj, pop)
-    t_loop = time.perf_counter() - t0
-    ok = np.isfinite(plain) & (batch < 1e11)
+
+    def timed(f, repeat: int) -> tuple[np.ndarray, float]:
+        t0 = time.perf_counter()
+        for _ in range(repeat):
+            c = f(obj, pop)
+        return c, (time.perf_counter() - t0) / repeat
+
+    batch, t_batch = timed(Objective.cost, 5)
+    each, t_each = timed(loop_cost, 3)
+    plain, t_plain = timed(scalar_cost, 1)
+    ok = batch < 1e11  # the NaN of an invalid individual is priced differently by the two
     out["population_eval"] = {
         "individuals": len(pop),
+        "points": len(points),
         "batch_ms": 1e3 * t_batch,
-        "loop_ms": 1e3 * t_loop,
-        "speedup": t_loop / t_batch,
-        "same_costs": bool(np.allclose(batch[ok], plain[ok], rtol=1e-9)),
+        "per_individual_ms": 1e3 * t_each,
+        "plain_loop_ms": 1e3 * t_plain,
+        "speedup_over_plain": t_plain / t_batch,
+        "same_costs": bool(
+            np.allclose(batch, each, rtol=1e-12) and np.allclose(batch[ok], plain[ok], rtol=1e-9)
+        ),
     }
     print(
         f"{surface} robustness and speed: "
@@ -223,8 +242,9 @@ def main() -> int:
             f"  5 % outliers: GA vs truth max "
             f"{r['outliers_5pct']['ga_against_truth']['max_abs']:.4f}; population of "
             f"{pe['individuals']} at once "
-            f"{pe['batch_ms']:.1f} ms against {pe['loop_ms']:.1f} ms in a loop "
-            f"({pe['speedup']:.0f}x)"
+            f"{pe['batch_ms']:.1f} ms in blocks of 32, {pe['per_individual_ms']:.1f} ms one "
+            f"individual at a time, {pe['plain_loop_ms']:.0f} ms in a plain loop "
+            f"({pe['speedup_over_plain']:.0f}x)"
         )
         for key in ("ga", "lsq"):
             for row in r[key]["table4_stops"]:

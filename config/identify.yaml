@@ -13,12 +13,14 @@ identify:
       min_points: 100               # below this the eleven values of eq. 7 are not determined (the CLI refuses)
     ga:
       seed: 1
-      population: 200               # ~18 individuals per gene: smaller populations settled in different optima from seed to seed (README)
+      population: 100               # per island; two islands (below): 200 individuals a generation in all
       generations: 400              # per pass; the best individual stops improving before (README figures)
-      parents: 60
+      parents: 30
       elitism: 2                    # the two best always survive, so the error never grows between generations
       mutation_share: 0.2           # about two genes of eleven mutated per child
-      mutation_step: 0.1            # by up to a tenth of its box either way
+      mutation_step: 0.2            # by up to a fifth of its box either way in the first generation,
+      mutation_step_end: 0.01       # a hundredth in the last: wide first, fine at the end (a constant 0.1 left the seeds' curves 0.04-0.05 apart)
+      islands: 2                    # two independent populations a pass, the better kept: with one of 200, one seed in six settled in a side valley (README)
       passes: 2                     # the second pass weights each point by the slope of the first pass's curve
       huber_k: 3.0                  # residuals beyond 3 sigma count linearly: a wrong point pulls little
     box:                            # the search ranges of the eleven genes (Vv in m/s)
@@ -43,18 +45,18 @@ identify:
       c3:                           # the peak adhesion falls with speed (wet and worn tyres fall most), by at most 0.4 up to 40 m/s
         lo: -0.01
         hi: 0.0
-      c4:                           # the shape factor C's speed term: Table 2 has 0.16-0.24
-        lo: -0.3
-        hi: 0.6
+      c4:                           # the shape factor C's speed term: Table 2 has 0.16 and 0.24, so positive, up to twice that (-0.3 to 0.6 let seeds settle on the box's edge)
+        lo: 0.0
+        hi: 0.5
       c5:                           # its speed scale, m/s: Table 2 has 2.8-5.6
         lo: 0.5
         hi: 20.0
       c6:                           # B's speed term: the curve steepens with speed (Table 2: 0.43-0.45)
         lo: 0.0
         hi: 1.0
-      c7:                           # E's speed term: Table 2 has -0.009 to -0.0075
-        lo: -0.03
-        hi: 0.01
+      c7:                           # E's speed term: Table 2 has -0.009 and -0.0075, so negative, up to twice that (with -0.03 to 0.01 seeds settled on the edge)
+        lo: -0.02
+        hi: 0.0
     cover:                          # the covered region: cells of the slip-speed plane that hold points
       slip_width: 0.05
       speed_width_kmh: 5.0

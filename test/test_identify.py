@@ -40,7 +40,9 @@ def icfg():
 @pytest.fixture(scope="module")
 def small_ga(icfg):
     """A GA small enough for the suite (the full one runs in benchmarks/bench_identify.py)."""
-    ga = dataclasses.replace(icfg.ga, population=120, parents=36, generations=200, passes=1)
+    ga = dataclasses.replace(
+        icfg.ga, population=120, parents=36, generations=200, passes=1, islands=1
+    )
     return dataclasses.replace(icfg, ga=ga)
 
 
@@ -153,7 +155,8 @@ def test_both_fits_find_a_known_curve_again(plant_cfg, small_ga, surface):
 
 def test_the_same_seed_gives_the_same_tyre_and_another_a_different_search(plant_cfg, small_ga):
     pts = known_points(plant_cfg.surfaces["slippery"], n=600)
-    a, b, c = fit_ga(pts, small_ga, 5), fit_ga(pts, small_ga, 5), fit_ga(pts, small_ga, 6)
+    short = dataclasses.replace(small_ga, ga=dataclasses.replace(small_ga.ga, generations=50))
+    a, b, c = fit_ga(pts, short, 5), fit_ga(pts, short, 5), fit_ga(pts, short, 6)
     assert a.values() == b.values()
     assert a.values() != c.values()
 

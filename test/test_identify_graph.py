@@ -63,7 +63,7 @@ def small_config(tmp_path_factory: pytest.TempPathFactory) -> Path:
     text = (REPO / "config" / "identify.yaml").read_text()
     f = tmp_path_factory.mktemp("cfg") / "identify.yaml"
     f.write_text(
-        text.replace("population: 200", "population: 80").replace("parents: 60", "parents: 24")
+        text.replace("islands: 2", "islands: 1").replace("generations: 400", "generations: 150")
     )
     return f
 

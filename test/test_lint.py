@@ -15,6 +15,7 @@ STRICT = [
     "motoabs_ros/ecu",
     "motoabs_ros/sim",
     "motoabs_ros/bag",
+    "motoabs_ros/identify",
     "motoabs_ros/config.py",
     "motoabs_ros/signals.py",
     "motoabs_ros/errors.py",

@@ -115,17 +115,18 @@ def identify(points: Points, cfg: IdentifyConfig, method: str, seed: int | None 
 
 
 def tyre_document(name: str, fit: Fit, points: Points, source: str) -> str:
-    """A plant-config file holding one tyre section (``motoabs --plant-config FILE ...`` lays it
-    over config/plant.yaml)."""
+    """A plant-config file holding one tyre section, to lay over a whole one (a second
+    ``--plant-config``, or a second ``--params-file`` of the plant node)."""
     values = {f.name: float(getattr(fit.tyre, f.name)) for f in fields(TyreParams)}
     head = (
         f"# Tyre {name!r} identified by motoabs identify ({fit.method}, seed {fit.seed}) from "
         f"{len(points)} points of {source}.\n"
         f"# Eq. 8 error {fit.eq8_sum:.4f} (rms {fit.rms:.4f}). Lay it over the shipped config:\n"
-        f"#   motoabs --plant-config THIS_FILE simulate --surface {name}\n"
+        f"#   motoabs --plant-config config/plant.yaml --plant-config THIS_FILE simulate "
+        f"--surface {name}\n"
     )
     doc = {"plant_node": {"ros__parameters": {"tyre": {name: values}}}}
-    return head + yaml.safe_dump(doc, sort_keys=False)
+    return head + str(yaml.safe_dump(doc, sort_keys=False))
 
 
 def summary(

@@ -66,6 +66,18 @@ class GaParams:
     mutation_step: float = param(
         "largest mutation, as a share of the gene's box (a uniform step either way)", 0.0, 1.0
     )
+    mutation_step_end: float = param(
+        "the largest mutation in the last generation: the step shrinks geometrically from "
+        "mutation_step, searching wide first and fine at the end",
+        0.0,
+        1.0,
+    )
+    islands: int = param(
+        "independent populations per pass, the best of them kept (a population caught in a "
+        "side valley does not decide the pass)",
+        1,
+        16,
+    )
     passes: int = param(
         "fits, each weighting the points by the slope of the previous pass's curve", 1, 10
     )

@@ -36,6 +36,9 @@ from .points import Points
 
 #: Cost of an individual whose curve is not finite on some point (C <= 1, a pole of tan).
 INVALID_COST = 1e12
+#: Individuals evaluated in one array operation: blocks of this size keep the temporaries in the
+#: cache (the whole population of 200 at once took twice as long, benchmarks/bench_identify.py).
+BLOCK = 32
 #: Speed bands of the measurement, km/h wide, and the points a band needs.
 BAND_KMH = 10.0
 BAND_MIN_POINTS = 30
@@ -156,7 +159,7 @@ def start_point(shape: Shape, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
         x[i] = getattr(shape, g)
     i3 = GENES.index("c3")
     x[i3] = shape.c3
-    return np.clip(x, lo, hi)
+    return np.asarray(np.clip(x, lo, hi), dtype=float)
 
 
 def tyre_of(x: np.ndarray) -> TyreParams:
@@ -193,10 +196,15 @@ class Objective:
 
     def residuals(self, genes: np.ndarray) -> np.ndarray:
         """Weighted residuals, one row per individual."""
-        return (curves(genes, self.s, self.v) - self.mu[None, :]) / self.sigma[None, :]
+        r = (curves(genes, self.s, self.v) - self.mu[None, :]) / self.sigma[None, :]
+        return np.asarray(r, dtype=float)
 
     def cost(self, genes: np.ndarray) -> np.ndarray:
-        """The Huber cost of each individual (rows of ``genes``)."""
+        """The Huber cost of each individual (rows of ``genes``), a block at a time."""
+        if len(genes) > BLOCK:
+            return np.concatenate(
+                [self.cost(genes[i : i + BLOCK]) for i in range(0, len(genes), BLOCK)]
+            )
         r = np.abs(self.residuals(genes))
         k = self.k
         rho = np.where(r <= k, 0.5 * r * r, k * r - 0.5 * k * k)
@@ -260,17 +268,24 @@ def fit_ga(points: Points, cfg: IdentifyConfig, seed: int | None = None) -> Fit:
 
     def decode(u: np.ndarray) -> np.ndarray:
         """Genes live in [0, 1] of their box, so one mutation step suits every gene."""
-        return lo + span * np.clip(u, 0.0, 1.0)
+        return np.asarray(lo + span * np.clip(u, 0.0, 1.0), dtype=float)
 
     def fitness(_ga: Any, genes: np.ndarray, _idx: Any) -> np.ndarray:
         batch = np.atleast_2d(np.asarray(genes, dtype=float))
         evals[0] += len(batch)
         return -obj.cost(decode(batch))
 
-    for _ in range(ga_p.passes):
-        obj.reweight(x)
+    def shrink(ga: Any) -> None:
+        """The mutation step of the next generation: geometric from the first to the last."""
+        share = min(1.0, ga.generations_completed / max(1, ga_p.generations - 1))
+        end = max(ga_p.mutation_step_end, 1e-9)
+        step = ga_p.mutation_step * (end / max(ga_p.mutation_step, 1e-9)) ** share
+        ga.random_mutation_min_val, ga.random_mutation_max_val = -step, step
+
+    def island(start: np.ndarray) -> tuple[np.ndarray, float, list[float]]:
+        """One GA run from a random population holding ``start``: its best, cost, history."""
         population = rng.random((ga_p.population, len(GENES)))
-        population[0] = (x - lo) / span  # the start (and the best so far) is an individual
+        population[0] = (start - lo) / span  # the start (and the best so far) is an individual
         ga = pygad.GA(
             num_generations=ga_p.generations,
             num_parents_mating=ga_p.parents,
@@ -286,13 +301,24 @@ def fit_ga(points: Points, cfg: IdentifyConfig, seed: int | None = None) -> Fit:
             mutation_percent_genes=max(1.0, 100.0 * ga_p.mutation_share),
             random_mutation_min_val=-ga_p.mutation_step,
             random_mutation_max_val=ga_p.mutation_step,
+            on_generation=shrink,
             random_seed=int(rng.integers(2**31)),
             suppress_warnings=True,
         )
         ga.run()
-        best, _, _ = ga.best_solution(ga.last_generation_fitness)
-        x = decode(np.asarray(best, dtype=float))
-        history.extend(float(-f) for f in ga.best_solutions_fitness)
+        best, fit, _ = ga.best_solution(ga.last_generation_fitness)
+        return (
+            decode(np.asarray(best, dtype=float)),
+            -float(fit),
+            [-float(f) for f in ga.best_solutions_fitness],
+        )
+
+    for _ in range(ga_p.passes):
+        obj.reweight(x)
+        # independent populations: one caught in a side valley does not decide the pass
+        runs = [island(x) for _ in range(ga_p.islands)]
+        x, _, best_history = min(runs, key=lambda r: r[1])
+        history.extend(best_history)
     evaluations = evals[0]
     tyre = tyre_of(x)
     total, rms = eq8(points, tyre)

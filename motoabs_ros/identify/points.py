@@ -118,7 +118,7 @@ def vehicle_speed(
         design = np.c_[np.ones(rolling.sum()), t_mid[rolling]]
         (v0, bias), *_ = np.linalg.lstsq(design, rear_mps[rolling] + cum[rolling], rcond=None)
         v = v0 - cum + bias * t_mid
-    return v
+    return np.asarray(v, dtype=float)
 
 
 def points_from_samples(
