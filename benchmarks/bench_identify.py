@@ -88,7 +88,49 @@ def scalar_cost(obj: Objective, genes: np.ndarray) -> np.ndarray:
     return out
 
 
-def surface_report(surface: str, bags_root: Path, seeds: int) -> dict:
+def population_speed(points: Points, cfg, x: np.ndarray) -> dict:
+    """One population's cost: in blocks (what the GA does), all at once, one individual at a
+    time, and in a plain scalar loop, timed in the same run on the same individuals."""
+    import motoabs_ros.identify.fit as fit_module
+
+    obj = Objective(points, cfg)
+    obj.reweight(x)
+    lo = np.array([cfg.box[g].lo for g in GENES])
+    hi = np.array([cfg.box[g].hi for g in GENES])
+    pop = lo + (hi - lo) * np.random.default_rng(2).random((cfg.ga.population, len(GENES)))
+
+    def timed(f, repeat: int) -> tuple[np.ndarray, float]:
+        t0 = time.perf_counter()
+        for _ in range(repeat):
+            c = f(obj, pop)
+        return c, (time.perf_counter() - t0) / repeat
+
+    block = fit_module.BLOCK
+    batch, t_batch = timed(Objective.cost, 10)
+    fit_module.BLOCK = 10**9
+    whole, t_whole = timed(Objective.cost, 10)
+    fit_module.BLOCK = block
+    each, t_each = timed(loop_cost, 5)
+    plain, t_plain = timed(scalar_cost, 1)
+    ok = batch < 1e11  # the NaN of an invalid individual is priced differently by the two
+    return {
+        "individuals": len(pop),
+        "points": len(points),
+        "block": block,
+        "batch_ms": 1e3 * t_batch,
+        "all_at_once_ms": 1e3 * t_whole,
+        "per_individual_ms": 1e3 * t_each,
+        "plain_loop_ms": 1e3 * t_plain,
+        "speedup_over_plain": t_plain / t_batch,
+        "same_costs": bool(
+            np.allclose(batch, each, rtol=1e-12)
+            and np.allclose(batch, whole, rtol=1e-12)
+            and np.allclose(batch[ok], plain[ok], rtol=1e-9)
+        ),
+    }
+
+
+def surface_report(surface: str, bags_root: Path, seeds: int, speed_only: bool = False) -> dict:
     plant, ecu, cfg = load_plant_config(), load_ecu_config(), load_identify_config()
     truth = plant.surfaces[surface]
     folder = bags_root / surface
@@ -112,6 +154,12 @@ def surface_report(surface: str, bags_root: Path, seeds: int) -> dict:
         },
         "points_s": t_points,
     }
+    if speed_only:
+        from motoabs_ros.identify.fit import search_box, start_point
+
+        lo, hi = search_box(cfg)
+        out["population_eval"] = population_speed(points, cfg, start_point(shape, lo, hi))
+        return out
     fits = {}
     for method in ("ga", "lsq"):
         f = fit_ga(points, cfg) if method == "ga" else fit_lsq(points, cfg)
@@ -174,31 +222,7 @@ def surface_report(surface: str, bags_root: Path, seeds: int) -> dict:
         "lsq_against_truth": curve_difference(fit_lsq(noisy, cfg).tyre, truth, region),
     }
     # vectorised population against a plain loop
-    obj = Objective(points, cfg)
-    obj.reweight(fits["ga"].genes)
-    pop = lo + (hi - lo) * np.random.default_rng(2).random((cfg.ga.population, len(GENES)))
-
-    def timed(f, repeat: int) -> tuple[np.ndarray, float]:
-        t0 = time.perf_counter()
-        for _ in range(repeat):
-            c = f(obj, pop)
-        return c, (time.perf_counter() - t0) / repeat
-
-    batch, t_batch = timed(Objective.cost, 5)
-    each, t_each = timed(loop_cost, 3)
-    plain, t_plain = timed(scalar_cost, 1)
-    ok = batch < 1e11  # the NaN of an invalid individual is priced differently by the two
-    out["population_eval"] = {
-        "individuals": len(pop),
-        "points": len(points),
-        "batch_ms": 1e3 * t_batch,
-        "per_individual_ms": 1e3 * t_each,
-        "plain_loop_ms": 1e3 * t_plain,
-        "speedup_over_plain": t_plain / t_batch,
-        "same_costs": bool(
-            np.allclose(batch, each, rtol=1e-12) and np.allclose(batch[ok], plain[ok], rtol=1e-9)
-        ),
-    }
+    out["population_eval"] = population_speed(points, cfg, fits["ga"].genes)
     print(
         f"{surface} robustness and speed: "
         f"{json.dumps(clean({k: out[k] for k in ('outliers_5pct', 'population_eval')}))}",
@@ -219,11 +243,25 @@ def main() -> int:
     ap.add_argument("--seeds", type=int, default=10)
     ap.add_argument("--surface", action="append", help="asphalt, slippery (default: both)")
     ap.add_argument("--json", help="also write the figures to this file")
+    ap.add_argument(
+        "--speed-only", action="store_true", help="only the population's evaluation, timed"
+    )
     args = ap.parse_args()
     results = [
-        surface_report(s, Path(args.bags), args.seeds)
+        surface_report(s, Path(args.bags), args.seeds, args.speed_only)
         for s in (args.surface or ["asphalt", "slippery"])
     ]
+    if args.speed_only:
+        for r in results:
+            pe = r["population_eval"]
+            print(
+                f"{r['surface']}: {pe['individuals']} individuals x {pe['points']} points: "
+                f"blocks of {pe['block']} {pe['batch_ms']:.1f} ms, all at once "
+                f"{pe['all_at_once_ms']:.1f} ms, one at a time {pe['per_individual_ms']:.1f} ms, "
+                f"plain loop {pe['plain_loop_ms']:.0f} ms ({pe['speedup_over_plain']:.0f}x); "
+                f"same costs {pe['same_costs']}"
+            )
+        return 0
     for r in results:
         ga, lsq, pe = r["ga"], r["lsq"], r["population_eval"]
         print(
@@ -242,8 +280,9 @@ def main() -> int:
             f"  5 % outliers: GA vs truth max "
             f"{r['outliers_5pct']['ga_against_truth']['max_abs']:.4f}; population of "
             f"{pe['individuals']} at once "
-            f"{pe['batch_ms']:.1f} ms in blocks of 32, {pe['per_individual_ms']:.1f} ms one "
-            f"individual at a time, {pe['plain_loop_ms']:.0f} ms in a plain loop "
+            f"{pe['batch_ms']:.1f} ms in blocks of {pe['block']}, {pe['all_at_once_ms']:.1f} ms "
+            f"all at once, {pe['per_individual_ms']:.1f} ms one individual at a time, "
+            f"{pe['plain_loop_ms']:.0f} ms in a plain loop "
             f"({pe['speedup_over_plain']:.0f}x)"
         )
         for key in ("ga", "lsq"):

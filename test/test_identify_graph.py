@@ -10,22 +10,13 @@ from pathlib import Path
 
 import pytest
 from conftest import next_domain_id
+from test_cli import motoabs
 
 from motoabs_ros.bag.reader import read_messages
 from motoabs_ros.bag.writer import BagWriter
 from motoabs_ros.nodes import topics as T
 
 REPO = Path(__file__).resolve().parent.parent
-
-
-def motoabs(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "motoabs_ros.cli", *args],
-        capture_output=True,
-        text=True,
-        cwd=REPO,
-        timeout=600,
-    )
 
 
 @pytest.fixture(scope="module")

@@ -37,7 +37,8 @@ from .points import Points
 #: Cost of an individual whose curve is not finite on some point (C <= 1, a pole of tan).
 INVALID_COST = 1e12
 #: Individuals evaluated in one array operation: blocks of this size keep the temporaries in the
-#: cache (the whole population of 200 at once took twice as long, benchmarks/bench_identify.py).
+#: cache (100 individuals: 10.6 ms in blocks of 32, 13.7 ms all at once, 17.0 ms one at a time;
+#: ``benchmarks/bench_identify.py --speed-only``).
 BLOCK = 32
 #: Speed bands of the measurement, km/h wide, and the points a band needs.
 BAND_KMH = 10.0
@@ -319,20 +320,35 @@ def fit_ga(points: Points, cfg: IdentifyConfig, seed: int | None = None) -> Fit:
         runs = [island(x) for _ in range(ga_p.islands)]
         x, _, best_history = min(runs, key=lambda r: r[1])
         history.extend(best_history)
-    evaluations = evals[0]
+    return _outcome("ga", points, obj, x, t0, evals[0], seed, history)
+
+
+def _outcome(
+    method: str,
+    points: Points,
+    obj: Objective,
+    x: np.ndarray,
+    t0: float,
+    evaluations: int,
+    seed: int | None = None,
+    history: list[float] | None = None,
+) -> Fit:
+    """The Fit of genes ``x``: its tyre, eq. 8's error, the objective's cost, the time since
+    ``t0``."""
     tyre = tyre_of(x)
     total, rms = eq8(points, tyre)
+    cost = float(obj.cost(x[None, :])[0])
     return Fit(
-        "ga",
+        method,
         tyre,
         x,
         total,
         rms,
-        float(obj.cost(x[None, :])[0]),
+        cost,
         time.perf_counter() - t0,
         evaluations,
         seed,
-        history,
+        history or [],
     )
 
 
@@ -360,15 +376,4 @@ def fit_lsq(points: Points, cfg: IdentifyConfig, start: np.ndarray | None = None
         )
         x = np.clip(sol.x, lo, hi)
         evaluations += int(sol.nfev)
-    tyre = tyre_of(x)
-    total, rms = eq8(points, tyre)
-    return Fit(
-        "lsq",
-        tyre,
-        x,
-        total,
-        rms,
-        float(obj.cost(x[None, :])[0]),
-        time.perf_counter() - t0,
-        evaluations,
-    )
+    return _outcome("lsq", points, obj, x, t0, evaluations)
