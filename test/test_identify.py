@@ -255,3 +255,15 @@ def test_a_covered_region_counts_only_cells_with_points():
     assert region.cells[0] == pytest.approx((0.0, 0.05, 2 * dv, 3 * dv))
     empty = Region((), 0)
     assert math.isnan(curve_difference(None, None, empty)["max_abs"])  # type: ignore[arg-type]
+
+
+def test_a_tyre_the_plant_would_refuse_is_never_written(plant_cfg, small_ga):
+    from motoabs_ros.errors import ConfigError
+    from motoabs_ros.identify.chain import tyre_document
+
+    pts = known_points(plant_cfg.surfaces["slippery"], n=300)
+    fit = fit_lsq(pts, small_ga)
+    assert fit.tyre.mu_s <= fit.tyre.mu_max  # least squares carries the constraint too
+    bad = dataclasses.replace(fit, tyre=dataclasses.replace(fit.tyre, mu_s=fit.tyre.mu_max + 0.1))
+    with pytest.raises(ConfigError, match="exceeds mu_max"):
+        tyre_document("mine", bad, pts, "test")

@@ -117,6 +117,7 @@ def identify(points: Points, cfg: IdentifyConfig, method: str, seed: int | None 
 def tyre_document(name: str, fit: Fit, points: Points, source: str) -> str:
     """A plant-config file holding one tyre section, to lay over a whole one (a second
     ``--plant-config``, or a second ``--params-file`` of the plant node)."""
+    fit.tyre.validate(f"the identified tyre {name!r}: ")  # never a file the plant refuses
     values = {f.name: float(getattr(fit.tyre, f.name)) for f in fields(TyreParams)}
     head = (
         f"# Tyre {name!r} identified by motoabs identify ({fit.method}, seed {fit.seed}) from "

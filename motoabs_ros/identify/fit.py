@@ -369,7 +369,9 @@ def fit_lsq(points: Points, cfg: IdentifyConfig, start: np.ndarray | None = None
 
         def residuals(genes: np.ndarray) -> np.ndarray:
             r = obj.residuals(genes[None, :])[0]
-            return np.where(np.isfinite(r), r, 1e6)
+            # mu_s above mu_max is not a tyre (TyreParams refuses it): one more, large residual
+            over = 1e3 * max(0.0, float(genes[1] - genes[0]))
+            return np.append(np.where(np.isfinite(r), r, 1e6), over)
 
         sol = least_squares(
             residuals, x, bounds=(lo, hi), loss="huber", f_scale=cfg.ga.huber_k, x_scale="jac"
