@@ -164,6 +164,8 @@ def cmd_identify(args: argparse.Namespace) -> int:
         _writable_folder("--figures", args.figures)
     if args.method not in ("ga", "lsq"):
         raise ConfigError(f"--method: unknown value {args.method!r}; accepted: ga, lsq")
+    if args.seed is not None and not 0 <= args.seed < 2**31:
+        raise ConfigError(f"--seed: {args.seed} is out of range; give 0 to {2**31 - 1}")
     if not 1 <= args.truth_seeds <= 100:
         raise ConfigError(f"--truth-seeds: {args.truth_seeds} is out of range; give 1 to 100")
     if bool(args.bags) == bool(args.points):

@@ -155,6 +155,10 @@ def test_bags_of_one_surface_are_not_written_as_another_shipped_one(test_set, tm
         ),
         (["identify", ".", "--surface-name", "Bad Name", "--out", "t.yaml"], "not a plain name"),
         (["identify", "--points", "p.csv", "--surface-name", "a", "--out", "t.txt"], ".yaml"),
+        (
+            ["identify", "x", "--surface-name", "a", "--out", "t.yaml", "--seed", "-1"],
+            "--seed: -1",
+        ),
     ],
 )
 def test_bad_identification_input_is_one_line_exit_2(tmp_path, argv, words):
