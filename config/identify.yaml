@@ -14,7 +14,7 @@ identify:
     ga:
       seed: 1
       population: 100               # per island; two islands (below): 200 individuals a generation in all
-      generations: 400              # per pass; the best individual stops improving before (README figures)
+      generations: 800              # per pass: with 400 the seeds' curves ended 0.011 (slippery) and 0.027 (asphalt) apart, with 800 0.004 and 0.017 (README)
       parents: 30
       elitism: 2                    # the two best always survive, so the error never grows between generations
       mutation_share: 0.2           # about two genes of eleven mutated per child

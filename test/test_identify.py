@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -213,7 +214,7 @@ def test_points_from_a_csv_give_a_tyre_file_the_plant_can_brake_on(tmp_path, cap
     f = write_points_csv(pts, tmp_path / "p.csv")
     cfg = tmp_path / "identify.yaml"
     shipped = (Path(cli.__file__).parent.parent / "config" / "identify.yaml").read_text()
-    cfg.write_text(shipped.replace("generations: 400", "generations: 60"))
+    cfg.write_text(re.sub(r"generations: \d+", "generations: 60", shipped))
     out = tmp_path / "tyre.yaml"
     argv = ["identify", "--points", str(f), "--surface-name", "mine", "--out", str(out)]
     assert cli.main([*argv, "--identify-config", str(cfg), "--json"]) == 0

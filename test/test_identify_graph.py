@@ -4,6 +4,7 @@ identify (points from the bags' sensors only), the tyre file, and bad bags."""
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -54,7 +55,7 @@ def small_config(tmp_path_factory: pytest.TempPathFactory) -> Path:
     text = (REPO / "config" / "identify.yaml").read_text()
     f = tmp_path_factory.mktemp("cfg") / "identify.yaml"
     f.write_text(
-        text.replace("islands: 2", "islands: 1").replace("generations: 400", "generations: 150")
+        re.sub(r"generations: \d+", "generations: 150", text.replace("islands: 2", "islands: 1"))
     )
     return f
 
