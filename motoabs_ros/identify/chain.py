@@ -137,7 +137,7 @@ def summary(
     from .compare import covered, curve_difference
 
     region = covered(points, cfg.cover, cfg.points.min_speed_kmh / 3.6)
-    shape = measure_shape(points)
+    shape = fit.shape or measure_shape(points)  # the fit measured it at its start
     out: dict[str, Any] = {
         "method": fit.method,
         "seed": fit.seed,

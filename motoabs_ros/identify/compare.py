@@ -40,7 +40,7 @@ class Region:
         return np.concatenate(ss), np.concatenate(vv)
 
     def as_dict(self) -> dict[str, Any]:
-        """Counts and the speed range of each slip band, for the JSON."""
+        """How many cells hold points, of those in the span the points lie in (for the JSON)."""
         return {"covered_cells": len(self.cells), "cells_in_span": self.total_cells}
 
 

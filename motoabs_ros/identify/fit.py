@@ -230,6 +230,8 @@ class Fit:
     evaluations: int
     seed: int | None = None
     history: list[float] = field(default_factory=list)
+    #: what the points said before the fit (its start)
+    shape: Shape | None = None
 
     def values(self) -> dict[str, float]:
         """The identified values, by name."""
@@ -320,7 +322,7 @@ def fit_ga(points: Points, cfg: IdentifyConfig, seed: int | None = None) -> Fit:
         runs = [island(x) for _ in range(ga_p.islands)]
         x, _, best_history = min(runs, key=lambda r: r[1])
         history.extend(best_history)
-    return _outcome("ga", points, obj, x, t0, evals[0], seed, history)
+    return _outcome("ga", points, obj, x, t0, evals[0], shape, seed, history)
 
 
 def _outcome(
@@ -330,6 +332,7 @@ def _outcome(
     x: np.ndarray,
     t0: float,
     evaluations: int,
+    shape: Shape,
     seed: int | None = None,
     history: list[float] | None = None,
 ) -> Fit:
@@ -349,6 +352,7 @@ def _outcome(
         evaluations,
         seed,
         history or [],
+        shape,
     )
 
 
@@ -378,4 +382,4 @@ def fit_lsq(points: Points, cfg: IdentifyConfig, start: np.ndarray | None = None
         )
         x = np.clip(sol.x, lo, hi)
         evaluations += int(sol.nfev)
-    return _outcome("lsq", points, obj, x, t0, evaluations)
+    return _outcome("lsq", points, obj, x, t0, evaluations, shape)

@@ -15,9 +15,9 @@ Per sample of a stop:
 
 Samples where a point means nothing are left out and counted by reason: the first sample (its
 window is before the lever), below the ABS speed or at rest, a reading missing, and the rear
-wheel seen off the road (it reads faster than the vehicle): eq. 4 has no pitch, and with the
-body rotating the accelerometer reads more than the tyre's force over the mass. Ground truth is
-never read here.
+wheel off the road (it reads faster than the vehicle, or eq. 4 leaves it no load): eq. 4 has
+no pitch, and with the body rotating the accelerometer reads more than the tyre's force over the
+mass. Ground truth is never read here.
 """
 
 from __future__ import annotations
