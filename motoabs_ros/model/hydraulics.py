@@ -141,6 +141,9 @@ class Modulator:
         self._k_lift = p.cam_lift_m * 0.5
         self._k_angle = math.pi / p.cam_travel_rad
         self._linear = p.cam_law == "linear"
+        self._weight_n = p.member_mass_kg * GRAVITY_MPS2
+        self._dt_s = math.nan  # the step the factors below are for (none yet)
+        self._motor_gain = self._valve_decay = math.nan
 
     def lift_m(self) -> float:
         """Cam lift h(theta): harmonic law (zero slope at both ends) or linear."""
@@ -162,49 +165,64 @@ class Modulator:
             return "compress"
         return "idle" if self.lift_m() <= self.p.valve_open_lift_m else "hold"
 
+    def _factors(self, dt_s: float) -> None:
+        """The motor's and the valve's relaxation over ``dt_s`` (the plant's step never changes,
+        so they are computed once)."""
+        p = self.p
+        self._dt_s = dt_s
+        self._motor_gain = 1.0 - math.exp(-dt_s / p.motor_time_const_s)
+        self._valve_decay = math.exp(-dt_s / p.valve_time_const_s)
+
     def step(self, drive: float, master_pa: float, dt_s: float) -> float:
         """Advance by ``dt_s`` with motor drive in [-1, 1] (sign of U0); return caliper pressure,
         Pa."""
         p = self.p
+        if dt_s != self._dt_s:
+            self._factors(dt_s)
         # Eq. 1-3 without the inertia term: force on the driven member and the torque it takes at
         # the cam.
         dlift = self.lift_slope_m_per_rad()
         member_mps = dlift * self.cam_radps
         force_n = (
-            p.member_mass_kg * GRAVITY_MPS2
+            self._weight_n
             + p.member_damping_ns_per_m * member_mps
             + self.caliper_pa * p.spool_area_m2
         )
         self.cam_torque_nm = force_n * dlift
-        # DC motor: lifting (drive < 0) works against the load, returning is helped by it; the
-        # gearbox is not back-drivable, so an idle motor holds the cam.
-        direction = -drive
-        load = self.cam_torque_nm / p.cam_stall_torque_nm
-        assist = -load if direction > 0.0 else load
-        target = direction * p.cam_no_load_speed_radps * min(1.5, max(0.0, 1.0 + assist))
-        self.cam_radps += (target - self.cam_radps) * (
-            1.0 - math.exp(-dt_s / p.motor_time_const_s)
-        )
-        self.cam_rad += self.cam_radps * dt_s
-        if self.cam_rad <= 0.0:
-            self.cam_rad, self.cam_radps = 0.0, max(self.cam_radps, 0.0)
-        elif self.cam_rad >= p.cam_travel_rad:
-            self.cam_rad, self.cam_radps = p.cam_travel_rad, min(self.cam_radps, 0.0)
-        lift = self.lift_m()
+        if drive == 0.0 and self.cam_rad == 0.0 and self.cam_radps == 0.0:
+            # At home, still and unpowered: the gearbox holds the cam there (the motor part below
+            # would leave both exactly 0); only the fluid moves.
+            lift = 0.0
+        else:
+            # DC motor: lifting (drive < 0) works against the load, returning is helped by it; the
+            # gearbox is not back-drivable, so an idle motor holds the cam.
+            direction = -drive
+            load = self.cam_torque_nm / p.cam_stall_torque_nm
+            speed = 1.0 + (-load if direction > 0.0 else load)
+            speed = 1.5 if speed > 1.5 else speed if speed > 0.0 else 0.0
+            target = direction * p.cam_no_load_speed_radps * speed
+            self.cam_radps += (target - self.cam_radps) * self._motor_gain
+            self.cam_rad += self.cam_radps * dt_s
+            if self.cam_rad <= 0.0:
+                self.cam_rad, self.cam_radps = 0.0, max(self.cam_radps, 0.0)
+            elif self.cam_rad >= p.cam_travel_rad:
+                self.cam_rad, self.cam_radps = p.cam_travel_rad, min(self.cam_radps, 0.0)
+            lift = self.lift_m()
         displaced = p.spool_area_m2 * lift
         c = p.caliper_compliance_m3_per_pa
         # Check-valve orifice: master -> caliper only, always open (the fail-safe path).
         gap = master_pa - self.caliper_pa
+        fluid = self.fluid_m3
         if gap > 0.0:
-            self.fluid_m3 += p.orifice_coeff_m3_per_s_sqrt_pa * math.sqrt(gap) * dt_s
+            fluid += p.orifice_coeff_m3_per_s_sqrt_pa * math.sqrt(gap) * dt_s
+        relieved = master_pa * c + displaced
         if lift <= p.valve_open_lift_m:
             # Connected through the spool: exact first-order relaxation toward master pressure.
-            target_fluid = master_pa * c + displaced
-            self.fluid_m3 = target_fluid + (self.fluid_m3 - target_fluid) * math.exp(
-                -dt_s / p.valve_time_const_s
-            )
+            fluid = relieved + (fluid - relieved) * self._valve_decay
         # The spool relieves back to the master cylinder: the caliper never exceeds master
         # pressure.
-        self.fluid_m3 = min(self.fluid_m3, master_pa * c + displaced)
-        self.caliper_pa = max(0.0, (self.fluid_m3 - displaced) / c)
+        fluid = relieved if relieved < fluid else fluid
+        self.fluid_m3 = fluid
+        pa = (fluid - displaced) / c
+        self.caliper_pa = pa if pa > 0.0 else 0.0
         return self.caliper_pa
