@@ -20,8 +20,10 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-mcap</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
-  <!-- rosbags (decoding recorded stops) and pygad (the tyre identification's genetic algorithm)
-       have no rosdep key: they come from PyPI (requirements.txt, setup.py install_requires). -->
+  <exec_depend>python3-tqdm</exec_depend>
+  <!-- rosbags (decoding recorded stops), pygad (the tyre identification's genetic algorithm) and
+       dask.distributed (campaigns on a cluster) are taken from PyPI (requirements.txt, setup.py
+       install_requires), not from rosdep. -->
 
   <test_depend>python3-pytest</test_depend>
 

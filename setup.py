@@ -26,6 +26,9 @@ setup(
         # the tyre identification: pygad (the genetic algorithm), scipy (the least-squares fit)
         "pygad>=3.3,<4",
         "scipy>=1.11,<2",
+        # campaigns: dask.distributed (a user's cluster; tests use a LocalCluster), tqdm (progress)
+        "dask[distributed]>=2024.1",
+        "tqdm>=4.60,<5",
     ],
     # rosbags is also the tests' independent bag reader; colcon: the build test of the ROS package;
     # hypothesis: fuzzing of bad input; ruff and mypy: lint and types, run by the suite.

@@ -10,6 +10,8 @@ plant_node:
       seed: 1                 # sensor noise is seeded so runs repeat
       noise: true             # false gives exact (still quantised) readings
       faults: ""              # none; e.g. "front_wheel:zero@0.3;modulator:motor_open@0.5" (README, Faults)
+      road: ""                # the surface alone; e.g. "asphalt:8,slippery" (README, Campaigns)
+      mu_scale: 1.0           # grip of every segment times this (a wet or worn patch: below 1)
     bike:
       mass_kg: 160.0          # Table 1: bike and one rider
       wheel_radius_m: 0.215   # Table 1

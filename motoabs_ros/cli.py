@@ -33,7 +33,17 @@ def _configs(args: argparse.Namespace) -> tuple[PlantConfig, EcuConfig]:
     """Plant and ECU parameter files, with the scenario options applied."""
     plant = load_plant_config(args.plant_config)
     ecu = load_ecu_config(args.ecu_config)
-    changes = {k: getattr(args, k, None) for k in ("surface", "v0_kmh", "lever", "seed")}
+    if getattr(args, "scenario", None) is not None:
+        from .sim.scenario import configure, load_scenario
+
+        values = load_scenario(args.scenario, ecu)
+        plant, ecu = configure(plant, ecu, values, f"{args.scenario}: ")
+    keys = ("surface", "road", "mu_scale", "v0_kmh", "lever", "seed")
+    changes = {k: getattr(args, k, None) for k in keys}
+    if changes["surface"] is not None and changes["road"] is not None:
+        raise ConfigError(
+            "--surface and --road: give one (--road SURFACE is the surface for the whole stop)"
+        )
     if getattr(args, "no_noise", False):
         changes["noise"] = False
     if getattr(args, "fault", None):
@@ -89,7 +99,25 @@ def _writable_folder(option: str, value: str) -> Path:
 
 def _add_scenario(p: argparse.ArgumentParser) -> None:
     p.add_argument(
+        "--scenario",
+        metavar="FILE",
+        help="a scenario file (road, v0, rider, controller, gains, faults, seed; README "
+        "'Campaigns'); the options below override it",
+    )
+    p.add_argument(
         "--surface", help="road surface (keys of tyre.* in the plant config: asphalt, slippery)"
+    )
+    p.add_argument(
+        "--road",
+        metavar="SURFACE[*SCALE][:LENGTH_M],...",
+        help="a road whose grip changes, e.g. 'asphalt:8,slippery' (asphalt for 8 m, then the "
+        "slippery floor); the tyre follows the segment under the front wheel",
+    )
+    p.add_argument(
+        "--mu-scale",
+        type=float,
+        dest="mu_scale",
+        help="grip scale: the adhesion of every segment times this (default 1.0)",
     )
     p.add_argument(
         "--v0-kmh", type=float, dest="v0_kmh", help="speed when the lever is gripped, km/h"
@@ -132,6 +160,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     if args.json:
         out = {
             "surface": sc.surface,
+            "road": plant.road.text(),
+            "mu_scale": sc.mu_scale,
             "v0_kmh": sc.v0_kmh,
             "lever": sc.lever,
             "controller": args.controller or ecu_cfg.controller,
@@ -140,7 +170,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         print(json.dumps(out))
         return degraded_status(s.as_dict())
     print(
-        f"{sc.surface}, {sc.v0_kmh:.1f} km/h, {sc.lever} lever, controller "
+        f"{plant.road.text()}, {sc.v0_kmh:.1f} km/h, {sc.lever} lever, controller "
         f"{args.controller or ecu_cfg.controller}"
     )
     print("\n".join(summary_lines(s.as_dict())))
@@ -239,15 +269,35 @@ def _terminate(signum: int, frame: object) -> None:
 
 
 def graph_stop(
-    plant: PlantConfig, controller: str, bag: Path, args: argparse.Namespace, domain_id: int
+    plant: PlantConfig,
+    controller: str,
+    bag: Path,
+    args: argparse.Namespace,
+    domain_id: int,
+    ecu: EcuConfig | None = None,
 ) -> GraphRun:
-    """One stop of ``plant``'s scenario through the ROS graph, recorded to ``bag``."""
+    """One stop of ``plant``'s scenario through the ROS graph, recorded to ``bag``; a rider input
+    or ECU gains (``ecu``) that differ from the parameter files are passed as overrides."""
     from .launcher import run_graph
 
     sc = plant.scenario
+    files = load_plant_config(args.plant_config)
+    plant_overrides: dict[str, object] = {
+        f"scenario.{k}": getattr(sc, k) for k in sc.__dataclass_fields__
+    }
+    for name, prog in plant.levers.items():  # a scenario's own rider input
+        if files.levers.get(name) != prog:
+            plant_overrides.update(
+                {f"lever.{name}.{k}": getattr(prog, k) for k in prog.__dataclass_fields__}
+            )
+    ecu_overrides: dict[str, object] = {"controller": controller}
+    if ecu is not None:  # a scenario's gains
+        shipped = load_ecu_config(args.ecu_config).flat
+        ecu_overrides.update({k: v for k, v in ecu.flat.items() if shipped.get(k) != v})
+        ecu_overrides["controller"] = controller
     return run_graph(
-        plant_overrides={f"scenario.{k}": getattr(sc, k) for k in sc.__dataclass_fields__},
-        ecu_overrides={"controller": controller},
+        plant_overrides=plant_overrides,
+        ecu_overrides=ecu_overrides,
         clock=args.clock,
         bag=bag,
         domain_id=domain_id,
@@ -289,12 +339,12 @@ def cmd_run(args: argparse.Namespace) -> int:
                 f"--bag: folder {args.bag!r} exists and is not empty; pick a new one"
             )
     else:
-        bag = default_bag(sc.surface, controller)
+        bag = default_bag(re.sub(r"[^A-Za-z0-9_.]+", "-", plant.road.text()), controller)
     _writable_folder(
         "--bag", str(bag)
     )  # made now (empty), so that a place it cannot be is one line
     title = (
-        f"{sc.surface}, {sc.v0_kmh:.1f} km/h, {sc.lever} lever, controller {controller}, "
+        f"{plant.road.text()}, {sc.v0_kmh:.1f} km/h, {sc.lever} lever, controller {controller}, "
         f"{args.clock} clock"
     )
     print(f"motoabs run: {title}\n  bag {bag}", flush=True)
@@ -303,7 +353,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     signal.signal(signal.SIGINT, signal.default_int_handler)
     signal.signal(signal.SIGTERM, _terminate)
     try:
-        graph = graph_stop(plant, controller, bag, args, domain_id)
+        graph = graph_stop(plant, controller, bag, args, domain_id, ecu_cfg)
     except KeyboardInterrupt:
         print(f"motoabs run: interrupted; nodes ended, bag finished in {bag}", file=sys.stderr)
         return 130
@@ -326,6 +376,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         print(f"  stamp to bag       {lag['p99_ms']:8.2f} ms p99 ({lag['p50_ms']:.2f} ms p50)")
     out = {
         "surface": sc.surface,
+        "road": plant.road.text(),
+        "mu_scale": sc.mu_scale,
         "v0_kmh": sc.v0_kmh,
         "lever": sc.lever,
         "controller": controller,
@@ -543,9 +595,11 @@ def build_parser() -> argparse.ArgumentParser:
     _add_scenario(p)
     p.add_argument("--out", default="docs", help="output folder (default: docs)")
     p.set_defaults(func=cmd_plot)
+    from .cli_campaign import add_campaign_commands
     from .cli_identify import add_identify_commands
 
     add_identify_commands(sub)
+    add_campaign_commands(sub)
     return parser
 
 

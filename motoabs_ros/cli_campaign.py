@@ -36,8 +36,14 @@ def cmd_campaign(args: argparse.Namespace) -> int:
     from .ecu.ecu import load_ecu_config
     from .model.plant import load_plant_config
     from .sim import campaign_report as report
-    from .sim.campaign import MAX_STOPS, connect, default_workers, execute, load_campaign
-    from .sim.campaign import parse_bins
+    from .sim.campaign import (
+        MAX_STOPS,
+        connect,
+        default_workers,
+        execute,
+        load_campaign,
+        parse_bins,
+    )
 
     if args.workers is not None and args.scheduler is not None:
         raise ConfigError(
@@ -100,7 +106,8 @@ def cmd_campaign(args: argparse.Namespace) -> int:
             f"({s['run']['executor']}), {s['failed']} failed, {s['tipped_over']} tipped over"
         )
         print("\n".join(report.summary_lines(s)))
-        print(f"  table {out / 'stops.csv'}, summary {out / 'summary.json'}, {len(figures)} figure(s)")
+        written = f"table {out / 'stops.csv'}, summary {out / 'summary.json'}"
+        print(f"  {written}, {len(figures)} figure(s)")
     if s["failed"]:
         print(
             f"motoabs campaign: {s['failed']} of {len(rows)} stops failed (their rows hold the "
@@ -120,7 +127,9 @@ def add_campaign_commands(sub: Any) -> None:
     )
     p.add_argument("file", help="campaign file (YAML; config/campaigns/ has examples)")
     p.add_argument(
-        "--workers", type=int, help="processes to run the stops on (default: every core; 1: serial)"
+        "--workers",
+        type=int,
+        help="processes to run the stops on (default: every core; 1: serial)",
     )
     p.add_argument(
         "--scheduler",
@@ -128,11 +137,13 @@ def add_campaign_commands(sub: Any) -> None:
         help="run on the Dask cluster of this scheduler (tcp://HOST:8786) instead",
     )
     p.add_argument(
-        "--out", help="folder to write stops.csv, summary.json and the figures (default: "
-        "campaigns/NAME_TIME)"
+        "--out",
+        help="folder to write stops.csv, summary.json and the figures (default: "
+        "campaigns/NAME_TIME)",
     )
     p.add_argument(
-        "--bins", help="histogram bins: a count or comma-separated edges in m (default: the file's)"
+        "--bins",
+        help="histogram bins: a count or comma-separated edges in m (default: the file's)",
     )
     p.add_argument(
         "--yes", action="store_true", help="run a campaign larger than the maximum without asking"

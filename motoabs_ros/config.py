@@ -73,6 +73,8 @@ _ParamLoader.add_implicit_resolver(
     ),
     list("-+0123456789."),
 )
+#: The loader of every YAML file the package reads (parameter, scenario and campaign files).
+ParamLoader = _ParamLoader
 
 
 def config_dir() -> Path:

@@ -29,6 +29,7 @@ from ..signals import SensorSample, Truth
 from .bike import GRAVITY_MPS2, BikeParams, Loads, loads, pitched
 from .faults import FaultInjector, FaultSpec, parse_schedule
 from .hydraulics import LeverProgramme, Modulator, ModulatorParams
+from .road import MU_SCALE_RANGE, Road, parse_road
 from .sensors import SensorParams, SensorSuite
 from .tyre import TyreParams, adhesion_and_slope, coefficients
 
@@ -106,10 +107,21 @@ class Scenario:
     seed: int = param("seed of the sensor noise", 0, 2**31 - 1)
     noise: bool = param("add sensor noise (false: exact readings, still quantised)")
     faults: str = param("injected faults, 'TARGET:KIND[:ARG]@T_S' separated by ';' (empty: none)")
+    road: str = param(
+        "road whose grip changes: segments 'SURFACE[*SCALE][:LENGTH_M]' separated by ',', "
+        "e.g. 'asphalt:8,slippery' (empty: the surface alone)"
+    )
+    mu_scale: float = param(
+        "grip scale: the adhesion of every segment times this", *MU_SCALE_RANGE
+    )
 
     def fault_specs(self) -> tuple[FaultSpec, ...]:
         """The fault schedule, parsed (ConfigError if malformed)."""
         return parse_schedule(self.faults)
+
+    def road_of(self, surfaces: Mapping[str, Any]) -> Road:
+        """The road of this scenario (``surface`` alone when ``road`` is empty), checked."""
+        return parse_road(self.road or self.surface, surfaces, self.mu_scale, "scenario.")
 
 
 @dataclass(frozen=True)
@@ -126,6 +138,8 @@ class PlantConfig:
         """A copy with scenario fields replaced, checked like the file's values."""
         flat = {f"scenario.{k}": getattr(self.scenario, k) for k in Scenario.__dataclass_fields__}
         flat.update({f"scenario.{k}": v for k, v in changes.items() if v is not None})
+        if changes.get("surface") is not None and changes.get("road") is None:
+            flat["scenario.road"] = ""  # a surface asked for alone is the whole road
         cfg = PlantConfig(
             self.params,
             self.surfaces,
@@ -147,6 +161,12 @@ class PlantConfig:
         choose("surface", self.scenario.surface, self.surfaces)
         choose("lever", self.scenario.lever, self.levers)
         self.scenario.fault_specs()
+        self.scenario.road_of(self.surfaces)
+
+    @property
+    def road(self) -> Road:
+        """The scenario's road, checked against the configured surfaces."""
+        return self.scenario.road_of(self.surfaces)
 
 
 #: Where each plant parameter lives in the plant node's flat parameter names.
@@ -260,7 +280,11 @@ class Plant:
     def __post_init__(self) -> None:
         cfg = self.config
         p = cfg.params
-        self.tyre = cfg.surfaces[cfg.scenario.surface]
+        self.road = cfg.road
+        self._segment = -1
+        self._next_segment_m = 0.0
+        self.tyre, self.mu_scale = cfg.surfaces[self.road.segments[0].surface], 1.0
+        self._enter_segment(0.0)  # the first segment: tyre and grip scale, no event
         self.lever = cfg.levers[cfg.scenario.lever]
         self.bike = p.bike
         self.modulator = Modulator(p.modulator)
@@ -298,6 +322,21 @@ class Plant:
         self.pitch_max_rad = 0.0
         self.lifted_s = 0.0  # time with the rear wheel in the air
         self._lift_rad = math.asin(min(1.0, LIFT_OFF_HEIGHT_M / p.bike.wheelbase_m))
+        self._floor_mps = p.integration.slip_speed_floor_mps
+
+    def _enter_segment(self, t_s: float) -> None:
+        """The front wheel has reached the next segment of the road: its tyre and grip from now.
+
+        A change after the start is an event (``road SURFACE xSCALE at D m``)."""
+        self._segment += 1
+        seg = self.road.segments[self._segment]
+        self.tyre, self.mu_scale = self.config.surfaces[seg.surface], seg.mu_scale
+        starts = self.road.starts_m
+        nxt = self._segment + 1
+        self._next_segment_m = starts[nxt] if nxt < len(starts) else math.inf
+        if self._segment > 0:
+            at = starts[self._segment]
+            self.events.append(Event(t_s, f"road {seg.surface} x{seg.mu_scale:g} at {at:g} m"))
 
     @property
     def stopped(self) -> bool:
@@ -396,12 +435,13 @@ class Plant:
         on_s = abs(command) * self.tick_s
         sign = 1.0 if command > 0 else -1.0
         start_speed = self.speed_mps
+        time_s, pressure, step = self.time_s, self.lever.pressure_pa, self.modulator.step
         for i in range(self.n_steps):
-            drive = sign * min(1.0, max(0.0, (on_s - i * h) / h))
-            t_end = self.time_s + (i + 1) * h
-            caliper_pa = self.modulator.step(drive, self.lever.pressure_pa(t_end), h)
+            duty = (on_s - i * h) / h
+            drive = sign * (1.0 if duty > 1.0 else duty if duty > 0.0 else 0.0)
+            caliper_pa = step(drive, pressure(time_s + (i + 1) * h), h)
             if self.outcome is None:
-                self._step_motion(caliper_pa, h, self.time_s + i * h)
+                self._step_motion(caliper_pa, h, time_s + i * h)
         self.tick += 1
         self.time_s = self.tick * self.tick_s
         self._decel_mps2 = (start_speed - self.speed_mps) / self.tick_s
@@ -411,23 +451,36 @@ class Plant:
         b, tyre = self.bike, self.tyre
         r = b.wheel_radius_m
         v, w = self.speed_mps, self.front_radps
-        floor = self.config.params.integration.slip_speed_floor_mps
-        vs = max(v, floor)
+        floor = self._floor_mps
+        vs = floor if floor > v else v
         coeffs = coefficients(tyre, v)
-        mu, _ = adhesion_and_slope((v - w * r) / vs, coeffs)
+        k = self.mu_scale
+        mu = k * adhesion_and_slope((v - w * r) / vs, coeffs)[0]
         rolling = tyre.c1 + tyre.c2 * v
-        ld = self._body(v, mu, rolling, h, t_s)
+        ld: Loads | None
+        if self.pitch_rad <= 0.0:
+            ld = loads(b, v, mu, rolling)  # the rear on the road: eq. 4 as it stands
+            if ld.lifted or not b.pitch_dof:
+                ld = self._body(v, mu, rolling, h, t_s, ld)
+            else:
+                self._loads = ld
+        else:
+            ld = self._body(v, mu, rolling, h, t_s)
         if ld is None:
             return
         v_new = v - ld.decel_mps2 * h
         # Front wheel: Iw dw/dt = Fx R - Kb Ps, implicit in w and taken against the speed at the
         # step's end (slip is relative to it), linearised in w (dS/dw = -R/V). The unstable branch
         # past the peak (positive Jacobian) is taken explicitly.
-        vs_end = max(v_new, floor)
+        vs_end = floor if floor > v_new else v_new
         mu_w, dmu_w = adhesion_and_slope((v_new - w * r) / vs_end, coeffs)
-        rate = (ld.front_n * mu_w * r - b.brake_gain_nm_per_pa * caliper_pa) / b.front_inertia_kgm2
-        jac = min(0.0, -ld.front_n * r * r * dmu_w / (b.front_inertia_kgm2 * vs_end))
-        w_new = max(0.0, w + h * rate / (1.0 - h * jac))
+        mu_w, dmu_w = k * mu_w, k * dmu_w
+        inertia = b.front_inertia_kgm2
+        rate = (ld.front_n * mu_w * r - b.brake_gain_nm_per_pa * caliper_pa) / inertia
+        jac = -ld.front_n * r * r * dmu_w / (inertia * vs_end)
+        jac = jac if jac < 0.0 else 0.0
+        w_new = w + h * rate / (1.0 - h * jac)
+        w_new = w_new if w_new > 0.0 else 0.0
         if v_new <= 0.0:
             frac = v / (ld.decel_mps2 * h)
             self.distance_m += 0.5 * v * frac * h
@@ -441,17 +494,24 @@ class Plant:
         self.front_angle_rad += 0.5 * (w + w_new) * h
         self.speed_mps, self.front_radps = v_new, w_new
         if ld.lifted:
-            self.rear_radps = max(0.0, self.rear_radps - b.rear_spin_down_radps2 * h)
+            rear = self.rear_radps - b.rear_spin_down_radps2 * h
+            self.rear_radps = rear if rear > 0.0 else 0.0
         else:
             self.rear_radps = v_new / r
         self.rear_angle_rad += self.rear_radps * h
+        while self.distance_m >= self._next_segment_m:
+            self._enter_segment(t_s + h)
 
-    def _body(self, v: float, mu: float, rolling: float, h: float, t_s: float) -> Loads | None:
-        """Loads and deceleration of one sub-step; pitch integrated while the rear is up.
+    def _body(
+        self, v: float, mu: float, rolling: float, h: float, t_s: float, ld: Loads | None = None
+    ) -> Loads | None:
+        """Loads and deceleration of one sub-step (``ld``: eq. 4's, when already solved); pitch
+        integrated while the rear is up.
 
         None: the bike tipped over the front wheel in this sub-step (the stop has ended)."""
         b = self.bike
-        ld = loads(b, v, mu, rolling)
+        if ld is None:
+            ld = loads(b, v, mu, rolling)
         if not b.pitch_dof:
             # No rotation: the front load is clamped at the weight. Lift-off is reported with
             # hysteresis: touch-down needs the rear to carry a real load.

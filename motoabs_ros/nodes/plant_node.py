@@ -227,6 +227,7 @@ class PlantNode(Node):
                     "clock": self.run_params.clock,
                     "v0_mps": self.plant.config.scenario.v0_kmh / 3.6,
                     "surface": self.plant.config.scenario.surface,
+                    "road": self.plant.road.text(),
                     "lever": self.plant.config.scenario.lever,
                     "faults": self.plant.config.scenario.faults,
                 }

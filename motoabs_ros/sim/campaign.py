@@ -64,6 +64,7 @@ RESULT_COLUMNS = (
     "abs_active_share",
     "slip_in_band_share",
     "lock_share",
+    "lock_longest_s",
     "slip_mean_abs",
     "lift_off_events",
     "rear_lifted_s",
@@ -425,7 +426,7 @@ def connect(address: str) -> Any:
             "--scheduler: dask.distributed is not installed; pip install 'dask[distributed]'"
         ) from None
     try:
-        return Client(address, timeout="5s")
+        return Client(address, timeout="5s")  # type: ignore[no-untyped-call]
     except (OSError, TimeoutError, ValueError) as exc:
         reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         raise ConfigError(
@@ -449,13 +450,13 @@ def execute(
     if client is not None:
         from distributed import as_completed as dask_completed
 
-        plant_f, ecu_f = client.scatter([plant, ecu], broadcast=True)
+        plant_f, ecu_f = client.scatter([plant, ecu], broadcast=True, hash=False)
         n_workers = max(1, len(client.scheduler_info().get("workers", {})))
         futures = [
             client.submit(run_chunk, plant_f, ecu_f, c, pure=False)
             for c in _chunks(stops, n_workers)
         ]
-        for fut in dask_completed(futures):
+        for fut in dask_completed(futures):  # type: ignore[no-untyped-call]
             done = fut.result()
             rows.extend(done)
             tick(len(done))

@@ -26,6 +26,7 @@ FIGURES = (
     "decel_mps2",
     "slip_in_band_share",
     "lock_share",
+    "lock_longest_s",
     "rear_lifted_s",
     "pitch_max_deg",
 )
@@ -148,8 +149,13 @@ def plot_histograms(
         for ctrl in dict.fromkeys(r["controller"] for r in here):
             d = [r["distance_m"] for r in here if r["controller"] == ctrl and r["distance_m"]]
             if d:
-                ax.hist(d, bins=bins if isinstance(bins, int) else list(bins), histtype="step",
-                        linewidth=1.5, label=f"{ctrl} (n={len(d)})")
+                ax.hist(
+                    d,
+                    bins=bins if isinstance(bins, int) else list(bins),
+                    histtype="step",
+                    linewidth=1.5,
+                    label=f"{ctrl} (n={len(d)})",
+                )
         ax.set_title(f"{road}", fontsize=9)
         ax.set_xlabel("stopping distance, m")
         ax.set_ylabel("stops")
@@ -163,9 +169,7 @@ def plot_histograms(
 
 def heatmap_axes(campaign: Campaign) -> tuple[str, str] | None:
     """The first two numeric grid keys with more than one value, or None."""
-    numeric = [
-        k for k, v in campaign.grid if len(v) > 1 and all(isinstance(x, float) for x in v)
-    ]
+    numeric = [k for k, v in campaign.grid if len(v) > 1 and all(isinstance(x, float) for x in v)]
     return (numeric[0], numeric[1]) if len(numeric) >= 2 else None
 
 
@@ -181,6 +185,7 @@ def plot_heatmaps(
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.patches import Rectangle
 
     xk, yk = axes_keys
     xs = dict(campaign.grid)[xk]
@@ -191,7 +196,9 @@ def plot_heatmaps(
     panels = list(dict.fromkeys(tuple(r[k] for k in others) for r in rows))
     ncol = min(3, len(panels))
     nrow = math.ceil(len(panels) / ncol)
-    fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 3.4 * nrow), squeeze=False)
+    fig, axes = plt.subplots(
+        nrow, ncol, figsize=(4.2 * ncol, 3.4 * nrow), squeeze=False, layout="constrained"
+    )
     values = [r[figure] for r in rows if r[figure] is not None]
     vmin, vmax = (min(values), max(values)) if values else (0.0, 1.0)
     image = None
@@ -212,12 +219,20 @@ def plot_heatmaps(
                 grid[i, j] = float(np.mean(vals)) if vals else np.nan
                 tipped[i, j] = any(r["outcome"] == "tipped over" for r in cell)
         image = ax.imshow(
-            grid, origin="lower", aspect="auto", vmin=vmin, vmax=vmax, cmap="viridis",
+            grid,
+            origin="lower",
+            aspect="auto",
+            vmin=vmin,
+            vmax=vmax,
+            cmap="viridis",
             extent=(-0.5, len(xs) - 0.5, -0.5, len(ys) - 0.5),
         )
         for i, j in zip(*np.nonzero(tipped), strict=True):
-            ax.add_patch(plt.Rectangle((j - 0.5, i - 0.5), 1, 1, fill=False, hatch="xx",
-                                       edgecolor="0.6", linewidth=0))
+            ax.add_patch(
+                Rectangle(
+                    (j - 0.5, i - 0.5), 1, 1, fill=False, hatch="xx", edgecolor="0.6", linewidth=0
+                )
+            )
         ax.set_xticks(range(len(xs)), [f"{x:g}" for x in xs], fontsize=7)
         ax.set_yticks(range(len(ys)), [f"{y:g}" for y in ys], fontsize=7)
         ax.set_xlabel(xk)

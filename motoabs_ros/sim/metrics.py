@@ -12,6 +12,10 @@ from ..ecu.monitor import IMPLICATED
 from .closedloop import Run
 
 GOOD_SLIP_BAND = (0.08, 0.30)
+#: A front wheel at or above this slip counts as locked (it turns at a tenth of the road speed).
+LOCK_SLIP = 0.9
+#: Locks are counted above the paper's ABS speed: below it no law acts and the wheel may lock.
+LOCK_MIN_SPEED_MPS = 5.0 / 3.6
 
 
 @dataclass(frozen=True)
@@ -29,6 +33,8 @@ class StopSummary:
     abs_active_share: float
     slip_in_band_share: float
     slip_mean_abs: float
+    lock_share: float  # of the samples above LOCK_MIN_SPEED_MPS: front slip at or above LOCK_SLIP
+    lock_longest_s: float  # the longest the front wheel stayed locked above LOCK_MIN_SPEED_MPS
     lift_off_events: int
     pitch_max_deg: float
     rear_lifted_s: float
@@ -97,6 +103,10 @@ def summarise(run: Run) -> StopSummary:
     )
     active = run.array("outputs", "abs_active").astype(bool)
     slip = run.array("truths", "slip")[: len(active)]
+    moving = run.array("truths", "speed_mps")[: len(active)] >= LOCK_MIN_SPEED_MPS
+    locked = slip >= LOCK_SLIP
+    stamps = run.array("truths", "stamp_s")
+    tick_s = float(stamps[1] - stamps[0]) if stamps.size > 1 else 0.0
     in_abs = slip[active]
     band = (in_abs >= GOOD_SLIP_BAND[0]) & (in_abs <= GOOD_SLIP_BAND[1])
     err = run.array("outputs", "speed_est_mps") - run.array("truths", "speed_mps")[: len(active)]
@@ -111,6 +121,8 @@ def summarise(run: Run) -> StopSummary:
         abs_active_share=float(active.mean()) if active.size else 0.0,
         slip_in_band_share=float(band.mean()) if in_abs.size else math.nan,
         slip_mean_abs=float(in_abs.mean()) if in_abs.size else math.nan,
+        lock_share=float(locked[moving].mean()) if moving.any() else 0.0,
+        lock_longest_s=_longest(locked & moving) * tick_s,
         lift_off_events=sum(e.name == "rear_lift_off" for e in run.events),
         pitch_max_deg=math.degrees(run.pitch_max_rad),
         rear_lifted_s=run.rear_lifted_s,
@@ -122,6 +134,35 @@ def summarise(run: Run) -> StopSummary:
         watchdog_trips=sum(e.name == "watchdog_trip" for e in run.events),
         detections=[d.as_dict() for d in sorted(run.detections, key=lambda d: d.detected_s)],
     )
+
+
+def _longest(flags: np.ndarray) -> int:
+    """The longest run of True in ``flags``."""
+    best = run = 0
+    for f in flags.tolist():
+        run = run + 1 if f else 0
+        best = max(best, run)
+    return best
+
+
+def longest_lock_s(run: Run, from_s: float = 0.0, to_s: float = math.inf) -> float:
+    """The longest the front wheel stayed locked (slip >= LOCK_SLIP above LOCK_MIN_SPEED_MPS)
+    between ``from_s`` and ``to_s``: how a law answers a grip step, apart from the stop's end."""
+    t = run.array("truths", "stamp_s")
+    slip, speed = run.array("truths", "slip"), run.array("truths", "speed_mps")
+    inside = (t >= from_s) & (t <= to_s) & (speed >= LOCK_MIN_SPEED_MPS)
+    tick_s = float(t[1] - t[0]) if t.size > 1 else 0.0
+    return _longest(inside & (slip >= LOCK_SLIP)) * tick_s
+
+
+def release_period_s(run: Run, to_s: float = math.inf) -> float | None:
+    """The median time between the starts of successive pressure releases (a decompress command
+    of at least half the tick) up to ``to_s``: the length of one ABS cycle. None with fewer than
+    three releases."""
+    t = run.array("outputs", "stamp_s")
+    release = (run.array("outputs", "command") <= -0.5) & (t <= to_s)
+    starts = t[1:][release[1:] & ~release[:-1]]
+    return float(np.median(np.diff(starts))) if starts.size >= 3 else None
 
 
 def _at(t: float | None) -> str:

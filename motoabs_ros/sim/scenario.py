@@ -148,11 +148,12 @@ def _rider(plant: PlantConfig, values: Mapping[str, Any], where: str) -> LeverPr
     return new
 
 
-def apply(
+def configure(
     plant: PlantConfig, ecu: EcuConfig, values: Mapping[str, Any], where: str = ""
-) -> tuple[PlantConfig, Ecu, str]:
-    """The plant config, a fresh ECU and the controller's name of a checked scenario (values
-    not named keep the configuration's). ConfigError (one line) when they do not fit together."""
+) -> tuple[PlantConfig, EcuConfig]:
+    """The plant and ECU configs of a checked scenario (values not named keep the
+    configuration's; the ECU config's controller is the scenario's). ConfigError (one line)
+    when they do not fit together."""
     full = {**defaults(plant, ecu), **values}
     prog = _rider(plant, full, where)
     lever = full["rider"]
@@ -172,9 +173,21 @@ def apply(
     except ConfigError as exc:
         raise ConfigError(f"{where}{exc}") from None
     gains = {k[len(GAIN) :]: v for k, v in full.items() if k.startswith(GAIN)}
-    if gains:
-        ecu = ecu_config_from_params({**ecu.flat, **gains}, ecu.source)
-    return cfg, ecu.make(full["controller"]), full["controller"]
+    flat = {**ecu.flat, **gains, "controller": full["controller"]}
+    if flat != ecu.flat:
+        try:
+            ecu = ecu_config_from_params(flat, ecu.source)
+        except ConfigError as exc:
+            raise ConfigError(f"{where}{exc}") from None
+    return cfg, ecu
+
+
+def apply(
+    plant: PlantConfig, ecu: EcuConfig, values: Mapping[str, Any], where: str = ""
+) -> tuple[PlantConfig, Ecu, str]:
+    """:func:`configure`, with a fresh ECU of the scenario's controller and its name."""
+    cfg, ecu = configure(plant, ecu, values, where)
+    return cfg, ecu.make(), ecu.controller
 
 
 def read_yaml(path: str | Path, top: str) -> Mapping[str, Any]:
@@ -200,7 +213,8 @@ def read_yaml(path: str | Path, top: str) -> Mapping[str, Any]:
     extra = [k for k in doc if k != top]
     if extra:
         raise ConfigError(f"{path}: unknown top-level key {extra[0]!r}; only '{top}:' belongs")
-    return doc[top]
+    section: Mapping[str, Any] = doc[top]
+    return section
 
 
 def load_scenario(path: str | Path, ecu: EcuConfig) -> dict[str, Any]:

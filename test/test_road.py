@@ -1,0 +1,150 @@
+"""Roads: segments of grip by distance under the front wheel (model/road.py, the plant)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from motoabs_ros.errors import ConfigError
+from motoabs_ros.model.plant import Plant
+from motoabs_ros.model.road import parse_road
+from motoabs_ros.model.tyre import adhesion
+from motoabs_ros.sim.closedloop import run_stop
+
+SURFACES = {"asphalt": None, "slippery": None}
+
+
+def test_a_road_is_read_into_segments_and_written_back_the_same():
+    road = parse_road("asphalt*0.8:8.5,slippery:3,asphalt", SURFACES)
+    assert road.surfaces == ("asphalt", "slippery", "asphalt")
+    assert road.starts_m == (0.0, 8.5, 11.5)
+    assert [s.mu_scale for s in road.segments] == [0.8, 1.0, 1.0]
+    assert road.text() == "asphalt*0.8:8.5,slippery:3,asphalt"
+    assert parse_road("slippery", SURFACES, mu_scale=0.5).segments[0].mu_scale == 0.5
+
+
+@pytest.mark.parametrize(
+    ("text", "scale", "message"),
+    [
+        ("ice", 1.0, "unknown surface 'ice'; accepted: asphalt, slippery"),
+        ("asphalt:0,slippery", 1.0, "has length 0 m; give a positive length"),
+        ("asphalt:-3,slippery", 1.0, "has length -3 m; give a positive length"),
+        ("asphalt:8", 1.0, "runs to the end of the road, drop ':LENGTH'"),
+        ("asphalt,slippery", 1.0, "has no length; give it one in metres"),
+        ("asphalt:8,,slippery", 1.0, "an empty segment"),
+        ("", 1.0, "an empty segment"),
+        ("asphalt*wet:3,slippery", 1.0, "scale 'wet' is not a number"),
+        ("asphalt:nan,slippery", 1.0, "is not finite"),
+        ("asphalt*0.01", 1.0, "grip scale 0.01 of 'asphalt*0.01' is out of range"),
+        ("asphalt", 0.0, "mu_scale: 0.0 is out of range"),
+        ("asphalt*2:3,slippery", 2.0, "grip scale 4 of 'asphalt*2:3' is out of range"),
+    ],
+)
+def test_a_bad_road_is_one_line_naming_the_part_and_the_fix(text, scale, message):
+    with pytest.raises(ConfigError) as err:
+        parse_road(text, SURFACES, scale)
+    assert message in str(err.value)
+    assert "\n" not in str(err.value)
+
+
+def ticks_until(plant: Plant, distance_m: float) -> list[tuple[float, object, float]]:
+    """Step a plant with the motor idle; (distance, tyre, grip scale) at every tick boundary."""
+    seen = []
+    while not plant.ended and plant.time_s < 5.0:
+        seen.append((plant.distance_m, plant.tyre, plant.mu_scale))
+        plant.sample()
+        plant.advance(0.0)
+        if plant.distance_m > distance_m + 5.0:
+            break
+    return seen
+
+
+def test_the_tyre_changes_where_the_front_wheel_crosses_into_the_next_segment(plant_cfg):
+    cfg = plant_cfg.with_scenario(road="asphalt:5,slippery*0.7", lever="low", noise=False)
+    plant = Plant(cfg)
+    seen = ticks_until(plant, 5.0)
+    asphalt, slippery = cfg.surfaces["asphalt"], cfg.surfaces["slippery"]
+    for dist, tyre, scale in seen:
+        # at every tick boundary: the segment under the front wheel, by its distance alone
+        assert (tyre, scale) == ((asphalt, 1.0) if dist < 5.0 else (slippery, 0.7))
+    events = [e for e in plant.events if e.name.startswith("road ")]
+    assert [e.name for e in events] == ["road slippery x0.7 at 5 m"]
+    # the change is stamped at the sub-step that crossed 5 m: within one sub-step of the time the
+    # speed history puts the front wheel there
+    before = [d for d, _, _ in seen if d < 5.0]
+    assert len(before) < len(seen)
+    step = cfg.params.integration.step_s
+    t_cross = (len(before) - 1) * cfg.params.integration.tick_s
+    assert t_cross <= events[0].stamp_s <= t_cross + cfg.params.integration.tick_s + step
+
+
+def test_a_grip_scale_scales_the_adhesion_the_plant_brakes_with(plant_cfg):
+    """Locked wheel from the first instant, no wind, no rear brake: the deceleration the plant
+    reports is the scaled locked-wheel adhesion times g, checked with the tyre's own curve at
+    the slip and speed of that tick (the load transfer is the bike's, on the road)."""
+    from motoabs_ros.model.bike import GRAVITY_MPS2, loads
+
+    for scale in (1.0, 0.6):
+        cfg = plant_cfg.with_scenario(
+            road="slippery", mu_scale=scale, lever="locked", noise=False, v0_kmh=40.0
+        )
+        plant = Plant(cfg)
+        for _ in range(40):  # 0.4 s: the wheel is locked
+            plant.sample()
+            plant.advance(0.0)
+        truth = plant.truth()
+        v0 = truth.speed_mps
+        plant.sample()
+        plant.advance(0.0)
+        v1 = plant.truth().speed_mps
+        tyre = cfg.surfaces["slippery"]
+        mu = scale * float(adhesion(tyre, truth.slip, v0))
+        rolling = tyre.c1 + tyre.c2 * v0
+        expected = loads(cfg.params.bike, v0, mu, rolling).decel_mps2
+        assert truth.slip > 0.9
+        assert (v0 - v1) / cfg.params.integration.tick_s == pytest.approx(expected, rel=0.01)
+        assert expected > 0.5 * scale * GRAVITY_MPS2
+
+
+@pytest.mark.parametrize("controller", ["off", "smc_pwm"])
+@pytest.mark.parametrize("road", ["asphalt:6,slippery", "slippery:6,asphalt"])
+def test_the_integration_step_still_converges_across_a_jump(plant_cfg, ecu_cfg, road, controller):
+    """Halving and quartering the 1 ms sub-step: the stop across a grip step converges. Without
+    ABS each halving moves it by under 0.5 %; with SMC-PWM (the median of 11 noise seeds: which
+    tick the law switches on spreads single stops by +-1 %) by under 1 %: from 65 km/h the
+    slippery floor's ABS stop carries a 0.6 % step error at 1 ms with or without a jump (README,
+    "Campaigns")."""
+    seeds = (1,) if controller == "off" else tuple(range(1, 12))
+    lever = "t4_asphalt_65_smc_pwm_moderate"
+    by_step = {}
+    for step in (1e-3, 5e-4, 2.5e-4):
+        d = []
+        for seed in seeds:
+            cfg = plant_cfg.with_scenario(road=road, v0_kmh=65.0, lever=lever, seed=seed)
+            run = run_stop(cfg.with_step(step), ecu_cfg.make(controller), record=False)
+            assert run.outcome == "stopped"
+            d.append(run.distance_m)
+        by_step[step] = float(np.median(d))
+    bound = 0.005 if controller == "off" else 0.01
+    assert abs(by_step[5e-4] / by_step[1e-3] - 1) < bound
+    assert abs(by_step[2.5e-4] / by_step[5e-4] - 1) < bound
+
+
+def test_a_one_segment_road_is_the_surface_itself(plant_cfg, ecu_cfg):
+    plain = run_stop(plant_cfg.with_scenario(surface="slippery"), ecu_cfg.make("p1r4"))
+    road = run_stop(plant_cfg.with_scenario(road="slippery*1"), ecu_cfg.make("p1r4"))
+    assert road.distance_m == plain.distance_m
+    assert [o.command for o in road.outputs] == [o.command for o in plain.outputs]
+    assert not [e for e in road.events if e.name.startswith("road ")]
+
+
+def test_a_stop_from_low_to_high_grip_ends_sooner_than_on_low_grip_alone(plant_cfg, ecu_cfg):
+    low = run_stop(plant_cfg.with_scenario(road="slippery", v0_kmh=65.0), ecu_cfg.make("smc_pwm"))
+    jump = run_stop(
+        plant_cfg.with_scenario(road="slippery:6,asphalt", v0_kmh=65.0), ecu_cfg.make("smc_pwm")
+    )
+    high = run_stop(plant_cfg.with_scenario(road="asphalt", v0_kmh=65.0), ecu_cfg.make("smc_pwm"))
+    assert high.distance_m < jump.distance_m < low.distance_m
+    assert not math.isnan(jump.distance_m)
