@@ -148,3 +148,22 @@ def test_a_stop_from_low_to_high_grip_ends_sooner_than_on_low_grip_alone(plant_c
     high = run_stop(plant_cfg.with_scenario(road="asphalt", v0_kmh=65.0), ecu_cfg.make("smc_pwm"))
     assert high.distance_m < jump.distance_m < low.distance_m
     assert not math.isnan(jump.distance_m)
+
+
+@pytest.mark.parametrize("at_m", [3.0, 6.0, 10.0])
+def test_smc_pwm_keeps_the_wheel_out_of_lock_after_a_high_to_low_step(plant_cfg, ecu_cfg, at_m):
+    """In the second after the grip steps down, the front wheel is never locked longer than one
+    ABS cycle (the median time between SMC-PWM's releases before the step, about 50 ms)."""
+    from motoabs_ros.sim.metrics import longest_lock_s, release_period_s
+
+    cfg = plant_cfg.with_scenario(
+        road=f"asphalt:{at_m},slippery", v0_kmh=65.0, lever="t4_asphalt_65_smc_pwm_moderate"
+    )
+    run = run_stop(cfg, ecu_cfg.make("smc_pwm"))
+    jump = next(e.stamp_s for e in run.events if e.name.startswith("road "))
+    cycle = release_period_s(run, to_s=jump)
+    assert cycle is not None and 0.02 < cycle < 0.2
+    assert longest_lock_s(run, jump, jump + 1.0) <= cycle
+    # the same check catches a lock: without ABS the wheel stays locked through that second
+    off = run_stop(cfg, ecu_cfg.make("off"))
+    assert longest_lock_s(off, jump, jump + 1.0) > 0.9
