@@ -73,8 +73,6 @@ _ParamLoader.add_implicit_resolver(
     ),
     list("-+0123456789."),
 )
-#: The loader of every YAML file the package reads (parameter, scenario and campaign files).
-ParamLoader = _ParamLoader
 
 
 def config_dir() -> Path:
@@ -105,34 +103,38 @@ def flatten(tree: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
 ROS_OWN_PARAMETERS = ("use_sim_time", "start_type_description_service")
 
 
-def load_param_file(path: str | Path, node: str, layout: Layout | None = None) -> dict[str, Any]:
-    """Read the ``ros__parameters`` of ``node`` from a ROS 2 parameter file, flattened.
-
-    With ``layout``, a name that has no place in it is refused with the closest one it may
-    have meant."""
-    path = Path(path)
+def read_yaml_file(path: Path, kind: str, missing_fix: str) -> Any:
+    """The YAML document in ``path`` (a ``kind``: "parameter file", "campaign file"), or a
+    one-line ConfigError naming what is wrong with it and the fix."""
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
-        raise ConfigError(
-            f"{path}: no such parameter file; pass an existing --params-file"
-        ) from None
+        raise ConfigError(f"{path}: no such {kind}; {missing_fix}") from None
     except IsADirectoryError:
-        raise ConfigError(f"{path}: is a folder; pass a parameter file (YAML)") from None
+        raise ConfigError(f"{path}: is a folder; pass a {kind} (YAML)") from None
     except UnicodeDecodeError:
-        raise ConfigError(f"{path}: not UTF-8 text; save the parameter file as UTF-8") from None
+        raise ConfigError(f"{path}: not UTF-8 text; save the {kind} as UTF-8") from None
     except OSError as exc:
         raise ConfigError(
             f"{path}: cannot be read ({exc.strerror}); check the path and its permissions"
         ) from None
     try:
-        doc = yaml.load(text, Loader=_ParamLoader)  # noqa: S506 - safe loader subclass
+        return yaml.load(text, Loader=_ParamLoader)  # noqa: S506 - safe loader subclass
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" (line {mark.line + 1})" if mark is not None else ""
         problem = getattr(exc, "problem", None) or "not valid YAML"
         fix = "" if "duplicate key" in str(problem) else "; fix the syntax"
         raise ConfigError(f"{path}{where}: {problem}{fix}") from None
+
+
+def load_param_file(path: str | Path, node: str, layout: Layout | None = None) -> dict[str, Any]:
+    """Read the ``ros__parameters`` of ``node`` from a ROS 2 parameter file, flattened.
+
+    With ``layout``, a name that has no place in it is refused with the closest one it may
+    have meant."""
+    path = Path(path)
+    doc = read_yaml_file(path, "parameter file", "pass an existing --params-file")
     if not isinstance(doc, Mapping):
         raise ConfigError(f"{path}: expected '{node}: ros__parameters: ...' at the top")
     section = doc.get(node, doc.get("/**"))

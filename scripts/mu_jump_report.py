@@ -93,10 +93,11 @@ def main() -> None:
             j = jump_s(run)
             assert j is not None
             cycle = release_period_s(run, to_s=j)
+            cycle_text = "-" if cycle is None else f"{cycle * 1e3:.0f} ms"
             print(
                 f"  {law:8s} {run.distance_m:6.2f} m; step at {j:.2f} s; longest lock in the "
                 f"{AFTER_S:.0f} s after it {longest_lock_s(run, j, j + AFTER_S):.2f} s; ABS cycle "
-                f"before it {'-' if cycle is None else f'{cycle * 1e3:.0f} ms'}; slip in band after "
+                f"before it {cycle_text}; slip in band after "
                 f"it {100 * band_after(run, j):.0f} %"
             )
         path = Path(args.out) / f"mu_jump_{direction}.png"

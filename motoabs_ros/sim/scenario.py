@@ -25,9 +25,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-import yaml
-
-from ..config import ParamLoader, check_value, field_specs, flatten
+from ..config import check_value, field_specs, flatten, read_yaml_file
 from ..ecu.ecu import Ecu, EcuConfig, ecu_config_from_params
 from ..errors import ConfigError
 from ..model.hydraulics import LeverProgramme
@@ -193,21 +191,7 @@ def apply(
 def read_yaml(path: str | Path, top: str) -> Mapping[str, Any]:
     """The mapping under ``top:`` of a YAML file, or a one-line ConfigError."""
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ConfigError(f"{path}: no such {top} file; check the path") from None
-    except IsADirectoryError:
-        raise ConfigError(f"{path}: is a folder; give a {top} file (YAML)") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ConfigError(f"{path}: cannot be read ({exc}); give a UTF-8 {top} file") from None
-    try:
-        doc = yaml.load(text, Loader=ParamLoader)  # noqa: S506 - safe loader subclass
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        line = f" (line {mark.line + 1})" if mark is not None else ""
-        problem = getattr(exc, "problem", None) or "not valid YAML"
-        raise ConfigError(f"{path}{line}: {problem}; fix the YAML") from None
+    doc = read_yaml_file(path, f"{top} file", "check the path")
     if not isinstance(doc, Mapping) or not isinstance(doc.get(top), Mapping):
         raise ConfigError(f"{path}: expected '{top}:' with a mapping under it at the top")
     extra = [k for k in doc if k != top]
