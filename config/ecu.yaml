@@ -1,7 +1,7 @@
 # ECU node: estimator and control laws. Doubles are written with a decimal point.
-ecu_node:
+/**/ecu_node:  # this node in any namespace (-r __ns:=/bike2, motoabs run --namespace)
   ros__parameters:
-    controller: smc_pwm       # smc_pwm | p1r4 | off; can be changed while running
+    controller: smc_pwm       # smc_pwm | p1r4 | none (no ABS; "off" is accepted too); can be changed while running
     node:                     # the node only (not the ECU's logic): how it waits for samples
       sample_timeout_s: 0.005 # realtime: half a tick after a tick's first message, answer with what came
       lockstep_sample_timeout_s: 0.5  # lockstep: long, so that a busy machine never looks like a lost message

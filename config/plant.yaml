@@ -1,7 +1,7 @@
 # Plant node: the motorcycle of Lu & Shih (2004), Table 1, plus every value the
 # paper leaves out (each with the reason it was chosen). Doubles are written
 # with a decimal point, as ROS 2 parameters require.
-plant_node:
+/**/plant_node:  # this node in any namespace (-r __ns:=/bike2, motoabs run --namespace)
   ros__parameters:
     scenario:
       surface: asphalt        # dry asphalt (Table 2 left column); or slippery

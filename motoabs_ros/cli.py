@@ -17,7 +17,7 @@ import signal
 import sys
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, NoReturn
+from typing import TYPE_CHECKING, Any, NoReturn
 
 from .ecu.ecu import EcuConfig, load_ecu_config
 from .errors import ConfigError, IdentifyError, MotoabsError
@@ -123,7 +123,10 @@ def _add_scenario(p: argparse.ArgumentParser) -> None:
         "--v0-kmh", type=float, dest="v0_kmh", help="speed when the lever is gripped, km/h"
     )
     p.add_argument("--lever", help="lever level (keys of lever.*: low, moderate, high, locked)")
-    p.add_argument("--controller", help="smc_pwm, p1r4 or off (default: the ECU config's)")
+    p.add_argument(
+        "--controller",
+        help="smc_pwm, p1r4 or none (no ABS; 'off' is accepted too; default: the ECU config's)",
+    )
     p.add_argument("--seed", type=int, help="sensor-noise seed")
     p.add_argument(
         "--no-noise", action="store_true", help="exact (still quantised) sensor readings"
@@ -198,12 +201,19 @@ def cmd_paper(args: argparse.Namespace) -> int:
         raise ConfigError(f"--seeds: {args.seeds} is out of range; give 1 to 1000")
     plant = load_plant_config(args.plant_config)
     ecu = load_ecu_config(args.ecu_config)
-    results = compare(plant, ecu, seeds=args.seeds)
+    graph_note = ""
+    if args.graph:
+        runner, graph_note = _paper_graph(plant, args)
+        results = compare(plant, ecu, seeds=args.seeds, runner=runner)
+    else:
+        results = compare(plant, ecu, seeds=args.seeds)
     if args.json:
         print(json.dumps(results, indent=1))
     else:
         print(format_table(results))
     bad = [r for r in results if not r["within_bounds"] and not r["beyond_tip_over"]]
+    if graph_note and not args.json:
+        print(graph_note)
     if bad and not args.json:
         print(
             f"{len(bad)} row(s) outside the bounds ({100 * DISTANCE_TOL:.0f} % distance, "
@@ -211,6 +221,60 @@ def cmd_paper(args: argparse.Namespace) -> int:
             f"ABS rows are medians over {args.seeds} noise seed(s)"
         )
     return 1 if bad and args.check else 0
+
+
+def _paper_graph(plant: PlantConfig, args: argparse.Namespace) -> tuple[Any, str]:
+    """Every stop of the paper's rows through one ROS graph (one bag holds them all, a second
+    apart), read back: a runner for :func:`sim.paper.compare` and a line saying what it took."""
+    import time
+
+    from .bag.run import read_runs
+    from .ecu.controllers import canonical
+    from .launcher import run_graph
+    from .sim.paper import ROWS, PaperRow, row_scenario, row_seeds
+
+    domain_id = _domain_id(args.domain_id)
+    check_timeout(args.timeout)
+    stops = [(row, seed) for row in ROWS for seed in row_seeds(row, args.seeds)]
+    params: list[tuple[dict[str, object], dict[str, object]]] = [
+        (
+            {f"scenario.{k}": v for k, v in row_scenario(row, seed).items()},
+            {"controller": canonical(row.control)},
+        )
+        for row, seed in stops
+    ]
+    bag = Path(args.bag) if args.bag else Path("bags") / time.strftime("paper-%Y%m%d-%H%M%S")
+    if bag.exists() and (not bag.is_dir() or any(bag.iterdir())):
+        raise ConfigError(f"--bag: {str(bag)!r} exists and is not an empty folder; pick a new one")
+    _writable_folder("--bag", str(bag))
+    started = time.perf_counter()
+    run_graph(
+        plant_overrides=params[0][0],
+        ecu_overrides=params[0][1],
+        clock="lockstep",
+        bag=bag,
+        domain_id=domain_id,
+        plant_config=[Path(f) for f in args.plant_config] if args.plant_config else None,
+        ecu_config=args.ecu_config and Path(args.ecu_config),
+        timeout_s=args.timeout,
+        next_stops=params[1:],
+    )
+    wall_s = time.perf_counter() - started
+    runs = read_runs(bag, plant)
+    if len(runs) != len(stops):
+        raise MotoabsError(f"{bag}: {len(runs)} stops recorded, {len(stops)} braked")
+    by_row: dict[PaperRow, list[Any]] = {}
+    for (row, _), recorded in zip(stops, runs, strict=True):
+        by_row.setdefault(row, []).append(recorded.run)
+
+    def runner(row: PaperRow, plant: PlantConfig, ecu: EcuConfig, seeds: int) -> list[Any]:
+        return by_row[row]
+
+    note = (
+        f"through one ROS graph: {len(stops)} stops in {wall_s:.1f} s (start-up included), "
+        f"bag {bag}; the nopitch column in-process"
+    )
+    return runner, note
 
 
 def cmd_plot(args: argparse.Namespace) -> int:
@@ -304,7 +368,37 @@ def graph_stop(
         plant_config=[Path(f) for f in args.plant_config] if args.plant_config else None,
         ecu_config=args.ecu_config and Path(args.ecu_config),
         timeout_s=args.timeout,
+        namespace=check_namespace(getattr(args, "namespace", None)),
+        remaps=check_remaps(getattr(args, "remap", None)),
     )
+
+
+_NAME_TOKEN = r"[A-Za-z_][A-Za-z0-9_]*"
+_NAMESPACE = re.compile(rf"^/?{_NAME_TOKEN}(/{_NAME_TOKEN})*$")
+_REMAP = re.compile(rf"^/?{_NAME_TOKEN}(/{_NAME_TOKEN})*:=/?{_NAME_TOKEN}(/{_NAME_TOKEN})*$")
+
+
+def check_namespace(value: str | None) -> str:
+    """--namespace: a ROS 2 namespace (``bike2``, ``/fleet/bike2``), returned absolute; "" for
+    none."""
+    if value is None:
+        return ""
+    if not _NAMESPACE.match(value):
+        raise ConfigError(
+            f"--namespace: {value!r} is not a ROS 2 namespace; use letters, digits and '_' "
+            "in tokens separated by '/', not starting with a digit (e.g. /bike2)"
+        )
+    return value if value.startswith("/") else f"/{value}"
+
+
+def check_remaps(values: list[str] | None) -> list[str]:
+    """--remap FROM:=TO, each a pair of topic names."""
+    for v in values or []:
+        if not _REMAP.match(v):
+            raise ConfigError(
+                f"--remap: {v!r} is not FROM:=TO with two topic names; e.g. bike/imu:=bike/imu_raw"
+            )
+    return list(values or [])
 
 
 def check_timeout(value: float) -> float:
@@ -325,6 +419,16 @@ def cmd_run(args: argparse.Namespace) -> int:
     controller = args.controller if args.controller is not None else ecu_cfg.controller
     domain_id = _domain_id(args.domain_id)
     check_timeout(args.timeout)
+    namespace = check_namespace(args.namespace)
+    check_remaps(args.remap)
+    from .launcher import check_param_files
+
+    check_param_files(
+        [Path(f) for f in args.plant_config] if args.plant_config else None,
+        args.ecu_config and Path(args.ecu_config),
+        None,
+        namespace,
+    )
     sc = plant.scenario
     if args.bag is not None:
         bag = Path(args.bag)
@@ -345,7 +449,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     )  # made now (empty), so that a place it cannot be is one line
     title = (
         f"{plant.road.text()}, {sc.v0_kmh:.1f} km/h, {sc.lever} lever, controller {controller}, "
-        f"{args.clock} clock"
+        f"{args.clock} clock" + (f", namespace {namespace}" if namespace else "")
     )
     print(f"motoabs run: {title}\n  bag {bag}", flush=True)
     # Ctrl-C and SIGTERM end the graph in order; a SIGINT ignored by whoever started us (``&`` in a
@@ -361,8 +465,13 @@ def cmd_run(args: argparse.Namespace) -> int:
         print(f"motoabs run: terminated; nodes ended, bag finished in {bag}", file=sys.stderr)
         return 143
     from .bag.run import read_run
+    from .nodes import topics as T
 
-    recorded = read_run(graph.bag, plant)
+    renamed = {  # a remapped topic is recorded under its new name: read it as the one it was
+        T.resolve(new, namespace): T.resolve(old, namespace)
+        for old, _, new in (r.partition(":=") for r in check_remaps(args.remap))
+    }
+    recorded = read_run(graph.bag, plant, renamed)
     s = summarise(recorded.run).as_dict()
     misses = int(recorded.plant_report.get("misses", "0"))
     print("\n".join(summary_lines(s, misses)))
@@ -382,6 +491,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         "lever": sc.lever,
         "controller": controller,
         "clock": args.clock,
+        "namespace": namespace,
         "bag": str(graph.bag),
         "misses": misses,
         **s,
@@ -549,6 +659,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--timeout", type=float, default=120.0, help="give up if no stop within this many seconds"
     )
+    p.add_argument(
+        "--namespace",
+        metavar="NS",
+        help="run this bike's nodes and topics under NS (as -r __ns:=/NS): several bikes share "
+        "a domain, each recorded alone",
+    )
+    p.add_argument(
+        "--remap",
+        action="append",
+        metavar="FROM:=TO",
+        help="remap a topic for every node (repeatable); the bag records the remapped name",
+    )
     p.add_argument("--no-plot", action="store_true", help="skip the PNG beside the bag")
     p.add_argument("--json", action="store_true", help="also print the summary as one JSON object")
     p.set_defaults(func=cmd_run)
@@ -575,6 +697,19 @@ def build_parser() -> argparse.ArgumentParser:
         default=20,
         help="noise seeds each ABS row is the median of (1: the single stop of seed 1; "
         "default 20)",
+    )
+    p.add_argument(
+        "--graph",
+        action="store_true",
+        help="brake every stop through one ROS graph (lockstep, one bag with all of them) "
+        "instead of in-process",
+    )
+    p.add_argument("--bag", help="with --graph: the bag folder (default: bags/paper-TIME)")
+    p.add_argument(
+        "--domain-id", type=int, default=None, help="with --graph: ROS_DOMAIN_ID (0-232)"
+    )
+    p.add_argument(
+        "--timeout", type=float, default=120.0, help="with --graph: seconds a stop may take"
     )
     p.set_defaults(func=cmd_paper)
     p = sub.add_parser(

@@ -137,9 +137,13 @@ def load_param_file(path: str | Path, node: str, layout: Layout | None = None) -
     doc = read_yaml_file(path, "parameter file", "pass an existing --params-file")
     if not isinstance(doc, Mapping):
         raise ConfigError(f"{path}: expected '{node}: ros__parameters: ...' at the top")
-    section = doc.get(node, doc.get("/**"))
+    # the node's own section, under any of the keys ROS 2 matches it by in any namespace
+    keys = (f"/**/{node}", node, f"/{node}", "/**")
+    section = next((doc[k] for k in keys if k in doc), None)
     if not isinstance(section, Mapping) or not isinstance(section.get("ros__parameters"), Mapping):
-        raise ConfigError(f"{path}: no '{node}: ros__parameters:' section; add it")
+        raise ConfigError(
+            f"{path}: no '{node}: ros__parameters:' section (or '/**/{node}:'); add it"
+        )
     flat = flatten(section["ros__parameters"])
     if layout is not None:
         check_known(flat, layout, f"{path}: ")

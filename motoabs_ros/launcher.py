@@ -15,16 +15,17 @@ named, and the exit status is 1.
 from __future__ import annotations
 
 import ctypes
+import functools
 import json
 import os
 import signal
 import subprocess
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import IO
+from typing import IO, Any
 
 from .config import config_dir
 from .errors import ConfigError, MotoabsError
@@ -147,8 +148,11 @@ def _start(
     overrides: dict[str, object],
     logs: Path,
     env: dict[str, str],
+    remaps: Sequence[str] = (),
 ) -> Proc:
     cmd = [sys.executable, "-u", "-m", module, "--ros-args"]
+    for rule in remaps:  # the namespace (__ns:=/NS) and the user's remaps, for every node
+        cmd += ["-r", rule]
     files = [params_files] if isinstance(params_files, Path) else params_files or []
     for f in files:  # later files override earlier ones (ROS 2 semantics)
         cmd += ["--params-file", str(f)]
@@ -188,6 +192,135 @@ def _end(p: Proc) -> None:
     p.log.close()
 
 
+def check_file_applies(path: Path, node: str, namespace: str) -> None:
+    """A parameter file ROS 2 would skip in ``namespace`` is refused in one line: rcl applies a
+    section to a node only by its full name or a wildcard, so ``plant_node:`` alone does not
+    reach ``/bike2/plant_node``."""
+    import yaml
+
+    try:
+        doc = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, yaml.YAMLError):
+        return  # the node reads the file itself and says what is wrong with it
+    if not isinstance(doc, dict):
+        return
+    keys = {f"/**/{node}", "/**", f"{namespace}/{node}", f"{namespace.lstrip('/')}/{node}"}
+    if namespace and not keys & set(doc):
+        raise ConfigError(
+            f"{path}: its sections ({', '.join(map(str, doc))}) do not apply to {node} in "
+            f"namespace {namespace}: ROS 2 matches the full node name; key it '/**/{node}:' "
+            f"(any namespace) or '{namespace}/{node}:'"
+        )
+
+
+def _at_least(items: list[int], n: int) -> bool:
+    return len(items) >= n
+
+
+def _conduct(
+    graph: GraphRun,
+    next_stops: Sequence[tuple[dict[str, object], dict[str, object]]],
+    domain_id: int,
+    namespace: str,
+    timeout_s: float,
+) -> None:
+    """Brake every further stop on the running graph: wait for a stop's report on
+    bike/run_state, set the next stop's parameters on the plant and the ECU through their
+    parameter services, call bike/start; after the last report, return (the caller ends the
+    nodes: the logger last, finishing the one bag)."""
+    import rclpy
+    from rcl_interfaces.srv import SetParameters
+    from rclpy.parameter import Parameter
+    from std_msgs.msg import Header
+    from std_srvs.srv import Trigger
+
+    from .nodes import topics as T
+
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, domain_id=domain_id)
+    try:
+        node = rclpy.create_node(
+            "motoabs_launcher",
+            namespace=namespace or "/",
+            context=ctx,
+            start_parameter_services=False,
+        )
+        executor = rclpy.executors.SingleThreadedExecutor(context=ctx)
+        executor.add_node(node)
+        reports: list[int] = []
+
+        def on_state(msg: Header) -> None:
+            stamp = msg.stamp.sec * 1_000_000_000 + msg.stamp.nanosec
+            if msg.frame_id in T.STOP_MESSAGES and (not reports or stamp > reports[-1]):
+                reports.append(stamp)
+
+        node.create_subscription(Header, T.RUN_STATE.ros_name, on_state, T.qos(T.RUN_STATE))
+        setters = {
+            name: node.create_client(SetParameters, f"{name}/set_parameters")
+            for name in ("plant_node", "ecu_node")
+        }
+        start = node.create_client(Trigger, T.START_SERVICE)
+
+        def wait(done: Callable[[], bool], what: str) -> None:
+            deadline = time.monotonic() + timeout_s
+            while not done():
+                for p in graph.procs:
+                    code = p.popen.poll()
+                    if code is not None:
+                        raise LaunchError(
+                            f"{p.name} exited with status {code} {what}: {p.last_error()} "
+                            f"(log: {p.log_path})"
+                        )
+                if time.monotonic() > deadline:
+                    raise LaunchError(f"no progress within {timeout_s:.0f} s {what}")
+                executor.spin_once(timeout_sec=0.05)
+
+        def call(client: Any, request: Any, what: str) -> Any:
+            wait(client.service_is_ready, f"waiting for {client.srv_name}")
+            future = client.call_async(request)
+            wait(future.done, what)
+            return future.result()
+
+        for i, (plant_values, ecu_values) in enumerate(next_stops, start=1):
+            wait(functools.partial(_at_least, reports, i), f"waiting for the report of stop {i}")
+            for name, values in (("plant_node", plant_values), ("ecu_node", ecu_values)):
+                if not values:
+                    continue
+                request = SetParameters.Request(
+                    parameters=[
+                        Parameter(k, value=v).to_parameter_msg() for k, v in values.items()
+                    ]
+                )
+                result = call(setters[name], request, f"setting the parameters of stop {i + 1}")
+                refused = [r.reason for r in result.results if not r.successful]
+                if refused:
+                    raise ConfigError(f"stop {i + 1}: {name} refused: {refused[0]}")
+            answer = call(start, Trigger.Request(), f"starting stop {i + 1}")
+            if not answer.success:
+                raise LaunchError(f"stop {i + 1}: bike/start refused: {answer.message}")
+        n = len(next_stops) + 1
+        wait(functools.partial(_at_least, reports, n), f"waiting for the report of stop {n}")
+        node.destroy_node()
+    finally:
+        rclpy.shutdown(context=ctx)
+
+
+def check_param_files(
+    plant_config: Sequence[Path] | None,
+    ecu_config: Path | None,
+    logger_config: Path | None,
+    namespace: str,
+) -> None:
+    """Every parameter file the graph will be given applies in ``namespace`` (one line if not)."""
+    cfg = config_dir()
+    for path, node in (
+        *((f, "plant_node") for f in plant_config or [cfg / "plant.yaml"]),
+        (ecu_config or cfg / "ecu.yaml", "ecu_node"),
+        (logger_config or cfg / "logger.yaml", "logger_node"),
+    ):
+        check_file_applies(path, node, namespace)
+
+
 def run_graph(
     *,
     plant_overrides: dict[str, object],
@@ -199,13 +332,23 @@ def run_graph(
     ecu_config: Path | None = None,
     logger_config: Path | None = None,
     timeout_s: float = 120.0,
+    namespace: str = "",
+    remaps: Sequence[str] = (),
+    next_stops: Sequence[tuple[dict[str, object], dict[str, object]]] = (),
 ) -> GraphRun:
     """Run one stop through the ROS graph; raise LaunchError if a node fails.
 
     Returns once the plant has reported the stop and every node has ended (bag finished).
-    KeyboardInterrupt propagates after the nodes have been ended in order.
+    KeyboardInterrupt propagates after the nodes have been ended in order. ``namespace``
+    (``/bike2``) puts every node and topic of this bike under it; in lockstep the bike's
+    simulated time is then its own, ``/bike2/clock`` (the nodes' ``/clock`` remapped to it), so
+    several bikes share a domain, each at its own pace. ``remaps`` (``FROM:=TO``) go to every
+    node. ``next_stops``: further stops on the same graph, each (plant parameters, ECU
+    parameters), set through the nodes' parameter services and started with ``bike/start``
+    once the previous stop is reported; all of them go into the one bag.
     """
     cfg = config_dir()
+    check_param_files(plant_config, ecu_config, logger_config, namespace)
     lockstep = clock == "lockstep"
     bag = bag.resolve()
     if bag.exists() and any(bag.iterdir()):
@@ -214,13 +357,20 @@ def run_graph(
     logs.mkdir(parents=True, exist_ok=True)
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), PYTHONUNBUFFERED="1")
     sim: dict[str, object] = {"use_sim_time": lockstep}
+    plant_files = plant_config or [cfg / "plant.yaml"]
     graph = GraphRun(bag, logs)
+    rules = list(remaps)
+    if namespace:
+        rules = [f"__ns:={namespace}", *rules]
+        if lockstep:
+            rules.append(f"/clock:={namespace}/clock")
+    batch = bool(next_stops)
     plant_params = {
         **sim,
         **plant_overrides,
         "run.clock": clock,
         "run.wait_for_logger": True,
-        "run.exit_after_stop": True,
+        "run.exit_after_stop": not batch,
         "run.pace_window_ticks": PACE_WINDOW_TICKS if lockstep else 0,
     }
     try:
@@ -232,6 +382,7 @@ def run_graph(
                 {**sim, **ecu_overrides},
                 logs,
                 env,
+                rules,
             )
         )
         graph.procs.append(
@@ -239,23 +390,28 @@ def run_graph(
                 "logger_node",
                 "motoabs_ros.nodes.logger_node",
                 logger_config or cfg / "logger.yaml",
-                {**sim, "bag_path": str(bag)},
+                {**sim, "bag_path": str(bag), "close_after_stop": not batch},
                 logs,
                 env,
+                rules,
             )
         )
         graph.procs.append(
             _start(
                 "plant_node",
                 "motoabs_ros.nodes.plant_node",
-                plant_config or [cfg / "plant.yaml"],
+                plant_files,
                 plant_params,
                 logs,
                 env,
+                rules,
             )
         )
         plant = graph.procs[-1]
         logger = graph.procs[1]
+        if batch:
+            _conduct(graph, next_stops, domain_id, namespace, timeout_s)
+            return graph
         deadline = time.monotonic() + timeout_s
         # The run ends with the plant: it reports the stop and exits 0; the logger, told by that
         # report, closes the bag and exits 0 too. Any other exit is a failed node.

@@ -37,7 +37,7 @@ CLI_CORPUS: list[tuple[list[str], str]] = [
             (["--lever", ""], "lever: unknown value ''"),
             (
                 ["--controller", "pid"],
-                "controller: unknown value 'pid'; accepted: smc_pwm, p1r4, off",
+                "controller: unknown value 'pid'; accepted: smc_pwm, p1r4, none, off",
             ),
             (["--controller", ""], "controller: unknown value ''"),
             (["--v0-kmh", "-5"], "v0_kmh: -5.0 is out of range"),
@@ -212,7 +212,7 @@ def _file_cases(node: str, name: str, layout: Any) -> list[tuple[str, str, str]]
         (
             f"{name} no section",
             "other_node:\n  ros__parameters: {}\n",
-            f"no '{node}: ros__parameters:' section",
+            f"no '{node.rsplit('/', 1)[-1]}: ros__parameters:' section",
         ),
         (f"{name} bad yaml", f"{node}:\n  ros__parameters: [unclosed\n", "line"),
         (f"{name} tab", f"{node}:\n\tros__parameters: 1\n", "line"),
@@ -221,8 +221,8 @@ def _file_cases(node: str, name: str, layout: Any) -> list[tuple[str, str, str]]
 
 
 FILE_CORPUS = [
-    ("plant", *c) for c in _file_cases("plant_node", "plant.yaml", PLANT_FILE_LAYOUT)
-] + [("ecu", *c) for c in _file_cases("ecu_node", "ecu.yaml", ECU_FILE_LAYOUT)]
+    ("plant", *c) for c in _file_cases("/**/plant_node", "plant.yaml", PLANT_FILE_LAYOUT)
+] + [("ecu", *c) for c in _file_cases("/**/ecu_node", "ecu.yaml", ECU_FILE_LAYOUT)]
 
 
 @pytest.mark.parametrize("which,case,text,words", FILE_CORPUS, ids=[c[1] for c in FILE_CORPUS])
@@ -341,11 +341,11 @@ SCALARS = st.one_of(
 @given(index=st.integers(0, 10**6), value=SCALARS)
 def test_fuzzed_parameter_files_load_or_raise_one_config_error(index: int, value: Any) -> None:
     text = (config_dir() / "plant.yaml").read_text()
-    flat = flatten(yaml.safe_load(text)["plant_node"]["ros__parameters"])
+    flat = flatten(yaml.safe_load(text)["/**/plant_node"]["ros__parameters"])
     key = list(flat)[index % len(flat)]
     with tempfile.TemporaryDirectory() as tmp:
         f = Path(tmp) / "plant.yaml"
-        f.write_text(yaml.safe_dump(_edited(text, "plant_node", key, value)))
+        f.write_text(yaml.safe_dump(_edited(text, "/**/plant_node", key, value)))
         try:
             load_plant_config(f)
         except ConfigError as exc:

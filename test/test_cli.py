@@ -62,7 +62,7 @@ def test_simulate_prints_the_summary_and_json():
         ),
         (
             ["simulate", "--controller", "pid"],
-            "controller: unknown value 'pid'; accepted: smc_pwm, p1r4, off",
+            "controller: unknown value 'pid'; accepted: smc_pwm, p1r4, none, off",
         ),
         (["simulate", "--lever", "max"], "lever: unknown value 'max'; accepted:"),
         (["simulate", "--v0-kmh", "-5"], "v0_kmh: -5.0 is out of range"),

@@ -108,9 +108,11 @@ def test_controller_swap_between_samples_takes_effect_at_once(plant_cfg, ecu_cfg
 
 
 def test_registry_names_the_accepted_controllers(ecu_cfg):
-    assert set(CONTROLLERS) >= {"smc_pwm", "p1r4", "off"}
-    with pytest.raises(ConfigError, match="accepted: smc_pwm, p1r4, off"):
+    assert set(CONTROLLERS) >= {"smc_pwm", "p1r4", "none"}
+    with pytest.raises(ConfigError, match="accepted: smc_pwm, p1r4, none, off"):
         ecu_cfg.make_controller("pid")
+    # the earlier name of no ABS is the same law
+    assert ecu_cfg.make_controller("off").name == ecu_cfg.make_controller("none").name == "none"
 
 
 @pytest.mark.parametrize("surface,v0", [("asphalt", 65.0), ("slippery", 45.0)])

@@ -154,6 +154,18 @@ def test_controller_and_gains_change_while_running_and_bad_values_are_refused(
                 SetParameters.Request(parameters=[double_param("smc_pwm.boundary", -1.0)]),
             )
             assert not res.results[0].successful
+            # `ros2 param set /ecu_node controller none` as typed: the CLI reads the value as
+            # YAML, and none stays a string (off would be false)
+            import yaml
+
+            typed = yaml.safe_load("none")
+            assert isinstance(typed, str) and yaml.safe_load("off") is False
+            res = call(
+                node,
+                set_client,
+                SetParameters.Request(parameters=[string_param("controller", typed)]),
+            )
+            assert res.results[0].successful, res.results[0].reason
             res = call(
                 node,
                 set_client,

@@ -19,7 +19,7 @@ campaign:
       - "slippery:6,asphalt"
       - "slippery:10,asphalt"
     v0_kmh: [50.0, 65.0, 80.0]
-    controller: [smc_pwm, p1r4, "off"]
+    controller: [smc_pwm, p1r4, none]
   summary:
     group_by: [road, controller]
     bins: 10

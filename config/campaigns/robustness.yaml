@@ -13,7 +13,7 @@ campaign:
     seed: 1
   grid:
     road: [asphalt, slippery]
-    controller: [smc_pwm, p1r4, "off"]
+    controller: [smc_pwm, p1r4, none]
     v0_kmh: [20.0, 30.0, 40.0, 50.0, 60.0, 70.0, 80.0, 90.0, 100.0, 110.0, 120.0, 130.0]
     mu_scale: [0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95, 1.0, 1.05, 1.1, 1.15, 1.2]
   summary:

@@ -8,10 +8,12 @@ Jazzy message definitions), so no rclpy is needed to read a run back.
 
 from __future__ import annotations
 
+import bisect
 import dataclasses
 import functools
 import math
 from collections import defaultdict
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -98,46 +100,124 @@ def fault_memory(report: dict[str, str]) -> list[FaultRecord]:
     return out
 
 
-def read_run(bag: str | Path, plant_cfg: PlantConfig) -> BagRun:
-    """Rebuild samples, ECU outputs and ground truth of the stop in ``bag``."""
-    sensors: dict[int, list[Any]] = defaultdict(lambda: [None] * 4)
-    commands: dict[int, Any] = {}
-    estimates: dict[int, Any] = {}
-    truths: list[Any] = []
-    controller = ""
-    report: dict[str, str] = {}
-    ecu_report: dict[str, str] = {}
+class _Names:
+    """The graph's topic (by its root name) of each recorded name, under whichever namespace
+    the bike ran: a bag holds one bike, so all its graph topics share one namespace."""
+
+    def __init__(self, renamed: Mapping[str, str] | None = None) -> None:
+        self.root: dict[str, str | None] = {}
+        self.namespaces: set[str] = set()
+        self.renamed = dict(renamed or {})
+
+    def __call__(self, recorded: str) -> str | None:
+        if recorded not in self.root:
+            found = T.split_namespace(self.renamed.get(recorded, recorded))
+            self.root[recorded] = None if found is None else found[1].name
+            if found is not None and not found[1].global_name:
+                self.namespaces.add(found[0])
+        return self.root[recorded]
+
+    def check(self, bag: str | Path) -> None:
+        """One bike a bag: a bag with the topics of several namespaces is refused."""
+        if len(self.namespaces) > 1:
+            names = ", ".join(sorted(n or "/" for n in self.namespaces))
+            raise BagError(
+                f"{bag}: holds the topics of several bikes (namespaces {names}); record each "
+                "bike in its own bag"
+            )
+
+
+#: Stamps further apart than this belong to two stops (the plant leaves a second between them).
+RUN_GAP_NS = 500_000_000
+
+
+@dataclass
+class _Stop:
+    """The decoded messages of one stop, by kind."""
+
+    sensors: dict[int, list[Any]] = field(default_factory=lambda: defaultdict(lambda: [None] * 4))
+    commands: dict[int, Any] = field(default_factory=dict)
+    estimates: dict[int, Any] = field(default_factory=dict)
+    truths: list[Any] = field(default_factory=list)
+    controller: str = ""
+    report: dict[str, str] = field(default_factory=dict)
+    ecu_report: dict[str, str] = field(default_factory=dict)
+    lags: list[int] = field(default_factory=list)
+
+
+def read_runs(
+    bag: str | Path, plant_cfg: PlantConfig, renamed: Mapping[str, str] | None = None
+) -> list[BagRun]:
+    """Every stop in ``bag``, in order: one for a run of ``motoabs run``, several for a graph
+    that braked many (``bike/start``; their stamps are a second apart). Recorded under any
+    namespace; ``renamed``: recorded name -> the graph's name, for topics that were remapped."""
     counts: dict[str, int] = defaultdict(int)
     slot = {t.name: i for i, t in enumerate(T.SENSOR_TOPICS)}
     scanned = ScanReport()
-    lags: list[int] = []
+    names = _Names(renamed)
+    decoded: list[tuple[str, int, Any]] = []  # (topic, stamp or log time, message)
     for m in read_messages(bag, report=scanned):
         counts[m.topic] += 1
-        if m.topic not in T.BY_NAME:
+        topic = names(m.topic)
+        if topic is None or topic == T.CLOCK.name:
             continue
         msg = decode(m.data, m.msgtype)
-        if m.topic in slot:
-            sensors[stamp_ns(msg.header.stamp)][slot[m.topic]] = msg
-            lags.append(m.log_time_ns - stamp_ns(msg.header.stamp))
-        elif m.topic == T.MOTOR_COMMAND.name:
-            commands[stamp_ns(msg.header.stamp)] = msg
-        elif m.topic == T.ESTIMATE.name:
-            estimates[stamp_ns(msg.header.stamp)] = msg
-        elif m.topic == T.GROUND_TRUTH.name:
-            truths.append(msg)
-        elif m.topic == T.CONTROLLER.name:
-            controller = str(msg.data)
-        elif m.topic == T.DIAGNOSTICS.name:
-            status = _report(msg, PLANT_STATUS)
-            if (
-                status and "v0_mps" in status
-            ):  # a full report (start, event, stop); the last is the stop's
-                report = status
-            ecu = _report(msg, ECU_STATUS)
-            if ecu:  # every tick; the last one holds the whole fault memory
-                ecu_report = ecu
+        header = getattr(msg, "header", None)
+        at = stamp_ns(header.stamp) if header is not None else m.log_time_ns
+        decoded.append((topic, at, (msg, m.log_time_ns)))
     if not scanned.intact:  # a run is never read from part of a bag
         raise BagError(f"{bag}: {scanned.problems()[0]}")
+    names.check(bag)
+    ticks = sorted({at for topic, at, _ in decoded if topic == T.GROUND_TRUTH.name})
+    starts = ticks[:1] + [b for a, b in zip(ticks, ticks[1:]) if b - a > RUN_GAP_NS]
+    stops = [_Stop() for _ in starts] or [_Stop()]
+    for topic, at, (msg, log_ns) in decoded:
+        st = stops[max(0, bisect.bisect_right(starts, at) - 1)]
+        if topic in slot:
+            st.sensors[at][slot[topic]] = msg
+            st.lags.append(log_ns - at)
+        elif topic == T.MOTOR_COMMAND.name:
+            st.commands[at] = msg
+        elif topic == T.ESTIMATE.name:
+            st.estimates[at] = msg
+        elif topic == T.GROUND_TRUTH.name:
+            st.truths.append(msg)
+        elif topic == T.CONTROLLER.name:
+            st.controller = str(msg.data)
+        elif topic == T.DIAGNOSTICS.name:
+            status = _report(msg, PLANT_STATUS)
+            if status and "v0_mps" in status:  # a full report (start, event, stop): the last
+                st.report = status
+            ecu = _report(msg, ECU_STATUS)
+            if ecu:  # every tick; the last one holds the whole fault memory
+                st.ecu_report = ecu
+    controller = ""
+    out = []
+    for st in stops:
+        # the ECU's status, stamped every tick, names the law of each stop; the latched
+        # controller topic (no stamp) is the fallback for a bag without it
+        controller = st.ecu_report.get("controller") or st.controller or controller
+        st.controller = controller
+        out.append(_run_of(st, plant_cfg, bag, dict(counts)))
+    return out
+
+
+def read_run(
+    bag: str | Path, plant_cfg: PlantConfig, renamed: Mapping[str, str] | None = None
+) -> BagRun:
+    """Rebuild samples, ECU outputs and ground truth of the stop in ``bag`` (recorded under any
+    namespace; ``renamed``: recorded name -> the graph's name, for topics that were remapped).
+    A bag of several stops is read with :func:`read_runs`."""
+    runs = read_runs(bag, plant_cfg, renamed)
+    if len(runs) > 1:
+        raise BagError(f"{bag}: holds {len(runs)} stops; read them with read_runs")
+    return runs[0]
+
+
+def _run_of(st: _Stop, plant_cfg: PlantConfig, bag: str | Path, counts: dict[str, int]) -> BagRun:
+    """One stop's run, its stamps from its own start (0 s), as the in-process run has them."""
+    sensors, commands, estimates, truths = st.sensors, st.commands, st.estimates, st.truths
+    controller, report, ecu_report, lags = st.controller, st.report, st.ecu_report, st.lags
     if not report:
         raise BagError(f"{bag}: no plant diagnostics; was the plant recorded?")
     run = Run(v0_mps=float(report["v0_mps"]), wheel_radius_m=plant_cfg.params.bike.wheel_radius_m)
@@ -145,9 +225,12 @@ def read_run(bag: str | Path, plant_cfg: PlantConfig) -> BagRun:
     # none)
     ticks = {stamp_ns(msg.header.stamp) for msg in truths}
     stamps = sorted(k for k in commands if k in estimates and k in ticks)
-    run.samples = [sample_from_msgs(k / NS, *sensors.get(k, [None] * 4)) for k in stamps]
+    # a stop after the first of a graph starts at a later stamp: shift it back to 0 s (lockstep);
+    # realtime stamps keep the node clock's time, as they were recorded
+    base = min(ticks) if ticks and report.get("clock") == "lockstep" else 0
+    run.samples = [sample_from_msgs((k - base) / NS, *sensors.get(k, [None] * 4)) for k in stamps]
     run.outputs = [
-        output_from_msgs(commands[k], estimates[k], controller)
+        _shifted(output_from_msgs(commands[k], estimates[k], controller), base)
         for k in stamps
         if k in commands and k in estimates
     ]
@@ -162,8 +245,11 @@ def read_run(bag: str | Path, plant_cfg: PlantConfig) -> BagRun:
         pm = s.master_pressure_pa if s is not None else None
         pc = s.caliper_pressure_pa if s is not None else None
         run.truths.append(
-            truth_from_odometry(
-                msg, slip, math.nan if pm is None else pm, math.nan if pc is None else pc
+            _shifted(
+                truth_from_odometry(
+                    msg, slip, math.nan if pm is None else pm, math.nan if pc is None else pc
+                ),
+                base,
             )
         )
     run.distance_m = float(report["distance_m"])
@@ -207,7 +293,12 @@ def read_run(bag: str | Path, plant_cfg: PlantConfig) -> BagRun:
         if lag.size
         else {}
     )
-    return BagRun(run, report, dict(counts), ecu_report, stamp_lag)
+    return BagRun(run, report, counts, ecu_report, stamp_lag)
+
+
+def _shifted(x: Any, base_ns: int) -> Any:
+    """A signal record with its stamp moved back by ``base_ns`` (unchanged for 0)."""
+    return x if base_ns == 0 else dataclasses.replace(x, stamp_s=x.stamp_s - base_ns / NS)
 
 
 @dataclass
@@ -228,16 +319,19 @@ def read_sensors(bag: str | Path) -> SensorRecord:
     counts: dict[str, int] = defaultdict(int)
     report: dict[str, str] = {}
     scanned = ScanReport()
+    names = _Names()
     for m in read_messages(bag, report=scanned):
         counts[m.topic] += 1
-        if m.topic in slot:
+        topic = names(m.topic)
+        if topic in slot:
             msg = decode(m.data, m.msgtype)
-            sensors[stamp_ns(msg.header.stamp)][slot[m.topic]] = msg
-        elif m.topic == T.DIAGNOSTICS.name:
+            sensors[stamp_ns(msg.header.stamp)][slot[topic]] = msg
+        elif topic == T.DIAGNOSTICS.name:
             status = _report(decode(m.data, m.msgtype), PLANT_STATUS)
             if status and "v0_mps" in status:
                 report = status
     if not scanned.intact:
         raise BagError(f"{bag}: {scanned.problems()[0]}")
+    names.check(bag)
     samples = [sample_from_msgs(k / NS, *sensors[k]) for k in sorted(sensors)]
     return SensorRecord(samples, report, dict(counts))

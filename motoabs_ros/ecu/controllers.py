@@ -139,7 +139,7 @@ class OffGains:
 class Off:
     """No ABS: the motor stays idle and the lever acts on the caliper directly."""
 
-    name: ClassVar[str] = "off"
+    name: ClassVar[str] = "none"
     passive: ClassVar[bool] = True
     Gains = OffGains
 
@@ -157,9 +157,21 @@ class Off:
 
 #: The control laws by name: the one registry the ECU, its node and the CLI choose from.
 CONTROLLERS: dict[str, type[Controller]] = {cls.name: cls for cls in (SmcPwm, P1R4, Off)}
+#: Earlier names, still accepted: ``off`` became ``none`` because a bare ``off`` is YAML's false,
+#: so ``ros2 param set /ecu_node controller off`` was refused as a bool.
+ALIASES: dict[str, str] = {"off": "none"}
+#: Every name a controller may be asked for by.
+ACCEPTED: tuple[str, ...] = (*CONTROLLERS, *ALIASES)
+
+
+def canonical(name: str) -> str:
+    """The registry's name of ``name`` (an alias resolved; anything else as it is)."""
+    return ALIASES.get(name, name)
 
 
 def make_controller(name: str, flat: Mapping[str, Any], where: str = "") -> Controller:
-    """Build the controller ``name`` with its gains read from ``<name>.*`` parameters."""
-    cls = CONTROLLERS[choose("controller", name, CONTROLLERS)]
+    """Build the controller ``name`` (or an alias) with its gains read from ``<name>.*``
+    parameters."""
+    name = canonical(choose("controller", name, ACCEPTED))
+    cls = CONTROLLERS[name]
     return cls(build(cls.Gains, flat, f"{name}.", where))

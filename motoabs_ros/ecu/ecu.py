@@ -16,7 +16,14 @@ from typing import Any
 from ..config import Layout, build, check_value, choose, config_dir, load_param_file, param
 from ..errors import ConfigError
 from ..signals import EcuOutput, SensorSample
-from .controllers import CONTROLLERS, ControlInputs, Controller, make_controller
+from .controllers import (
+    ACCEPTED,
+    CONTROLLERS,
+    ControlInputs,
+    Controller,
+    canonical,
+    make_controller,
+)
 from .lift import LiftGuard, LiftParams
 from .monitor import Monitor, MonitorParams
 
@@ -174,7 +181,9 @@ class Selection:
     """Which control law answers the samples."""
 
     controller: str = param(
-        "active control law; can be changed while running", choices=tuple(CONTROLLERS)
+        "active control law (smc_pwm, p1r4, none; 'off' is none's earlier name); can be "
+        "changed while running",
+        choices=ACCEPTED,
     )
 
 
@@ -252,7 +261,7 @@ def ecu_config_from_params(flat: Mapping[str, Any], source: str = "") -> EcuConf
     name = check_value(f"{where}controller", flat["controller"], str, {})
     cfg = EcuConfig(
         build(EcuParams, flat, "ecu.", where),
-        choose(f"{where}controller", name, CONTROLLERS),
+        canonical(choose(f"{where}controller", name, ACCEPTED)),
         dict(flat),
         build(MonitorParams, flat, "monitor.", where),
         build(LiftParams, flat, "lift.", where),

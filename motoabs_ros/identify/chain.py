@@ -15,7 +15,7 @@ import yaml
 from ..bag.reader import mcap_path
 from ..bag.run import read_sensors
 from ..errors import BagError, ConfigError, IdentifyError
-from ..model.plant import PlantConfig
+from ..model.plant import PLANT_NODE, PlantConfig
 from ..model.tyre import TyreParams
 from ..nodes import topics as T
 from .config import IdentifyConfig
@@ -126,7 +126,8 @@ def tyre_document(name: str, fit: Fit, points: Points, source: str) -> str:
         f"#   motoabs --plant-config config/plant.yaml --plant-config THIS_FILE simulate "
         f"--surface {name}\n"
     )
-    doc = {"plant_node": {"ros__parameters": {"tyre": {name: values}}}}
+    # keyed as the shipped files are: the plant node in any namespace
+    doc = {f"/**/{PLANT_NODE}": {"ros__parameters": {"tyre": {name: values}}}}
     return head + str(yaml.safe_dump(doc, sort_keys=False))
 
 

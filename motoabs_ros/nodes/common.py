@@ -44,8 +44,8 @@ class CountingPublisher:
     check)."""
 
     def __init__(self, node: Node, msg_type: Any, topic: Any, counts: Counter[str]) -> None:
-        self._pub = node.create_publisher(msg_type, topic.name, qos(topic))
-        self.topic = topic.name
+        self._pub = node.create_publisher(msg_type, topic.ros_name, qos(topic))
+        self.topic = self._pub.topic_name  # as resolved: namespace and remaps applied
         self._counts = counts
 
     def publish(self, msg: Any) -> None:

@@ -62,6 +62,11 @@ def build_config(flat: dict) -> NodeConfig:
     return NodeConfig(ecu_config_from_params(flat), build(EcuNodeParams, flat, "node."))
 
 
+#: A jump in the sample stamps longer than this is a new stop (the plant leaves a second between
+#: stops; a tick is 10 ms).
+NEW_RUN_NS = 500_000_000
+
+
 class EcuNode(Node):
     """Wraps one :class:`~motoabs_ros.ecu.ecu.Ecu`."""
 
@@ -96,18 +101,21 @@ class EcuNode(Node):
         self._last_watch: float | None = None
         self.tick_ns = int(round(cfg.node.tick_s * NS))
         slots = {
-            T.WHEEL_SPEEDS.name: 0,
-            T.IMU.name: 1,
-            T.MASTER_PRESSURE.name: 2,
-            T.CALIPER_PRESSURE.name: 3,
+            T.WHEEL_SPEEDS.ros_name: 0,
+            T.IMU.ros_name: 1,
+            T.MASTER_PRESSURE.ros_name: 2,
+            T.CALIPER_PRESSURE.ros_name: 3,
         }
         for topic, typ in zip(T.SENSOR_TOPICS, (JointState, Imu, FluidPressure, FluidPressure)):
             self.create_subscription(
-                typ, topic.name, functools.partial(self._on_part, slots[topic.name]), T.qos(topic)
+                typ,
+                topic.ros_name,
+                functools.partial(self._on_part, slots[topic.ros_name]),
+                T.qos(topic),
             )
         self.pub_controller.publish(String(data=self.ecu.controller.name))
         self.plant_stopped = False  # the plant reported the stop: no sample is due any more
-        self.create_subscription(Header, T.RUN_STATE.name, self._on_state, T.qos(T.RUN_STATE))
+        self.create_subscription(Header, T.RUN_STATE.ros_name, self._on_state, T.qos(T.RUN_STATE))
         wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(
             min(cfg.node.sample_timeout_s, 0.002) if not self.lockstep else 0.005,
@@ -129,6 +137,17 @@ class EcuNode(Node):
             self.pub_controller.publish(String(data=active))
             self.get_logger().info(f"controller {active}")
 
+    def _new_run(self, key: int) -> None:
+        """Samples resume after a gap in the stamps: the plant brakes a new stop (bike/start).
+        A fresh ECU with the current parameters answers it, as at power-on."""
+        self.ecu = self.params.config.ecu.make()
+        self.plant_stopped = False
+        self.last_output = None
+        for old in [k for k in self.pending if k < key]:
+            self.pending.pop(old)
+            self.first_seen.pop(old, None)
+        self.get_logger().info(f"new stop from {key / NS:.2f} s: ECU reset")
+
     def _on_state(self, msg: Header) -> None:
         """The plant's run state: once it has stopped, no sample is due any more."""
         if msg.frame_id in T.STOP_MESSAGES:
@@ -146,6 +165,8 @@ class EcuNode(Node):
         if self.last_answered is not None and key <= self.last_answered:
             self.late += 1
             return
+        if self.last_answered is not None and key - self.last_answered > NEW_RUN_NS:
+            self._new_run(key)
         parts = self.pending.get(key)
         if parts is None:
             parts = self.pending[key] = [None] * 4

@@ -77,9 +77,10 @@ class LoggerNode(Node):
         ).value
         names = self.declare_parameter(
             "topics",
-            [t.name for t in T.RECORDED],
+            [t.ros_name for t in T.RECORDED],
             ParameterDescriptor(
-                description="topics to record; '*' adds every other topic that appears",
+                description="topics to record (relative names follow the node's namespace and "
+                "remaps; the bag holds them as resolved); '*' adds every other topic that appears",
                 read_only=True,
             ),
         ).value
@@ -118,32 +119,39 @@ class LoggerNode(Node):
         self.bag = BagWriter(Path(bag), flush_interval_s=flush_s)
         self.pub_progress = CountingPublisher(self, Header, T.LOGGER_PROGRESS, self.published)
         self.wildcard = "*" in names
-        self.wanted = [n for n in names if n != "*"]
+        # What to record, by the resolved name (namespace and remaps applied): the bag holds that.
+        self.wanted: dict[str, T.Topic | None] = {
+            self.resolve_topic_name(n): T.BY_ROS_NAME.get(n) or T.BY_NAME.get(n)
+            for n in names
+            if n != "*"
+        }
+        self.clock_name = self.resolve_topic_name(T.CLOCK.ros_name)
+        self.command_name = self.resolve_topic_name(T.MOTOR_COMMAND.ros_name)
         self.subs: dict[str, Any] = {}
         self.sim_time = bool(self.get_parameter("use_sim_time").value)
-        self.clock_from_raw = self.sim_time and T.CLOCK.name in self.wanted
+        self.clock_from_raw = self.sim_time and self.clock_name in self.wanted
         self.sim_now_ns = 0
         self.commands = 0
         self.ready = False
-        for name in self.wanted:
-            if name in T.BY_NAME:
-                self._record(T.BY_NAME[name])
+        for name, topic in self.wanted.items():
+            if topic is not None:
+                self._record(name, topic.msgtype, T.qos(topic))
         wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(0.05, self._check_graph, clock=wall)
         if close_after_stop:
-            self.create_subscription(Header, T.RUN_STATE.name, self._on_state, T.qos(T.RUN_STATE))
+            self.create_subscription(
+                Header, T.RUN_STATE.ros_name, self._on_state, T.qos(T.RUN_STATE)
+            )
         self.get_logger().info(f"recording to {bag}")
 
-    def _record(self, topic: T.Topic, q: QoSProfile | None = None) -> None:
-        """Subscribe one topic raw (with the graph's QoS unless given) and register it in the
-        bag."""
-        q = q or T.qos(topic)
-        self.bag.add_topic(topic.name, topic.msgtype, [qos_dict(q)])
-        is_command = topic.name == T.MOTOR_COMMAND.name
-        self.subs[topic.name] = self.create_subscription(
-            T.message_class(topic.msgtype),
-            topic.name,
-            functools.partial(self._on_message, topic.name, is_command=is_command),
+    def _record(self, name: str, msgtype: str, q: QoSProfile) -> None:
+        """Subscribe one topic (its resolved name) raw and register it in the bag."""
+        self.bag.add_topic(name, msgtype, [qos_dict(q)])
+        is_command = name == self.command_name
+        self.subs[name] = self.create_subscription(
+            T.message_class(msgtype),
+            name,
+            functools.partial(self._on_message, name, is_command=is_command),
             q,
             raw=True,
         )
@@ -153,7 +161,7 @@ class LoggerNode(Node):
         # the raw /clock being recorded (the same value the node's time source holds, without a
         # call into rclpy per message); otherwise the system clock, which ROS time then is.
         if self.clock_from_raw:
-            if name == T.CLOCK.name:
+            if name == self.clock_name:
                 sec, nanosec = _STAMP.unpack_from(data, 4)
                 self.sim_now_ns = sec * 1_000_000_000 + nanosec
             now = self.sim_now_ns
@@ -190,7 +198,7 @@ class LoggerNode(Node):
             return  # nothing left to look for: spare the CPU the graph query costs
         known = dict(self.get_topic_names_and_types())
         for name, types in known.items():
-            if name in self.subs or name == T.LOGGER_PROGRESS.name or not types:
+            if name in self.subs or name == self.pub_progress.topic or not types:
                 continue
             if (
                 name in self.wanted
@@ -198,12 +206,11 @@ class LoggerNode(Node):
                 and not name.startswith("/rosout")
                 and not name.startswith("/parameter_events")
             ):
-                self._record(T.Topic(name, types[0], 1), self._matching_qos(name))
+                self._record(name, types[0], self._matching_qos(name))
         if not self.ready and all(
             n in self.subs
-            and self.subs[n].get_publisher_count()
-            >= T.BY_NAME.get(n, T.Topic(n, "", 1)).publishers
-            for n in self.wanted
+            and self.subs[n].get_publisher_count() >= (t.publishers if t is not None else 1)
+            for n, t in self.wanted.items()
         ):
             self.ready = True
             self.pub_progress.publish(Header(frame_id="ready"))

@@ -30,6 +30,7 @@ import time
 from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
@@ -39,6 +40,7 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import FluidPressure, Imu, JointState
 from std_msgs.msg import Header
+from std_srvs.srv import Trigger
 
 from ..config import Layout, build, config_dir, load_param_file
 from ..errors import ConfigError
@@ -64,6 +66,9 @@ from .convert import (
 from .params import NodeParams
 
 STATUS_NAME = T.PLANT_STATUS
+#: Whole seconds between the last stamp of one stop and the first of the next (lockstep): the
+#: ECU takes a jump in the stamps for a new run, and a bag's stops stay apart in time.
+RUN_GAP_S = 1
 #: The line the plant prints at the stop with its wall-clock figures (JSON), for the launcher.
 TIMING_PREFIX = "motoabs-timing "
 
@@ -102,8 +107,14 @@ class PlantNode(Node):
     def __init__(self) -> None:
         super().__init__(PLANT_NODE)
         self.published: Counter[str] = Counter()
+        self.stop_running = False  # a stop is being braked: plant parameters wait for its end
+        self.run_index = 0
         self.params = NodeParams(
-            self, LAYOUT, load_param_file(config_dir() / "plant.yaml", PLANT_NODE), build_config
+            self,
+            LAYOUT,
+            load_param_file(config_dir() / "plant.yaml", PLANT_NODE),
+            self._build_config,
+            self._apply_params,
         )
         cfg = self.params.config
         self.run_params = cfg.run
@@ -125,10 +136,10 @@ class PlantNode(Node):
         self.pub_diag = pub(DiagnosticArray, T.DIAGNOSTICS)
         self.pub_state = pub(Header, T.RUN_STATE)
         self.create_subscription(
-            JointState, T.MOTOR_COMMAND.name, self._on_command, T.qos(T.MOTOR_COMMAND)
+            JointState, T.MOTOR_COMMAND.ros_name, self._on_command, T.qos(T.MOTOR_COMMAND)
         )
         self.create_subscription(
-            Header, T.LOGGER_PROGRESS.name, self._on_progress, T.qos(T.LOGGER_PROGRESS)
+            Header, T.LOGGER_PROGRESS.ros_name, self._on_progress, T.qos(T.LOGGER_PROGRESS)
         )
         self.commands: dict[int, float] = {}
         self.sample_encoder, self.truth_encoder = SampleEncoder(), TruthEncoder()
@@ -141,6 +152,8 @@ class PlantNode(Node):
         self.sent_wall: dict[int, float] = {}
         self.latency_s: list[float] = []
         self.tick_wall: list[float] = []
+        self.start_requested = False
+        self.create_service(Trigger, T.START_SERVICE, self._on_start)
         self.executor_ = make_executor()
         self.executor_.add_node(self)
         self.stop_reported = False
@@ -149,6 +162,44 @@ class PlantNode(Node):
         self.get_logger().info(
             f"{sc.surface}, {sc.v0_kmh} km/h, {sc.lever} lever, clock {cfg.run.clock}"
         )
+
+    # --- parameters and the next stop --------------------------------------------------------
+    def _build_config(self, flat: dict) -> NodeConfig:
+        """The node's parameters checked as a whole; a change is refused while a stop runs and
+        for how the node runs (run.*), which is fixed at start."""
+        cfg = build_config(flat)
+        if self.stop_running:
+            raise ConfigError(
+                "a stop is running: plant parameters change between stops (after its report "
+                "on bike/run_state)"
+            )
+        current = getattr(self, "run_params", None)
+        if current is not None and cfg.run != current:
+            raise ConfigError("run.*: fixed once the node has started; restart the node")
+        return cfg
+
+    def _apply_params(self, cfg: NodeConfig, changed: set[str]) -> None:
+        """An accepted change between stops: the next stop (bike/start) brakes with it."""
+        self.get_logger().info(f"parameters for the next stop: {', '.join(sorted(changed))}")
+
+    def _on_start(self, request: Trigger.Request, response: Trigger.Response) -> Any:
+        """bike/start: brake the next stop with the current parameters (refused while one runs
+        or before the first has been reported)."""
+        if self.stop_running or not self.stop_reported or self.start_requested:
+            response.success = False
+            response.message = (
+                f"a stop is running (tick {self.plant.tick}); call bike/start after its report "
+                "on bike/run_state"
+            )
+            return response
+        self.start_requested = True
+        sc = self.params.config.plant.scenario
+        response.success = True
+        response.message = (
+            f"stop {self.run_index + 1}: {self.params.config.plant.road.text()}, "
+            f"{sc.v0_kmh} km/h, lever {sc.lever}, seed {sc.seed}"
+        )
+        return response
 
     # --- callbacks -------------------------------------------------------------------------
     def _tick_of(self, stamp: int) -> int:
@@ -225,6 +276,8 @@ class PlantNode(Node):
                     "rear_lifted_s": p.lifted_s,
                     "events": ";".join(f"{e.name}@{e.stamp_s!r}" for e in p.events),
                     "clock": self.run_params.clock,
+                    "run_index": self.run_index,
+                    "t0_s": self.t0_ns / NS,
                     "v0_mps": self.plant.config.scenario.v0_kmh / 3.6,
                     "surface": self.plant.config.scenario.surface,
                     "road": self.plant.road.text(),
@@ -320,24 +373,71 @@ class PlantNode(Node):
         self.tick_wall.append(time.perf_counter())
 
     def run(self) -> None:
-        """Wait for the graph, brake to rest on the configured clock, report the stop, end."""
+        """Wait for the graph, brake to rest on the configured clock, report the stop, end; or,
+        without ``run.exit_after_stop``, brake the next stop each time bike/start is called."""
+        self.stop_running = True  # the first stop is this configuration's
         self.wait_for_graph()
         self.get_logger().info("graph connected: braking")
-        if self.lockstep:
-            self.run_lockstep()
-        else:
-            self.run_realtime()
-        self.report_stop()
+        self.brake()
+        while not self.run_params.exit_after_stop:
+            self.wait_until(lambda: self.start_requested, math.inf)
+            self.next_stop()
+            self.brake()
         # at rest: stay up until every subscriber has the stop report: the logger says so, else
-        # exit_linger_s; or until ended, without exit_after_stop
+        # exit_linger_s
         linger = time.monotonic() + self.run_params.exit_linger_s
         logger = self.run_params.wait_for_logger
-        while not self.run_params.exit_after_stop or (
-            time.monotonic() < linger and not (logger and self.logger_closing)
-        ):
+        while time.monotonic() < linger and not (logger and self.logger_closing):
             self.spin_for(0.05)
-        if self.run_params.exit_after_stop:
-            self.wait_until(lambda: False, 0.2)  # what is still in flight to the logger
+        self.wait_until(lambda: False, 0.2)  # what is still in flight to the logger
+
+    def brake(self) -> None:
+        """One stop on the configured clock, to its report."""
+        self.stop_running = True
+        try:
+            if self.lockstep:
+                self.run_lockstep()
+            else:
+                self.run_realtime()
+        finally:
+            self.stop_running = False
+        self.report_stop()
+
+    def next_stop(self) -> None:
+        """A fresh bike with the current parameters, its stamps a second after the last stop's
+        (the ECU takes the jump for a new run), handshake on its sample 0 as at the start."""
+        self.start_requested = False
+        self.stop_running = True
+        self.run_index += 1
+        cfg = self.params.config
+        last = self._stamp(self.plant.tick)
+        self.plant = Plant(cfg.plant)
+        self.t0_ns = (last // NS + 1 + RUN_GAP_S) * NS
+        if not self.lockstep:  # the node clock now, and never less than the gap after the last
+            now = (self.get_clock().now().nanoseconds // self.tick_ns) * self.tick_ns
+            self.t0_ns = max(self.t0_ns, now)
+        self.commands.clear()
+        self.sent_wall.clear()
+        self.latency_s.clear()
+        self.tick_wall.clear()
+        self.misses = 0
+        self.stop_reported = False
+        self.next_diag_tick = 0
+        self.logger_tick = -1 if self.logger_tick is not None else None
+        sc = cfg.plant.scenario
+        self.get_logger().info(
+            f"stop {self.run_index}: {cfg.plant.road.text()}, {sc.v0_kmh} km/h, {sc.lever} lever"
+        )
+        self.pub_state.publish(Header(stamp=time_msg(self.t0_ns), frame_id="started"))
+        self.publish_diagnostics("started")
+        self.publish_tick()
+        timeout = self.run_params.start_timeout_s
+        if not self.wait_until(lambda: 0 in self.commands, timeout):
+            raise ConfigError(
+                f"waited {timeout} s for the command answering sample 0 of stop "
+                f"{self.run_index}; is ecu_node running?"
+            )
+        self.tick_wall.append(time.perf_counter())
 
     def _miss(self, tick: int) -> None:
         """No command for ``tick`` in time: count it, say so, and let the driver's watchdog
@@ -414,6 +514,7 @@ class PlantNode(Node):
         stopped, cut_off, tipped = T.STOP_MESSAGES
         word = stopped if self.plant.stopped else tipped if self.plant.ended else cut_off
         self.publish_diagnostics(word)
+        self.stop_reported = True
         self.pub_state.publish(Header(stamp=time_msg(self._stamp(self.plant.tick)), frame_id=word))
         p = self.plant
         timing = self.timing()

@@ -95,7 +95,17 @@ class PlayerNode(Node):
             )
         self.pubs = {}
         for name in sorted(self.selected):
-            topic = T.BY_NAME.get(name, T.Topic(name, recorded[name], 1))
+            # replayed under the recorded name (relative: into the player's own namespace), with
+            # the QoS of the graph's topic it is, under whatever namespace it was recorded
+            found = T.split_namespace(name)
+            like = found[1] if found is not None else None
+            topic = T.Topic(
+                name,
+                recorded[name],
+                1,
+                latched=like is not None and like.latched,
+                global_name=like is not None and like.global_name,
+            )
             self.pubs[name] = CountingPublisher(
                 self, T.message_class(recorded[name]), topic, self.published
             )

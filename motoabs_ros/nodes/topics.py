@@ -15,12 +15,24 @@ if TYPE_CHECKING:
 
 @dataclass(frozen=True)
 class Topic:
-    """One topic of the graph."""
+    """One topic of the graph. ``name`` is the name it has in the root namespace (what a bag of
+    one bike records); the nodes use :attr:`ros_name`, relative, so that a namespace
+    (``-r __ns:=/bike2``) and remaps move it. ``/clock`` stays global, as ROS has it."""
 
     name: str
     msgtype: str  # pkg/msg/Name
     publishers: int  # how many nodes publish it in the full graph
     latched: bool = False  # transient local: late joiners get the last value
+    global_name: bool = False  # absolute in every namespace
+
+    @property
+    def ros_name(self) -> str:
+        """The name the nodes publish and subscribe: relative unless the topic is global."""
+        return self.name if self.global_name else self.name.lstrip("/")
+
+    def under(self, namespace: str) -> str:
+        """The name in ``namespace`` (``/bike2``), remaps aside."""
+        return self.name if self.global_name else f"{namespace.rstrip('/')}{self.name}"
 
 
 WHEEL_SPEEDS = Topic("/bike/wheel_speeds", "sensor_msgs/msg/JointState", 1)
@@ -31,13 +43,21 @@ GROUND_TRUTH = Topic("/bike/ground_truth", "nav_msgs/msg/Odometry", 1)
 MOTOR_COMMAND = Topic("/abs/motor_command", "sensor_msgs/msg/JointState", 1)
 ESTIMATE = Topic("/abs/estimate", "sensor_msgs/msg/JointState", 1)
 CONTROLLER = Topic("/abs/controller", "std_msgs/msg/String", 1, latched=True)
+#: Relative like the rest: two bikes in one domain keep their diagnostics apart (remap it to
+#: /diagnostics for an aggregator).
 DIAGNOSTICS = Topic("/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", 2)
-CLOCK = Topic("/clock", "rosgraph_msgs/msg/Clock", 1)
+#: Global by ROS convention. A lockstep bike in a namespace has its own simulated time, so the
+#: launcher remaps it to NS/clock for that bike's nodes (two bikes step at their own pace).
+CLOCK = Topic("/clock", "rosgraph_msgs/msg/Clock", 1, global_name=True)
 #: The plant's run state, latched: ``frame_id`` "stopped", "cut off" or "tipped over" once the stop
 #: is over, the stamp that of its last tick. ECU and logger end their part of the run on it.
 RUN_STATE = Topic("/bike/run_state", "std_msgs/msg/Header", 1, latched=True)
 #: The logger's progress: the stamp of the last motor command it wrote (the plant paces on it).
 LOGGER_PROGRESS = Topic("/logger/progress", "std_msgs/msg/Header", 1)
+
+#: The plant's service (std_srvs/srv/Trigger) that brakes the next stop with its current
+#: parameters, on a graph that stays up (``run.exit_after_stop`` false).
+START_SERVICE = "bike/start"
 
 #: The plant's status on /diagnostics, and the words of its stop report (also on RUN_STATE).
 PLANT_STATUS = "plant_node: bike"
@@ -58,6 +78,28 @@ RECORDED = (
     RUN_STATE,
 )
 BY_NAME = {t.name: t for t in (*RECORDED, LOGGER_PROGRESS)}
+#: The same, by the name the nodes use (relative, or global).
+BY_ROS_NAME = {t.ros_name: t for t in BY_NAME.values()}
+
+
+def resolve(name: str, namespace: str = "") -> str:
+    """``name`` as a node in ``namespace`` resolves it (remaps aside): absolute stays."""
+    return name if name.startswith("/") else f"{namespace.rstrip('/')}/{name}"
+
+
+def split_namespace(resolved: str) -> tuple[str, Topic] | None:
+    """(namespace, topic) of a resolved name of the graph (``/bike2/bike/imu`` -> ("/bike2",
+    IMU)); None for a name that is not one of the graph's topics under any namespace."""
+    for t in BY_NAME.values():
+        if t.global_name:
+            if resolved == t.name:
+                return "", t
+        elif resolved.endswith(t.name):
+            ns = resolved[: -len(t.name)]
+            if ns == "" or ns.startswith("/") and not ns.endswith("/"):
+                return ns, t
+    return None
+
 
 #: Deep enough for a logger that falls a few hundred ticks behind; the plant's pacing keeps it far
 #: shorter.

@@ -12,6 +12,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import statistics
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -34,7 +35,7 @@ class PaperRow:
 
     table: int
     surface: str
-    control: str  # controller name: smc_pwm, p1r4, off
+    control: str  # the row's law: smc_pwm, p1r4, or off (no ABS: the controller none)
     lever: str
     v0_kmh: float
     time_s: float | None
@@ -99,17 +100,36 @@ def without_pitch(plant: PlantConfig) -> PlantConfig:
     return dataclasses.replace(plant, params=dataclasses.replace(plant.params, bike=bike))
 
 
+def row_seeds(row: PaperRow, seeds: int) -> range:
+    """The noise seeds of a row: 1..N for an ABS row (a threshold law switches on ticks the
+    noise decides), seed 1 alone for a stop without ABS."""
+    return range(1, (seeds if row.control != "off" else 1) + 1)
+
+
+def row_scenario(row: PaperRow, seed: int) -> dict[str, Any]:
+    """The plant's scenario of one stop of a row, every field set (a graph that brakes many stops
+    keeps nothing from the one before)."""
+    return {
+        "surface": row.surface,
+        "road": "",
+        "mu_scale": 1.0,
+        "v0_kmh": row.v0_kmh,
+        "lever": row.programme,
+        "seed": seed,
+        "noise": True,
+        "faults": "",
+    }
+
+
+#: How a row's stops are run: in-process (:func:`row_stops`) or read back from a graph.
+Runner = Callable[[PaperRow, PlantConfig, EcuConfig, int], list[Run]]
+
+
 def row_stops(row: PaperRow, plant: PlantConfig, ecu: EcuConfig, seeds: int) -> list[Run]:
-    """The row's stop, once per noise seed for an ABS row (seeds 1..N), once otherwise."""
-    n = seeds if row.control != "off" else 1
+    """The row's stops in-process, one per noise seed (:func:`row_seeds`)."""
     return [
-        run_stop(
-            plant.with_scenario(
-                surface=row.surface, v0_kmh=row.v0_kmh, lever=row.programme, seed=seed
-            ),
-            ecu.make(row.control),
-        )
-        for seed in range(1, n + 1)
+        run_stop(plant.with_scenario(**row_scenario(row, seed)), ecu.make(row.control))
+        for seed in row_seeds(row, seeds)
     ]
 
 
@@ -140,10 +160,15 @@ def stop_figures(runs: list[Run]) -> dict[str, Any]:
 
 
 def compare_row(
-    row: PaperRow, plant: PlantConfig, ecu: EcuConfig, seeds: int = DEFAULT_SEEDS
+    row: PaperRow,
+    plant: PlantConfig,
+    ecu: EcuConfig,
+    seeds: int = DEFAULT_SEEDS,
+    runner: Runner = row_stops,
 ) -> dict[str, Any]:
-    """Simulate one row (with and without pitch) and put the paper's figures beside ours."""
-    ours = stop_figures(row_stops(row, plant, ecu, seeds))
+    """Simulate one row (``runner``; without pitch in-process) and put the paper's figures
+    beside ours."""
+    ours = stop_figures(runner(row, plant, ecu, seeds))
     clamped = stop_figures(row_stops(row, without_pitch(plant), ecu, seeds))
     paper: dict[str, Any] = {"distance_m": row.distance_m}
     if row.time_s is not None:
@@ -186,9 +211,10 @@ def compare(
     ecu: EcuConfig,
     rows: tuple[PaperRow, ...] = ROWS,
     seeds: int = DEFAULT_SEEDS,
+    runner: Runner = row_stops,
 ) -> list[dict[str, Any]]:
     """All rows, Table 3 then Table 4."""
-    return [compare_row(r, plant, ecu, seeds) for r in rows]
+    return [compare_row(r, plant, ecu, seeds, runner) for r in rows]
 
 
 def _cell(x: float | None, fmt: str, width: int) -> str:

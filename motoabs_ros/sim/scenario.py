@@ -10,7 +10,7 @@ A scenario is a flat mapping (nested YAML is flattened, as ROS 2 names parameter
 ``rider``                  a lever programme of the plant config (``lever.*``)
 ``rider_scale``            its pressures (peak and hold) times this: a harder or softer squeeze
 ``rider_programme.FIELD``  one field of the programme replaced (``ramp_s``, ``plateau_pa``, ...)
-``controller``             smc_pwm, p1r4 or off
+``controller``             smc_pwm, p1r4 or none (``off`` is accepted too)
 ``gains.NAME``             an ECU parameter replaced (``gains.smc_pwm.boundary``)
 ``faults``                 injected faults, ``TARGET:KIND[:ARG]@T_S;...``
 ``seed``, ``noise``        the sensor noise
