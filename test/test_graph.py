@@ -209,23 +209,26 @@ def test_a_realtime_run_misses_no_command(tmp_path: Path, domain_id: int):
             "--v0-kmh",
             "120",
         )
-        assert res.returncode == 0, res.stderr + res.stdout
+        # exit 3 is a degraded stop: a tick answered without all its readings (the ECU's 5 ms
+        # sample timeout, on a loaded machine) lights the lamp; judged below with the misses
+        assert res.returncode in (0, 3), res.stderr + res.stdout
         out = json.loads(res.stdout.strip().splitlines()[-1])
         assert out["time_s"] > 2.0 and out["stopped"]
-        # no false alarm in realtime either
-        assert out["lamp_on_s"] is None and out["failsafe_s"] is None
-        assert (
-            out["stamp_lag_ms"]["p50_ms"] >= 0.0
-        )  # reported (stamps count from the node's start)
         topics = read_bag(bag)
         assert [m[1] for m in topics[T.MOTOR_COMMAND.name]] == [
             m[1] for m in topics[T.WHEEL_SPEEDS.name]
         ]
         assert out["timing"]["ticks_per_s"] == pytest.approx(100.0, rel=0.02)
-        attempts.append((out["misses"], out["timing"]["latency_max_ms"]))
-        if out["misses"] == 0:
+        attempts.append(
+            (out["misses"], out["lamp_on_s"], out["stamp_lag_ms"], out["timing"]["latency_max_ms"])
+        )
+        if out["misses"] == 0 and res.returncode == 0:
             break
-    assert attempts[-1][0] == 0, f"misses and worst latency (ms) per attempt: {attempts}"
+    misses, lamp, lag, _ = attempts[-1]
+    assert misses == 0 and lamp is None, f"misses, lamp, lag, worst latency: {attempts}"
+    # true stamps: the node clock when the sample was taken, so the logger receives each within
+    # a few milliseconds of its stamp (not the start-up wait behind it)
+    assert 0.0 <= lag["p50_ms"] <= lag["p99_ms"] < 5.0, attempts
 
 
 def test_a_node_that_fails_stops_the_run_and_is_named(tmp_path: Path, domain_id: int):

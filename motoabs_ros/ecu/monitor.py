@@ -402,9 +402,13 @@ class Monitor:
         self._fail(code, signal, stamp_s, 1)
 
     def command(self, stamp_s: float) -> float:
-        """The fail-safe motor command: home (compress) for ``failsafe_return_s``, then off."""
-        assert self.failsafe_s is not None
-        if self.modulator_fault or stamp_s - self.failsafe_s >= self.p.failsafe_return_s:
+        """The fail-safe motor command: home (compress) for ``failsafe_return_s`` from the
+        fail-safe, then off (off at once before any fail-safe or for a modulator fault)."""
+        if (
+            self.failsafe_s is None
+            or self.modulator_fault
+            or stamp_s - self.failsafe_s >= self.p.failsafe_return_s
+        ):
             return 0.0
         return 1.0
 

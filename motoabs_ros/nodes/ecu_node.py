@@ -95,6 +95,7 @@ class EcuNode(Node):
         self.incomplete = 0  # ticks answered by the timeout, with messages missing
         self.late = 0  # messages of ticks already answered
         self.last_answered: int | None = None  # stamp, ns
+        self.run_start: int | None = None  # stamp of the stop's first sample, ns
         self.last_answer_wall = time.monotonic()
         self.last_output: EcuOutput | None = None
         self.status_encoder = StatusEncoder(STATUS_NAME, "motoabs_ecu")
@@ -143,6 +144,7 @@ class EcuNode(Node):
         self.ecu = self.params.config.ecu.make()
         self.plant_stopped = False
         self.last_output = None
+        self.run_start = None
         for old in [k for k in self.pending if k < key]:
             self.pending.pop(old)
             self.first_seen.pop(old, None)
@@ -231,7 +233,12 @@ class EcuNode(Node):
         self.first_seen.pop(key, None)
         if any(parts[i] is None for i in self._expected()):
             self.incomplete += 1
-        out = self.ecu.step(sample_from_msgs(key / NS, *parts))
+        if self.run_start is None:
+            self.run_start = key
+        # the ECU's own time counts whole ticks from the stop's first sample: a realtime stamp
+        # is when the reading was taken, and a control loop integrates over its fixed period
+        ticks = round((key - self.run_start) / self.tick_ns)
+        out = self.ecu.step(sample_from_msgs((self.run_start + ticks * self.tick_ns) / NS, *parts))
         stamp = time_msg(key)
         command, estimate = self.encoder.encode(out, stamp)
         self.pub_command.publish(command)

@@ -118,7 +118,8 @@ class NodeParams(Generic[C]):
             if node.has_parameter(name):
                 continue
             spec = lookup_spec(name, layout)
-            assert spec is not None  # unknown names were removed above
+            if spec is None:  # not ours (unknown names were refused above): rclpy's own
+                continue
             typ, meta = spec
             default = defaults.get(name, _RCLPY_TYPES[typ])
             try:

@@ -64,6 +64,7 @@ from .convert import (
     time_msg,
 )
 from .params import NodeParams
+from .stamps import TickStamps
 
 STATUS_NAME = T.PLANT_STATUS
 #: Whole seconds between the last stamp of one stop and the first of the next (lockstep): the
@@ -121,11 +122,10 @@ class PlantNode(Node):
         self.plant = Plant(cfg.plant)
         self.tick_ns = int(round(cfg.plant.params.integration.tick_s * NS))
         self.lockstep = cfg.run.clock == "lockstep"
-        # Stamps are the sample's time on the bike's own time base, t0 + k ticks: lockstep from 0,
-        # realtime from the node clock when the node started (so the start-up wait shows as a lag:
-        # `stamp_lag_ms` of the run). Physics and stamps agree to the tick, which the ECU's
-        # estimator needs (it integrates over stamp differences).
-        self.t0_ns = 0 if self.lockstep else self.get_clock().now().nanoseconds
+        # Stamps: lockstep, simulated time t0 + k ticks from 0; realtime, the node clock when the
+        # sample was taken (nodes/stamps.py). The ECU counts its time in whole ticks between them.
+        self.t0_ns = 0 if self.lockstep else self._now_ns()
+        self.stamps = self._tick_stamps()
         pub = lambda typ, topic: CountingPublisher(self, typ, topic, self.published)  # noqa: E731
         self.pub_clock = pub(ClockMsg, T.CLOCK)
         self.pub_wheels = pub(JointState, T.WHEEL_SPEEDS)
@@ -202,9 +202,15 @@ class PlantNode(Node):
         return response
 
     # --- callbacks -------------------------------------------------------------------------
+    def _now_ns(self) -> int:
+        return int(self.get_clock().now().nanoseconds)
+
+    def _tick_stamps(self) -> TickStamps:
+        return TickStamps(self.t0_ns, self.tick_ns, None if self.lockstep else self._now_ns)
+
     def _tick_of(self, stamp: int) -> int:
         """The tick a stamp belongs to (an answer carries its sample's stamp)."""
-        return (stamp - self.t0_ns) // self.tick_ns
+        return self.stamps.tick(stamp)
 
     def _on_command(self, msg: JointState) -> None:
         tick = self._tick_of(stamp_ns(msg.header.stamp))
@@ -220,8 +226,8 @@ class PlantNode(Node):
 
     # --- publishing ------------------------------------------------------------------------
     def _stamp(self, tick: int) -> int:
-        """A tick's stamp: t0 + tick periods."""
-        return self.t0_ns + tick * self.tick_ns
+        """A tick's stamp (lockstep: t0 + tick periods; realtime: when its sample was taken)."""
+        return self.stamps.stamp(tick)
 
     def publish_tick(self, with_sample: bool = True) -> None:
         """``/clock`` (lockstep), the sensor sample and the ground truth of the current tick."""
@@ -413,9 +419,11 @@ class PlantNode(Node):
         last = self._stamp(self.plant.tick)
         self.plant = Plant(cfg.plant)
         self.t0_ns = (last // NS + 1 + RUN_GAP_S) * NS
-        if not self.lockstep:  # the node clock now, and never less than the gap after the last
-            now = (self.get_clock().now().nanoseconds // self.tick_ns) * self.tick_ns
-            self.t0_ns = max(self.t0_ns, now)
+        if not self.lockstep:  # the node clock, at least the gap after the last stop's stamps
+            while self._now_ns() < self.t0_ns:
+                self.spin_for(0.01)
+            self.t0_ns = self._now_ns()
+        self.stamps = self._tick_stamps()
         self.commands.clear()
         self.sent_wall.clear()
         self.latency_s.clear()

@@ -95,7 +95,8 @@ def check_entry(key: str, value: Any, ecu: EcuConfig | None = None, where: str =
         leaf = key[len(RIDER_FIELD) :]
         typ, meta = next((t, m) for n, t, m in field_specs(LeverProgramme) if n == leaf)
         return check_value(where + key, value, typ, meta)
-    assert ecu is not None
+    if ecu is None:  # a gain is checked against the ECU config it replaces a value of
+        return value
     old = ecu.flat[key[len(GAIN) :]]
     return check_value(where + key, value, type(old), {})
 
