@@ -25,15 +25,21 @@ from motoabs_ros.sim.metrics import summarise
 DEGRADED = 3
 
 
+def _tick_times(topics: dict[str, list]) -> dict[int, float]:
+    """Simulated time (s) of each stamp, by tick: the ground truth has one message a tick (a
+    realtime stamp is the node clock when the sample was taken, not t0 + k ticks)."""
+    tick_s = 0.01
+    return {ns: k * tick_s for k, (_, ns, _, _) in enumerate(topics[T.GROUND_TRUTH.name])}
+
+
 def _lamp_stamps(topics: dict[str, list]) -> list[float]:
-    """Stamps (s from the first tick) of the ECU estimates that show the lamp lit."""
-    msgs = topics[T.ESTIMATE.name]
-    t0 = topics[T.GROUND_TRUTH.name][0][1]
+    """Simulated times of the ECU estimates that show the lamp lit."""
+    at = _tick_times(topics)
     out = []
-    for _, ns, msg, _ in msgs:
+    for _, ns, msg, _ in topics[T.ESTIMATE.name]:
         values = dict(zip(msg.name, msg.position))
         if values["warning_lamp"] > 0.5:
-            out.append((ns - t0) / 1e9)
+            out.append(at[ns])
     return out
 
 
@@ -46,9 +52,9 @@ def test_a_sensor_topic_that_stops_lights_the_lamp_within_two_ticks(
     assert res.returncode == DEGRADED, res.stderr + res.stdout
     out = json.loads(res.stdout.strip().splitlines()[-1])
     topics = read_bag(bag)
-    t0 = topics[T.GROUND_TRUTH.name][0][1]
-    imu = [(ns - t0) / 1e9 for _, ns, _, _ in topics[T.IMU.name]]
-    wheels = [(ns - t0) / 1e9 for _, ns, _, _ in topics[T.WHEEL_SPEEDS.name]]
+    at = _tick_times(topics)
+    imu = [at[ns] for _, ns, _, _ in topics[T.IMU.name]]
+    wheels = [at[ns] for _, ns, _, _ in topics[T.WHEEL_SPEEDS.name]]
     assert max(imu) < 1.0 - 1e-6 < max(wheels)  # the topic stopped; the others did not
     commands = [ns for _, ns, _, _ in topics[T.MOTOR_COMMAND.name]]
     assert commands == [

@@ -127,8 +127,9 @@ class _Names:
             )
 
 
-#: Stamps further apart than this belong to two stops (the plant leaves a second between them).
-RUN_GAP_NS = 500_000_000
+#: Stamps further apart than this belong to two stops (the plant leaves at least a second between
+#: them; within a stop, realtime stamps are 10 ms apart but for the start-up handshake).
+RUN_GAP_NS = 900_000_000
 
 
 @dataclass

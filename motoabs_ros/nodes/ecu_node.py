@@ -62,9 +62,9 @@ def build_config(flat: dict) -> NodeConfig:
     return NodeConfig(ecu_config_from_params(flat), build(EcuNodeParams, flat, "node."))
 
 
-#: A jump in the sample stamps longer than this is a new stop (the plant leaves a second between
-#: stops; a tick is 10 ms).
-NEW_RUN_NS = 500_000_000
+#: A jump in the sample stamps longer than this is a new stop (the plant leaves at least a second
+#: between stops; a tick is 10 ms, and the realtime start-up handshake a few hundred ms at most).
+NEW_RUN_NS = 900_000_000
 
 
 class EcuNode(Node):
@@ -96,6 +96,7 @@ class EcuNode(Node):
         self.late = 0  # messages of ticks already answered
         self.last_answered: int | None = None  # stamp, ns
         self.run_start: int | None = None  # stamp of the stop's first sample, ns
+        self.run_ticks = 0  # ticks answered since
         self.last_answer_wall = time.monotonic()
         self.last_output: EcuOutput | None = None
         self.status_encoder = StatusEncoder(STATUS_NAME, "motoabs_ecu")
@@ -164,7 +165,9 @@ class EcuNode(Node):
     def _on_part(self, slot: int, msg: Any) -> None:
         """Collect one sensor message; answer the tick once all expected ones are in."""
         key = stamp_ns(msg.header.stamp)
-        if self.last_answered is not None and key <= self.last_answered:
+        # a message of a tick already answered (also one the watch answered from its own count,
+        # which the true stamp of a realtime sample may pass by a little)
+        if self.last_answered is not None and key <= self.last_answered + self.tick_ns // 2:
             self.late += 1
             return
         if self.last_answered is not None and key - self.last_answered > NEW_RUN_NS:
@@ -234,11 +237,14 @@ class EcuNode(Node):
         if any(parts[i] is None for i in self._expected()):
             self.incomplete += 1
         if self.run_start is None:
-            self.run_start = key
-        # the ECU's own time counts whole ticks from the stop's first sample: a realtime stamp
-        # is when the reading was taken, and a control loop integrates over its fixed period
-        ticks = round((key - self.run_start) / self.tick_ns)
-        out = self.ecu.step(sample_from_msgs((self.run_start + ticks * self.tick_ns) / NS, *parts))
+            self.run_start, self.run_ticks = key, 0
+        # The ECU's own time counts the ticks it has answered since the stop's first sample (each
+        # tick is answered once): a realtime stamp is when the reading was taken, the wall gap
+        # before the first tick includes the start-up handshake, and a control loop integrates
+        # over its fixed period.
+        nominal = self.run_start + self.run_ticks * self.tick_ns
+        self.run_ticks += 1
+        out = self.ecu.step(sample_from_msgs(nominal / NS, *parts))
         stamp = time_msg(key)
         command, estimate = self.encoder.encode(out, stamp)
         self.pub_command.publish(command)
