@@ -31,14 +31,14 @@ REPO = HERE.parent
 sys.path.insert(0, str(REPO))
 
 from motoabs_ros.bag.reader import read_metadata  # noqa: E402
+from motoabs_ros.config import field_specs
 from motoabs_ros.launcher import run_graph  # noqa: E402
+from motoabs_ros.model.hydraulics import LeverProgramme
 from motoabs_ros.nodes.common import EXECUTOR_ENV  # noqa: E402
 
 #: A lever that never squeezes: the bike coasts, so a run lasts exactly as long as asked.
 COAST = {
-    **{
-        f"lever.coast.{k}": 0.0 for k in ("plateau_pa", "ramp_s", "ease_at_s", "hold_pa", "ease_s")
-    },
+    **{f"lever.coast.{name}": 0.0 for name, _, _ in field_specs(LeverProgramme)},
     "scenario.lever": "coast",
 }
 DOMAIN = 90 + os.getpid() % 10
