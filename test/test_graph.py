@@ -215,9 +215,12 @@ def test_a_realtime_run_misses_no_command(tmp_path: Path, domain_id: int):
         out = json.loads(res.stdout.strip().splitlines()[-1])
         assert out["time_s"] > 2.0 and out["stopped"]
         topics = read_bag(bag)
-        assert [m[1] for m in topics[T.MOTOR_COMMAND.name]] == [
-            m[1] for m in topics[T.WHEEL_SPEEDS.name]
-        ]
+        # one answer a tick, carrying its sample's stamp; a tick whose messages came after the
+        # ECU's 5 ms timeout is answered from the ECU's own count, within half a tick of it
+        commands = [m[1] for m in topics[T.MOTOR_COMMAND.name]]
+        samples = [m[1] for m in topics[T.WHEEL_SPEEDS.name]]
+        assert len(commands) == len(samples)
+        assert all(abs(c - w) <= 5_000_000 for c, w in zip(commands, samples, strict=True))
         assert out["timing"]["ticks_per_s"] == pytest.approx(100.0, rel=0.02)
         attempts.append(
             (out["misses"], out["lamp_on_s"], out["stamp_lag_ms"], out["timing"]["latency_max_ms"])

@@ -57,9 +57,14 @@ def test_a_sensor_topic_that_stops_lights_the_lamp_within_two_ticks(
     wheels = [at[ns] for _, ns, _, _ in topics[T.WHEEL_SPEEDS.name]]
     assert max(imu) < 1.0 - 1e-6 < max(wheels)  # the topic stopped; the others did not
     commands = [ns for _, ns, _, _ in topics[T.MOTOR_COMMAND.name]]
-    assert commands == [
-        ns for _, ns, _, _ in topics[T.WHEEL_SPEEDS.name]
-    ]  # every tick still answered
+    samples = [ns for _, ns, _, _ in topics[T.WHEEL_SPEEDS.name]]
+    # every tick still answered, with its sample's stamp (realtime: or from the ECU's own count
+    # for a tick whose messages all came after its 5 ms timeout, within half a tick)
+    assert len(commands) == len(samples)
+    assert all(
+        abs(c - w) <= (0 if clock == "lockstep" else 5_000_000)
+        for c, w in zip(commands, samples, strict=True)
+    )
     lamp = _lamp_stamps(topics)
     assert lamp and 1.0 - 1e-6 <= lamp[0] <= 1.02 + 1e-6
     ecu_status = [

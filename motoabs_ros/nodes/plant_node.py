@@ -32,7 +32,6 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock, ClockType
@@ -64,6 +63,7 @@ from .convert import (
     time_msg,
 )
 from .params import NodeParams
+from .plant_run import StopLedger, plant_report
 from .stamps import TickStamps
 
 STATUS_NAME = T.PLANT_STATUS
@@ -88,18 +88,6 @@ class NodeConfig:
 def build_config(flat: dict) -> NodeConfig:
     """Check the plant node's parameters as a whole."""
     return NodeConfig(plant_config_from_params(flat), build(RunParams, flat, "run."))
-
-
-def percentiles_ms(values_s: list[float]) -> dict[str, float]:
-    """p50, p99 and max of a list of durations, in ms."""
-    if not values_s:
-        return {"p50_ms": math.nan, "p99_ms": math.nan, "max_ms": math.nan}
-    a = np.asarray(values_s) * 1e3
-    return {
-        "p50_ms": float(np.percentile(a, 50)),
-        "p99_ms": float(np.percentile(a, 99)),
-        "max_ms": float(a.max()),
-    }
 
 
 class PlantNode(Node):
@@ -141,17 +129,13 @@ class PlantNode(Node):
         self.create_subscription(
             Header, T.LOGGER_PROGRESS.ros_name, self._on_progress, T.qos(T.LOGGER_PROGRESS)
         )
-        self.commands: dict[int, float] = {}
+        self.ledger = StopLedger()  # commands by tick, misses, wall-clock figures
         self.sample_encoder, self.truth_encoder = SampleEncoder(), TruthEncoder()
         self.status_encoder = StatusEncoder(STATUS_NAME, "motoabs_bike")
-        self.misses = 0
         self.logger_closing = False
         self.logger_tick: int | None = (
             None  # last tick the logger has written (-1: ready, nothing yet)
         )
-        self.sent_wall: dict[int, float] = {}
-        self.latency_s: list[float] = []
-        self.tick_wall: list[float] = []
         self.start_requested = False
         self.create_service(Trigger, T.START_SERVICE, self._on_start)
         self.executor_ = make_executor()
@@ -214,9 +198,7 @@ class PlantNode(Node):
 
     def _on_command(self, msg: JointState) -> None:
         tick = self._tick_of(stamp_ns(msg.header.stamp))
-        if tick in self.sent_wall:
-            self.latency_s.append(time.perf_counter() - self.sent_wall.pop(tick))
-        self.commands[tick] = command_value(msg)
+        self.ledger.answered(tick, command_value(msg), time.perf_counter())
 
     def _on_progress(self, msg: Header) -> None:
         if msg.frame_id == "closing":  # the logger has the stop report and is closing the bag
@@ -237,7 +219,7 @@ class PlantNode(Node):
             self.pub_clock.publish(ClockMsg(clock=stamp))
         if with_sample:
             wheels, imu, master, caliper = self.sample_encoder.encode(plant.sample(), stamp)
-            self.sent_wall[k] = time.perf_counter()
+            self.ledger.sent(k, time.perf_counter())
             for p, m in (
                 (self.pub_wheels, wheels),
                 (self.pub_imu, imu),
@@ -255,68 +237,24 @@ class PlantNode(Node):
             self.publish_diagnostics(plant.events[-1].name if event else "braking", full=event)
 
     def report(self, full: bool = False, final: bool = False) -> dict[str, str]:
-        """The figures the plant reports on ``/diagnostics``: a few each tick; all of them when
-        ``full`` (start, events, stop); ``final`` adds the wall-clock statistics (realtime)."""
-        p = self.plant
-        values: dict[str, object] = {
-            "tick": p.tick,
-            "speed_mps": p.speed_mps,
-            "distance_m": p.distance_m,
-            "lifted": p.lifted,
-            "misses": self.misses,
-            "stopped": p.stopped,
-            "outcome": p.outcome or "",
-            "pitch_rad": p.pitch_rad,
-            "watchdog_trips": p.watchdog_trips,
-            "watchdog_holds_motor": p.stale_ticks > p.watchdog_ticks,
-            "faults_acting": ";".join(p.faults.injected_s),
-        }
-        if full:
-            values.update(
-                {
-                    "time_s": p.time_s,
-                    "stop_time_s": p.stop_time_s if p.stopped else "",
-                    "lift_off_events": sum(e.name == "rear_lift_off" for e in p.events),
-                    "tip_over_s": p.tip_over_s if p.tip_over_s is not None else "",
-                    "pitch_max_rad": p.pitch_max_rad,
-                    "rear_lifted_s": p.lifted_s,
-                    "events": ";".join(f"{e.name}@{e.stamp_s!r}" for e in p.events),
-                    "clock": self.run_params.clock,
-                    "run_index": self.run_index,
-                    "t0_s": self.t0_ns / NS,
-                    "v0_mps": self.plant.config.scenario.v0_kmh / 3.6,
-                    "surface": self.plant.config.scenario.surface,
-                    "road": self.plant.road.text(),
-                    "lever": self.plant.config.scenario.lever,
-                    "faults": self.plant.config.scenario.faults,
-                }
-            )
-        if (
-            final and not self.lockstep
-        ):  # lockstep payloads must repeat exactly: no wall-clock figures there
-            values.update(self.timing())
-        return {k: repr(v) if isinstance(v, float) else str(v) for k, v in values.items()}
+        """The figures the plant reports on its diagnostics (``plant_run.plant_report``);
+        ``final`` adds the wall-clock statistics in realtime (lockstep payloads must repeat
+        exactly: no wall-clock figures there)."""
+        values = plant_report(
+            self.plant,
+            self.ledger.misses,
+            full,
+            self.run_params.clock,
+            self.run_index,
+            self.t0_ns / NS,
+        )
+        if final and not self.lockstep:
+            values.update({k: repr(v) for k, v in self.timing().items()})
+        return values
 
     def timing(self) -> dict[str, float]:
-        """Wall-clock figures of the run so far: rate, sample-to-command latency, tick period
-        jitter."""
-        wall = self.tick_wall[-1] - self.tick_wall[0] if len(self.tick_wall) > 1 else math.nan
-        periods = np.diff(self.tick_wall) if len(self.tick_wall) > 1 else np.array([])
-        out = {
-            "wall_s": wall,
-            "ticks": float(self.plant.tick),
-            "ticks_per_s": self.plant.tick / wall,
-            "realtime_factor": self.plant.time_s / wall,
-        }
-        out.update({f"latency_{k}": v for k, v in percentiles_ms(self.latency_s).items()})
-        if not self.lockstep:
-            out.update(
-                {
-                    f"jitter_{k}": v
-                    for k, v in percentiles_ms(list(np.abs(periods - self.plant.tick_s))).items()
-                }
-            )
-        return out
+        """Wall-clock figures of the stop so far: rate, sample-to-command latency, jitter."""
+        return self.ledger.timing(self.plant, self.lockstep)
 
     def publish_diagnostics(self, message: str, full: bool = True) -> None:
         """One status of the bike: OK; WARN while the rear wheel is lifted, a fault acts or the
@@ -372,11 +310,11 @@ class PlantNode(Node):
         # Sample 0 goes out now and its answer is awaited: the whole loop is connected before the
         # clock starts (discovery is not symmetric: the ECU may not yet know this node's reader).
         self.publish_tick()
-        if not self.wait_until(lambda: 0 in self.commands, timeout):
+        if not self.wait_until(lambda: 0 in self.ledger.commands, timeout):
             raise ConfigError(
                 f"waited {timeout} s for the command answering sample 0; is ecu_node running?"
             )
-        self.tick_wall.append(time.perf_counter())
+        self.ledger.ticked(time.perf_counter())
 
     def run(self) -> None:
         """Wait for the graph, brake to rest on the configured clock, report the stop, end; or,
@@ -424,11 +362,7 @@ class PlantNode(Node):
                 self.spin_for(0.01)
             self.t0_ns = self._now_ns()
         self.stamps = self._tick_stamps()
-        self.commands.clear()
-        self.sent_wall.clear()
-        self.latency_s.clear()
-        self.tick_wall.clear()
-        self.misses = 0
+        self.ledger = StopLedger()
         self.stop_reported = False
         self.next_diag_tick = 0
         self.logger_tick = -1 if self.logger_tick is not None else None
@@ -440,17 +374,21 @@ class PlantNode(Node):
         self.publish_diagnostics("started")
         self.publish_tick()
         timeout = self.run_params.start_timeout_s
-        if not self.wait_until(lambda: 0 in self.commands, timeout):
+        if not self.wait_until(lambda: 0 in self.ledger.commands, timeout):
             raise ConfigError(
                 f"waited {timeout} s for the command answering sample 0 of stop "
                 f"{self.run_index}; is ecu_node running?"
             )
-        self.tick_wall.append(time.perf_counter())
+        self.ledger.ticked(time.perf_counter())
 
-    def _miss(self, tick: int) -> None:
-        """No command for ``tick`` in time: count it, say so, and let the driver's watchdog
-        decide."""
-        self.misses += 1
+    def _apply(self, tick: int) -> None:
+        """Integrate the tick with the command that answered it, or without one (a miss: the
+        ledger counts it, the log says so, and the driver's watchdog decides)."""
+        command = self.ledger.take(tick)
+        if command is not None:
+            self.plant.advance(command)
+            return
+        misses = self.ledger.misses
         trips = self.plant.watchdog_trips
         self.plant.advance(None)
         if self.plant.watchdog_trips > trips:
@@ -458,9 +396,9 @@ class PlantNode(Node):
                 f"no command for {self.plant.stale_ticks} ticks (tick {tick}): "
                 "watchdog switched the motor off"
             )
-        elif self.misses <= 10 or self.misses % 100 == 0:
+        elif misses <= 10 or misses % 100 == 0:
             self.get_logger().warning(
-                f"no command for tick {tick} in time ({self.misses} missed so far)"
+                f"no command for tick {tick} in time ({misses} missed so far)"
             )
 
     def _done(self) -> bool:
@@ -480,15 +418,13 @@ class PlantNode(Node):
 
                     self.wait_until(logged, timeout)
                 self.publish_tick()
-            self.tick_wall.append(time.perf_counter())
+            self.ledger.ticked(time.perf_counter())
 
             def answered(k: int = k) -> bool:
-                return k in self.commands
+                return k in self.ledger.commands
 
-            if self.wait_until(answered, timeout):
-                self.plant.advance(self.commands.pop(k))
-            else:
-                self._miss(k)
+            self.wait_until(answered, timeout)
+            self._apply(k)
         self.publish_tick(with_sample=False)
 
     def run_realtime(self) -> None:
@@ -506,14 +442,9 @@ class PlantNode(Node):
         publish the next."""
         if self._done():
             return
-        self.tick_wall.append(time.perf_counter())
+        self.ledger.ticked(time.perf_counter())
         k = self.plant.tick  # sample k went out last tick (sample 0 with the handshake)
-        if k in self.commands:
-            self.plant.advance(self.commands.pop(k))
-        else:
-            self._miss(k)
-        for old in [t for t in self.commands if t <= k]:
-            del self.commands[old]
+        self._apply(k)
         if not self._done():
             self.publish_tick()
 
@@ -529,7 +460,7 @@ class PlantNode(Node):
         print(TIMING_PREFIX + json.dumps(timing), flush=True)
         self.get_logger().info(
             f"{word} after {p.time_s:.2f} s, "
-            f"{p.distance_m:.3f} m, misses {self.misses}, "
+            f"{p.distance_m:.3f} m, misses {self.ledger.misses}, "
             f"{timing['realtime_factor']:.1f}x real time"
         )
 

@@ -1,0 +1,53 @@
+"""The plant node's bookkeeping (nodes/plant_run.py), without a node."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from motoabs_ros.model.plant import Plant
+from motoabs_ros.nodes.plant_run import StopLedger, percentiles_ms, plant_report
+
+
+def test_a_command_is_taken_once_for_its_tick_and_a_missing_one_is_a_counted_miss():
+    ledger = StopLedger()
+    ledger.sent(0, 10.0)
+    ledger.answered(0, 0.5, 10.002)
+    ledger.answered(1, -1.0, 10.013)  # never sent from this ledger: no latency for it
+    ledger.answered(3, 0.25, 10.03)
+    assert ledger.take(0) == 0.5 and ledger.take(0) is None  # taken once; the second is a miss
+    assert ledger.take(2) is None  # none came for tick 2; tick 1's, older, is forgotten
+    assert ledger.commands == {3: 0.25}
+    assert ledger.misses == 2
+    assert ledger.latency_s == pytest.approx([0.002])
+
+
+def test_the_timing_is_the_rate_and_latency_of_the_ticks(plant_cfg):
+    plant = Plant(plant_cfg)
+    ledger = StopLedger()
+    for k in range(11):
+        ledger.ticked(1.0 + 0.01 * k + (0.002 if k == 5 else 0.0))
+        ledger.sent(k, 1.0 + 0.01 * k)
+        ledger.answered(k, 1.0, 1.0 + 0.01 * k + 0.001)
+        plant.advance(ledger.take(k))
+    t = ledger.timing(plant, lockstep=False)
+    assert t["ticks"] == 11 and t["wall_s"] == pytest.approx(0.1)
+    assert t["realtime_factor"] == pytest.approx(plant.time_s / 0.1)
+    assert t["latency_p50_ms"] == pytest.approx(1.0) and t["jitter_max_ms"] == pytest.approx(2.0)
+    assert "jitter_p50_ms" not in ledger.timing(plant, lockstep=True)
+    assert math.isnan(percentiles_ms([])["p99_ms"])
+
+
+def test_the_report_reads_back_exactly_and_the_full_one_names_the_stop(plant_cfg):
+    plant = Plant(plant_cfg.with_scenario(road="asphalt:5,slippery"))
+    for _ in range(50):
+        plant.sample()
+        plant.advance(1.0)
+    short = plant_report(plant, 2, False, "lockstep", 0, 0.0)
+    assert float(short["distance_m"]) == plant.distance_m and short["misses"] == "2"
+    assert "events" not in short
+    full = plant_report(plant, 2, True, "realtime", 3, 12.5)
+    assert full["road"] == "asphalt:5,slippery" and full["run_index"] == "3"
+    assert float(full["t0_s"]) == 12.5 and full["clock"] == "realtime"
+    assert "road slippery x1 at 5 m@" in full["events"]
