@@ -34,18 +34,23 @@ def params(surface: str, v0: float, lever: str, seed: int) -> dict[str, object]:
     }
 
 
-def test_one_graph_brakes_several_stops_each_as_in_process(tmp_path, plant_cfg, ecu_cfg):
-    """Three stops, three controllers, one graph and one bag: each stop read back equals its
-    in-process stop (1e-9), its stamps from 0 s, the stops a second apart in the bag."""
-    first, *rest = STOPS
+def batch(bag: Path, rest: list[tuple[dict[str, object], dict[str, object]]]) -> None:
+    """The first of STOPS, then ``rest`` (plant, ECU parameters), through one lockstep graph."""
+    first = STOPS[0]
     run_graph(
         plant_overrides=params(*first[:3], first[4]),
         ecu_overrides={"controller": first[3]},
         clock="lockstep",
-        bag=tmp_path / "bag",
+        bag=bag,
         domain_id=next_domain_id(),
-        next_stops=[(params(*s[:3], s[4]), {"controller": s[3]}) for s in rest],
+        next_stops=rest,
     )
+
+
+def test_one_graph_brakes_several_stops_each_as_in_process(tmp_path, plant_cfg, ecu_cfg):
+    """Three stops, three controllers, one graph and one bag: each stop read back equals its
+    in-process stop (1e-9), its stamps from 0 s, the stops a second apart in the bag."""
+    batch(tmp_path / "bag", [(params(*s[:3], s[4]), {"controller": s[3]}) for s in STOPS[1:]])
     runs = read_runs(tmp_path / "bag", plant_cfg)
     assert len(runs) == 3
     for (surface, v0, lever, controller, seed), got in zip(STOPS, runs, strict=True):
@@ -66,16 +71,8 @@ def test_a_scenario_the_plant_refuses_ends_the_batch_in_one_line(tmp_path, plant
     """The second stop asks for a surface the plant does not have: the parameter service refuses
     it with the plant's own reason, the launcher says so and ends the graph; the bag is finished
     and holds the first stop."""
-    first = STOPS[0]
     with pytest.raises(ConfigError) as err:
-        run_graph(
-            plant_overrides=params(*first[:3], first[4]),
-            ecu_overrides={"controller": first[3]},
-            clock="lockstep",
-            bag=tmp_path / "bag",
-            domain_id=next_domain_id(),
-            next_stops=[(params("ice", 45.0, "low", 1), {})],
-        )
+        batch(tmp_path / "bag", [(params("ice", 45.0, "low", 1), {})])
     assert "stop 2: plant_node refused: scenario.surface: unknown value 'ice'" in str(err.value)
     assert len(read_runs(tmp_path / "bag", plant_cfg)) == 1
 
