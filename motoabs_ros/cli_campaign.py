@@ -89,7 +89,6 @@ def cmd_campaign(args: argparse.Namespace) -> int:
         "wall_s": wall_s,
         "stops_per_s": len(rows) / wall_s if wall_s > 0 else None,
     }
-    (out / "summary.json").write_text(json.dumps(s, indent=1))
     (out / "campaign.yaml").write_text(Path(args.file).read_text(encoding="utf-8"))
     figures = [report.plot_histograms(rows, camp.bins, out / "histogram_distance.png", camp.name)]
     for fig in ("distance_m", "slip_in_band_share"):

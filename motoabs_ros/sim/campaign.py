@@ -35,7 +35,17 @@ from ..errors import ConfigError
 from ..model.plant import PlantConfig
 from .closedloop import run_stop
 from .metrics import StopSummary, summarise
-from .scenario import GAIN, RIDER_FIELD, apply, check_entry, check_scenario, defaults, read_yaml
+from .scenario import (
+    GAIN,
+    RIDER_FIELD,
+    apply,
+    check_entry,
+    check_key,
+    check_scenario,
+    defaults,
+    read_yaml,
+    spec_of,
+)
 
 #: A campaign of more stops than this asks for ``--yes`` (about 4 minutes on two cores).
 MAX_STOPS = 20000
@@ -173,8 +183,8 @@ def _draw(key: str, spec: Any, ecu: EcuConfig, where: str) -> Draw:
     w = f"{where}random.{key}: "
     if not isinstance(spec, Mapping):
         raise ConfigError(f"{w}expected a mapping {{dist: normal, mean, sd, min, max}}")
-    check_entry(key, 1.0 if key != "seed" else 1, ecu, where)
-    if key in ("seed", "road", "rider", "controller", "faults", "noise"):
+    check_key(key, ecu, where)
+    if spec_of(key, ecu)[0] is not float:
         raise ConfigError(f"{w}only numbers are drawn at random; vary {key} in grid or cases")
     unknown = set(spec) - {"dist", "mean", "sd", "min", "max", "op"}
     if unknown:

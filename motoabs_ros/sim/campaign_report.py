@@ -201,6 +201,9 @@ def plot_heatmaps(
     )
     values = [r[figure] for r in rows if r[figure] is not None]
     vmin, vmax = (min(values), max(values)) if values else (0.0, 1.0)
+    cells: dict[tuple[Any, ...], list[Mapping[str, Any]]] = {}  # (panel, x, y) -> its stops
+    for r in rows:
+        cells.setdefault((tuple(r[k] for k in others), r[xk], r[yk]), []).append(r)
     image = None
     for ax, panel in itertools.zip_longest(axes.flat, panels):
         if panel is None:
@@ -210,11 +213,7 @@ def plot_heatmaps(
         tipped = np.zeros_like(grid, dtype=bool)
         for i, y in enumerate(ys):
             for j, x in enumerate(xs):
-                cell = [
-                    r
-                    for r in rows
-                    if r[xk] == x and r[yk] == y and tuple(r[k] for k in others) == panel
-                ]
+                cell = cells.get((panel, x, y), [])
                 vals = [r[figure] for r in cell if r[figure] is not None]
                 grid[i, j] = float(np.mean(vals)) if vals else np.nan
                 tipped[i, j] = any(r["outcome"] == "tipped over" for r in cell)

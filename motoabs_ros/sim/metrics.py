@@ -105,8 +105,6 @@ def summarise(run: Run) -> StopSummary:
     slip = run.array("truths", "slip")[: len(active)]
     moving = run.array("truths", "speed_mps")[: len(active)] >= LOCK_MIN_SPEED_MPS
     locked = slip >= LOCK_SLIP
-    stamps = run.array("truths", "stamp_s")
-    tick_s = float(stamps[1] - stamps[0]) if stamps.size > 1 else 0.0
     in_abs = slip[active]
     band = (in_abs >= GOOD_SLIP_BAND[0]) & (in_abs <= GOOD_SLIP_BAND[1])
     err = run.array("outputs", "speed_est_mps") - run.array("truths", "speed_mps")[: len(active)]
@@ -122,7 +120,7 @@ def summarise(run: Run) -> StopSummary:
         slip_in_band_share=float(band.mean()) if in_abs.size else math.nan,
         slip_mean_abs=float(in_abs.mean()) if in_abs.size else math.nan,
         lock_share=float(locked[moving].mean()) if moving.any() else 0.0,
-        lock_longest_s=_longest(locked & moving) * tick_s,
+        lock_longest_s=longest_lock_s(run),
         lift_off_events=sum(e.name == "rear_lift_off" for e in run.events),
         pitch_max_deg=math.degrees(run.pitch_max_rad),
         rear_lifted_s=run.rear_lifted_s,

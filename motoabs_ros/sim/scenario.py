@@ -86,19 +86,27 @@ def check_key(key: str, ecu: EcuConfig | None = None, where: str = "") -> None:
     raise ConfigError(f"{where}{key}: unknown scenario key{hint}")
 
 
+def _rider_spec(leaf: str) -> tuple[Any, Mapping[str, Any]]:
+    """(type, metadata) of one field of a lever programme."""
+    return next((t, m) for n, t, m in field_specs(LeverProgramme) if n == leaf)
+
+
+def spec_of(key: str, ecu: EcuConfig | None = None) -> tuple[Any, Mapping[str, Any]]:
+    """(type, metadata) a scenario key's value is checked against (the key checked first); a
+    gain takes the type of the ECU value it replaces (``object`` without an ECU config)."""
+    check_key(key, ecu)
+    if key in KEYS:
+        return KEYS[key], _meta(key)
+    if key.startswith(RIDER_FIELD):
+        return _rider_spec(key[len(RIDER_FIELD) :])
+    return (object, {}) if ecu is None else (type(ecu.flat[key[len(GAIN) :]]), {})
+
+
 def check_entry(key: str, value: Any, ecu: EcuConfig | None = None, where: str = "") -> Any:
     """One scenario value checked against its key's type and range; returned as it is."""
     check_key(key, ecu, where)
-    if key in KEYS:
-        return check_value(where + key, value, KEYS[key], _meta(key))
-    if key.startswith(RIDER_FIELD):
-        leaf = key[len(RIDER_FIELD) :]
-        typ, meta = next((t, m) for n, t, m in field_specs(LeverProgramme) if n == leaf)
-        return check_value(where + key, value, typ, meta)
-    if ecu is None:  # a gain is checked against the ECU config it replaces a value of
-        return value
-    old = ecu.flat[key[len(GAIN) :]]
-    return check_value(where + key, value, type(old), {})
+    typ, meta = spec_of(key, ecu)
+    return value if typ is object else check_value(where + key, value, typ, meta)
 
 
 def check_scenario(values: Mapping[str, Any], ecu: EcuConfig, where: str = "") -> dict[str, Any]:
@@ -140,7 +148,7 @@ def _rider(plant: PlantConfig, values: Mapping[str, Any], where: str) -> LeverPr
     if not changes:
         return prog
     for leaf, value in changes.items():
-        _, meta = next((t, m) for n, t, m in field_specs(LeverProgramme) if n == leaf)
+        _, meta = _rider_spec(leaf)
         check_value(f"{where}rider programme {leaf}", value, float, meta)
     new = dataclasses.replace(prog, **changes)
     new.validate(f"{where}rider programme ")
