@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import math
 import os
 import re
 import shutil
@@ -51,6 +52,49 @@ def bare_loop(cfg, sim_s: float) -> None:
         jac = min(0.0, -ld.front_n * r * r * dmu / (b.front_inertia_kgm2 * vs))
         w = max(0.0, w + h * rate / (1.0 - h * jac))
         v = max(0.0, v - ld.decel_mps2 * h)
+
+
+def breakdown(plant, ecu_cfg: EcuConfig, n: int) -> None:  # type: ignore[no-untyped-def]
+    """Where the full stop's time goes: the ECU alone over the stop's recorded samples, the
+    sensors alone, the plant's sub-steps alone (commands replayed), best of ``n`` each."""
+    from motoabs_ros.model.plant import Plant
+
+    run = run_stop(plant, ecu_cfg.make("smc_pwm"))
+    commands = [o.command for o in run.outputs]
+    ticks = len(commands)
+    steps = ticks * round(plant.params.integration.tick_s / plant.params.integration.step_s)
+
+    def best(fn) -> float:  # type: ignore[no-untyped-def]
+        out = math.inf
+        for _ in range(n):
+            t0 = time.perf_counter()
+            fn()
+            out = min(out, time.perf_counter() - t0)
+        return out
+
+    def ecu_only() -> None:
+        ecu = ecu_cfg.make("smc_pwm")
+        for s in run.samples:
+            ecu.step(s)
+
+    def sensors_only() -> None:
+        p = Plant(plant)
+        for _ in range(ticks):
+            p.sample()
+
+    def substeps_only() -> None:
+        p = Plant(plant)
+        for c in commands:
+            p.advance(c)
+
+    e, s_, a = (
+        best(f) / k * 1e6
+        for f, k in ((ecu_only, ticks), (sensors_only, ticks), (substeps_only, steps))
+    )
+    print(
+        f"breakdown          : ECU {e:.1f} us a tick, sensors {s_:.1f} us a tick, plant "
+        f"{a:.2f} us a sub-step ({ticks} ticks, {steps} sub-steps)"
+    )
 
 
 def without_monitor(ecu: EcuConfig) -> EcuConfig:
@@ -159,6 +203,10 @@ def main() -> None:
     print(f"bare tyre+wheel    : {b * 1e3:7.2f} ms wall  -> {sim_s / b:7.1f}x real time")
     print(f"full / bare cost   : {f / b:7.2f}")
     print(f"target >= 100x     : {'met' if sim_s / f >= 100 else 'NOT met'}")
+    print(
+        f"bare loop          : {b / (sim_s / plant.params.integration.step_s) * 1e6:.2f} us a step"
+    )
+    breakdown(plant, ecu_cfg, args.repeat)
 
     inside = time_inside_monitor(plant, ecu_cfg, args.repeat * 4)
     print(

@@ -44,6 +44,26 @@ def band_after(run: Run, t0: float) -> float:
     return float(((s >= GOOD_SLIP_BAND[0]) & (s <= GOOD_SLIP_BAND[1])).mean()) if s.size else 0.0
 
 
+def response(run: Run, t0: float) -> str:
+    """What a law did after the step: the slip's peak in the second after it, the caliper at the
+    step and its least in the 0.15 s after, the wheel's largest deceleration in the 0.1 s after."""
+    t = run.array("truths", "stamp_s")
+    slip = run.array("truths", "slip")
+    pc = run.array("truths", "caliper_pressure_pa") / 1e6
+    wr = run.array("truths", "front_wheel_radps") * run.wheel_radius_m
+    i = int(np.searchsorted(t, t0))
+    one, short = (t >= t0) & (t <= t0 + AFTER_S), (t >= t0) & (t <= t0 + 0.15)
+    k = int(np.argmax(np.where(one, slip, -1.0)))
+    low = int(np.argmax(np.where(short, -pc, -np.inf)))
+    decel = -np.diff(wr) / np.diff(t)
+    near = (t[:-1] >= t0) & (t[:-1] <= t0 + 0.1)
+    return (
+        f"slip peak {slip[k]:.2f} at {t[k]:.2f} s; caliper {pc[i]:.1f} MPa at the step, "
+        f"{pc[low]:.1f} MPa at {t[low]:.2f} s; wheel deceleration up to "
+        f"{decel[near].max():.0f} m/s^2"
+    )
+
+
 def plot(runs: dict[str, Run], title: str, path: Path) -> None:
     import matplotlib
 
@@ -100,6 +120,7 @@ def main() -> None:
                 f"before it {cycle_text}; slip in band after "
                 f"it {100 * band_after(run, j):.0f} %"
             )
+            print(f"           {response(run, j)}")
         path = Path(args.out) / f"mu_jump_{direction}.png"
         plot(runs, f"grip step {road.replace(':', ' for ').replace(',', ' m, then ')}", path)
         print(f"  figure {path}")
