@@ -127,11 +127,6 @@ class _Names:
             )
 
 
-#: Stamps further apart than this belong to two stops (the plant leaves at least a second between
-#: them; within a stop, realtime stamps are 10 ms apart but for the start-up handshake).
-RUN_GAP_NS = 900_000_000
-
-
 @dataclass
 class _Stop:
     """The decoded messages of one stop, by kind."""
@@ -170,7 +165,7 @@ def read_runs(
         raise BagError(f"{bag}: {scanned.problems()[0]}")
     names.check(bag)
     ticks = sorted({at for topic, at, _ in decoded if topic == T.GROUND_TRUTH.name})
-    starts = ticks[:1] + [b for a, b in zip(ticks, ticks[1:]) if b - a > RUN_GAP_NS]
+    starts = ticks[:1] + [b for a, b in zip(ticks, ticks[1:]) if b - a > T.STOP_GAP_NS]
     stops = [_Stop() for _ in starts] or [_Stop()]
     for topic, at, (msg, log_ns) in decoded:
         st = stops[max(0, bisect.bisect_right(starts, at) - 1)]

@@ -62,11 +62,6 @@ def build_config(flat: dict) -> NodeConfig:
     return NodeConfig(ecu_config_from_params(flat), build(EcuNodeParams, flat, "node."))
 
 
-#: A jump in the sample stamps longer than this is a new stop (the plant leaves at least a second
-#: between stops; a tick is 10 ms, and the realtime start-up handshake a few hundred ms at most).
-NEW_RUN_NS = 900_000_000
-
-
 class EcuNode(Node):
     """Wraps one :class:`~motoabs_ros.ecu.ecu.Ecu`."""
 
@@ -170,7 +165,7 @@ class EcuNode(Node):
         if self.last_answered is not None and key <= self.last_answered + self.tick_ns // 2:
             self.late += 1
             return
-        if self.last_answered is not None and key - self.last_answered > NEW_RUN_NS:
+        if self.last_answered is not None and key - self.last_answered > T.STOP_GAP_NS:
             self._new_run(key)
         parts = self.pending.get(key)
         if parts is None:

@@ -67,9 +67,6 @@ from .plant_run import StopLedger, plant_report
 from .stamps import TickStamps
 
 STATUS_NAME = T.PLANT_STATUS
-#: Whole seconds between the last stamp of one stop and the first of the next (lockstep): the
-#: ECU takes a jump in the stamps for a new run, and a bag's stops stay apart in time.
-RUN_GAP_S = 1
 #: The line the plant prints at the stop with its wall-clock figures (JSON), for the launcher.
 TIMING_PREFIX = "motoabs-timing "
 
@@ -356,7 +353,7 @@ class PlantNode(Node):
         cfg = self.params.config
         last = self._stamp(self.plant.tick)
         self.plant = Plant(cfg.plant)
-        self.t0_ns = (last // NS + 1 + RUN_GAP_S) * NS
+        self.t0_ns = (last // NS + 1 + T.STOP_GAP_S) * NS
         if not self.lockstep:  # the node clock, at least the gap after the last stop's stamps
             while self._now_ns() < self.t0_ns:
                 self.spin_for(0.01)

@@ -59,6 +59,13 @@ LOGGER_PROGRESS = Topic("/logger/progress", "std_msgs/msg/Header", 1)
 #: parameters, on a graph that stays up (``run.exit_after_stop`` false).
 START_SERVICE = "bike/start"
 
+#: Whole seconds the plant leaves between the last stamp of one stop and the first of the next
+#: on a graph that brakes many; a jump in the stamps longer than STOP_GAP_NS is a new stop (to
+#: the ECU, which starts fresh, and to the bag reader, which splits there). Within a stop stamps
+#: are a tick apart, but for the realtime start-up handshake (a few hundred ms at most).
+STOP_GAP_S = 1
+STOP_GAP_NS = 900_000_000
+
 #: The plant's status on /diagnostics, and the words of its stop report (also on RUN_STATE).
 PLANT_STATUS = "plant_node: bike"
 #: The ECU's status on /diagnostics (its fault memory, lamp and fail-safe).
