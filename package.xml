@@ -26,6 +26,7 @@
        install_requires), not from rosdep. -->
 
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-pytest-cov</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

@@ -31,10 +31,12 @@ setup(
         "tqdm>=4.60,<5",
     ],
     # rosbags is also the tests' independent bag reader; colcon: the build test of the ROS package;
+    # pytest-cov: the core's line coverage, printed by every run;
     # hypothesis: fuzzing of bad input; ruff and mypy: lint and types, run by the suite.
     extras_require={
         "test": [
             "pytest>=8,<10",
+            "pytest-cov>=6,<8",
             "colcon-common-extensions>=0.3,<0.4",
             "hypothesis>=6.100,<7",
             "ruff==0.17.7",

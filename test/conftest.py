@@ -35,8 +35,47 @@ def domain_id() -> int:
     return next_domain_id()
 
 
+#: The pure core whose line coverage the suite reports, and the least it must reach when the
+#: whole suite runs (pytest.ini turns coverage on; ``--no-cov`` turns it off).
+CORE_PACKAGES = ("model", "ecu", "sim", "bag", "identify")
+CORE_COVERAGE_TARGET = 95.0
+_core_coverage: dict[str, float] = {}
+
+
+def pytest_sessionfinish(session, exitstatus) -> None:  # type: ignore[no-untyped-def]
+    """Line coverage of each core package, read from the data pytest-cov has just saved; below
+    the target, a run of the whole suite fails."""
+    import io
+
+    from coverage.exceptions import NoDataError
+
+    plugin = session.config.pluginmanager.getplugin("_cov")
+    controller = getattr(plugin, "cov_controller", None)
+    cov = getattr(controller, "cov", None)
+    if cov is None:
+        return
+    for name in CORE_PACKAGES:
+        try:
+            _core_coverage[name] = cov.report(
+                include=[f"*/motoabs_ros/{name}/*"], file=io.StringIO()
+            )
+        except NoDataError:  # nothing of the package ran (a run of a few tests)
+            _core_coverage[name] = 0.0
+    whole = session.config.args_source == pytest.Config.ArgsSource.TESTPATHS
+    if whole and exitstatus == 0 and min(_core_coverage.values()) < CORE_COVERAGE_TARGET:
+        session.exitstatus = pytest.ExitCode.TESTS_FAILED
+
+
 def pytest_terminal_summary(terminalreporter) -> None:  # type: ignore[no-untyped-def]
-    """Count the bad-input corpus in the test output (test_bad_input.py)."""
+    """Count the bad-input corpus in the test output (test_bad_input.py); print the core's line
+    coverage."""
+    if _core_coverage:
+        parts = ", ".join(f"{k}/ {v:.1f} %" for k, v in _core_coverage.items())
+        low = [k for k, v in _core_coverage.items() if v < CORE_COVERAGE_TARGET]
+        terminalreporter.write_line(
+            f"pure-core line coverage: {parts} (target {CORE_COVERAGE_TARGET:.0f} %"
+            + (f"; BELOW in {', '.join(low)})" if low else ", met)")
+        )
     reports = [
         r
         for key in ("passed", "failed")

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from test_cli import motoabs
+from test_cli import motoabs, motoabs_here
 
 from motoabs_ros.errors import ConfigError
 from motoabs_ros.sim.campaign import MAX_STOPS, execute, load_campaign
@@ -127,11 +127,26 @@ def test_a_scenario_file_sets_rider_gains_and_road(tmp_path, plant_cfg, ecu_cfg)
         ("scenario: {controller: off}", "expected a string (YAML reads on/off"),
         ("scenario: {rider_scale: 9.0}", "rider_scale: 9.0 is out of range"),
         ("campaign: {}", "expected 'scenario:'"),
+        ("scenario: {v0_kmh: 50.0}\nnotes: x", "unknown top-level key 'notes'"),
     ],
 )
 def test_a_bad_scenario_file_is_one_line(tmp_path, ecu_cfg, text, message):
     with pytest.raises(ConfigError) as err:
         load_scenario(write(tmp_path, text, "sc.yaml"), ecu_cfg)
+    assert message in str(err.value) and "\n" not in str(err.value)
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("scenario: {rider: grab}", "rider: unknown lever programme 'grab'; accepted:"),
+        ("scenario: {gains: {smc_pwm: {boundary: 0.0}}}", "smc_pwm.boundary: 0.0 is out of range"),
+    ],
+)
+def test_a_scenario_the_configs_refuse_is_one_line(tmp_path, plant_cfg, ecu_cfg, text, message):
+    values = load_scenario(write(tmp_path, text, "sc.yaml"), ecu_cfg)
+    with pytest.raises(ConfigError) as err:
+        apply(plant_cfg, ecu_cfg, values)
     assert message in str(err.value) and "\n" not in str(err.value)
 
 
@@ -189,7 +204,7 @@ def test_the_summary_is_the_table_s_statistics_per_group(tmp_path, plant_cfg, ec
 
 def test_a_two_variable_grid_draws_heatmaps_and_a_histogram(tmp_path):
     text = GRID.replace("road: [asphalt, ", "mu_scale: [0.6, 1.0]\n    road: [")
-    res = motoabs(
+    res = motoabs_here(
         "campaign",
         str(write(tmp_path, text)),
         "--out",
@@ -219,7 +234,7 @@ def test_a_stop_that_fails_is_a_row_with_its_error_and_the_campaign_goes_on(tmp_
       random:
         rider_programme.ease_at_s: {{dist: uniform, min: 0.01, max: 0.2}}
     """
-    res = motoabs("campaign", str(write(tmp_path, text)), "--out", str(tmp_path / "o"))
+    res = motoabs_here("campaign", str(write(tmp_path, text)), "--out", str(tmp_path / "o"))
     rows = list(csv.DictReader((tmp_path / "o/stops.csv").open()))
     failed = [r for r in rows if r["error"]]
     ramp = 0.10353242934412776
@@ -262,11 +277,45 @@ def test_a_stop_that_fails_is_a_row_with_its_error_and_the_campaign_goes_on(tmp_
         ("repeat: 2", ("--workers", "0"), "--workers: 0 is out of range"),
         ("repeat: 2", ("--workers", "2", "--scheduler", "tcp://x:1"), "give one of them"),
         ("repeat: 2", ("--bins", "3.0,1.0"), "do not increase"),
+        ("random: {v0_kmh: 3.0}", (), "random.v0_kmh: expected a mapping {dist: normal"),
+        (
+            "random: {v0_kmh: {dist: uniform, min: 1.0, max: 2.0, spread: 1.0}}",
+            (),
+            "unknown field 'spread'; accepted: dist, mean, sd, min, max, op",
+        ),
+        (
+            "random: {v0_kmh: {dist: uniform, min: 1.0, max: 2.0, op: times}}",
+            (),
+            "op 'times' unknown; accepted: set, add, scale",
+        ),
+        (
+            "random: {v0_kmh: {dist: uniform, min: 2.0, max: 1.0}}",
+            (),
+            "min 2.0 is not below max 1.0; give min < max",
+        ),
+        (
+            "random: {v0_kmh: {dist: uniform, mean: 1.5, min: 1.0, max: 2.0}}",
+            (),
+            "a uniform draw has no mean or sd",
+        ),
+        ("random: {v0_kmh: {dist: normal, mean: 1.5, min: 1.0, max: 2.0}}", (), "needs sd"),
+        ("summary: {bins: 0}", (), "bins: 0 is out of range; give 1 to 200 bins"),
+        ("summary: {bins: many}", (), "bins: 'many' is neither a count nor edges"),
+        ("summary: {bins: {a: 1}}", (), "is neither a count nor edges"),
+        ("name: bad name", (), "name: 'bad name'; give letters, digits"),
+        ("description: [1]", (), "description: expected text"),
+        ("base: [1]", (), "base: expected a scenario mapping"),
+        ("cases: []", (), "cases: expected a non-empty list of scenario mappings"),
+        ("grid: [1]", (), "grid: expected a mapping of key: [values]"),
+        ("grid: {v0_kmh: []}", (), "grid.v0_kmh: expected a non-empty list of values"),
+        ("random: [1]", (), "random: expected a mapping of key"),
+        ("summary: {colour: 1}", (), "summary: expected {group_by: [keys], bins"),
+        ("summary: {group_by: road}", (), "summary.group_by: expected a list of scenario keys"),
     ],
 )
 def test_bad_campaign_input_is_one_line_and_exit_2(tmp_path, text, extra, message):
     path = write(tmp_path, f"campaign:\n  {text}\n")
-    res = motoabs("campaign", str(path), "--out", str(tmp_path / "o"), *extra)
+    res = motoabs_here("campaign", str(path), "--out", str(tmp_path / "o"), *extra)
     assert res.returncode == 2, res.stdout + res.stderr
     assert message in res.stderr
     assert len(res.stderr.strip().splitlines()) == 1

@@ -22,6 +22,23 @@ def motoabs(*args: str) -> subprocess.CompletedProcess:
     )
 
 
+def motoabs_here(*args: str) -> subprocess.CompletedProcess:
+    """``motoabs ARGS`` run by its own ``main`` in this process (its lines count towards the
+    core's coverage); the result as :func:`motoabs` gives it. For commands that start no graph."""
+    import contextlib
+    import io
+
+    from motoabs_ros import cli
+
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            status = cli.main(list(args))
+        except SystemExit as exc:  # argparse
+            status = int(exc.code or 0)
+    return subprocess.CompletedProcess(list(args), status, out.getvalue(), err.getvalue())
+
+
 def test_simulate_prints_the_summary_and_json():
     res = motoabs(
         "simulate",
@@ -97,7 +114,7 @@ def test_bad_config_file_names_the_field(tmp_path, old, new, words):
 
 
 def test_paper_json_lists_every_row():
-    res = motoabs("paper", "--json", "--check", "--seeds", "3")
+    res = motoabs_here("paper", "--json", "--check", "--seeds", "3")
     rows = json.loads(res.stdout)
     assert len(rows) == 14
     assert {r["table"] for r in rows} == {3, 4}
@@ -108,7 +125,7 @@ def test_paper_json_lists_every_row():
 
 
 def test_paper_table_prints_the_road_test_and_the_no_pitch_figure():
-    res = motoabs("paper", "--seeds", "1")
+    res = motoabs_here("paper", "--seeds", "1")
     assert res.returncode == 0, res.stderr
     head = res.stdout.splitlines()[0]
     assert "exp d" in head and "nopitch" in head and "exp t" in head
@@ -124,7 +141,7 @@ def test_paper_refuses_a_seed_count_out_of_range(seeds):
 
 
 def test_plot_writes_the_figures(tmp_path):
-    res = motoabs("plot", "--out", str(tmp_path))
+    res = motoabs_here("plot", "--out", str(tmp_path))
     assert res.returncode == 0, res.stderr
     for name in ("adhesion.png", "stop_asphalt_smc_pwm.png"):
         path = tmp_path / name

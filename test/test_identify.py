@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from motoabs_ros import cli
+from motoabs_ros.errors import IdentifyError
 from motoabs_ros.identify.compare import Region, covered, curve_difference
 from motoabs_ros.identify.config import GENES, load_identify_config
 from motoabs_ros.identify.fit import fit_ga, fit_lsq, measure_shape
@@ -268,3 +269,23 @@ def test_a_tyre_the_plant_would_refuse_is_never_written(plant_cfg, small_ga):
     bad = dataclasses.replace(fit, tyre=dataclasses.replace(fit.tyre, mu_s=fit.tyre.mu_max + 0.1))
     with pytest.raises(ConfigError, match="exceeds mu_max"):
         tyre_document("mine", bad, pts, "test")
+
+
+def test_a_stop_of_one_sample_or_no_rear_wheel_makes_no_point(plant_cfg, icfg):
+    bike = plant_cfg.params.bike
+    one = points_from_samples(braking(1, 6.0, 0.1), bike, 10**6, icfg.points, TICK)
+    assert len(one) == 0 and one.left_out == {FIRST_SAMPLE: 1}
+    assert one.region() == {"slip": [], "speed_mps": []}
+    # the vehicle speed is anchored on the rolling rear wheel: without it, no speed at all
+    with pytest.raises(IdentifyError, match="no rear-wheel readings"):
+        vehicle_speed(np.full(20, 6.0), np.full(20, np.nan), TICK, 0.1, 1.0)
+
+
+def test_points_from_elsewhere_may_leave_the_slip_spread_out(tmp_path):
+    path = tmp_path / "p.csv"
+    path.write_text("slip,speed_mps,mu,slip_sigma\n0.1,10.0,0.8,\n0.2,9.0,0.9,0.01\n")
+    pts = read_points_csv(path)
+    assert list(pts.slip) == [0.1, 0.2] and list(pts.mu) == [0.8, 0.9]
+    assert list(pts.slip_sigma) == [0.0, 0.01]  # an empty cell: an exact slip
+    with pytest.raises(IdentifyError, match="no such file; give a CSV of points"):
+        read_points_csv(tmp_path / "none.csv")

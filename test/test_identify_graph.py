@@ -5,13 +5,11 @@ from __future__ import annotations
 
 import json
 import re
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 from conftest import next_domain_id
-from test_cli import motoabs
+from test_cli import motoabs, motoabs_here
 
 from motoabs_ros.bag.reader import read_messages
 from motoabs_ros.bag.writer import BagWriter
@@ -64,7 +62,7 @@ def test_a_recorded_test_set_gives_a_tyre_close_to_the_plant_s_own(
     test_set, small_config, tmp_path
 ):
     out = tmp_path / "tyre.yaml"
-    res = motoabs(
+    res = motoabs_here(
         "identify",
         str(test_set),
         "--surface-name",
@@ -76,9 +74,22 @@ def test_a_recorded_test_set_gives_a_tyre_close_to_the_plant_s_own(
         "--truth-seeds",
         "1",
         "--json",
+        "--figures",
+        str(tmp_path / "fig"),
+        "--save-points",
+        str(tmp_path / "points.csv"),
     )
     assert res.returncode == 0, res.stderr
     r = json.loads(res.stdout.strip().splitlines()[-1])
+    # the figures (points, identified against the plant's own) and the points it fitted
+    assert sorted(Path(f).name for f in r["figures"]) == [
+        "identify_slippery_points.png",
+        "identify_slippery_vs_true.png",
+    ]
+    assert all(Path(f).read_bytes()[:4] == b"\x89PNG" for f in r["figures"])
+    saved = (tmp_path / "points.csv").read_text().splitlines()
+    assert saved[0].split(",")[:3] == ["slip", "speed_mps", "mu"]
+    assert len(saved) - 1 == r["points"]["used"]
     assert r["recorded_on"] == "slippery"
     # two stops from 30 and 20 km/h: points from 5 km/h up, the wheel swept from rolling to lock
     assert r["points"]["used"] > 200  # about 1.3 s + 0.8 s of braking above 5 km/h at 100 Hz
@@ -126,7 +137,7 @@ def test_a_bag_without_the_accelerometer_is_refused_in_one_line(test_set, tmp_pa
     first = sorted(p for p in test_set.iterdir() if p.is_dir())[0]
     bag = _without(first, T.IMU.name, tmp_path / "no_imu")
     out = tmp_path / "tyre.yaml"
-    res = motoabs("identify", str(bag), "--surface-name", "slippery", "--out", str(out))
+    res = motoabs_here("identify", str(bag), "--surface-name", "slippery", "--out", str(out))
     err = res.stderr.strip().splitlines()
     assert res.returncode == 2 and len(err) == 1, res.stderr
     assert "no /bike/imu messages" in err[0] and not out.exists()
@@ -134,7 +145,7 @@ def test_a_bag_without_the_accelerometer_is_refused_in_one_line(test_set, tmp_pa
 
 def test_bags_of_one_surface_are_not_written_as_another_shipped_one(test_set, tmp_path):
     out = tmp_path / "tyre.yaml"
-    res = motoabs("identify", str(test_set), "--surface-name", "asphalt", "--out", str(out))
+    res = motoabs_here("identify", str(test_set), "--surface-name", "asphalt", "--out", str(out))
     err = res.stderr.strip().splitlines()
     assert res.returncode == 2 and len(err) == 1, res.stderr
     assert "recorded on 'slippery'" in err[0] and not out.exists()
@@ -162,14 +173,9 @@ def test_bags_of_one_surface_are_not_written_as_another_shipped_one(test_set, tm
         ),
     ],
 )
-def test_bad_identification_input_is_one_line_exit_2(tmp_path, argv, words):
-    res = subprocess.run(
-        [sys.executable, "-m", "motoabs_ros.cli", *argv],
-        capture_output=True,
-        text=True,
-        cwd=tmp_path,
-        timeout=120,
-    )
+def test_bad_identification_input_is_one_line_exit_2(tmp_path, monkeypatch, argv, words):
+    monkeypatch.chdir(tmp_path)  # the relative paths of the cases
+    res = motoabs_here(*argv)
     err = res.stderr.strip().splitlines()
     assert res.returncode == 2 and len(err) == 1 and words in err[0], res.stderr
     assert not list(tmp_path.glob("*.yaml"))

@@ -12,6 +12,7 @@ import csv
 import itertools
 import math
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -173,11 +174,50 @@ def heatmap_axes(campaign: Campaign) -> tuple[str, str] | None:
     return (numeric[0], numeric[1]) if len(numeric) >= 2 else None
 
 
+@dataclass
+class HeatmapPanel:
+    """One panel of a heatmap: the values of the other varied keys, and per cell (row: y value,
+    column: x value) the figure's mean over the cell's stops (NaN: none has it) and whether a
+    stop of the cell tipped over."""
+
+    panel: tuple[Any, ...]
+    grid: np.ndarray
+    tipped: np.ndarray
+
+
+def heatmap_panels(
+    campaign: Campaign, rows: Sequence[Mapping[str, Any]], figure: str, axes_keys: tuple[str, str]
+) -> tuple[list[str], list[HeatmapPanel]]:
+    """What :func:`plot_heatmaps` draws: the keys that tell the panels apart (``road`` first when
+    the campaign has several cases) and the panels, in the rows' order."""
+    xk, yk = axes_keys
+    xs, ys = dict(campaign.grid)[xk], dict(campaign.grid)[yk]
+    others = [k for k, v in campaign.grid if k not in axes_keys and len(v) > 1]
+    if len(campaign.cases) > 1:
+        others = ["road", *[k for k in others if k != "road"]]
+    cells: dict[tuple[Any, ...], list[Mapping[str, Any]]] = {}  # (panel, x, y) -> its stops
+    for r in rows:
+        cells.setdefault((tuple(r[k] for k in others), r[xk], r[yk]), []).append(r)
+    out = []
+    for panel in dict.fromkeys(tuple(r[k] for k in others) for r in rows):
+        grid = np.full((len(ys), len(xs)), np.nan)
+        tipped = np.zeros_like(grid, dtype=bool)
+        for i, y in enumerate(ys):
+            for j, x in enumerate(xs):
+                cell = cells.get((panel, x, y), [])
+                vals = [r[figure] for r in cell if r[figure] is not None]
+                grid[i, j] = float(np.mean(vals)) if vals else np.nan
+                tipped[i, j] = any(r["outcome"] == "tipped over" for r in cell)
+        out.append(HeatmapPanel(panel, grid, tipped))
+    return others, out
+
+
 def plot_heatmaps(
     campaign: Campaign, rows: Sequence[Mapping[str, Any]], figure: str, path: Path
 ) -> Path | None:
     """``figure`` (mean over repeats) over the first two numeric grid keys, one panel per value
-    of the other grid keys; a cell whose stops tipped over is hatched grey."""
+    of the other grid keys (:func:`heatmap_panels`); a cell whose stops tipped over is hatched
+    grey."""
     axes_keys = heatmap_axes(campaign)
     if axes_keys is None:
         return None
@@ -188,12 +228,8 @@ def plot_heatmaps(
     from matplotlib.patches import Rectangle
 
     xk, yk = axes_keys
-    xs = dict(campaign.grid)[xk]
-    ys = dict(campaign.grid)[yk]
-    others = [k for k, v in campaign.grid if k not in axes_keys and len(v) > 1]
-    if len(campaign.cases) > 1:
-        others = ["road", *[k for k in others if k != "road"]]
-    panels = list(dict.fromkeys(tuple(r[k] for k in others) for r in rows))
+    xs, ys = dict(campaign.grid)[xk], dict(campaign.grid)[yk]
+    _, panels = heatmap_panels(campaign, rows, figure, axes_keys)
     ncol = min(3, len(panels))
     nrow = math.ceil(len(panels) / ncol)
     fig, axes = plt.subplots(
@@ -201,22 +237,12 @@ def plot_heatmaps(
     )
     values = [r[figure] for r in rows if r[figure] is not None]
     vmin, vmax = (min(values), max(values)) if values else (0.0, 1.0)
-    cells: dict[tuple[Any, ...], list[Mapping[str, Any]]] = {}  # (panel, x, y) -> its stops
-    for r in rows:
-        cells.setdefault((tuple(r[k] for k in others), r[xk], r[yk]), []).append(r)
     image = None
-    for ax, panel in itertools.zip_longest(axes.flat, panels):
-        if panel is None:
+    for ax, hp in itertools.zip_longest(axes.flat, panels):
+        if hp is None:
             ax.set_visible(False)
             continue
-        grid = np.full((len(ys), len(xs)), np.nan)
-        tipped = np.zeros_like(grid, dtype=bool)
-        for i, y in enumerate(ys):
-            for j, x in enumerate(xs):
-                cell = cells.get((panel, x, y), [])
-                vals = [r[figure] for r in cell if r[figure] is not None]
-                grid[i, j] = float(np.mean(vals)) if vals else np.nan
-                tipped[i, j] = any(r["outcome"] == "tipped over" for r in cell)
+        panel, grid, tipped = hp.panel, hp.grid, hp.tipped
         image = ax.imshow(
             grid,
             origin="lower",

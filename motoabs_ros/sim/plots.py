@@ -56,6 +56,20 @@ def plot_adhesion(
     return path
 
 
+def marks(run: Run) -> list[tuple[float, str, str, str]]:
+    """The vertical lines of :func:`plot_run`: (time from the stop's start in s, colour, line
+    style, label) of each injected fault, the warning lamp, the fail-safe when it came later than
+    the lamp, and a tip-over."""
+    out = [(e.stamp_s, "tab:red", ":", e.name) for e in run.events if e.name.startswith("fault ")]
+    if run.lamp_on_s is not None:
+        out.append((run.lamp_on_s, "tab:orange", "--", "warning lamp"))
+    if run.failsafe_s is not None and run.failsafe_s != run.lamp_on_s:
+        out.append((run.failsafe_s, "tab:purple", "--", "ABS off (fail-safe)"))
+    if run.tip_over_s is not None:
+        out.append((run.tip_over_s, "black", "-", "tipped over"))
+    return out
+
+
 def plot_run(run: Run, path: str | Path, title: str = "") -> Path:
     """Vehicle and wheel speed, slip, pressures, motor command and pitch of one stop; injected
     faults, the warning lamp, the fail-safe and a tip-over as vertical lines."""
@@ -97,17 +111,8 @@ def plot_run(run: Run, path: str | Path, title: str = "") -> Path:
     axes[4].set_ylabel("pitch, deg")
     axes[4].set_xlabel("time, s")
     t0 = t[0] if t.size else 0.0  # realtime runs are stamped from the plant's start
-    marks = [
-        (e.stamp_s, "tab:red", ":", e.name) for e in run.events if e.name.startswith("fault ")
-    ]
-    if run.lamp_on_s is not None:
-        marks.append((run.lamp_on_s, "tab:orange", "--", "warning lamp"))
-    if run.failsafe_s is not None and run.failsafe_s != run.lamp_on_s:
-        marks.append((run.failsafe_s, "tab:purple", "--", "ABS off (fail-safe)"))
-    if run.tip_over_s is not None:
-        marks.append((run.tip_over_s, "black", "-", "tipped over"))
     for ax in axes:
-        for at, colour, style, label in marks:
+        for at, colour, style, label in marks(run):
             ax.axvline(
                 t0 + at,
                 color=colour,

@@ -1,0 +1,120 @@
+"""Pieces of the core that only the nodes call: the modulator's state name (the plant's
+diagnostics), the monitor's outside report and its list of codes, the ECU's retune, the fault
+schedule's text (a node parameter), and the passive law's command."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+
+from motoabs_ros.ecu.controllers import ControlInputs, Off, OffGains
+from motoabs_ros.ecu.monitor import Monitor
+from motoabs_ros.model.faults import parse_schedule, schedule_text
+from motoabs_ros.model.hydraulics import Modulator
+from motoabs_ros.signals import SensorSample
+
+MASTER_PA = 8e6
+
+
+def test_the_modulator_names_its_state_through_a_release_and_back(plant_cfg):
+    m = Modulator(plant_cfg.params.modulator)
+    assert m.state_name() == "idle"
+    names = []
+    for _ in range(40):  # release: the cam turns away from home
+        m.step(-1.0, MASTER_PA, 0.001)
+        names.append(m.state_name())
+    assert names[-1] == "decompress" and m.lift_m() > m.p.valve_open_lift_m
+    for _ in range(200):  # the motor off: the cam comes to rest, away from home
+        m.step(0.0, MASTER_PA, 0.001)
+        if abs(m.cam_radps) <= 1e-6:
+            break
+    assert m.state_name() == "hold"
+    m.step(1.0, MASTER_PA, 0.001)
+    for _ in range(5):
+        m.step(1.0, MASTER_PA, 0.001)
+    assert m.state_name() == "compress"
+    for _ in range(5000):  # home again, the valve open: the caliper is on the master
+        m.step(1.0, MASTER_PA, 0.001)
+        if m.cam_rad == 0.0:
+            break
+    m.step(0.0, MASTER_PA, 0.001)
+    assert m.cam_rad == 0.0 and m.state_name() == "idle"
+
+
+def test_an_outside_report_confirms_at_once_and_latches_the_fail_safe(ecu_cfg):
+    mon = Monitor(ecu_cfg.monitor)
+    assert mon.active_codes() == [] and mon.lamp_on_s is None
+    mon.report("ECU_OVERRUN", "ecu", 0.42)
+    rec = mon.memory["ECU_OVERRUN"]
+    assert (rec.detected_s, rec.confirmed_s, rec.count) == (0.42, 0.42, 1)
+    assert mon.lamp_on_s == 0.42 and mon.failsafe_s == 0.42
+    assert mon.command(0.42) == 1.0  # the cam goes home first
+    assert mon.command(0.42 + ecu_cfg.monitor.failsafe_return_s + 1e-9) == 0.0
+    mon.report("ECU_OVERRUN", "ecu", 0.5)  # counted again, first times kept
+    assert (rec.count, rec.detected_s, mon.failsafe_s) == (2, 0.42, 0.42)
+
+
+def test_active_codes_are_the_confirmed_ones_in_the_order_they_were_confirmed(ecu_cfg):
+    mon = Monitor(ecu_cfg.monitor)
+    mon.report("B_LATER", "accel", 0.9)
+    mon.report("A_FIRST", "front_wheel", 0.3)
+    mon.memory["C_PENDING"] = dataclasses.replace(
+        mon.memory["A_FIRST"], code="C_PENDING", confirmed_s=None
+    )
+    assert mon.active_codes() == ["A_FIRST", "B_LATER"]
+
+
+def _sample(k: int, r: float, rear_extra_mps: float = 0.0) -> tuple[SensorSample, float]:
+    """Tick ``k`` of a bike slowing at about 5 m/s^2 from 20 m/s, both wheels rolling (the rear
+    ``rear_extra_mps`` faster); the accelerometer's reading wavers by 0.01 m/s^2 (a reading that
+    never changes is a frozen sensor). Returns the sample and its acceleration."""
+    accel = -5.0 + (0.01 if k % 2 else -0.01)
+    speed = 20.0 - 0.05 * k
+    return SensorSample(0.01 * k, speed / r, (speed + rear_extra_mps) / r, accel, 0.0, 0.0), accel
+
+
+def test_a_retune_takes_effect_at_once_and_keeps_the_estimate(ecu_cfg):
+    r = ecu_cfg.params.wheel_radius_m
+    ecu = ecu_cfg.make("smc_pwm")
+    for k in range(5):
+        ecu.step(_sample(k, r)[0])
+    assert not ecu.monitor.memory
+    before = ecu.estimator.speed_mps
+    assert before == pytest.approx(19.8, abs=0.01)
+    gainless = dataclasses.replace(ecu_cfg.params, rear_gain=0.0)
+    monitor = dataclasses.replace(ecu_cfg.monitor, failsafe_return_s=0.5)
+    lift = dataclasses.replace(ecu_cfg.lift, hold_decel_mps2=ecu_cfg.lift.hold_decel_mps2 + 1.0)
+    ecu.retune(gainless, monitor, lift)
+    assert ecu.estimator.speed_mps == before  # carried on, not restarted
+    assert ecu.p is gainless and ecu.estimator.p is gainless
+    assert ecu.monitor.p is monitor and ecu.lift.p is lift
+    # the rear wheel 0.3 m/s fast (inside the gate): no pull without a gain...
+    sample, accel = _sample(5, r, rear_extra_mps=0.3)
+    ecu.step(sample)
+    assert ecu.estimator.correction_mps == 0.0
+    assert ecu.estimator.speed_mps == pytest.approx(before + accel * 0.01, abs=1e-12)
+    # ...and the configured pull once the file's settings are back (monitor and lift kept)
+    ecu.retune(ecu_cfg.params)
+    assert ecu.monitor.p is monitor and ecu.lift.p is lift
+    previous = ecu.estimator.speed_mps
+    sample, accel = _sample(6, r, rear_extra_mps=0.3)
+    ecu.step(sample)
+    gap = (19.7 + 0.3) - (previous + accel * 0.01)
+    assert ecu.estimator.correction_mps == pytest.approx(ecu_cfg.params.rear_gain * gap, rel=1e-9)
+
+
+def test_a_fault_schedule_written_as_text_reads_back_as_the_same_schedule():
+    specs = parse_schedule("front_wheel:zero@0.3 accel:offset:2.5@0.75;modulator:motor_open@1")
+    text = schedule_text(specs)
+    assert text == "front_wheel:zero@0.3;accel:offset:2.5@0.75;modulator:motor_open@1.0"
+    assert parse_schedule(text) == specs
+    assert schedule_text(()) == "" and parse_schedule("") == ()
+
+
+def test_the_passive_law_never_drives_the_motor():
+    law = Off(OffGains())
+    for slip in (0.0, 0.5, 1.0):
+        x = ControlInputs(slip=slip, wheel_accel_mps2=-50.0, speed_mps=20.0, dt_s=0.01)
+        assert law.command(x) == 0.0
+    assert Off.passive

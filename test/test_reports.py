@@ -1,0 +1,190 @@
+"""What the core reports about stops: the stop summary's lines, a figure's marks, a campaign's
+heatmap cells, and the table of a fault campaign; each checked against the run it reports."""
+
+from __future__ import annotations
+
+import math
+import struct
+
+import numpy as np
+import pytest
+
+from motoabs_ros.sim import campaign_report as report
+from motoabs_ros.sim.campaign import Campaign, execute, parse_campaign, run_chunk
+from motoabs_ros.sim.closedloop import run_stop
+from motoabs_ros.sim.metrics import summarise, summary_lines
+from motoabs_ros.sim.plots import marks, plot_run
+from motoabs_ros.sim.scenario import configure
+
+SMC = "t4_asphalt_65_smc_pwm_moderate"
+
+
+def _stop(plant_cfg, ecu_cfg, **values):
+    scenario = {"road": "asphalt", "v0_kmh": 65.0, "rider": SMC, "controller": "smc_pwm"}
+    cfg, ecu = configure(plant_cfg, ecu_cfg, {**scenario, **values})
+    return run_stop(cfg, ecu.make())
+
+
+@pytest.fixture(scope="module")
+def faulty(plant_cfg, ecu_cfg):
+    """A stop with a wheel fault the ECU catches and a fault timed after the stop has ended."""
+    return _stop(plant_cfg, ecu_cfg, faults="front_wheel:zero@0.3 accel:offset:2.0@5.0")
+
+
+@pytest.fixture(scope="module")
+def tipped(plant_cfg, ecu_cfg):
+    """A locked front wheel at 100 km/h on grip x 1.2: over the front wheel."""
+    return _stop(
+        plant_cfg,
+        ecu_cfg,
+        v0_kmh=100.0,
+        mu_scale=1.2,
+        rider="t4_asphalt_65_off_locked",
+        controller="off",
+    )
+
+
+def test_the_stop_summary_says_what_became_of_each_fault(faulty):
+    s = summarise(faulty).as_dict()
+    lines = summary_lines(s, misses=4)
+    text = "\n".join(lines)
+    assert f"stopping distance  {faulty.distance_m:8.3f} m" in text
+    assert "missed commands           4" in text
+    wheel = next(f for f in s["faults"] if f["sensor"] == "front_wheel")
+    assert (
+        f"fault front_wheel:zero from 0.30 s: detected at {wheel['detected_s']:.2f} s "
+        f"({wheel['code']}, confirmed)"
+    ) in text
+    assert "fault accel:offset:2.0: never acted (the stop ended first)" in text
+    assert (
+        f"warning lamp       at {faulty.lamp_on_s:.2f} s, ABS off (fail-safe) at "
+        f"{faulty.failsafe_s:.2f} s"
+    ) in text
+    # a detection not yet confirmed says so
+    s["faults"] = [{**wheel, "confirmed_s": None}]
+    assert "not confirmed)" in summary_lines(s)[-1]
+
+
+def test_a_fault_the_ecu_cannot_see_is_reported_undetected(plant_cfg, ecu_cfg):
+    # the caliper sensor stuck at its reading while the ABS is idle: nothing disagrees with it
+    s = summarise(_stop(plant_cfg, ecu_cfg, faults="caliper_pressure:stuck@0.2")).as_dict()
+    assert s["faults"][0]["detected_s"] is None and s["lamp_on_s"] is None
+    lines = summary_lines(s)
+    assert lines[-1] == "  fault caliper_pressure:stuck from 0.20 s: not detected"
+    assert "  warning lamp            off" in lines
+
+
+def test_a_stop_over_the_front_wheel_is_reported_as_such(tipped):
+    s = summarise(tipped).as_dict()
+    first = summary_lines(s)[0]
+    assert tipped.outcome == "tipped over"
+    assert first.strip().startswith("TIPPED OVER") and f"at {tipped.tip_over_s:.3f} s" in first
+    assert not any("stopping distance" in line for line in summary_lines(s))
+
+
+def test_the_figure_marks_each_fault_the_lamp_and_a_tip_over(faulty, tipped):
+    at = {label: t for t, _, _, label in marks(faulty)}
+    assert at == {
+        "fault front_wheel:zero@0.3": 0.3,
+        "warning lamp": faulty.lamp_on_s,
+    }  # fail-safe at the lamp's own tick: one line; the late fault never acted: none
+    assert faulty.failsafe_s == faulty.lamp_on_s
+    faulty_later = type(faulty)(**{**vars(faulty), "failsafe_s": faulty.lamp_on_s + 0.5})
+    assert ("ABS off (fail-safe)") in {m[3] for m in marks(faulty_later)}
+    assert [(t, label) for t, _, _, label in marks(tipped)] == [(tipped.tip_over_s, "tipped over")]
+
+
+def _png_size(path) -> tuple[int, int]:
+    head = path.read_bytes()[:24]
+    assert head[:8] == b"\x89PNG\r\n\x1a\n"
+    return struct.unpack(">II", head[16:24])
+
+
+def test_a_stop_is_drawn_at_the_figure_s_size(faulty, tmp_path):
+    path = plot_run(faulty, tmp_path / "stop.png", title="wheel fault")
+    assert _png_size(path) == (800, 1050)  # 8 x 10.5 in at 100 dpi
+
+
+GRID = f"""
+name: two_keys
+cases: [{{road: asphalt}}, {{road: slippery}}]
+base: {{rider: {SMC}, controller: smc_pwm, seed: 2}}
+grid: {{v0_kmh: [20.0, 40.0], mu_scale: [0.5, 0.7, 0.9]}}
+repeat: 2
+"""
+
+
+@pytest.fixture(scope="module")
+def grid_run(plant_cfg, ecu_cfg) -> tuple[Campaign, list[dict]]:
+    import yaml
+
+    camp = parse_campaign(yaml.safe_load(GRID), ecu_cfg)
+    return camp, execute(plant_cfg, ecu_cfg, camp.stops(plant_cfg, ecu_cfg))
+
+
+def test_a_heatmap_cell_is_the_mean_of_its_stops(grid_run):
+    camp, rows = grid_run
+    keys = report.heatmap_axes(camp)
+    assert keys == ("v0_kmh", "mu_scale")
+    others, panels = report.heatmap_panels(camp, rows, "distance_m", keys)
+    assert others == ["road"] and [p.panel for p in panels] == [("asphalt",), ("slippery",)]
+    for p in panels:
+        assert p.grid.shape == (3, 2)  # mu_scale down, v0 across
+        for i, mu in enumerate((0.5, 0.7, 0.9)):
+            for j, v0 in enumerate((20.0, 40.0)):
+                here = [
+                    r["distance_m"]
+                    for r in rows
+                    if (r["road"],) == p.panel and r["v0_kmh"] == v0 and r["mu_scale"] == mu
+                ]
+                assert len(here) == 2
+                assert p.grid[i, j] == pytest.approx(sum(here) / 2, rel=1e-12)
+        assert not p.tipped.any()
+    # more grip, shorter stop; faster, longer
+    for p in panels:
+        assert (np.diff(p.grid, axis=0) < 0).all() and (np.diff(p.grid, axis=1) > 0).all()
+
+
+def test_a_tipped_cell_is_flagged_and_its_missing_figure_left_out(grid_run, tmp_path):
+    camp, rows = grid_run
+    changed = [dict(r) for r in rows]
+    changed[0].update(outcome="tipped over", distance_m=None)
+    _, panels = report.heatmap_panels(camp, changed, "distance_m", ("v0_kmh", "mu_scale"))
+    first = panels[0]
+    i, j = (0.5, 0.7, 0.9).index(rows[0]["mu_scale"]), (20.0, 40.0).index(rows[0]["v0_kmh"])
+    assert first.tipped[i, j] and first.tipped.sum() == 1
+    assert first.grid[i, j] == rows[1]["distance_m"]  # the other repeat alone
+    path = report.plot_heatmaps(camp, changed, "distance_m", tmp_path / "heat.png")
+    assert path is not None and _png_size(path)[0] > 0
+
+
+def test_the_terminal_summary_has_a_line_per_group_with_its_mean(grid_run):
+    camp, rows = grid_run
+    s = report.summary(camp, rows)
+    lines = report.summary_lines(s)
+    assert len(lines) == 1 + len(s["groups"]) == 3
+    for g, line in zip(s["groups"], lines[1:], strict=True):
+        assert f"{g['figures']['distance_m']['mean']:6.2f}" in line
+        assert line.split()[0] == g["group"]["road"]
+
+
+def test_a_table_written_and_read_back_is_the_table_that_ran(grid_run, tmp_path):
+    _, rows = grid_run
+    path = report.write_table(rows, tmp_path / "stops.csv")
+    back = report.read_table(path)
+    assert len(back) == len(rows)
+    for r, b in zip(rows, back, strict=True):
+        assert float(b["distance_m"]) == r["distance_m"]  # repr: to the last bit
+        assert b["lamp_on_s"] == ("" if r["lamp_on_s"] is None else repr(r["lamp_on_s"]))
+
+
+def test_a_dask_chunk_gives_the_serial_rows(grid_run, plant_cfg, ecu_cfg):
+    camp, rows = grid_run
+    stops = camp.stops(plant_cfg, ecu_cfg)[:3]
+    assert repr(run_chunk(plant_cfg, ecu_cfg, stops)) == repr(rows[:3])
+
+
+def test_statistics_of_a_group_skip_missing_figures():
+    stats = report._stats([1.0, None, math.nan, 3.0])
+    assert stats["count"] == 2 and stats["mean"] == 2.0 and stats["sd"] == pytest.approx(2**0.5)
+    assert report._stats([None])["count"] == 0
