@@ -88,6 +88,49 @@ def test_a_short_lift_lands_again_and_is_reported(plant_cfg, ecu_cfg):
     assert run.truths[-1].pitch_rad == 0.0
 
 
+def test_lift_off_is_reported_past_a_height_and_touch_down_at_the_road(plant_cfg, ecu_cfg):
+    """No ABS, a hard squeeze on asphalt (the rear rises twice). Hysteresis: the rear is
+    reported up only once it has risen LIFT_OFF_HEIGHT_M (a pitch of asin(h / L)), and down again
+    only when it is back on the road; in between the flag does not flicker."""
+    from motoabs_ros.model.plant import LIFT_OFF_HEIGHT_M
+
+    cfg = plant_cfg.with_scenario(lever="t3_asphalt_65_off_high", noise=False)
+    run = run_stop(cfg, ecu_cfg.make("none"))
+    lift_rad = math.asin(LIFT_OFF_HEIGHT_M / plant_cfg.params.bike.wheelbase_m)
+    pitch, lifted = run.array("truths", "pitch_rad"), run.array("truths", "lifted") > 0.5
+    ups = [e.stamp_s for e in run.events if e.name == "rear_lift_off"]
+    downs = [e.stamp_s for e in run.events if e.name == "rear_touch_down"]
+    assert len(ups) == len(downs) == 2 and run.outcome == "stopped"
+    assert all(a < b for a, b in zip(ups, downs, strict=True)) and downs[0] < ups[1]
+    assert (pitch[lifted] > 0.0).all()  # up only with the body pitched
+    band = (pitch > 0.0) & (pitch < lift_rad)
+    assert (band & ~lifted).sum() >= 5  # pitched, not yet (or no longer) reported: the band
+    assert (band & lifted).sum() >= 1  # coming down through the band, still up
+    flips = int(abs(lifted[1:].astype(int) - lifted[:-1].astype(int)).sum())
+    assert flips == 4  # two lifts, two landings: no chatter
+    t = run.array("truths", "stamp_s")
+    for at in ups:  # the tick after the event is pitched past the height
+        assert pitch[t > at][0] >= lift_rad
+    for at in downs:
+        assert pitch[t > at][0] == 0.0
+
+
+def test_the_estimate_ignores_the_rear_wheel_spinning_on_in_the_air(plant_cfg, ecu_cfg):
+    """While the rear is up its wheel only slows by bearing drag, so it reads faster than the
+    bike; the estimator's gate must leave it out (a gate of 50 m/s takes it in and misses by
+    1.8 m/s)."""
+    cfg = plant_cfg.with_scenario(lever="t3_asphalt_65_off_high", noise=False)
+    run = run_stop(cfg, ecu_cfg.make("none"))
+    n = len(run.samples)
+    lifted = run.array("truths", "lifted")[:n] > 0.5
+    speed = run.array("truths", "speed_mps")[:n]
+    rear_mps = run.array("samples", "rear_wheel_radps") * plant_cfg.params.bike.wheel_radius_m
+    assert lifted.sum() >= 20
+    assert (rear_mps[lifted] - speed[lifted]).max() > 0.5  # the rear wheel runs fast
+    err = abs(run.array("outputs", "speed_est_mps") - speed)
+    assert err[lifted].max() < 0.3 and err.max() < 0.3
+
+
 @pytest.mark.parametrize("controller", ["smc_pwm", "p1r4"])
 def test_the_lift_guard_keeps_the_rear_down_where_the_bare_law_tips_over(
     plant_cfg, ecu_cfg, controller
