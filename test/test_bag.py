@@ -115,12 +115,31 @@ def _bag_with(tmp_path: Path, n: int, name: str = "bag") -> Path:
     return bag
 
 
+def _chunks(bag: Path) -> list[tuple[int, int]]:
+    """(end offset in the file, message count) of each chunk of a finished bag, from the chunk
+    index that the mcap library reads (not this package's reader). The bags here log message i
+    at i x 10 ms, so a chunk's count follows from its first and last log times."""
+    from mcap.reader import make_reader
+
+    with next(bag.glob("*.mcap")).open("rb") as f:
+        summary = make_reader(f).get_summary()
+    assert summary is not None
+    return [
+        (
+            c.chunk_start_offset + c.chunk_length,
+            (c.message_end_time - c.message_start_time) // 10_000_000 + 1,
+        )
+        for c in summary.chunk_indexes
+    ]
+
+
 def _rosbags_count(bag: Path) -> int:
     with AnyReader([bag]) as reader:
         return sum(1 for _ in reader.messages())
 
 
 def test_a_cut_off_bag_is_rewritten_from_its_intact_chunks(tmp_path: Path):
+    twin = _chunks(_bag_with(tmp_path, 5000, "twin"))  # the same messages, finished
     bag = tmp_path / "bag"
     w = BagWriter(bag)
     w.add_topic("/bike/wheel_speeds", "sensor_msgs/msg/JointState", QOS)
@@ -140,7 +159,10 @@ def test_a_cut_off_bag_is_rewritten_from_its_intact_chunks(tmp_path: Path):
         and scanned.problems()[0].startswith("unfinished")
     )
     r = recover(bag)
-    assert r.rewritten and r.kept == len(kept) and 0 < r.kept < 5000 and r.dropped_bytes > 0
+    size = mcap.stat().st_size
+    intact = sum(n for end, n in twin if end <= size)  # the chunks wholly on disk
+    assert len(twin) == 3 and 0 < intact < 5000
+    assert r.rewritten and r.kept == len(kept) == intact and r.dropped_bytes > 0
     assert kept == [
         joint_state_cdr(i) for i in range(len(kept))
     ]  # every message of every intact chunk, in order
@@ -158,9 +180,11 @@ def test_a_cut_off_bag_is_rewritten_from_its_intact_chunks(tmp_path: Path):
 
 def test_a_damaged_chunk_is_found_skipped_with_a_count_and_dropped_by_recovery(tmp_path: Path):
     bag = _bag_with(tmp_path, 6000)
+    chunks = _chunks(bag)
     mcap = next(bag.glob("*.mcap"))
     data = bytearray(mcap.read_bytes())
     mid = len(data) // 2
+    assert chunks[0][0] < mid < chunks[1][0] - 64
     data[mid : mid + 64] = bytes(64)  # inside the second chunk's messages
     mcap.write_bytes(bytes(data))
     report, problems = check(bag)
@@ -169,10 +193,10 @@ def test_a_damaged_chunk_is_found_skipped_with_a_count_and_dropped_by_recovery(t
     assert any("metadata.yaml says 6000" in p for p in problems)
     scanned = ScanReport()
     n = sum(1 for _ in read_messages(bag, report=scanned))
-    assert scanned.damaged_chunks == [1] and 0 < n < 6000  # skipped and counted, not passed on
+    assert scanned.damaged_chunks == [1] and n == 6000 - chunks[1][1]  # the other chunks, whole
     r = recover(bag)
     assert r.rewritten and r.damaged_chunks == 1 and r.kept == n
-    assert r.damaged_messages > 0 and r.kept + r.damaged_messages <= 6000  # at least so many lost
+    assert 0 < r.damaged_messages <= chunks[1][1]  # as many as the torn chunk still parses
     assert _rosbags_count(bag) == n and check(bag)[1] == []
 
 
@@ -225,6 +249,7 @@ def test_a_damaged_bag_is_never_read_as_a_run_and_never_silently(
     from motoabs_ros.model.plant import load_plant_config
 
     bag = _bag_with(tmp_path, 8000)
+    chunks = _chunks(bag)
     mcap = next(bag.glob("*.mcap"))
     data = bytearray(mcap.read_bytes())
     if damage.startswith("zero"):  # inside the second chunk (the message indexes between chunks
@@ -232,18 +257,21 @@ def test_a_damaged_bag_is_never_read_as_a_run_and_never_silently(
         first, last = check(bag)[0].chunk_spans[1]
         mid = (first + last) // 2
         data[mid : mid + 4096] = bytes(4096)
+        expect = 8000 - chunks[1][1]
     elif damage.startswith("truncate"):
         data = data[: len(data) // 2]
+        expect = sum(n for end, n in chunks if end <= len(data))
     else:
         import random
 
         data = bytearray(random.Random(1).randbytes(len(data)))
+        expect = 0
     mcap.write_bytes(bytes(data))
     report, problems = check(bag)
     assert problems  # found, and said
     scanned = ScanReport()
     n = sum(1 for _ in read_messages(bag, report=scanned))
-    assert not scanned.intact and n < 8000
+    assert not scanned.intact and n == expect
     with pytest.raises(BagError):
         read_run(bag, load_plant_config())
     if damage != "random bytes":

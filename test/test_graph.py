@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+import yaml
 from conftest import next_domain_id
 from rosbags.highlevel import AnyReader
 
@@ -170,6 +171,51 @@ def test_lockstep_graph_gives_the_numbers_of_the_in_process_run(lockstep_runs, p
     assert last.twist.twist.linear.x == 0.0
 
 
+def test_a_lift_off_and_its_touch_down_are_events_and_warn_in_the_bag(
+    tmp_path, plant_cfg, ecu_cfg
+):
+    """No ABS, a hard squeeze on asphalt: the rear wheel rises twice and lands twice. The plant's
+    per-tick status is WARN exactly while the rear is reported up (from the lift-off event to the
+    touch-down, at the tick), OK otherwise; the events are the in-process ones."""
+    lever = "t3_asphalt_65_off_high"
+    ref = run_stop(plant_cfg.with_scenario(lever=lever), ecu_cfg.make("none"))
+    lifts = [e.stamp_s for e in ref.events if e.name == "rear_lift_off"]
+    lands = [e.stamp_s for e in ref.events if e.name == "rear_touch_down"]
+    assert len(lifts) == len(lands) == 2 and ref.outcome == "stopped"
+    bag = tmp_path / "bag"
+    res = launch(bag, next_domain_id(), "--controller", "none", "--lever", lever)
+    assert res.returncode == 0, res.stderr + res.stdout
+    summary = json.loads(res.stdout.strip().splitlines()[-1])
+    assert summary["lift_off_events"] == 2
+    tick_ns = round(plant_cfg.params.integration.tick_s * 1e9)
+    warn_ticks, final = [], None
+    for _, ns, msg, _ in read_bag(bag)[T.DIAGNOSTICS.name]:
+        for status in msg.status:
+            if status.name != T.PLANT_STATUS:
+                continue
+            if status.message in T.STOP_MESSAGES:
+                final = {kv.key: kv.value for kv in status.values}
+            elif status.level == 1:  # WARN
+                warn_ticks.append(ns // tick_ns)
+    assert final is not None
+    events = [item.rpartition("@") for item in final["events"].split(";") if item]
+    assert [(n, float(t)) for n, _, t in events if "rear" in n] == sorted(
+        [("rear_lift_off", t) for t in lifts] + [("rear_touch_down", t) for t in lands],
+        key=lambda e: e[1],
+    )
+    windows = []  # runs of consecutive WARN ticks
+    for k in warn_ticks:
+        if windows and k == windows[-1][1] + 1:
+            windows[-1][1] = k
+        else:
+            windows.append([k, k])
+    tick = plant_cfg.params.integration.tick_s
+    assert len(windows) == 2, windows
+    for (first, last), up, down in zip(windows, lifts, lands, strict=True):
+        assert up <= first * tick <= up + tick + 1e-9  # WARN from the tick after the lift-off
+        assert down <= (last + 1) * tick <= down + tick + 1e-9  # OK from the touch-down's tick
+
+
 def test_lockstep_is_deterministic_payload_for_payload(lockstep_runs):
     (_, a), (_, b) = lockstep_runs
     assert a.keys() == b.keys()
@@ -219,16 +265,17 @@ def test_a_realtime_run_misses_no_command(tmp_path: Path, domain_id: int):
         # ECU's 5 ms timeout is answered from the ECU's own count, within half a tick of it
         commands = [m[1] for m in topics[T.MOTOR_COMMAND.name]]
         samples = [m[1] for m in topics[T.WHEEL_SPEEDS.name]]
-        assert len(commands) == len(samples)
-        assert all(abs(c - w) <= 5_000_000 for c, w in zip(commands, samples, strict=True))
-        assert out["timing"]["ticks_per_s"] == pytest.approx(100.0, rel=0.02)
         attempts.append(
             (out["misses"], out["lamp_on_s"], out["stamp_lag_ms"], out["timing"]["latency_max_ms"])
         )
         if out["misses"] == 0 and res.returncode == 0:
             break
+    # judged on the attempt kept, never on one that is retried
     misses, lamp, lag, _ = attempts[-1]
     assert misses == 0 and lamp is None, f"misses, lamp, lag, worst latency: {attempts}"
+    assert len(commands) == len(samples)
+    assert all(abs(c - w) <= 5_000_000 for c, w in zip(commands, samples, strict=True))
+    assert out["timing"]["ticks_per_s"] == pytest.approx(100.0, rel=0.02)
     # true stamps: the node clock when the sample was taken, so the logger receives each within
     # a few milliseconds of its stamp (not the start-up wait behind it)
     assert 0.0 <= lag["p50_ms"] <= lag["p99_ms"] < 5.0, attempts
@@ -287,8 +334,10 @@ def test_a_node_that_fails_stops_the_run_and_is_named(tmp_path: Path, domain_id:
             timeout_s=60,
         )
     assert dict(os.environ) == env_before
-    with AnyReader([tmp_path / "bag2"]) as reader:  # the bag was finished all the same
-        assert reader.message_count >= 0
+    # the bag was finished all the same: its metadata written, and true to the file
+    meta = yaml.safe_load((tmp_path / "bag2" / "metadata.yaml").read_text())
+    with AnyReader([tmp_path / "bag2"]) as reader:
+        assert reader.message_count == meta["rosbag2_bagfile_information"]["message_count"]
 
 
 def test_ctrl_c_ends_everything_and_finishes_the_bag(tmp_path: Path, domain_id: int):
@@ -315,7 +364,7 @@ def test_the_player_republishes_the_bag_with_its_timing(
     _, recorded = lockstep_runs[0]
     bag = lockstep_bags[0]
     played: dict[str, list[bytes]] = defaultdict(list)
-    arrival: list[float] = []
+    arrival: list[tuple[str, float]] = []
     ctx = rclpy.Context()
     rclpy.init(context=ctx, domain_id=domain_id)
     node = rclpy.create_node("test_listener", context=ctx)
@@ -325,7 +374,7 @@ def test_the_player_republishes_the_bag_with_its_timing(
         node.create_subscription(
             T.message_class(topic.msgtype),
             name,
-            lambda d, n=name: (played[n].append(bytes(d)), arrival.append(time.monotonic())),
+            lambda d, n=name: (played[n].append(bytes(d)), arrival.append((n, time.monotonic()))),
             T.qos(topic),
             raw=True,
         )
@@ -368,9 +417,12 @@ def test_the_player_republishes_the_bag_with_its_timing(
         with AnyReader([bag]) as reader:
             raw = [bytes(r) for c, _, r in reader.messages() if c.topic == name]
         assert played[name] == raw, name
-    recorded_span_s = (
-        recorded[T.WHEEL_SPEEDS.name][-1][1] - recorded[T.WHEEL_SPEEDS.name][0][1]
-    ) / 1e9
-    assert max(arrival) - min(arrival) == pytest.approx(
-        recorded_span_s / 2.0, rel=0.2
-    )  # rate 2: half the time
+    # rate 2: each sample arrives at half its recorded time from the first. A least-squares
+    # slope of arrival against stamp, so that one stall of a shared machine moves it little
+    import numpy as np
+
+    stamps_s = np.array([m[1] for m in recorded[T.WHEEL_SPEEDS.name]]) / 1e9
+    came = np.array([t for n, t in arrival if n == T.WHEEL_SPEEDS.name])
+    assert len(came) == len(stamps_s)
+    slope = np.polyfit(stamps_s - stamps_s[0], came - came[0], 1)[0]
+    assert slope == pytest.approx(0.5, rel=0.1), slope

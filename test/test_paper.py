@@ -86,6 +86,53 @@ def test_row_within_one_percent_and_30_ms(results, key):
         assert abs(r["ours"]["time_s"] - r["paper"]["time_s"]) <= TIME_TOL_S, r
 
 
+def _figures(reason: str) -> tuple[float, float | None]:
+    """The distance error (%) and time error (s) a reason opens with: '+1.6 %, +0.09 s: ...'."""
+    import re
+
+    m = re.match(r"([+-][0-9.]+) %(?:, ([+-][0-9.]+) s)?:", reason)
+    assert m, reason
+    return float(m[1]), None if m[2] is None else float(m[2])
+
+
+@pytest.mark.parametrize("key", list(KNOWN_MISSES), ids=lambda k: "-".join(map(str, k)))
+def test_every_known_miss_says_what_the_row_measures(results, key):
+    # the figures a reason quotes are the row's, to the digit quoted
+    r = _row(results, *key)
+    rel_pct, dt_s = _figures(KNOWN_MISSES[key])
+    assert round(100 * r["distance_rel_err"], 1) == rel_pct, r["distance_rel_err"]
+    if dt_s is not None:
+        assert round(r["time_err_s"], 2) == dt_s, r["time_err_s"]
+
+
+def test_the_reasons_of_the_known_misses_hold(results, plant_cfg):
+    b = plant_cfg.params.bike
+    # asphalt, locked: the paper's deceleration needs mu = a / g at the lift limit La / HG (La:
+    # the centre of gravity to the front contact)
+    locked = next(row for row in ROWS if row.table == 4 and row.surface == "asphalt")
+    assert locked.lever == "locked"
+    front_arm_m = b.wheelbase_m - b.cg_to_rear_m
+    assert abs(locked.decel_mps2 / GRAVITY_MPS2 - front_arm_m / b.cg_height_m) < 0.05
+    # slippery, locked: the paper's distance is v0 t / 2, a constant deceleration from t = 0
+    slip_locked = next(
+        row
+        for row in ROWS
+        if row.table == 4 and row.surface == "slippery" and row.lever == "locked"
+    )
+    v0 = slip_locked.v0_kmh / 3.6
+    assert slip_locked.distance_m == pytest.approx(v0 * slip_locked.time_s / 2, rel=0.005)
+    # slippery, P1R4: the median of the 20 seeds and their spread as quoted, above the paper
+    p1r4 = _row(results, 4, "slippery", "p1r4", "moderate", 45.0)
+    assert DEFAULT_SEEDS == 20 and p1r4["ours"]["stops"] == 20
+    lo, hi = p1r4["ours"]["distance_spread_m"]
+    assert (round(lo, 2), round(hi, 2)) == (12.23, 12.82)
+    assert p1r4["ours"]["distance_m"] > p1r4["paper"]["distance_m"] == 12.12
+    # asphalt, SMC-PWM beats P1R4 beats no ABS fails on the locked wheel's 14.27 m
+    assert round(_row(results, 4, "asphalt", "off", "locked", 65.0)["ours"]["distance_m"], 2) == (
+        14.27
+    )
+
+
 def test_sustained_limit_is_where_the_rear_unloads(plant_cfg):
     # at standstill (no wind) the limit is g La / HG, and eq. 4 unloads the rear exactly there
     b = plant_cfg.params.bike

@@ -137,3 +137,22 @@ def test_the_bag_records_the_type_hashes_of_the_installed_type_supports():
         assert type_hash(msgtype) == live[msgtype], msgtype
     assert len(set(live.values())) == len(types)  # and they tell the types apart
     assert np.all([h.startswith("RIHS01_") and len(h) == 71 for h in live.values()])
+
+
+def test_the_ecu_answers_identical_samples_identically_whatever_the_truth(plant_cfg, ecu_cfg):
+    """The ECU reads sensors only: fed the samples of one stop while a different bike (another
+    surface and speed) runs beside it in the same process, it gives the same outputs, bit for
+    bit, as when it was fed them the first time."""
+    from motoabs_ros.model.plant import Plant
+
+    first = run_stop(plant_cfg, ecu_cfg.make("smc_pwm"))
+    other = Plant(plant_cfg.with_scenario(surface="slippery", v0_kmh=45.0))
+    ecu = ecu_cfg.make("smc_pwm")
+    again = []
+    for sample in first.samples:
+        again.append(ecu.step(sample))
+        if not other.ended:
+            other.sample()
+            other.advance(-1.0)
+    assert other.truth().speed_mps != first.truths[len(again) - 1].speed_mps
+    assert again == first.outputs
