@@ -10,6 +10,7 @@ import pytest
 
 from motoabs_ros.ecu.controllers import ControlInputs, Off, OffGains
 from motoabs_ros.ecu.monitor import Monitor
+from motoabs_ros.errors import ConfigError
 from motoabs_ros.model.faults import parse_schedule, schedule_text
 from motoabs_ros.model.hydraulics import Modulator
 from motoabs_ros.signals import SensorSample
@@ -25,12 +26,17 @@ def test_the_modulator_names_its_state_through_a_release_and_back(plant_cfg):
         m.step(-1.0, MASTER_PA, 0.001)
         names.append(m.state_name())
     assert names[-1] == "decompress" and m.lift_m() > m.p.valve_open_lift_m
+    slow = 0
     for _ in range(200):  # the motor off: the cam comes to rest, away from home
         m.step(0.0, MASTER_PA, 0.001)
         if abs(m.cam_radps) <= 1e-6:
             break
+        assert m.state_name() == "decompress", m.cam_radps  # turning, however slowly
+        slow += m.cam_radps < 1.0
+    assert slow >= 3  # it was seen turning below 1 rad/s
     assert m.state_name() == "hold"
-    m.step(1.0, MASTER_PA, 0.001)
+    m.step(1.0, MASTER_PA, 1e-5)  # the first 10 us of the motor's run back
+    assert -1.0 < m.cam_radps < 0.0 and m.state_name() == "compress", m.cam_radps
     for _ in range(5):
         m.step(1.0, MASTER_PA, 0.001)
     assert m.state_name() == "compress"
@@ -47,7 +53,7 @@ def test_an_outside_report_confirms_at_once_and_latches_the_fail_safe(ecu_cfg):
     assert mon.active_codes() == [] and mon.lamp_on_s is None
     mon.report("ECU_OVERRUN", "ecu", 0.42)
     rec = mon.memory["ECU_OVERRUN"]
-    assert (rec.detected_s, rec.confirmed_s, rec.count) == (0.42, 0.42, 1)
+    assert (rec.signal, rec.detected_s, rec.confirmed_s, rec.count) == ("ecu", 0.42, 0.42, 1)
     assert mon.lamp_on_s == 0.42 and mon.failsafe_s == 0.42
     assert mon.command(0.42) == 1.0  # the cam goes home first
     assert mon.command(0.42 + ecu_cfg.monitor.failsafe_return_s + 1e-9) == 0.0
@@ -59,10 +65,11 @@ def test_active_codes_are_the_confirmed_ones_in_the_order_they_were_confirmed(ec
     mon = Monitor(ecu_cfg.monitor)
     mon.report("B_LATER", "accel", 0.9)
     mon.report("A_FIRST", "front_wheel", 0.3)
+    mon.report("AT_START", "rear_wheel", 0.0)  # confirmed at 0 s: still the first
     mon.memory["C_PENDING"] = dataclasses.replace(
         mon.memory["A_FIRST"], code="C_PENDING", confirmed_s=None
     )
-    assert mon.active_codes() == ["A_FIRST", "B_LATER"]
+    assert mon.active_codes() == ["AT_START", "A_FIRST", "B_LATER"]
 
 
 def _sample(k: int, r: float, rear_extra_mps: float = 0.0) -> tuple[SensorSample, float]:
@@ -102,6 +109,36 @@ def test_a_retune_takes_effect_at_once_and_keeps_the_estimate(ecu_cfg):
     ecu.step(sample)
     gap = (19.7 + 0.3) - (previous + accel * 0.01)
     assert ecu.estimator.correction_mps == pytest.approx(ecu_cfg.params.rear_gain * gap, rel=1e-9)
+
+
+@pytest.mark.parametrize("repeats", [1, 2, 3])
+def test_an_accelerometer_that_repeats_is_frozen_on_its_third_equal_reading(ecu_cfg, repeats):
+    """accel_frozen_samples (3): three identical readings in a row confirm ACCEL_FROZEN at once
+    (a live accelerometer never repeats to the bit); two are a coincidence."""
+    assert ecu_cfg.monitor.accel_frozen_samples == 3
+    r = ecu_cfg.params.wheel_radius_m
+    ecu = ecu_cfg.make("smc_pwm")
+    for k in range(6):
+        ecu.step(_sample(k, r)[0])
+    held = _sample(6, r)[0]
+    for k in range(6, 6 + repeats):
+        sample = dataclasses.replace(_sample(k, r)[0], accel_x_mps2=held.accel_x_mps2)
+        ecu.step(sample)
+    rec = ecu.monitor.memory.get("ACCEL_FROZEN")
+    if repeats < 3:
+        assert rec is None and ecu.monitor.lamp_on_s is None
+    else:
+        assert (rec.signal, rec.detected_s, rec.confirmed_s) == ("accel", 0.08, 0.08)
+        assert ecu.monitor.failsafe_s == 0.08
+
+
+def test_a_schedule_holds_one_fault_a_sensor_inside_the_run():
+    assert len(parse_schedule("accel:zero@1 front_wheel:zero@2", 30.0)) == 2
+    with pytest.raises(ConfigError, match="already has a fault"):
+        parse_schedule("accel:zero@1 accel:nan@2", 30.0)
+    with pytest.raises(ConfigError, match="outside the run"):
+        parse_schedule("accel:zero@30", 30.0)  # at the very end: never acts
+    assert parse_schedule("accel:zero@29.99", 30.0)
 
 
 def test_a_fault_schedule_written_as_text_reads_back_as_the_same_schedule():

@@ -49,7 +49,13 @@ def test_the_stop_summary_says_what_became_of_each_fault(faulty):
     lines = summary_lines(s, misses=4)
     text = "\n".join(lines)
     assert f"stopping distance  {faulty.distance_m:8.3f} m" in text
+    assert lines[0] == f"  braking time       {s['time_s']:8.3f} s"  # stopped: nothing more
+    assert f"ABS active         {100 * s['abs_active_share']:8.1f} % of the stop" in text
+    assert f"slip in 0.08-0.30  {100 * s['slip_in_band_share']:8.1f} % of the ABS phase" in text
+    assert 0.0 < s["abs_active_share"] < 1.0 and 0.0 < s["slip_in_band_share"] < 1.0
     assert "missed commands           4" in text
+    cut = summary_lines({**s, "stopped": False})[0]
+    assert cut == f"  braking time       {s['time_s']:8.3f} s  (did not stop)"
     wheel = next(f for f in s["faults"] if f["sensor"] == "front_wheel")
     assert (
         f"fault front_wheel:zero from 0.30 s: detected at {wheel['detected_s']:.2f} s "
