@@ -1,0 +1,133 @@
+"""The mutation score of the last ``mutmut run`` and its surviving mutants (a developer tool).
+
+Reads mutmut's results (``mutmut results --all true``) and each survivor's diff
+(``mutmut show``), takes out the survivors that ``scripts/mutation_equivalents.yaml`` declares
+equivalent (a change no test can see, with the reason), prints the score per package and writes
+``docs/mutation.md``. Killed counts timeouts (the mutant hung a test) as killed; "no tests"
+(a function no pure test calls) counts as survived.
+
+Usage: python scripts/mutation_report.py   (after bash scripts/mutation.sh)
+"""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+from collections import Counter, defaultdict
+from pathlib import Path
+
+import yaml
+
+REPO = Path(__file__).resolve().parent.parent
+MUTMUT = [str(REPO / ".venv" / "bin" / "mutmut")]
+EQUIVALENTS = REPO / "scripts" / "mutation_equivalents.yaml"
+OUT = REPO / "docs" / "mutation.md"
+KILLED = {"killed", "timeout"}
+TARGET = 0.85
+
+
+def results() -> dict[str, str]:
+    """mutant name -> status."""
+    text = subprocess.run(
+        [*MUTMUT, "results", "--all", "true"], cwd=REPO, capture_output=True, text=True, check=True
+    ).stdout
+    out = {}
+    for line in text.splitlines():
+        name, sep, status = line.strip().rpartition(": ")
+        if sep:
+            out[name] = status
+    return out
+
+
+def package(name: str) -> str:
+    """``model``, ``ecu`` or ``sim/metrics.py`` of a mutant name."""
+    parts = name.split(".")
+    return "sim/metrics.py" if parts[1] == "sim" else parts[1]
+
+
+def where(name: str) -> str:
+    """module:function of a mutant name (``motoabs_ros.model.road.x_parse_road__mutmut_3``)."""
+    module, _, func = name.partition(".x")
+    func = re.sub(r"__mutmut_\d+$", "", func).strip("_").replace("ǁ", ".").strip(".")
+    return f"{module.removeprefix('motoabs_ros.')}:{func}"
+
+
+def diff(name: str) -> str:
+    """The changed lines of a mutant, as ``- old`` / ``+ new``."""
+    text = subprocess.run([*MUTMUT, "show", name], cwd=REPO, capture_output=True, text=True).stdout
+    lines = [
+        ln for ln in text.splitlines() if ln[:1] in "+-" and not ln.startswith(("+++", "---"))
+    ]
+    return " / ".join(ln[0] + " " + ln[1:].strip() for ln in lines)[:200]
+
+
+def main() -> int:
+    status = results()
+    if not status:
+        print("no mutmut results: run bash scripts/mutation.sh first", file=sys.stderr)
+        return 2
+    equivalent: dict[str, str] = (
+        yaml.safe_load(EQUIVALENTS.read_text()) or {} if EQUIVALENTS.exists() else {}
+    )
+    counts: dict[str, Counter[str]] = defaultdict(Counter)
+    open_survivors: list[str] = []
+    for name, st in sorted(status.items()):
+        pkg = package(name)
+        if st in KILLED:
+            counts[pkg]["killed"] += 1
+        elif st in ("survived", "no tests"):
+            if name in equivalent:
+                counts[pkg]["equivalent"] += 1
+            else:
+                counts[pkg]["survived"] += 1
+                open_survivors.append(name)
+        else:  # not checked, skipped, suspicious, segfault: not scored
+            counts[pkg][st] += 1
+    lines = [
+        "# Mutation testing",
+        "",
+        "`bash scripts/mutation.sh` (mutmut over `model/`, `ecu/` and `sim/metrics.py` against",
+        "the pure tests; configuration in `setup.cfg`, `[mutmut]`). Written by",
+        "`scripts/mutation_report.py` from the last run. Score = killed / (killed + survived);",
+        "equivalent mutants (listed with their reasons in `scripts/mutation_equivalents.yaml`)",
+        f"are left out of both. Target: {TARGET:.0%} in `model/` and `ecu/`.",
+        "",
+        "| package | mutants | killed | survived | equivalent | other | score |",
+        "|---|---:|---:|---:|---:|---:|---:|",
+    ]
+    scores = {}
+    for pkg in sorted(counts):
+        c = counts[pkg]
+        scored = c["killed"] + c["survived"]
+        scores[pkg] = c["killed"] / scored if scored else 0.0
+        other = sum(v for k, v in c.items() if k not in ("killed", "survived", "equivalent"))
+        lines.append(
+            f"| `{pkg}` | {sum(c.values())} | {c['killed']} | {c['survived']} | "
+            f"{c['equivalent']} | {other} | {100 * scores[pkg]:.1f} % |"
+        )
+    lines += ["", f"## Surviving mutants ({len(open_survivors)})", ""]
+    by_place: dict[str, list[str]] = defaultdict(list)
+    for name in open_survivors:
+        by_place[where(name)].append(name)
+    for place, names in sorted(by_place.items()):
+        lines.append(f"- `{place}` ({len(names)})")
+        for name in names:
+            lines.append(f"  - `{name.rsplit('__', 1)[-1]}`: `{diff(name)}`")
+    if equivalent:
+        lines += ["", "## Equivalent mutants", ""]
+        for name, why in sorted(equivalent.items()):
+            lines.append(f"- `{name}`: {why}")
+    OUT.write_text("\n".join(lines) + "\n")
+    for pkg, score in sorted(scores.items()):
+        c = counts[pkg]
+        print(
+            f"{pkg:16s} {100 * score:5.1f} % killed ({c['killed']} of "
+            f"{c['killed'] + c['survived']}; {c['equivalent']} equivalent)"
+        )
+    print(f"{len(open_survivors)} surviving mutants listed in {OUT.relative_to(REPO)}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
