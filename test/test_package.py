@@ -27,7 +27,15 @@ def install(tmp_path_factory: pytest.TempPathFactory) -> Path:
         REPO,
         src,
         ignore=shutil.ignore_patterns(
-            ".venv", ".git", "bags", "*.egg-info", "__pycache__", "build", "install", "log"
+            ".venv",
+            ".git",
+            "bags",
+            "*.egg-info",
+            "__pycache__",
+            "build",
+            "install",
+            "log",
+            "mutants",
         ),
     )
     res = subprocess.run(
