@@ -4,7 +4,9 @@
 #
 #   bash scripts/mutation.sh            # a fresh run, then the report
 #   bash scripts/mutation.sh --resume   # go on where an interrupted run stopped, then the report
-#   bash scripts/mutation.sh --report   # the report of the last run only
+#   bash scripts/mutation.sh --sample N [SEED]  # a seeded random sample: N mutants from each of
+#                                       # model/ and ecu/, N/4 from sim/metrics.py (minutes, not hours)
+#   bash scripts/mutation.sh --report [--sample]  # the report of the last run only
 #
 # The report (scripts/mutation_report.py) prints the score per package and every surviving
 # mutant that scripts/mutation_equivalents.yaml does not explain, and writes docs/mutation.md.
@@ -14,7 +16,15 @@ cd "$here"
 [ -x .venv/bin/python ] || bash scripts/setup_venv.sh
 .venv/bin/python -c "import mutmut" 2>/dev/null || .venv/bin/pip install -q 'mutmut==3.8.1'
 case "${1:-}" in
-  --report) ;;
+  --report) .venv/bin/python scripts/mutation_report.py "${@:2}"; exit ;;
+  --sample)
+    # a first run generates the mutants (a name that matches none: nothing else is run)
+    [ -d mutants ] || .venv/bin/mutmut run --max-children "$(nproc)" "motoabs_ros.nothing*"
+    .venv/bin/python scripts/mutation_sample.py "${2:?give N}" "${3:-0}" >/dev/null
+    # shellcheck disable=SC2046
+    .venv/bin/mutmut run --max-children "$(nproc)" $(cat mutants/sample.txt)
+    .venv/bin/python scripts/mutation_report.py --sample
+    exit ;;
   --resume) .venv/bin/mutmut run --max-children "$(nproc)" ;;
   *) rm -rf mutants && .venv/bin/mutmut run --max-children "$(nproc)" ;;
 esac

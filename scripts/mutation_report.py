@@ -6,11 +6,15 @@ equivalent (a change no test can see, with the reason), prints the score per pac
 ``docs/mutation.md``. Killed counts timeouts (the mutant hung a test) as killed; "no tests"
 (a function no pure test calls) counts as survived.
 
-Usage: python scripts/mutation_report.py   (after bash scripts/mutation.sh)
+With ``--sample`` the score is that of the mutants in ``mutants/sample.txt``
+(scripts/mutation_sample.py), given with its 95 % Wilson interval.
+
+Usage: python scripts/mutation_report.py [--sample]   (after bash scripts/mutation.sh)
 """
 
 from __future__ import annotations
 
+import math
 import re
 import subprocess
 import sys
@@ -62,11 +66,25 @@ def diff(name: str) -> str:
     return " / ".join(ln[0] + " " + ln[1:].strip() for ln in lines)[:200]
 
 
+def wilson(k: int, n: int, z: float = 1.96) -> tuple[float, float]:
+    """The 95 % Wilson interval of a share k / n."""
+    if n == 0:
+        return 0.0, 1.0
+    p = k / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return centre - half, centre + half
+
+
 def main() -> int:
     status = results()
     if not status:
         print("no mutmut results: run bash scripts/mutation.sh first", file=sys.stderr)
         return 2
+    sampled = "--sample" in sys.argv[1:]
+    if sampled:
+        names = set((REPO / "mutants" / "sample.txt").read_text().split())
+        status = {k: v for k, v in status.items() if k in names}
     equivalent: dict[str, str] = (
         yaml.safe_load(EQUIVALENTS.read_text()) or {} if EQUIVALENTS.exists() else {}
     )
@@ -76,6 +94,7 @@ def main() -> int:
         pkg = package(name)
         if st in KILLED:
             counts[pkg]["killed"] += 1
+            counts[pkg]["timeout"] += st == "timeout"
         elif st in ("survived", "no tests"):
             if name in equivalent:
                 counts[pkg]["equivalent"] += 1
@@ -84,27 +103,38 @@ def main() -> int:
                 open_survivors.append(name)
         else:  # not checked, skipped, suspicious, segfault: not scored
             counts[pkg][st] += 1
+    how = (
+        f"a seeded random sample of {len(status)} mutants (`bash scripts/mutation.sh --sample`)"
+        if sampled
+        else "every mutant (`bash scripts/mutation.sh`)"
+    )
     lines = [
         "# Mutation testing",
         "",
-        "`bash scripts/mutation.sh` (mutmut over `model/`, `ecu/` and `sim/metrics.py` against",
-        "the pure tests; configuration in `setup.cfg`, `[mutmut]`). Written by",
-        "`scripts/mutation_report.py` from the last run. Score = killed / (killed + survived);",
-        "equivalent mutants (listed with their reasons in `scripts/mutation_equivalents.yaml`)",
-        f"are left out of both. Target: {TARGET:.0%} in `model/` and `ecu/`.",
+        "mutmut over `model/`, `ecu/` and `sim/metrics.py` against the pure tests (configuration",
+        "in `setup.cfg`, `[mutmut]`). Written by `scripts/mutation_report.py` from the last run,",
+        f"of {how}. Score = killed / (killed + survived), killed including the mutants that made",
+        "a test hang (timeout); equivalent mutants (listed with their reasons in",
+        "`scripts/mutation_equivalents.yaml`) are left out of both; the interval is the score's",
+        f"95 % Wilson interval. Target: {TARGET:.0%} in `model/` and `ecu/`.",
         "",
-        "| package | mutants | killed | survived | equivalent | other | score |",
-        "|---|---:|---:|---:|---:|---:|---:|",
+        "| package | mutants | killed | of them timeout | survived | equivalent | other | score "
+        "| 95 % interval |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---|",
     ]
     scores = {}
     for pkg in sorted(counts):
         c = counts[pkg]
         scored = c["killed"] + c["survived"]
         scores[pkg] = c["killed"] / scored if scored else 0.0
-        other = sum(v for k, v in c.items() if k not in ("killed", "survived", "equivalent"))
+        other = sum(
+            v for k, v in c.items() if k not in ("killed", "timeout", "survived", "equivalent")
+        )
+        lo, hi = wilson(c["killed"], scored)
         lines.append(
-            f"| `{pkg}` | {sum(c.values())} | {c['killed']} | {c['survived']} | "
-            f"{c['equivalent']} | {other} | {100 * scores[pkg]:.1f} % |"
+            f"| `{pkg}` | {sum(c.values()) - c['timeout']} | {c['killed']} | {c['timeout']} | "
+            f"{c['survived']} | {c['equivalent']} | {other} | {100 * scores[pkg]:.1f} % | "
+            f"{100 * lo:.1f}-{100 * hi:.1f} % |"
         )
     lines += ["", f"## Surviving mutants ({len(open_survivors)})", ""]
     by_place: dict[str, list[str]] = defaultdict(list)
@@ -121,9 +151,11 @@ def main() -> int:
     OUT.write_text("\n".join(lines) + "\n")
     for pkg, score in sorted(scores.items()):
         c = counts[pkg]
+        lo, hi = wilson(c["killed"], c["killed"] + c["survived"])
         print(
             f"{pkg:16s} {100 * score:5.1f} % killed ({c['killed']} of "
-            f"{c['killed'] + c['survived']}; {c['equivalent']} equivalent)"
+            f"{c['killed'] + c['survived']}, 95 % interval {100 * lo:.1f}-{100 * hi:.1f} %; "
+            f"{c['equivalent']} equivalent, {c['not checked']} not checked)"
         )
     print(f"{len(open_survivors)} surviving mutants listed in {OUT.relative_to(REPO)}")
     return 0

@@ -155,3 +155,80 @@ def test_the_passive_law_never_drives_the_motor():
         x = ControlInputs(slip=slip, wheel_accel_mps2=-50.0, speed_mps=20.0, dt_s=0.01)
         assert law.command(x) == 0.0
     assert Off.passive
+
+
+def _moving(k: int, ecu_cfg) -> SensorSample:
+    return _sample(k, ecu_cfg.params.wheel_radius_m)[0]
+
+
+def test_a_confirmed_signal_is_no_longer_read_and_the_others_are(ecu_cfg):
+    mon = Monitor(ecu_cfg.monitor)
+    first = mon.screen(_moving(0, ecu_cfg))
+    assert first.accel_x_mps2 is not None
+    mon.report("ACCEL_FROZEN", "accel", 0.0)
+    later = mon.screen(_moving(1, ecu_cfg))
+    assert later.accel_x_mps2 is None  # confirmed faulty: never read again
+    assert later.front_wheel_radps == _moving(1, ecu_cfg).front_wheel_radps
+    assert later.rear_wheel_radps == _moving(1, ecu_cfg).rear_wheel_radps
+
+
+def test_a_rear_wheel_fault_alone_degrades_and_an_ambiguous_one_fails_safe(ecu_cfg):
+    mon = Monitor(ecu_cfg.monitor)
+    mon._confirm("rear_wheel", 0.2)  # noqa: SLF001 - the confirmation rule itself
+    assert (mon.lamp_on_s, mon.degraded_s, mon.failsafe_s) == (0.2, 0.2, None)
+    assert not mon.rear_trusted and mon.command(0.3) == 0.0  # ABS carries on: no fail-safe
+    mon._confirm("rear_wheel", 0.5)  # noqa: SLF001
+    assert (mon.lamp_on_s, mon.degraded_s) == (0.2, 0.2)  # the first times are kept
+    mon._confirm("rear_wheel", 0.6, ambiguous=True)  # noqa: SLF001 - the accelerometer may lie
+    assert mon.failsafe_s == 0.6 and mon.lamp_on_s == 0.2
+
+
+def test_a_modulator_fault_switches_the_motor_off_at_once_instead_of_homing(ecu_cfg):
+    sensor, modulator = Monitor(ecu_cfg.monitor), Monitor(ecu_cfg.monitor)
+    sensor.report("FRONT_WHEEL_RATE", "front_wheel", 0.3)
+    modulator.report("MODULATOR_NO_RESPONSE", "modulator", 0.3)
+    assert not sensor.modulator_fault and modulator.modulator_fault
+    assert sensor.command(0.31) == 1.0  # home first (compress)
+    assert modulator.command(0.31) == 0.0  # a motor that misbehaves is not driven at all
+    assert modulator.failsafe_s == 0.3 and modulator.lamp_on_s == 0.3
+
+
+def _faulty(schedule: str, n: int = 400):
+    from motoabs_ros.model.faults import FaultInjector
+
+    inj = FaultInjector(parse_schedule(schedule), seed=4, pressure_range_pa=2e7)
+    clean = [
+        SensorSample(0.01 * k, 90.0 - 0.1 * k, 91.0 - 0.1 * k, -5.0 + 0.001 * k, 8e6 + k, 6e6 + k)
+        for k in range(n)
+    ]
+    return clean, [inj.apply_sample(s) for s in clean]
+
+
+def test_two_stuck_sensors_each_hold_their_own_reading():
+    clean, got = _faulty("accel:stuck@0.1 caliper_pressure:stuck@0.2")
+    assert {s.accel_x_mps2 for s in got[10:]} == {clean[10].accel_x_mps2}
+    assert {s.caliper_pressure_pa for s in got[20:]} == {clean[20].caliper_pressure_pa}
+    assert [s.accel_x_mps2 for s in got[:10]] == [s.accel_x_mps2 for s in clean[:10]]
+
+
+def test_a_noise_fault_adds_zero_mean_noise_of_its_size():
+    import numpy as np
+
+    clean, got = _faulty("front_wheel:noise:2.0@0.0", n=4000)
+    err = np.array([g.front_wheel_radps - c.front_wheel_radps for g, c in zip(got, clean)])
+    assert abs(err.mean()) < 0.1 and err.std() == pytest.approx(2.0, rel=0.05)
+    assert abs(err).max() < 10.0  # normal tails, nothing divided by a near-zero draw
+
+
+def test_offset_and_gain_faults_shift_and_scale_by_their_argument():
+    clean, got = _faulty("accel:offset:1.5@0.0 master_pressure:gain:0.5@0.0", n=5)
+    for g, c in zip(got, clean):
+        assert g.accel_x_mps2 == pytest.approx(c.accel_x_mps2 + 1.5, abs=1e-12)
+        assert g.master_pressure_pa == pytest.approx(0.5 * c.master_pressure_pa, rel=1e-12)
+
+
+def test_an_offset_or_noise_of_zero_leaves_the_reading_as_it_was():
+    clean, got = _faulty("accel:offset:0@0.0 front_wheel:noise:0@0.0", n=5)
+    assert [(g.accel_x_mps2, g.front_wheel_radps) for g in got] == [
+        (c.accel_x_mps2, c.front_wheel_radps) for c in clean
+    ]

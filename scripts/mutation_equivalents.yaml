@@ -1,0 +1,21 @@
+# Surviving mutants that no test can tell apart from the code, each with the reason
+# (read by scripts/mutation_report.py; a name here that is killed later is simply not listed).
+motoabs_ros.model.hydraulics.xǁModulatorǁstate_name__mutmut_1: >-
+  '> 1e-6' to '>= 1e-6' on the cam's speed: differs only at exactly 1e-6 rad/s, a value the
+  motor's exponential relaxation never lands on.
+motoabs_ros.model.hydraulics.xǁModulatorǁstate_name__mutmut_5: >-
+  '< -1e-6' to '<= -1e-6': as above, on the way back.
+motoabs_ros.model.hydraulics.xǁModulatorǁstate_name__mutmut_14: >-
+  '<=' to '<' against the valve's opening lift: differs only with the cam resting exactly at the
+  lift that opens the valve; at rest the cam is at home (lift 0) or where the motor left it.
+motoabs_ros.model.faults.xǁFaultInjectorǁapply_command__mutmut_4: >-
+  '<' to '<=' against the fault time less 1e-9 s: the commands come on the 10 ms tick grid, never
+  exactly 1 ns before a fault time.
+motoabs_ros.model.faults.xǁFaultInjectorǁ_corrupt__mutmut_31: >-
+  gain's 'arg if arg is not None else 1.0' to 'arg if True': the parser refuses a gain without
+  a number, so arg is never None.
+motoabs_ros.model.faults.xǁFaultInjectorǁ_corrupt__mutmut_33: >-
+  gain's fallback factor 1.0 to 2.0: unreachable for the same reason.
+motoabs_ros.model.faults.xǁFaultInjectorǁ_corrupt__mutmut_37: >-
+  noise added as 'value - sigma z' instead of 'value + sigma z' with z standard normal: the same
+  distribution; the draws come from the fault's own stream, so nothing else sees the sign.
