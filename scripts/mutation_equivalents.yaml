@@ -19,3 +19,22 @@ motoabs_ros.model.faults.xǁFaultInjectorǁ_corrupt__mutmut_33: >-
 motoabs_ros.model.faults.xǁFaultInjectorǁ_corrupt__mutmut_37: >-
   noise added as 'value - sigma z' instead of 'value + sigma z' with z standard normal: the same
   distribution; the draws come from the fault's own stream, so nothing else sees the sign.
+motoabs_ros.model.plant.xǁPlantǁ_body__mutmut_3: >-
+  'ld = loads(...)' to 'ld = None' when no loads were passed: that happens only with the body
+  already pitched (pitch model on), where the next lines replace ld by the pitched loads before
+  any use; without the pitch model the caller always passes them.
+motoabs_ros.ecu.ecu.xǁSpeedEstimatorǁupdate__mutmut_1: >-
+  the default of use_rear True to False: the one caller (Ecu.step) always passes it.
+motoabs_ros.ecu.controllers.xǁP1R4ǁcommand__mutmut_9: >-
+  '-accel > k1' to '>=': differs only with the filtered wheel deceleration exactly at k1, a
+  value a filtered float signal does not land on.
+motoabs_ros.ecu.controllers.xǁP1R4ǁcommand__mutmut_12: >-
+  'releasing = False' to 'None': the flag is only read as a truth value.
+motoabs_ros.ecu.controllers.xǁOffǁ__init____mutmut_1: >-
+  the passive law's gains to None: it has none and never reads them.
+motoabs_ros.ecu.lift.xǁLiftGuardǁlimit__mutmut_11: >-
+  '> lift_decel' to '>=': the measured deceleration exactly at the threshold only.
+motoabs_ros.ecu.lift.xǁLiftGuardǁlimit__mutmut_13: >-
+  '> hold_decel' to '>=': as above.
+motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_15: >-
+  '-accel >= lift' to '>': the accelerometer exactly at the lift threshold only.

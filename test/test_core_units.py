@@ -232,3 +232,92 @@ def test_an_offset_or_noise_of_zero_leaves_the_reading_as_it_was():
     assert [(g.accel_x_mps2, g.front_wheel_radps) for g in got] == [
         (c.accel_x_mps2, c.front_wheel_radps) for c in clean
     ]
+
+
+def test_slip_at_rest_is_zero():
+    from motoabs_ros.model.plant import true_slip
+
+    assert true_slip(0.0, 0.0, 0.3, 1.0) == 0.0
+    assert true_slip(0.0, 5.0, 0.3, 1.0) == 0.0  # at rest, whatever the wheel reads
+    assert true_slip(10.0, 0.0, 0.3, 1.0) == 1.0 and true_slip(10.0, 10.0 / 0.3, 0.3, 1.0) == 0.0
+
+
+def test_a_later_fault_does_not_hold_back_an_earlier_one_on_another_sensor():
+    # the schedule lists the later fault first: the earlier one still acts at its own time
+    clean, got = _faulty("accel:zero@0.5 front_wheel:zero@0.1", n=60)
+    assert got[20].front_wheel_radps == 0.0 and got[20].accel_x_mps2 == clean[20].accel_x_mps2
+    assert got[55].accel_x_mps2 == 0.0
+
+
+def test_a_check_that_implicates_two_signals_fails_safe_instead_of_degrading(ecu_cfg):
+    mon = Monitor(ecu_cfg.monitor)
+    mon._fail("REAR_WHEEL_HIGH", "rear_wheel", 0.4, 1)  # noqa: SLF001 - the rear or the accel
+    assert mon.failsafe_s == 0.4 and mon.degraded_s is None
+    only = Monitor(ecu_cfg.monitor)
+    only._fail("REAR_WHEEL_TIMEOUT", "rear_wheel", 0.4, 1)  # noqa: SLF001 - the rear alone
+    assert only.degraded_s == 0.4 and only.failsafe_s is None
+
+
+@pytest.mark.parametrize("repeats", [9, 10])
+def test_a_front_wheel_that_repeats_while_braking_is_frozen_on_its_tenth_reading(ecu_cfg, repeats):
+    """frozen_samples (10): ten identical front readings in a row while the bike slows harder
+    than 3 m/s^2 confirm FRONT_WHEEL_FROZEN (healthy stops repeat at most 7)."""
+    assert ecu_cfg.monitor.frozen_samples == 10
+    r = ecu_cfg.params.wheel_radius_m
+    ecu = ecu_cfg.make("smc_pwm")
+    for k in range(6):
+        ecu.step(_sample(k, r)[0])
+    held = _sample(6, r)[0].front_wheel_radps
+    for k in range(6, 6 + repeats):
+        ecu.step(dataclasses.replace(_sample(k, r)[0], front_wheel_radps=held))
+    rec = ecu.monitor.memory.get("FRONT_WHEEL_FROZEN")
+    if repeats < 10:
+        assert rec is None
+    else:
+        assert (rec.signal, rec.detected_s) == ("front_wheel", pytest.approx(0.15))
+
+
+def test_the_first_sample_without_a_rear_reading_starts_the_estimate_from_the_front(ecu_cfg):
+    from motoabs_ros.ecu.ecu import SpeedEstimator
+
+    est = SpeedEstimator(ecu_cfg.params)
+    r = ecu_cfg.params.wheel_radius_m
+    assert est.update(SensorSample(0.0, 40.0, None, -2.0, 0.0, 0.0), 0.0) == 40.0 * r
+    again = SpeedEstimator(ecu_cfg.params)
+    assert again.update(SensorSample(0.0, 40.0, 45.0, -2.0, 0.0, 0.0), 0.0) == 45.0 * r
+
+
+def test_an_ecu_parameter_error_names_its_file(ecu_cfg):
+    from motoabs_ros.ecu.ecu import ecu_config_from_params
+
+    flat = {**ecu_cfg.flat, "ecu.rear_gain": 7.0}
+    with pytest.raises(ConfigError, match=r"^mine\.yaml: .*rear_gain: 7\.0 is out of range"):
+        ecu_config_from_params(flat, "mine.yaml")
+
+
+def test_the_cross_field_checks_of_tyre_lever_and_modulator(plant_cfg):
+    tyre = plant_cfg.surfaces["asphalt"]
+    with pytest.raises(ConfigError, match="the large-slip adhesion must not exceed the peak"):
+        dataclasses.replace(tyre, mu_s=tyre.mu_max + 0.01).validate("")
+    dataclasses.replace(tyre, mu_s=tyre.mu_max).validate("")  # equal: a flat top, allowed
+    lever = plant_cfg.levers["t3_asphalt_65_off_high"]
+    held = dataclasses.replace(lever, ease_at_s=0.5, hold_pa=lever.plateau_pa)
+    held.validate("")  # holding the peak is no ease-off, but no error either
+    with pytest.raises(ConfigError, match="easing off lowers the pressure"):
+        dataclasses.replace(held, hold_pa=lever.plateau_pa + 1.0).validate("")
+    mod = plant_cfg.params.modulator
+    with pytest.raises(ConfigError, match="must be below cam_lift_m"):
+        dataclasses.replace(mod, valve_open_lift_m=mod.cam_lift_m).validate("")
+
+
+@pytest.mark.parametrize("controller", ["smc_pwm", "p1r4", "none"])
+def test_the_ecu_s_outputs_carry_the_types_its_messages_take(plant_cfg, ecu_cfg, controller):
+    """The node packs these fields into typed messages: a flag is a bool, a figure a float
+    (NaN, never None, where a law has no switching variable)."""
+    from motoabs_ros.sim.closedloop import run_stop
+
+    run = run_stop(plant_cfg, ecu_cfg.make(controller))
+    for out in run.outputs:
+        assert all(type(x) is bool for x in (out.abs_active, out.lamp, out.failsafe))
+        assert type(out.lift_guard) is bool, out
+        assert all(type(x) is float for x in (out.command, out.speed_est_mps, out.sliding))

@@ -194,3 +194,83 @@ def test_statistics_of_a_group_skip_missing_figures():
     stats = report._stats([1.0, None, math.nan, 3.0])
     assert stats["count"] == 2 and stats["mean"] == 2.0 and stats["sd"] == pytest.approx(2**0.5)
     assert report._stats([None])["count"] == 0
+
+
+def test_the_fault_row_names_the_code_that_lit_the_lamp(faulty):
+    wheel = next(f for f in summarise(faulty).faults if f["sensor"] == "front_wheel")
+    assert wheel["code"] == "FRONT_WHEEL_RATE" and wheel["detected_s"] == 0.3
+    # two codes point to one fault: the one confirmed first names it, whatever was seen first
+    from motoabs_ros.ecu.monitor import FaultRecord
+
+    two = type(faulty)(
+        **{
+            **vars(faulty),
+            "detections": [
+                FaultRecord("FRONT_WHEEL_RANGE", "front_wheel", 0.30, 0.35, 2),
+                FaultRecord("FRONT_WHEEL_RATE", "front_wheel", 0.31, 0.32, 2),
+            ],
+        }
+    )
+    row = next(f for f in summarise(two).faults if f["sensor"] == "front_wheel")
+    assert (row["code"], row["detected_s"], row["confirmed_s"]) == ("FRONT_WHEEL_RATE", 0.3, 0.32)
+
+
+def test_watchdog_trips_are_counted_from_the_events(faulty):
+    from motoabs_ros.model.plant import Event
+
+    assert summarise(faulty).watchdog_trips == 0
+    tripped = type(faulty)(
+        **{**vars(faulty), "events": [*faulty.events, Event(0.5, "watchdog_trip")]}
+    )
+    assert summarise(tripped).watchdog_trips == 1
+
+
+def _constructed(commands, slip=None):
+    """A run with the given command per 10 ms tick (and slip per truth, default rolling)."""
+    from motoabs_ros.signals import EcuOutput, Truth
+    from motoabs_ros.sim.closedloop import Run
+
+    run = Run()
+    n = len(commands)
+    slips = slip if slip is not None else [0.0] * n
+    for k in range(n):
+        t = 0.01 * k
+        run.outputs.append(EcuOutput(t, commands[k], 20.0, 0.1, 0.0, True, "smc_pwm"))
+        run.truths.append(
+            Truth(
+                t,
+                0.2 * k,
+                20.0,
+                8.0,
+                60.0,
+                slips[k],
+                1000.0,
+                500.0,
+                False,
+                5e6,
+                4e6,
+                0.0,
+                False,
+                0.0,
+            )
+        )
+    return run
+
+
+def test_the_release_period_is_the_median_time_between_release_starts():
+    from motoabs_ros.sim.metrics import release_period_s
+
+    cycle = [-1.0, -1.0, 0.3, 0.3, 1.0, 0.3]  # a release starts every 60 ms
+    assert release_period_s(_constructed(cycle * 5)) == pytest.approx(0.06)
+    assert release_period_s(_constructed(cycle * 5), to_s=0.15) is None  # three starts needed
+    assert release_period_s(_constructed(cycle * 2)) is None
+    assert release_period_s(_constructed([0.4] * 30)) is None  # never a release
+
+
+def test_the_longest_lock_of_a_stop_that_never_locks_is_zero():
+    from motoabs_ros.sim.metrics import longest_lock_s
+
+    assert longest_lock_s(_constructed([0.0] * 20)) == 0.0
+    locked = [0.0] * 5 + [1.0] * 7 + [0.0] * 3 + [1.0] * 2
+    assert longest_lock_s(_constructed([0.0] * 17, slip=locked)) == pytest.approx(0.07)
+    assert longest_lock_s(_constructed([0.0], slip=[1.0])) == 0.0  # one sample: no duration
