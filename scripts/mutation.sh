@@ -6,6 +6,7 @@
 #   bash scripts/mutation.sh --resume   # go on where an interrupted run stopped, then the report
 #   bash scripts/mutation.sh --sample N [SEED]  # a seeded random sample: N mutants from each of
 #                                       # model/ and ecu/, N/4 from sim/metrics.py (minutes, not hours)
+#   bash scripts/mutation.sh --sample-resume     # the sample's mutants not run yet, then its report
 #   bash scripts/mutation.sh --report [--sample]  # the report of the last run only
 #
 # The report (scripts/mutation_report.py) prints the score per package and every surviving
@@ -23,6 +24,12 @@ case "${1:-}" in
     .venv/bin/python scripts/mutation_sample.py "${2:?give N}" "${3:-0}" >/dev/null
     # shellcheck disable=SC2046
     .venv/bin/mutmut run --max-children "$(nproc)" $(cat mutants/sample.txt)
+    .venv/bin/python scripts/mutation_report.py --sample
+    exit ;;
+  --sample-resume)
+    # shellcheck disable=SC2046
+    .venv/bin/mutmut run --max-children "$(nproc)" $(.venv/bin/mutmut results --all true \
+      | grep -F -f mutants/sample.txt | grep ': not checked$' | sed 's/^ *//; s/: .*//')
     .venv/bin/python scripts/mutation_report.py --sample
     exit ;;
   --resume) .venv/bin/mutmut run --max-children "$(nproc)" ;;

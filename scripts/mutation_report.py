@@ -116,9 +116,11 @@ def main() -> int:
         f"of {how}. Score = killed / (killed + survived), killed including the mutants that made",
         "a test hang (timeout); equivalent mutants (listed with their reasons in",
         "`scripts/mutation_equivalents.yaml`) are left out of both; the interval is the score's",
-        f"95 % Wilson interval. Target: {TARGET:.0%} in `model/` and `ecu/`.",
+        f"95 % Wilson interval. Target: {TARGET:.0%} in `model/` and `ecu/`. 'Not run': mutants",
+        "the run did not reach (mutmut runs the cheapest first; `--resume` or",
+        "`--sample-resume` goes on), so a score with mutants not run is not yet the whole one.",
         "",
-        "| package | mutants | killed | of them timeout | survived | equivalent | other | score "
+        "| package | mutants | killed | of them timeout | survived | equivalent | not run | score "
         "| 95 % interval |",
         "|---|---:|---:|---:|---:|---:|---:|---:|---|",
     ]

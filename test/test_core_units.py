@@ -297,7 +297,7 @@ def test_an_ecu_parameter_error_names_its_file(ecu_cfg):
 
 def test_the_cross_field_checks_of_tyre_lever_and_modulator(plant_cfg):
     tyre = plant_cfg.surfaces["asphalt"]
-    with pytest.raises(ConfigError, match="the large-slip adhesion must not exceed the peak"):
+    with pytest.raises(ConfigError, match="; the large-slip adhesion must not exceed the peak$"):
         dataclasses.replace(tyre, mu_s=tyre.mu_max + 0.01).validate("")
     dataclasses.replace(tyre, mu_s=tyre.mu_max).validate("")  # equal: a flat top, allowed
     lever = plant_cfg.levers["t3_asphalt_65_off_high"]
@@ -321,3 +321,24 @@ def test_the_ecu_s_outputs_carry_the_types_its_messages_take(plant_cfg, ecu_cfg,
         assert all(type(x) is bool for x in (out.abs_active, out.lamp, out.failsafe))
         assert type(out.lift_guard) is bool, out
         assert all(type(x) is float for x in (out.command, out.speed_est_mps, out.sliding))
+
+
+@pytest.mark.parametrize(
+    ("front_mps", "rear_mps", "code", "signal"),
+    [
+        (20.0, 12.0, "REAR_WHEEL_LOW", "rear_wheel"),  # the front agrees with the estimate
+        (28.0, 20.0, "FRONT_WHEEL_HIGH", "front_wheel"),  # the rear agrees with it
+    ],
+)
+def test_a_wheel_mismatch_blames_the_wheel_that_disagrees_with_the_estimate(
+    ecu_cfg, front_mps, rear_mps, code, signal
+):
+    mon = Monitor(ecu_cfg.monitor)
+    r = ecu_cfg.params.wheel_radius_m
+    for k in range(ecu_cfg.monitor.mismatch_samples):
+        s = SensorSample(0.01 * k, front_mps / r, rear_mps / r, -2.0 + 0.01 * k, 1e6, 1e6)
+        mon.cross_check(s, 20.0, 0.0, r, 5.0 / 3.6, 0.0, 0.01)
+    rec = mon.memory.get(code)
+    other = {"REAR_WHEEL_LOW", "FRONT_WHEEL_HIGH"} - {code}
+    assert rec is not None and rec.signal == signal and rec.confirmed_s is not None
+    assert not other & set(mon.memory)

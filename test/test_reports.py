@@ -260,7 +260,7 @@ def _constructed(commands, slip=None):
 def test_the_release_period_is_the_median_time_between_release_starts():
     from motoabs_ros.sim.metrics import release_period_s
 
-    cycle = [-1.0, -1.0, 0.3, 0.3, 1.0, 0.3]  # a release starts every 60 ms
+    cycle = [-1.0, -1.0, 1.0, 0.3, 1.0, 1.0]  # a release starts every 60 ms (0.3 holds)
     assert release_period_s(_constructed(cycle * 5)) == pytest.approx(0.06)
     assert release_period_s(_constructed(cycle * 5), to_s=0.15) is None  # three starts needed
     assert release_period_s(_constructed(cycle * 2)) is None
