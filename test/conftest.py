@@ -61,7 +61,10 @@ def pytest_sessionfinish(session, exitstatus) -> None:  # type: ignore[no-untype
             )
         except NoDataError:  # nothing of the package ran (a run of a few tests)
             _core_coverage[name] = 0.0
-    whole = session.config.args_source == pytest.Config.ArgsSource.TESTPATHS
+    opt = session.config.option
+    whole = session.config.args_source == pytest.Config.ArgsSource.TESTPATHS and not (
+        opt.keyword or opt.markexpr or getattr(opt, "deselect", None) or getattr(opt, "lf", False)
+    )  # the whole suite: no paths, -k, -m, --deselect or --lf
     if whole and exitstatus == 0 and min(_core_coverage.values()) < CORE_COVERAGE_TARGET:
         session.exitstatus = pytest.ExitCode.TESTS_FAILED
 
