@@ -342,3 +342,51 @@ def test_a_wheel_mismatch_blames_the_wheel_that_disagrees_with_the_estimate(
     other = {"REAR_WHEEL_LOW", "FRONT_WHEEL_HIGH"} - {code}
     assert rec is not None and rec.signal == signal and rec.confirmed_s is not None
     assert not other & set(mon.memory)
+
+
+def _cross(mon, ecu_cfg, k, front_mps, rear_mps, accel, speed=20.0, slip=0.0, pc=1e6, corr=None):
+    r = ecu_cfg.params.wheel_radius_m
+    s = SensorSample(0.01 * k, front_mps / r, rear_mps / r, accel, 1e6, pc)
+    mon.cross_check(s, speed, slip, r, 5.0 / 3.6, 0.0, 0.01, corr)
+
+
+def test_a_grounded_rear_slower_than_the_estimate_blames_the_estimate(ecu_cfg):
+    """Braking gently, the rear wheel 2 m/s below the estimate (margin 1 m/s) and the front no
+    faster: the estimate runs high, from the accelerometer, after reference_samples (5)."""
+    mon = Monitor(ecu_cfg.monitor)
+    n = ecu_cfg.monitor.reference_samples
+    for k in range(n):
+        _cross(mon, ecu_cfg, k, 17.9, 18.0, -2.0 + 0.001 * k)
+    rec = mon.memory.get("SPEED_ESTIMATE_HIGH")
+    assert rec is not None and rec.signal == "accel" and rec.confirmed_s == 0.01 * (n - 1)
+    ahead = Monitor(ecu_cfg.monitor)  # the front faster than the rear: not this check's case
+    for k in range(n):
+        _cross(ahead, ecu_cfg, k, 18.05, 18.0, -2.0 + 0.001 * k)
+    assert "SPEED_ESTIMATE_HIGH" not in ahead.memory
+
+
+def test_a_released_wheel_that_does_not_spin_up_is_a_front_wheel_fault(ecu_cfg):
+    """Slip above 0.12 with the caliper released (< 0.2 MPa) and the wheel not rising: after
+    recovery_samples (5) FRONT_WHEEL_NO_RECOVERY, on the front wheel."""
+    mon = Monitor(ecu_cfg.monitor)
+    n = ecu_cfg.monitor.recovery_samples
+    for k in range(n + 1):  # the first sample has no previous reading to rise from
+        _cross(mon, ecu_cfg, k, 12.0, 20.0, -5.0 + 0.001 * k, slip=0.4, pc=1e5)
+    rec = mon.memory.get("FRONT_WHEEL_NO_RECOVERY")
+    assert rec is not None and rec.signal == "front_wheel" and rec.confirmed_s == 0.01 * n
+
+
+def test_a_steady_pull_of_the_rear_wheel_while_grounded_is_an_accelerometer_bias(ecu_cfg):
+    """The rear wheel pulling the estimate by 3 m/s^2 of drift, grounded and moving: after the
+    settle window and accel_bias_samples, ACCEL_BIAS; the same pull while braking hard enough
+    to lift the rear (not grounded) is no measure of the sensor."""
+    p = ecu_cfg.monitor
+    enough = p.accel_bias_settle_samples + 40
+    mon = Monitor(p)
+    for k in range(enough):
+        _cross(mon, ecu_cfg, k, 20.0, 20.0, -2.0 + 0.001 * k, corr=-0.03)
+    assert mon.memory["ACCEL_BIAS"].signal == "accel"
+    hard = Monitor(p)
+    for k in range(enough):
+        _cross(hard, ecu_cfg, k, 20.0, 20.0, -11.5 + 0.001 * k, corr=-0.03)
+    assert "ACCEL_BIAS" not in hard.memory
