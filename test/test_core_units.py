@@ -390,3 +390,17 @@ def test_a_steady_pull_of_the_rear_wheel_while_grounded_is_an_accelerometer_bias
     for k in range(enough):
         _cross(hard, ecu_cfg, k, 20.0, 20.0, -11.5 + 0.001 * k, corr=-0.03)
     assert "ACCEL_BIAS" not in hard.memory
+
+
+def test_the_ecu_finds_an_accelerometer_that_reads_3_mps2_too_much(ecu_cfg):
+    """Wheels slowing at 2 m/s^2, the accelerometer saying 5: the rear wheel keeps pulling the
+    estimate up, and that steady pull is the sensor's bias (through the ECU's own wiring of the
+    estimator's correction into the monitor)."""
+    r = ecu_cfg.params.wheel_radius_m
+    ecu = ecu_cfg.make("none")
+    for k in range(80):
+        v = 20.0 - 2.0 * 0.01 * k
+        accel = -5.0 + (0.01 if k % 2 else -0.01)
+        ecu.step(SensorSample(0.01 * k, v / r, v / r, accel, 0.0, 0.0))
+    rec = ecu.monitor.memory.get("ACCEL_BIAS")
+    assert rec is not None and rec.signal == "accel", ecu.monitor.memory
