@@ -38,3 +38,8 @@ motoabs_ros.ecu.lift.xǁLiftGuardǁlimit__mutmut_13: >-
   '> hold_decel' to '>=': as above.
 motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_15: >-
   '-accel >= lift' to '>': the accelerometer exactly at the lift threshold only.
+motoabs_ros.model.plant.xǁPlantǁ_step_motion__mutmut_28: >-
+  'pitch <= 0' to '< 0' before eq. 4: with the pitch exactly 0 the body step is taken without
+  loads, computes eq. 4's itself and takes the same branch (pitch is never below 0).
+motoabs_ros.model.plant.xǁPlantǁ_step_motion__mutmut_102: >-
+  'jac if jac < 0 else 0' to 'jac <= 0': a Jacobian of exactly 0 gives 0 either way.

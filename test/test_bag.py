@@ -133,13 +133,30 @@ def _chunks(bag: Path) -> list[tuple[int, int]]:
     ]
 
 
+def _messages_in_whole_chunks(mcap: Path) -> int:
+    """Messages of the chunks wholly in a torn file, by the mcap library's stream reader (it
+    yields a chunk's messages only once the whole chunk is read, and stops at the torn end)."""
+    import struct
+
+    from mcap.exceptions import McapError
+    from mcap.records import Message
+    from mcap.stream_reader import StreamReader
+
+    n = 0
+    try:
+        for record in StreamReader(mcap.open("rb")).records:
+            n += isinstance(record, Message)
+    except (struct.error, McapError):  # the torn end
+        pass
+    return n
+
+
 def _rosbags_count(bag: Path) -> int:
     with AnyReader([bag]) as reader:
         return sum(1 for _ in reader.messages())
 
 
 def test_a_cut_off_bag_is_rewritten_from_its_intact_chunks(tmp_path: Path):
-    twin = _chunks(_bag_with(tmp_path, 5000, "twin"))  # the same messages, finished
     bag = tmp_path / "bag"
     w = BagWriter(bag)
     w.add_topic("/bike/wheel_speeds", "sensor_msgs/msg/JointState", QOS)
@@ -158,10 +175,9 @@ def test_a_cut_off_bag_is_rewritten_from_its_intact_chunks(tmp_path: Path):
         and scanned.chunks >= 2
         and scanned.problems()[0].startswith("unfinished")
     )
+    intact = _messages_in_whole_chunks(mcap)  # counted before recovery rewrites the file
+    assert 0 < intact < 5000
     r = recover(bag)
-    size = mcap.stat().st_size
-    intact = sum(n for end, n in twin if end <= size)  # the chunks wholly on disk
-    assert len(twin) == 3 and 0 < intact < 5000
     assert r.rewritten and r.kept == len(kept) == intact and r.dropped_bytes > 0
     assert kept == [
         joint_state_cdr(i) for i in range(len(kept))
@@ -183,9 +199,8 @@ def test_a_damaged_chunk_is_found_skipped_with_a_count_and_dropped_by_recovery(t
     chunks = _chunks(bag)
     mcap = next(bag.glob("*.mcap"))
     data = bytearray(mcap.read_bytes())
-    mid = len(data) // 2
-    assert chunks[0][0] < mid < chunks[1][0] - 64
-    data[mid : mid + 64] = bytes(64)  # inside the second chunk's messages
+    mid = (chunks[0][0] + chunks[1][0]) // 2  # inside the second chunk's messages
+    data[mid : mid + 64] = bytes(64)
     mcap.write_bytes(bytes(data))
     report, problems = check(bag)
     assert report.damaged_chunks == [1] and report.finished
