@@ -28,6 +28,7 @@ from motoabs_ros.sim.faultcampaign import (
     FAST_LATENCY_S,
     STOPS,
     abs_lever,
+    ecu_dies,
     false_alarms,
     healthy_stops,
     no_worse_than_no_abs,
@@ -180,38 +181,14 @@ def test_the_watchdog_restores_conventional_braking_after_the_ecu_falls_silent(p
     assert plant.modulator.cam_rad == 0.0  # home: the spool connects lever and caliper
 
 
-def _ecu_dies_mid_release(plant_cfg, ecu_cfg, surface, motor_dies_too):
-    """The Table 4 SMC-PWM stop; 30 ms into the first release (a decompress command) the ECU
-    stops answering for good, and, if ``motor_dies_too``, the modulator's motor circuit opens at
-    the same instant (the cam stays where it is)."""
-    v0 = 65.0 if surface == "asphalt" else 45.0
-    base = plant_cfg.with_scenario(
-        surface=surface, v0_kmh=v0, lever=f"t4_{surface}_{v0:.0f}_smc_pwm_moderate", noise=False
-    )
-    healthy = run_stop(base, ecu_cfg.make("smc_pwm"))
-    first_release = next(o.stamp_s for o in healthy.outputs if o.command <= -0.5)
-    dies = round(first_release + 0.03, 2)
-    cfg = base.with_scenario(faults=f"modulator:motor_open@{dies}") if motor_dies_too else base
-    plant, ecu = Plant(cfg), ecu_cfg.make("smc_pwm")
-    died_cam, caliper = None, []
-    while not plant.ended and plant.time_s < 30.0:
-        out = ecu.step(plant.sample())
-        alive = plant.time_s < dies - 1e-9
-        if not alive and died_cam is None:
-            died_cam = plant.modulator.cam_rad
-        caliper.append((plant.time_s, plant.truth().caliper_pressure_pa))
-        plant.advance(out.command if alive else None)
-    no_abs = run_stop(base, ecu_cfg.make("none"))
-    return plant, no_abs, died_cam, caliper, dies
-
-
 @pytest.mark.parametrize("surface", ["asphalt", "slippery"])
 def test_an_ecu_that_dies_mid_release_leaves_the_no_abs_stop(plant_cfg, ecu_cfg, surface):
     """The driver's watchdog turns the cam home: the caliper is back on the lever and the stop is
     no worse than the no-ABS one (3 %; measured: 14.98 vs 15.03 m asphalt, 12.80 vs 12.99 m
     slippery)."""
-    plant, no_abs, died_cam, _, _ = _ecu_dies_mid_release(plant_cfg, ecu_cfg, surface, False)
-    assert died_cam > 0.3  # it died with the cam well away from home
+    d = ecu_dies(plant_cfg, ecu_cfg, surface, motor_dies_too=False)
+    plant, no_abs = d.plant, d.no_abs
+    assert d.cam_at_death_rad > 0.3  # it died with the cam well away from home
     assert plant.watchdog_trips == 1 and plant.modulator.cam_rad == 0.0
     assert plant.outcome == "stopped"
     assert plant.distance_m <= no_abs.distance_m * 1.03
@@ -227,13 +204,11 @@ def test_with_the_motor_dead_too_the_check_valve_alone_brings_the_caliper_back(
     On asphalt the refilled caliper holds the tyre near its peak with no ECU to guard the rear
     wheel: the bike goes over the front wheel at 0.93 s (a finding of the model, README
     'Watchdogs on both sides'), where the no-ABS rider locks the wheel and stops."""
-    plant, no_abs, died_cam, caliper, dies = _ecu_dies_mid_release(
-        plant_cfg, ecu_cfg, surface, True
-    )
-    assert plant.modulator.cam_rad == pytest.approx(died_cam, abs=0.1) and died_cam > 0.3
-    at = dict(caliper)
-    t0, t1 = min(at, key=lambda t: abs(t - (dies + 0.05))), min(at, key=lambda t: abs(t - 0.45))
-    rise_pa_per_s = (at[t1] - at[t0]) / (t1 - t0)
+    d = ecu_dies(plant_cfg, ecu_cfg, surface, motor_dies_too=True)
+    plant, no_abs = d.plant, d.no_abs
+    assert plant.modulator.cam_rad == pytest.approx(d.cam_at_death_rad, abs=0.1)
+    assert d.cam_at_death_rad > 0.3
+    rise_pa_per_s = d.refill_pa_per_s(d.died_s + 0.05, 0.45)
     assert 0.8e6 < rise_pa_per_s < 6e6, rise_pa_per_s
     assert no_abs.outcome == "stopped"
     if surface == "slippery":

@@ -8,12 +8,13 @@ which code, and whether the stop after detection stayed within the bound of the 
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
 
 from ..ecu.ecu import EcuConfig
 from ..model.faults import MODULATOR, MODULATOR_KINDS, SENSOR_KINDS, SENSORS, FaultSpec
-from ..model.plant import PlantConfig
-from .closedloop import run_stop
+from ..model.plant import Plant, PlantConfig
+from .closedloop import MAX_DURATION_S, Run, run_stop
 from .metrics import StopSummary, summarise
 
 #: The two stops of the campaign: surface -> start speed, km/h (the paper's ABS rows).
@@ -217,3 +218,46 @@ def false_alarms(
                 }
             )
     return out
+
+
+@dataclass
+class EcuDeath:
+    """An ECU that stops answering for good in the middle of a release (:func:`ecu_dies`)."""
+
+    plant: Plant  # the plant at the end of the stop
+    no_abs: Run  # the stop without ABS from the same start and lever
+    died_s: float  # when the ECU fell silent, s
+    cam_at_death_rad: float
+    caliper: dict[float, float]  # caliper pressure by time, Pa
+
+    def refill_pa_per_s(self, from_s: float, to_s: float) -> float:
+        """The caliper's mean rise between the ticks nearest ``from_s`` and ``to_s``."""
+        t0 = min(self.caliper, key=lambda t: abs(t - from_s))
+        t1 = min(self.caliper, key=lambda t: abs(t - to_s))
+        return (self.caliper[t1] - self.caliper[t0]) / (t1 - t0)
+
+
+def ecu_dies(
+    plant: PlantConfig, ecu: EcuConfig, surface: str, motor_dies_too: bool, after_s: float = 0.03
+) -> EcuDeath:
+    """The Table 4 SMC-PWM stop of ``surface`` (noise off); ``after_s`` into its first release (a
+    decompress command) the ECU stops answering, and, if ``motor_dies_too``, the modulator's
+    motor circuit opens at the same instant (the cam stays where it is)."""
+    base = plant.with_scenario(
+        surface=surface, v0_kmh=STOPS[surface], lever=abs_lever(surface), noise=False, faults=""
+    )
+    healthy = run_stop(base, ecu.make("smc_pwm"))
+    dies = round(next(o.stamp_s for o in healthy.outputs if o.command <= -0.5) + after_s, 2)
+    cfg = base.with_scenario(faults=f"modulator:motor_open@{dies}") if motor_dies_too else base
+    p, machine = Plant(cfg), ecu.make("smc_pwm")
+    cam: float | None = None
+    caliper: dict[float, float] = {}
+    while not p.ended and p.time_s < MAX_DURATION_S:
+        out = machine.step(p.sample())
+        alive = p.time_s < dies - 1e-9
+        if not alive and cam is None:
+            cam = p.modulator.cam_rad
+        caliper[p.time_s] = p.truth().caliper_pressure_pa
+        p.advance(out.command if alive else None)
+    at_death = p.modulator.cam_rad if cam is None else cam  # (a stop over before it died)
+    return EcuDeath(p, run_stop(base, ecu.make("none")), dies, at_death, caliper)

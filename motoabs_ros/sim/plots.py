@@ -111,8 +111,9 @@ def plot_run(run: Run, path: str | Path, title: str = "") -> Path:
     axes[4].set_ylabel("pitch, deg")
     axes[4].set_xlabel("time, s")
     t0 = t[0] if t.size else 0.0  # realtime runs are stamped from the plant's start
+    lines = marks(run)
     for ax in axes:
-        for at, colour, style, label in marks(run):
+        for at, colour, style, label in lines:
             ax.axvline(
                 t0 + at,
                 color=colour,
