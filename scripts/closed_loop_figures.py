@@ -13,7 +13,8 @@ from motoabs_ros.ecu.ecu import load_ecu_config
 from motoabs_ros.model.plant import load_plant_config
 from motoabs_ros.sim.closedloop import run_stop
 from motoabs_ros.sim.faultcampaign import STOPS, ecu_dies
-from motoabs_ros.sim.paper import ROWS, row_scenario
+from motoabs_ros.sim.paper import ROWS, PaperRow, row_scenario
+from motoabs_ros.sim.scenario import configure
 
 SEEDS = range(1, 12)
 
@@ -32,6 +33,28 @@ def main() -> None:
             medians.append(statistics.median(stops))
         moves = " ".join(f"{100 * (m / medians[0] - 1):+.2f} %" for m in medians[1:])
         print(f"  {row.programme:34s} {' '.join(f'{m:.3f}' for m in medians)}  {moves}")
+    print("median of 7 seeds along start speed (v0-5..v0+5 by 1) and rider squeeze (x0.9..1.1)")
+    for row in (r for r in ROWS if r.control != "off"):
+        base = {"road": row.surface, "v0_kmh": row.v0_kmh, "rider": row.programme}
+
+        def med(base: dict = base, row: PaperRow = row, **vary: float) -> float:
+            out = []
+            for seed in SEEDS[:7]:
+                values = {**base, "controller": row.control, "seed": seed, **vary}
+                cfg, e = configure(plant, ecu, values)
+                out.append(run_stop(cfg, e.make(row.control), record=False).distance_m)
+            return statistics.median(out)
+
+        by_v0 = [med(v0_kmh=row.v0_kmh + dv) for dv in range(-5, 6)]
+        by_hand = [med(rider_scale=1.0 + ds / 100.0) for ds in range(-10, 11, 2)]
+        steps = [b - a for a, b in zip(by_v0, by_v0[1:])]
+        mean = sum(steps) / len(steps)
+        jumps = [abs(b - a) / by_hand[5] for a, b in zip(by_hand, by_hand[1:])]
+        print(
+            f"  {row.programme:34s} v0: largest step {max(steps) / mean:.2f}x the mean, "
+            f"least {min(steps):+.2f} m; squeeze: largest step {100 * max(jumps):.1f} %, "
+            f"range {100 * (max(by_hand) - min(by_hand)) / by_hand[5]:.1f} %"
+        )
     print("the ECU silent 30 ms into its first release (noise off)")
     for surface in STOPS:
         for motor in (False, True):

@@ -86,7 +86,8 @@ def test_the_stop_grows_smoothly_with_the_start_speed(plant_cfg, ecu_cfg, row):
 def test_the_abs_stop_barely_moves_with_the_rider_s_squeeze(plant_cfg, ecu_cfg, row):
     # rider pressures x 0.90 .. 1.10 by 0.02: with the ABS on, the tyre, not the hand, sets the
     # stop. Bound: no step between neighbours above 5 % of the nominal stop and the whole range
-    # within 7 % (measured: largest step 3.6 %, SMC-PWM asphalt; range 4.6 %, P1R4 asphalt).
+    # within 7 % (measured: largest step 4.1 %, P1R4 asphalt; range 5.2 %, P1R4 slippery;
+    # scripts/closed_loop_figures.py).
     scales = list(1.0 + np.arange(-10, 11, 2) / 100.0)
     d = _neighbours(plant_cfg, ecu_cfg, row, rider_scale=scales)
     nominal = d[5]
