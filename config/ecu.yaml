@@ -48,11 +48,14 @@
       mismatch_samples: 3     # front faster than rear three times: healthy worst front - rear is 0.92 rad/s
       mismatch_ratio: 0.02
       accel_jerk_max_mps3: 1500.0  # 15 m/s^2 in one tick; healthy worst 10.9 (the locked lever's step)
+      accel_rest_mps2: 1.0         # but the deceleration ends at once at rest: up to 24 m/s^2 in one tick at mu x1.15 (robustness grid); with the front wheel at 0 a reading between the last and 0 (+-1 m/s^2) is taken
       accel_drop_max_mps2: 5.0     # the deceleration falls only when the front tyre lets go, and then the wheel spins up
       accel_spinup_radps: 3.0
       recovery_slip: 0.12     # a released wheel (caliper < 0.2 MPa) above 12 % slip must be spinning up
       recovery_pressure_pa: 2.0e5
-      recovery_rise_radps: 2.0
+      recovery_rise_radps: 2.0      # ... by 2 rad/s a sample at most (a road with grip to spare)
+      recovery_rise_min_radps: 0.5  # and by 0.5 (1.6 encoder pulses) with no deceleration: a reading held low by a fault rises by none
+      recovery_rise_per_decel_radps: 0.2  # plus 0.2 per m/s^2 of deceleration: a tyre making all of it would spin the wheel up by 1.15 (160 kg x 0.215 m / 0.3 kg m^2 x 10 ms); at 120-130 km/h the wind makes most of it and a healthy released wheel on a road of mu x0.5 rises by 0.9-1.8 rad/s at 2.2-2.5 m/s^2 (robustness grid)
       recovery_samples: 5
       estimate_margin_mps: 0.5     # the braked front wheel never runs faster than the bike: healthy worst +0.13 m/s
       estimate_samples: 3
@@ -70,6 +73,6 @@
       cam_travel_rad: 3.14159
       modulator_travel_rad: 3.0    # a whole travel commanded (at no-load speed; the loaded cam is slower), or to full lift by half of it, and the caliper has not lost half its pressure
       modulator_response_pa: 1.0e6    # room of at least 1 MPa for the caliper to move; home, it reads within 1 MPa of master
-      modulator_response_share: 0.5   # and half of it covered (the orifice refills ~3 MPa/s: 0.8 MPa in the 0.28 s of a travel)
+      modulator_response_share: 0.3   # and 30 % of it covered: a dead motor covers none; a healthy one at P1R4's slow release duty only 43 % when the model reaches full lift (the loaded cam is slower: robustness grid, asphalt 90 km/h x0.95)
       modulator_samples: 3    # and so for three samples in a row (a pressure glitch is not a dead motor)
       failsafe_return_s: 0.5  # full travel home takes 0.14 s at no load, longer loaded

@@ -5,14 +5,18 @@ schedule's text (a node parameter), and the passive law's command."""
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from motoabs_ros.ecu.controllers import ControlInputs, Off, OffGains
-from motoabs_ros.ecu.monitor import Monitor
+from motoabs_ros.ecu.monitor import ACCEL, Monitor
 from motoabs_ros.errors import ConfigError
 from motoabs_ros.model.faults import parse_schedule, schedule_text
 from motoabs_ros.model.hydraulics import Modulator
+from motoabs_ros.model.plant import Plant
 from motoabs_ros.signals import SensorSample
 
 MASTER_PA = 8e6
@@ -404,3 +408,250 @@ def test_the_ecu_finds_an_accelerometer_that_reads_3_mps2_too_much(ecu_cfg):
         ecu.step(SensorSample(0.01 * k, v / r, v / r, accel, 0.0, 0.0))
     rec = ecu.monitor.memory.get("ACCEL_BIAS")
     assert rec is not None and rec.signal == "accel", ecu.monitor.memory
+
+
+def _wheels(mon, ecu_cfg, k, front_radps, rear_radps, accel, **kw):
+    """One cross-check at tick ``k`` with the wheel readings in rad/s (speed 20 m/s, moving)."""
+    r = ecu_cfg.params.wheel_radius_m
+    pm, pc = kw.pop("pm", 8e6), kw.pop("pc", 5e6)
+    s = SensorSample(0.01 * k, front_radps, rear_radps, accel, pm, pc)
+    mon.cross_check(
+        s, kw.pop("speed", 20.0), kw.pop("slip", 0.0), r, 5.0 / 3.6, kw.pop("cmd", 0.0), 0.01
+    )
+
+
+def test_a_rear_wheel_within_the_band_of_the_estimate_is_not_blamed(ecu_cfg):
+    """The front 4 % above the estimate (inside 5 % + margin), the rear 1 % below it (inside the
+    2 % band less the margin): the front disagrees with the rear, and the rear with nothing, so
+    the front is blamed (FRONT_WHEEL_HIGH), not the rear."""
+    p = ecu_cfg.monitor
+    est = 20.0 / ecu_cfg.params.wheel_radius_m
+    front, rear = est * 1.04, est * 0.99
+    assert front > rear * (1.0 + p.mismatch_ratio) + p.wheel_margin_radps  # a mismatch
+    assert est * (1.0 - p.mismatch_ratio) - p.wheel_margin_radps < rear  # the rear agrees
+    mon = Monitor(p)
+    for k in range(p.mismatch_samples):
+        _wheels(mon, ecu_cfg, k, front, rear, -2.0 + 0.001 * k)
+    assert set(mon.memory) == {"FRONT_WHEEL_HIGH"}
+    assert mon.memory["FRONT_WHEEL_HIGH"].confirmed_s is not None
+
+
+def test_without_a_front_reading_a_crawling_rear_still_blames_the_estimate(ecu_cfg):
+    """The front reading gone (a confirmed front fault reads None), the grounded rear at 0.5 rad/s
+    (0.1 m/s) against a 20 m/s estimate: no front wheel says otherwise, so the estimate runs
+    high."""
+    p = ecu_cfg.monitor
+    mon = Monitor(p)
+    for k in range(p.reference_samples):
+        _wheels(mon, ecu_cfg, k, None, 0.5, -2.0 + 0.001 * k)
+    rec = mon.memory.get("SPEED_ESTIMATE_HIGH")
+    assert rec is not None and rec.confirmed_s == 0.01 * (p.reference_samples - 1)
+
+
+@pytest.mark.parametrize(("rise_radps", "fault"), [(2.0, False), (1.0, True)])
+def test_a_deceleration_that_falls_needs_the_front_wheel_to_spin_up_over_two_ticks(
+    ecu_cfg, rise_radps, fault
+):
+    """The deceleration falls by 6 m/s^2 in one sample (more than accel_drop_max 5): only a front
+    tyre letting go does that, and then the wheel spins up. Up by 2 rad/s in each of two ticks
+    (4 in all, above accel_spinup 3): plausible; by 1 and 1 (2 in all): ACCEL_IMPLAUSIBLE."""
+    p = ecu_cfg.monitor
+    assert p.accel_drop_max_mps2 < 6.0 and 2 * 1.0 < p.accel_spinup_radps < 2 * 2.0
+    mon = Monitor(p)
+    front = 80.0
+    for k, accel in enumerate((-8.0, -8.001, -2.0)):
+        _wheels(mon, ecu_cfg, k, front, front, accel)
+        front += rise_radps
+    assert ("ACCEL_IMPLAUSIBLE" in mon.memory) is fault
+
+
+@pytest.mark.parametrize(("caliper_end_pa", "fault"), [(1.0e6, False), (5.0e6, True)])
+def test_a_commanded_release_must_take_the_pressure_off(ecu_cfg, caliper_end_pa, fault):
+    """Full release commanded for 0.2 s: the ECU's model of the cam (22.54 rad/s at no load)
+    passes a whole travel (3 rad) after 14 ticks of it (the command of a tick moves the cam by the
+    next sample). A caliper that fell from 5 to 1 MPa followed it; one still at 5 MPa is found
+    there and confirmed three samples on (MODULATOR_NO_RESPONSE)."""
+    p = ecu_cfg.monitor
+    ticks = math.ceil(p.modulator_travel_rad / (p.cam_speed_radps * 0.01))
+    assert ticks == 14
+    mon = Monitor(p)
+    front = 80.0
+    for k in range(20):
+        pc = 5.0e6 + (caliper_end_pa - 5.0e6) * min(1.0, k / ticks)
+        _wheels(mon, ecu_cfg, k, front, front, -5.0 - 0.001 * k, pc=pc, cmd=-1.0 if k else 0.0)
+    rec = mon.memory.get("MODULATOR_NO_RESPONSE")
+    assert (rec is not None) is fault
+    if fault:
+        assert rec.signal == "modulator" and rec.detected_s == pytest.approx(0.01 * ticks)
+        assert rec.confirmed_s == pytest.approx(0.01 * (ticks + p.modulator_samples - 1))
+        assert mon.modulator_fault and mon.command(1.0) == 0.0
+
+
+def test_an_accelerometer_that_repeats_once_then_moves_starts_its_count_again(ecu_cfg):
+    """Two equal readings, a new one, and two equal again: never three in a row, no fault (the
+    count of repeats starts again when the reading moves)."""
+    assert ecu_cfg.monitor.accel_frozen_samples == 3
+    r = ecu_cfg.params.wheel_radius_m
+    mon = Monitor(ecu_cfg.monitor)
+    for k, accel in enumerate((-5.0, -5.0, -5.01, -5.01, -5.02, -5.02)):
+        s = dataclasses.replace(_sample(k, r)[0], accel_x_mps2=accel)
+        assert mon.screen(s).accel_x_mps2 == accel
+    assert "ACCEL_FROZEN" not in mon.memory and mon.lamp_on_s is None
+
+
+@pytest.mark.parametrize(
+    ("rises_radps", "accel_mps2", "fault"),
+    [
+        (
+            (0.92, 1.23, 1.23, 1.84, 1.23, 1.23),
+            -2.5,
+            False,
+        ),  # little grip: the wind slows the bike
+        ((0.31, 0.0, 0.31, 0.0, 0.31, 0.0), -2.5, True),  # the tyre's force would spin it up
+        ((0.0, 0.31, 0.0, 0.0, 0.31, 0.0), -0.5, True),  # a reading held low, nothing slows
+        ((1.23, 1.23, 1.23, 1.23, 1.23, 1.23), -9.0, True),  # grip to spare: 2 rad/s asked
+    ],
+)
+def test_a_released_wheel_must_spin_up_as_fast_as_the_deceleration_says(
+    ecu_cfg, rises_radps, accel_mps2, fault
+):
+    """Released (caliper < 0.2 MPa) at 97 % slip, the wheel must rise by 0.5 rad/s a sample plus
+    0.2 per m/s^2 of deceleration, 2 at most: a healthy wheel at 120 km/h on a road of mu x0.6
+    rises by 0.9-1.8 at 2.5 m/s^2 (most of it wind); a slipping tyre that slows the bike by
+    9 m/s^2 spins it up much faster."""
+    p = ecu_cfg.monitor
+    assert (p.recovery_rise_min_radps, p.recovery_rise_per_decel_radps) == (0.5, 0.2)
+    mon = Monitor(p)
+    front = 1.5
+    for k, rise in enumerate((0.0, *rises_radps)):
+        front += rise
+        _wheels(
+            mon,
+            ecu_cfg,
+            k,
+            front,
+            152.0,
+            accel_mps2 - 0.001 * k,
+            speed=32.7,
+            slip=0.97,
+            pm=1e4,
+            pc=1e4,
+        )
+    rec = mon.memory.get("FRONT_WHEEL_NO_RECOVERY")
+    assert (rec is not None and rec.confirmed_s is not None) is fault, mon.memory
+
+
+@pytest.mark.parametrize(("front_radps", "fault"), [(0.0, False), (20.0, True)])
+def test_the_deceleration_may_end_at_once_when_the_front_wheel_stops(ecu_cfg, front_radps, fault):
+    """The last ticks of a stop on a road of mu x1.1 from 120 km/h: the deceleration falls from
+    27 to 0 m/s^2 in three ticks (15.1 and 20 m/s^2 in one, above the 15 the accelerometer may
+    change by). With the front wheel at 0 the bike is at rest (or the wheel locked) and a
+    reading between the last one and 0 is taken; with the wheel still turning the same jumps
+    are a fault (ACCEL_RATE)."""
+    mon = Monitor(ecu_cfg.monitor)
+    for k, accel in enumerate((-23.6, -27.2, -12.1, -6.9, 0.01, -0.02)):
+        front = (3.0 if k < 2 else front_radps) + 0.01 * k
+        front = 0.0 if front_radps == 0.0 and k >= 2 else front
+        s = SensorSample(0.01 * k, front, 5.2 + 0.01 * k, accel, 8e6, 7e6)
+        got = mon.screen(s)
+        if not fault:
+            assert got.accel_x_mps2 == accel
+    assert ("ACCEL_RATE" in mon.memory) is fault
+    assert (mon.memory["ACCEL_RATE"].confirmed_s is not None) if fault else mon.lamp_on_s is None
+
+
+@pytest.mark.parametrize("v0_kmh", [0.3, 0.5, 0.7, 30.0])
+def test_the_stop_falls_inside_its_last_sub_step_where_the_speed_reaches_zero(plant_cfg, v0_kmh):
+    """The last sub-step (explicit in the speed) is cut where the speed, falling at that
+    sub-step's deceleration, reaches 0: the stop time is its start plus v / a, inside the
+    sub-step, and the distance it adds is v / 2 times that time. (Near rest the locked wheel's
+    slip is taken against the 0.1 m/s floor, so the deceleration falls with the speed: a of the
+    sub-step itself, not of the one before.)"""
+    cfg = plant_cfg.with_scenario(
+        surface="asphalt", v0_kmh=v0_kmh, lever="locked", noise=False, faults=""
+    )
+    plant = Plant(cfg)
+    seen: list[tuple[float, float, float]] = []  # (start time, speed, distance) of each sub-step
+    step = plant._step_motion
+
+    def watched(caliper_pa: float, h: float, t_s: float) -> None:
+        seen.append((t_s, plant.speed_mps, plant.distance_m))
+        step(caliper_pa, h, t_s)
+
+    plant._step_motion = watched  # type: ignore[method-assign]
+    while not plant.ended:
+        plant.advance(0.0)
+    assert plant.outcome == "stopped" and len(seen) >= 3
+    h = plant.step_s
+    t_last, v_last, d_last = seen[-1]
+    a_last = plant._loads.decel_mps2  # the last sub-step's deceleration
+    assert v_last - a_last * h <= 0.0 < v_last  # this sub-step is the one that reaches rest
+    cut_s = plant.stop_time_s - t_last
+    assert 0.0 < cut_s <= h
+    assert cut_s == pytest.approx(v_last / a_last, rel=1e-12)
+    assert plant.distance_m - d_last == pytest.approx(0.5 * v_last * cut_s, rel=1e-12)
+
+
+class _SlowOnly(Monitor):
+    """The monitor with every sample through the one-signal-at-a-time checks (the reference the
+    unrolled healthy path of :meth:`Monitor.screen` must equal)."""
+
+    def screen(self, s: SensorSample) -> SensorSample:
+        gap = 0.0 if self._last_stamp is None else s.stamp_s - self._last_stamp
+        self._last_stamp = s.stamp_s
+        return self._screen_slow(s, s.stamp_s, gap)
+
+
+_STEP = st.tuples(
+    st.floats(-40.0, 40.0),  # front wheel change, rad/s
+    st.floats(-5.0, 5.0),  # rear
+    st.floats(-20.0, 20.0),  # accelerometer, m/s^2
+    st.floats(-3e6, 3e6),  # master, Pa
+    st.floats(-3e6, 3e6),  # caliper
+    st.sampled_from(["", "", "", "", "repeat", "zero", "none", "nan", "over", "under"]),
+    st.sampled_from([0.01, 0.01, 0.01, 0.005, 0.03]),  # sample period, s
+)
+#: Just past each reading's range (wheels, wheels, accelerometer, pressures).
+_OVER = (500.0, 500.0, 40.0, 1.5e7 * 1.001, 1.5e7 * 1.001)
+
+
+@settings(max_examples=400, deadline=None)
+@given(st.lists(_STEP, min_size=2, max_size=40))
+def test_the_healthy_path_of_the_screen_equals_the_checks_one_signal_at_a_time(ecu_cfg, steps):
+    """Random walks of all five readings, with repeats, zeros, gaps, NaN, readings just past or
+    inside their ranges and uneven sample periods: the screen's unrolled path gives the same
+    readings, fault memory and held values as the slow path."""
+    fast, slow = Monitor(ecu_cfg.monitor), _SlowOnly(ecu_cfg.monitor)
+    vals = [100.0, 100.0, -5.0, 8e6, 6e6]
+    prev = list(vals)
+    t = 0.0
+    for k, (df, dr, da, dpm, dpc, odd, dt) in enumerate(steps):
+        t += dt
+        vals = [
+            max(0.0, vals[0] + df),
+            max(0.0, vals[1] + dr),
+            max(-39.0, min(39.0, vals[2] + da)),
+            max(0.0, min(1.5e7, vals[3] + dpm)),
+            max(0.0, min(1.5e7, vals[4] + dpc)),
+        ]
+        reading: list[float | None] = list(vals)
+        i = k % 5
+        if odd == "repeat":
+            reading[i] = prev[i]
+        elif odd == "zero":
+            reading[i] = 0.0
+        elif odd == "none":
+            reading[i] = None
+        elif odd == "nan":
+            reading[i] = math.nan
+        elif odd in ("over", "under"):  # a hair past the range, or at its edge
+            edge = _OVER[i] * (1.0 + 1e-6 if odd == "over" else 1.0 - 1e-9)
+            reading[i] = -edge if i == ACCEL and k % 2 else edge
+        prev = [v if v is not None else p for v, p in zip(reading, prev, strict=True)]
+        s = SensorSample(t, *reading)
+        a, b = fast.screen(s), slow.screen(s)
+        assert repr(a) == repr(b), k
+    assert {c: (r.count, r.detected_s, r.confirmed_s) for c, r in fast.memory.items()} == {
+        c: (r.count, r.detected_s, r.confirmed_s) for c, r in slow.memory.items()
+    }
+    assert repr(fast._held) == repr(slow._held)

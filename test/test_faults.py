@@ -290,6 +290,43 @@ def test_after_a_quick_confirmation_the_stop_is_no_worse_than_the_no_abs_stop(ca
         assert r["within_no_abs_bound"], r
 
 
+def test_every_motor_fault_lights_the_lamp_and_switches_the_motor_off(campaign):
+    """A dead or stuck motor is confirmed (MODULATOR_NO_RESPONSE) within half a second on both
+    surfaces: the first whole travel the ECU commands, or the first return home, shows a caliper
+    that did not follow; the ECU then switches the motor off at once."""
+    motor = [r for r in campaign if r["sensor"] == "modulator"]
+    assert len(motor) == 2 * len(MODULATOR_KINDS)
+    for r in motor:
+        assert r["code"] == "MODULATOR_NO_RESPONSE", r
+        assert r["confirmed_latency_s"] is not None and r["confirmed_latency_s"] <= 0.5, r
+        assert r["lamp_on_s"] is not None, r
+
+
+#: The corners of config/campaigns/robustness.yaml (v0 20-130 km/h x mu-scale 0.5-1.2) and the
+#: cells that once raised a false alarm: a released wheel on little grip at high speed, the
+#: deceleration's end at rest on a grippy road, P1R4's slow release at 90 km/h x0.95.
+CORNERS = [(v, k) for v in (20.0, 60.0, 90.0, 120.0, 130.0) for k in (0.5, 0.6, 0.95, 1.1, 1.15)]
+
+
+@pytest.mark.parametrize("controller", ["smc_pwm", "p1r4"])
+def test_no_false_alarm_at_the_corners_of_the_robustness_grid(plant_cfg, ecu_cfg, controller):
+    """Every stop of the grid's corners with ABS that ends at rest, on both surfaces, with the
+    campaign's rider: no code confirmed (a stop over the front wheel is not a healthy one)."""
+    lever = "t4_asphalt_65_smc_pwm_moderate"
+    at_rest = 0
+    for surface in ("asphalt", "slippery"):
+        for v0, k in CORNERS:
+            cfg = plant_cfg.with_scenario(surface=surface, v0_kmh=v0, mu_scale=k, lever=lever)
+            ecu = ecu_cfg.make(controller)
+            run = run_stop(cfg, ecu)
+            if run.outcome != "stopped":
+                continue
+            at_rest += 1
+            confirmed = {c: r for c, r in ecu.monitor.memory.items() if r.confirmed_s is not None}
+            assert not confirmed, (surface, v0, k, confirmed)
+    assert at_rest >= 45
+
+
 @pytest.fixture(scope="module")
 def healthy_spread(plant_cfg, ecu_cfg) -> dict[str, tuple[float, float]]:
     """The campaign's healthy ABS stop over 10 noise seeds a surface: (shortest, longest), m. On

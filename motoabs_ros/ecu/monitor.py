@@ -108,6 +108,12 @@ class MonitorParams:
         "front may exceed rear by this share (plus the margin)", 0.0, 1.0
     )
     accel_jerk_max_mps3: float = param("fastest the accelerometer reading can change", 1.0, 1e6)
+    accel_rest_mps2: float = param(
+        "with the front wheel at 0, a reading between the last one and 0 (this much beyond) is "
+        "taken whatever the jump (the deceleration ends at once when the bike comes to rest)",
+        0.0,
+        10.0,
+    )
     accel_drop_max_mps2: float = param(
         "largest fall of the deceleration in one sample without the front wheel spinning up",
         0.1,
@@ -121,7 +127,19 @@ class MonitorParams:
         "caliper pressure below which the wheel counts as released", 0.0, 1e7
     )
     recovery_rise_radps: float = param(
-        "front wheel rise per sample below which it is not spinning up", 0.0, 100.0
+        "front wheel rise per sample below which a released wheel is not spinning up (grip to "
+        "spare: at most this is asked)",
+        0.0,
+        100.0,
+    )
+    recovery_rise_min_radps: float = param(
+        "the rise asked of a released wheel with no deceleration measured", 0.0, 100.0
+    )
+    recovery_rise_per_decel_radps: float = param(
+        "rise asked per m/s^2 of measured deceleration, up to recovery_rise_radps (a slipping "
+        "tyre's force both slows the bike and spins the wheel up)",
+        0.0,
+        10.0,
     )
     recovery_samples: int = param("samples in a row of a released wheel that stays slow", 1, 1000)
     estimate_margin_mps: float = param(
@@ -238,6 +256,7 @@ class Monitor:
         "_cam_est",
         "_ref_open",
         "_home",
+        "_open_checks",
         "_last_pressures",
         "_last_stamp",
         "_p",
@@ -270,6 +289,7 @@ class Monitor:
         self._cam_est = 0.0
         self._ref_open = (0.0, math.nan)  # (cam estimate, caliper) where the last decompress began
         self._home = 0  # samples the cam model has been home
+        self._open_checks = 0  # samples judged since the cam model opened enough
         self._last_pressures: tuple[float, float] | None = None
         self._last_stamp: float | None = None
         self.p = p
@@ -302,6 +322,7 @@ class Monitor:
             p.rear_drop_max_radps2,
             p.rear_rise_max_radps2,
             p.accel_jerk_max_mps3,
+            p.accel_rest_mps2,
         )
         self._kc = (
             p.mismatch_ratio,
@@ -312,6 +333,8 @@ class Monitor:
             p.recovery_slip,
             p.recovery_pressure_pa,
             p.recovery_rise_radps,
+            p.recovery_rise_min_radps,
+            p.recovery_rise_per_decel_radps,
             p.accel_drop_max_mps2,
             p.accel_spinup_radps,
             p.caliper_over_master_pa,
@@ -429,7 +452,7 @@ class Monitor:
         )
         gap = 0.0 if self._last_stamp is None else t - self._last_stamp
         self._last_stamp = t
-        wmax, amax, ptop, m, k_pa, spin, rdrop, rrise, jerk = self._k
+        wmax, amax, ptop, m, k_pa, spin, rdrop, rrise, jerk, rest = self._k
         hf, hr, ha, hm, hc = held = self._held
         last = self._last_pressures
         # Healthy path: every reading present, in range (false for NaN too) and no faster than
@@ -459,7 +482,12 @@ class Monitor:
             if (
                 ok
                 and (hr is None or -(rdrop * gap + m) <= r - hr <= rrise * gap + m)
-                and (ha is None or -jerk * gap <= a - ha <= jerk * gap)
+                and (
+                    ha is None
+                    or -jerk * gap <= a - ha <= jerk * gap
+                    or f == 0.0
+                    and (ha if ha < 0.0 else 0.0) - rest <= a <= (ha if ha > 0.0 else 0.0) + rest
+                )
             ):
                 held[0], held[1], held[2], held[3], held[4] = f, r, a, pm, pc
                 # frozen readings (_frozen_checks, unrolled: this runs every sample)
@@ -506,12 +534,20 @@ class Monitor:
             (p.rear_drop_max_radps2 * gap + m, p.rear_rise_max_radps2 * gap + m),
             (p.accel_jerk_max_mps3 * gap, p.accel_jerk_max_mps3 * gap),
         )
+        at_rest = raw[FRONT] == 0.0 and not bad[FRONT]
         for i in range(5):
             v = raw[i]
             lo, hi = lim[i]
             h = held[i]
             if v is not None and lo <= v <= hi:
-                if i > ACCEL or h is None or -bounds[i][0] <= v - h <= bounds[i][1]:
+                if (
+                    i > ACCEL
+                    or h is None
+                    or -bounds[i][0] <= v - h <= bounds[i][1]
+                    or i == ACCEL
+                    and at_rest
+                    and min(h, 0.0) - p.accel_rest_mps2 <= v <= max(h, 0.0) + p.accel_rest_mps2
+                ):
                     held[i] = v
                     if bad[i]:
                         raw[i] = None
@@ -595,6 +631,8 @@ class Monitor:
             rec_slip,
             rec_pa,
             rec_rise,
+            rec_min,
+            rec_per_decel,
             drop,
             spin,
             over,
@@ -645,8 +683,14 @@ class Monitor:
             if prev is not None and prev.front_wheel_radps is not None:
                 rise = front - prev.front_wheel_radps
                 if moving:
-                    if slip > rec_slip and pc is not None and pc < rec_pa and rise < rec_rise:
-                        self._fail("FRONT_WHEEL_NO_RECOVERY", "front_wheel", t, p.recovery_samples)
+                    if slip > rec_slip and pc is not None and pc < rec_pa:
+                        # the slipping tyre's force spins the wheel up as it slows the bike: on a
+                        # road with little grip both are small
+                        need = rec_min + rec_per_decel * (-accel if accel and accel < 0.0 else 0.0)
+                        if rise < (need if need < rec_rise else rec_rise):
+                            self._fail(
+                                "FRONT_WHEEL_NO_RECOVERY", "front_wheel", t, p.recovery_samples
+                            )
                     # the deceleration falls only when the front tyre lets go, and then the wheel
                     # spins up (the deceleration, a tick's average, trails the wheel by up to a
                     # tick)
@@ -684,20 +728,27 @@ class Monitor:
             cam = before - last_command * cam_speed * dt_s
             cam = 0.0 if cam < 0.0 else travel if cam > travel else cam
             self._cam_est = cam
+            # A new reference where the cam model closes or holds part-way, not while it rests at
+            # full lift: there the verdict needs modulator_samples in a row to confirm.
             if (
-                cam <= before or self._ref_open[1] != self._ref_open[1]
+                cam < before
+                or cam == before
+                and cam < travel
+                or self._ref_open[1] != self._ref_open[1]
             ):  # not opening, or no reference (NaN)
                 self._ref_open = (cam, pc)
+                self._open_checks = 0
             self._home = self._home + 1 if cam == 0.0 else 0
             opened = cam - self._ref_open[0]
             # a whole travel, or to full lift from part-way (a cam caught mid-travel by a fault
-            # cannot open a whole travel any more)
+            # cannot open a whole travel any more); judged on the first modulator_samples
+            # samples only: the orifice refills a caliper held at full lift
             if (
-                opened > mod_travel
-                or cam >= travel
-                and opened > 0.5 * mod_travel
-                or self._home > p.modulator_samples
-            ):
+                opened > mod_travel or cam >= travel and opened > 0.5 * mod_travel
+            ) and self._open_checks < p.modulator_samples:
+                self._open_checks += 1
+                self._modulator_check(t, pm, pc)
+            elif self._home > p.modulator_samples:
                 self._modulator_check(t, pm, pc)
         if self._streak:
             self._end_sample()
