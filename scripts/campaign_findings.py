@@ -3,7 +3,9 @@ repeatability spread comes from, what locks the wheel on the robustness map (the
 stroke), and the integration step across a grip step.
 
 Runs the two campaigns in-process (a few seconds each on two cores) unless their tables are
-given. Usage: python scripts/campaign_findings.py [--repeatability CSV] [--robustness CSV]
+given; with ``--figures DIR`` it also draws the README's two campaign figures from the runs
+(``campaign_repeatability.png``, ``campaign_robustness_distance.png``).
+Usage: python scripts/campaign_findings.py [--repeatability CSV] [--robustness CSV] [--figures DIR]
 """
 
 from __future__ import annotations
@@ -19,19 +21,34 @@ from motoabs_ros.config import config_dir
 from motoabs_ros.ecu.ecu import load_ecu_config
 from motoabs_ros.model.plant import load_plant_config
 from motoabs_ros.sim.campaign import default_workers, execute, load_campaign
-from motoabs_ros.sim.campaign_report import write_table
+from motoabs_ros.sim.campaign_report import plot_heatmaps, plot_histograms, write_table
 from motoabs_ros.sim.closedloop import run_stop
 
 RIDER = "t4_asphalt_65_smc_pwm_moderate"
 
 
-def table(name: str, given: str | None, tmp: Path) -> list[dict[str, str]]:
-    """The campaign's table: the one given, or run now."""
+#: The README's figure of each campaign: (file, what it draws).
+FIGURES = {
+    "repeatability": "campaign_repeatability.png",
+    "robustness": "campaign_robustness_distance.png",
+}
+
+
+def table(
+    name: str, given: str | None, tmp: Path, figures: Path | None = None
+) -> list[dict[str, str]]:
+    """The campaign's table: the one given, or run now (and its README figure drawn into
+    ``figures`` when given: the histogram of a campaign without a grid, else the distance map)."""
     if given is None:
         plant, ecu = load_plant_config(), load_ecu_config()
         camp = load_campaign(config_dir() / "campaigns" / f"{name}.yaml", plant, ecu)
         rows = execute(plant, ecu, camp.stops(plant, ecu), default_workers())
         given = str(write_table(rows, tmp / f"{name}.csv"))
+        if figures is not None:
+            path = figures / FIGURES[name]
+            if plot_heatmaps(camp, rows, "distance_m", path) is None:
+                plot_histograms(rows, camp.bins, path, camp.name)
+            print(f"figure {path}")
     with open(given, newline="", encoding="utf-8") as fh:
         return list(csv.DictReader(fh))
 
@@ -108,10 +125,11 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeatability", help="stops.csv of config/campaigns/repeatability.yaml")
     ap.add_argument("--robustness", help="stops.csv of config/campaigns/robustness.yaml")
+    ap.add_argument("--figures", type=Path, help="draw the README's campaign figures here")
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
-        repeatability(table("repeatability", args.repeatability, Path(tmp)))
-        robustness(table("robustness", args.robustness, Path(tmp)))
+        repeatability(table("repeatability", args.repeatability, Path(tmp), args.figures))
+        robustness(table("robustness", args.robustness, Path(tmp), args.figures))
     step_convergence()
 
 

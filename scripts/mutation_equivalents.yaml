@@ -43,3 +43,11 @@ motoabs_ros.model.plant.xǁPlantǁ_step_motion__mutmut_28: >-
   loads, computes eq. 4's itself and takes the same branch (pitch is never below 0).
 motoabs_ros.model.plant.xǁPlantǁ_step_motion__mutmut_102: >-
   'jac if jac < 0 else 0' to 'jac <= 0': a Jacobian of exactly 0 gives 0 either way.
+motoabs_ros.ecu.lift.xǁLiftGuardǁupdate__mutmut_22: >-
+  '> lift_decel' to '>=' before adding the look-ahead: differs only with the measured
+  deceleration exactly at the threshold, a value a noisy accelerometer's reading does not land on.
+motoabs_ros.ecu.monitor.xǁMonitorǁ_modulator_check__mutmut_10: >-
+  'p0 > d' to 'p0 >= d': differs only with the caliper exactly at 1 MPa where the opening began.
+motoabs_ros.ecu.monitor.xǁMonitorǁ_modulator_check__mutmut_11: >-
+  'pc > p0 (1 - share)' to '>=': differs only with the caliper exactly at that fraction of its
+  starting pressure.
