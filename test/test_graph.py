@@ -188,21 +188,23 @@ def test_a_lift_off_and_its_touch_down_are_events_and_warn_in_the_bag(
     summary = json.loads(res.stdout.strip().splitlines()[-1])
     assert summary["lift_off_events"] == 2
     tick_ns = round(plant_cfg.params.integration.tick_s * 1e9)
-    warn_ticks, final = [], None
+    tick = plant_cfg.params.integration.tick_s
+    warn_ticks, events = [], []
     for _, ns, msg, _ in read_bag(bag)[T.DIAGNOSTICS.name]:
         for status in msg.status:
-            if status.name != T.PLANT_STATUS:
-                continue
-            if status.message in T.STOP_MESSAGES:
-                final = {kv.key: kv.value for kv in status.values}
-            elif status.level == 1:  # WARN
+            values = {kv.key: kv.value for kv in status.values}
+            if status.name == T.EVENT_STATUS:  # an event: a status of its own, at its tick
+                name, at = T.event_from_values(values)
+                sent_s = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+                assert status.message == name and 0.0 <= sent_s - at <= tick + 1e-9
+                events.append((name, at))
+            elif status.name == T.PLANT_STATUS and status.level == 1:  # WARN
                 warn_ticks.append(ns // tick_ns)
-    assert final is not None
-    events = [item.rpartition("@") for item in final["events"].split(";") if item]
-    assert [(n, float(t)) for n, _, t in events if "rear" in n] == sorted(
+    assert [e for e in events if "rear" in e[0]] == sorted(
         [("rear_lift_off", t) for t in lifts] + [("rear_touch_down", t) for t in lands],
         key=lambda e: e[1],
     )
+    assert events[-1][0] == "stopped"
     windows = []  # runs of consecutive WARN ticks
     for k in warn_ticks:
         if windows and k == windows[-1][1] + 1:

@@ -131,7 +131,13 @@ def test_an_ecu_that_stalls_half_a_second_trips_the_watchdog_and_the_bike_still_
         if m[2].status[0].name == "plant_node: bike"
     ]
     assert any(p.get("watchdog_holds_motor") == "True" for p in plant)
-    assert "watchdog_trip@" in plant[-1]["events"]
+    events = [
+        T.event_from_values({kv.key: kv.value for kv in st.values})
+        for m in topics[T.DIAGNOSTICS.name]
+        for st in m[2].status
+        if st.name == T.EVENT_STATUS
+    ]
+    assert [e for e in events if e[0] == "watchdog_trip"], events
     assert "watchdog trips" in stdout and "warning lamp       at" in stdout
 
 

@@ -7,6 +7,7 @@ import math
 import pytest
 
 from motoabs_ros.model.plant import Plant
+from motoabs_ros.nodes import topics as T
 from motoabs_ros.nodes.plant_run import StopLedger, percentiles_ms, plant_report
 
 
@@ -50,4 +51,7 @@ def test_the_report_reads_back_exactly_and_the_full_one_names_the_stop(plant_cfg
     full = plant_report(plant, 2, True, "realtime", 3, 12.5)
     assert full["road"] == "asphalt:5,slippery" and full["run_index"] == "3"
     assert float(full["t0_s"]) == 12.5 and full["clock"] == "realtime"
-    assert "road slippery x1 at 5 m@" in full["events"]
+    assert "events" not in full  # each event is a status of its own (topics.EVENT_STATUS)
+    assert [e.name for e in plant.events] == ["road slippery x1 at 5 m"]
+    name, at = T.event_from_values(T.event_values(plant.events[0].name, plant.events[0].stamp_s))
+    assert (name, at) == (plant.events[0].name, plant.events[0].stamp_s)  # read back exactly

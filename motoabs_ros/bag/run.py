@@ -139,6 +139,7 @@ class _Stop:
     report: dict[str, str] = field(default_factory=dict)
     ecu_report: dict[str, str] = field(default_factory=dict)
     lags: list[int] = field(default_factory=list)
+    events: list[Event] = field(default_factory=list)
 
 
 def read_runs(
@@ -187,6 +188,10 @@ def read_runs(
             ecu = _report(msg, ECU_STATUS)
             if ecu:  # every tick; the last one holds the whole fault memory
                 st.ecu_report = ecu
+            for status in msg.status:
+                if status.name == T.EVENT_STATUS:
+                    name, at = T.event_from_values({kv.key: kv.value for kv in status.values})
+                    st.events.append(Event(at, name))
     controller = ""
     out = []
     for st in stops:
@@ -254,9 +259,7 @@ def _run_of(st: _Stop, plant_cfg: PlantConfig, bag: str | Path, counts: dict[str
     run.tip_over_s = _optional_float(report.get("tip_over_s"))
     run.pitch_max_rad = float(report.get("pitch_max_rad", 0.0))
     run.rear_lifted_s = float(report.get("rear_lifted_s", 0.0))
-    for item in filter(None, report.get("events", "").split(";")):
-        name, _, at = item.rpartition("@")  # a fault's name holds an '@' of its own
-        run.events.append(Event(float(at), name))
+    run.events = list(st.events)
     run.faults = parse_schedule(report.get("faults", ""))
     # The ECU times its faults by the samples' stamps; in realtime those count from the plant's
     # start.

@@ -230,3 +230,23 @@ class StatusEncoder:
         status.level, status.message = level, message
         self.msg.header.stamp = stamp
         return self.msg
+
+
+def event_array(events: list[tuple[str, float]], level: bytes, stamp: Time) -> Any:
+    """The plant's events of one tick, a status each (the contract: ``topics.EVENT_STATUS``)."""
+    from . import topics as T
+
+    msg = DiagnosticArray(
+        status=[
+            DiagnosticStatus(
+                level=level,
+                name=T.EVENT_STATUS,
+                message=name,
+                hardware_id="motoabs_bike",
+                values=[KeyValue(key=k, value=v) for k, v in T.event_values(name, at).items()],
+            )
+            for name, at in events
+        ]
+    )
+    msg.header.stamp = stamp
+    return msg

@@ -59,6 +59,7 @@ from .convert import (
     StatusEncoder,
     TruthEncoder,
     command_value,
+    event_array,
     stamp_ns,
     time_msg,
 )
@@ -105,6 +106,7 @@ class PlantNode(Node):
         cfg = self.params.config
         self.run_params = cfg.run
         self.plant = Plant(cfg.plant)
+        self.events_sent = 0  # the plant's events published so far (publish_events)
         self.tick_ns = int(round(cfg.plant.params.integration.tick_s * NS))
         self.lockstep = cfg.run.clock == "lockstep"
         # Stamps: lockstep, simulated time t0 + k ticks from 0; realtime, the node clock when the
@@ -226,12 +228,23 @@ class PlantNode(Node):
                 if m is not None:  # a dropped-out sensor sends nothing
                     p.publish(m)
         self.pub_truth.publish(self.truth_encoder.encode(plant.truth(), stamp))
-        event = bool(plant.events) and plant.events[-1].stamp_s >= plant.time_s - plant.tick_s
+        event = len(plant.events) > self.events_sent
         if k >= self.next_diag_tick or event:
             self.next_diag_tick = k + max(
                 1, round(self.run_params.diagnostics_period_s / plant.tick_s)
             )
             self.publish_diagnostics(plant.events[-1].name if event else "braking", full=event)
+        if event:
+            self.publish_events()
+
+    def publish_events(self) -> None:
+        """The events not yet sent, a status each (``topics.EVENT_STATUS``), at this tick."""
+        new = self.plant.events[self.events_sent :]
+        self.events_sent += len(new)
+        stamp = time_msg(self._stamp(self.plant.tick))
+        self.pub_diag.publish(
+            event_array([(e.name, e.stamp_s) for e in new], DiagnosticStatus.OK, stamp)
+        )
 
     def report(self, full: bool = False, final: bool = False) -> dict[str, str]:
         """The figures the plant reports on its diagnostics (``plant_run.plant_report``);
@@ -353,6 +366,7 @@ class PlantNode(Node):
         cfg = self.params.config
         last = self._stamp(self.plant.tick)
         self.plant = Plant(cfg.plant)
+        self.events_sent = 0
         self.t0_ns = (last // NS + 1 + T.STOP_GAP_S) * NS
         if not self.lockstep:  # the node clock, at least the gap after the last stop's stamps
             while self._now_ns() < self.t0_ns:
@@ -450,6 +464,8 @@ class PlantNode(Node):
         stopped, cut_off, tipped = T.STOP_MESSAGES
         word = stopped if self.plant.stopped else tipped if self.plant.ended else cut_off
         self.publish_diagnostics(word)
+        if len(self.plant.events) > self.events_sent:
+            self.publish_events()
         self.stop_reported = True
         self.pub_state.publish(Header(stamp=time_msg(self._stamp(self.plant.tick)), frame_id=word))
         p = self.plant

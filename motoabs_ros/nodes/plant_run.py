@@ -108,7 +108,6 @@ def plant_report(
                 "tip_over_s": p.tip_over_s if p.tip_over_s is not None else "",
                 "pitch_max_rad": p.pitch_max_rad,
                 "rear_lifted_s": p.lifted_s,
-                "events": ";".join(f"{e.name}@{e.stamp_s!r}" for e in p.events),
                 "clock": clock,
                 "run_index": run_index,
                 "t0_s": t0_s,

@@ -6,6 +6,7 @@ Importable without rclpy (the bag-to-run reader and the identification use the n
 from __future__ import annotations
 
 import importlib
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -71,6 +72,22 @@ PLANT_STATUS = "plant_node: bike"
 #: The ECU's status on /diagnostics (its fault memory, lamp and fail-safe).
 ECU_STATUS = "ecu_node: abs"
 STOP_MESSAGES = ("stopped", "cut off", "tipped over")
+#: Each event of the plant (rear lift-off and touch-down, a fault acting for the first time, a road
+#: segment entered, the driver's watchdog, the stop) is a status of its own on /diagnostics,
+#: published at the tick it happened in: name EVENT_STATUS, message the event's name, values
+#: :func:`event_values`. Read back with :func:`event_from_values`.
+EVENT_STATUS = "plant_node: event"
+
+
+def event_values(name: str, stamp_s: float) -> dict[str, str]:
+    """The key-values of one event's status (the stamp with ``repr``: read back exactly)."""
+    return {"event": name, "stamp_s": repr(stamp_s)}
+
+
+def event_from_values(values: Mapping[str, str]) -> tuple[str, float]:
+    """(name, stamp in s of the stop's own time) of one event's status."""
+    return values["event"], float(values["stamp_s"])
+
 
 SENSOR_TOPICS = (WHEEL_SPEEDS, IMU, MASTER_PRESSURE, CALIPER_PRESSURE)
 #: What the logger records by default: every topic of the graph.
