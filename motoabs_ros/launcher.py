@@ -29,8 +29,6 @@ from typing import IO, Any
 
 from .config import config_dir
 from .errors import ConfigError, MotoabsError
-from .nodes.common import COUNTS_PREFIX
-from .nodes.plant_node import TIMING_PREFIX
 
 #: How long a node may take to end after SIGINT before SIGTERM, then SIGKILL.
 END_GRACE_S = 10.0
@@ -57,22 +55,11 @@ class Proc:
     def last_error(self) -> str:
         """The most telling line of its output: the last error/exception line, else the last
         line."""
-        lines = [
-            ln
-            for ln in self.lines()
-            if ln.strip() and not ln.startswith((COUNTS_PREFIX, TIMING_PREFIX))
-        ]
+        lines = [ln for ln in self.lines() if ln.strip()]
         for ln in reversed(lines):
             if "error" in ln.lower() or "exception" in ln.lower() or "Traceback" in ln:
                 return ln.strip()
         return lines[-1].strip() if lines else "(no output)"
-
-    def tagged(self, prefix: str) -> dict:
-        """The JSON the node printed last on a line starting with ``prefix`` ({} if none)."""
-        for ln in reversed(self.lines()):
-            if ln.startswith(prefix):
-                return json.loads(ln[len(prefix) :])
-        return {}
 
 
 @dataclass
@@ -83,13 +70,21 @@ class GraphRun:
     logs: Path
     procs: list[Proc] = field(default_factory=list)
 
+    def summaries(self) -> dict[str, Any]:
+        """Each node's last account of its run, as recorded in the bag (``bag.run.NodeSummary``
+        by node name: the plant and the ECU publish one at the end of every stop)."""
+        from .bag.run import read_summaries
+
+        return read_summaries(self.bag)
+
     def published(self) -> dict[str, dict[str, int]]:
-        """Per node, the messages it published per topic."""
-        return {p.name: p.tagged(COUNTS_PREFIX) for p in self.procs}
+        """Per node (plant, ECU), the messages it published per topic."""
+        return {name: s.published for name, s in self.summaries().items()}
 
     def timing(self) -> dict[str, float]:
-        """The plant's wall-clock figures (rate, latency, jitter)."""
-        return next(p.tagged(TIMING_PREFIX) for p in self.procs if p.name == "plant_node")
+        """The plant's wall-clock figures (rate, latency, jitter), {} if it recorded none."""
+        plant = self.summaries().get("plant_node")
+        return {} if plant is None else plant.figures
 
 
 def default_bag(surface: str, controller: str) -> Path:
@@ -414,12 +409,13 @@ def run_graph(
             return graph
         deadline = time.monotonic() + timeout_s
         # The run ends with the plant: it reports the stop and exits 0; the logger, told by that
-        # report, closes the bag and exits 0 too. Any other exit is a failed node.
+        # report, closes the bag and exits 0 too (it may be first: the plant's last summary waits
+        # to be acknowledged). Any other exit is a failed node.
         while True:
             plant_done = plant.popen.poll() == 0
             for p in graph.procs:
                 code = p.popen.poll()
-                normal = code == 0 and (p is plant or (p is logger and plant_done))
+                normal = code == 0 and p in (plant, logger)
                 if code is not None and not normal:
                     raise LaunchError(
                         f"{p.name} exited with status {code}: {p.last_error()} (log: {p.log_path})"

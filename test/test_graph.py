@@ -127,9 +127,11 @@ def test_every_design_topic_is_recorded_with_its_type_and_every_message_deserial
 def test_the_bag_holds_every_message_the_nodes_published(lockstep_runs):
     summary, topics = lockstep_runs[0]
     published: Counter[str] = Counter()
+    # each from the node's own account in the bag (topics.summary_values: typed, not log text);
+    # the logger publishes only its pacing topic, which is not recorded
+    assert set(summary["published"]) == {"plant_node", "ecu_node"}
     for counts in summary["published"].values():
         published.update(counts)
-    published.pop(T.LOGGER_PROGRESS.name)  # the logger's own pacing topic is not recorded
     assert {k: len(v) for k, v in topics.items()} == dict(published)
 
 
@@ -145,10 +147,14 @@ def test_stamps_strictly_increase_and_every_sample_has_its_command(lockstep_runs
     assert [m[1] for m in topics[T.ESTIMATE.name]] == sample_stamps
     by_source: dict[str, list[int]] = defaultdict(
         list
-    )  # two publishers: each in order, interleaved by arrival
+    )  # two publishers: each status in order, interleaved by arrival
     for m in topics[T.DIAGNOSTICS.name]:
         by_source[m[2].status[0].name].append(m[1])
-    assert len(by_source) == 2 and all(v == sorted(v) for v in by_source.values())
+    summaries = {T.summary_name("plant_node"), T.summary_name("ecu_node")}
+    assert set(by_source) == {T.PLANT_STATUS, T.ECU_STATUS, T.EVENT_STATUS, *summaries}
+    assert all(v == sorted(v) for v in by_source.values())
+    last = max(m[1] for m in topics[T.GROUND_TRUTH.name])  # the stop's last tick
+    assert all(by_source[name] == [last] for name in summaries), by_source  # one each, at it
 
 
 def test_lockstep_graph_gives_the_numbers_of_the_in_process_run(lockstep_runs, plant_cfg, ecu_cfg):
@@ -227,15 +233,16 @@ def test_lockstep_is_deterministic_payload_for_payload(lockstep_runs):
         assert [m[3] for m in a[name]] == [m[3] for m in b[name]], name
 
     # /diagnostics has two publishers: between them, arrival order is up to DDS; each one's is
-    # fixed
+    # fixed; the nodes' summaries carry wall-clock figures and are left out
     def per_source(msgs: list) -> dict[str, list[bytes]]:
         out: dict[str, list[bytes]] = defaultdict(list)
         for m in msgs:
-            out[m[2].status[0].name].append(m[3])
+            if not m[2].status[0].name.endswith(T.SUMMARY_SUFFIX):
+                out[m[2].status[0].name].append(m[3])
         return dict(out)
 
     assert per_source(a[T.DIAGNOSTICS.name]) == per_source(b[T.DIAGNOSTICS.name])
-    assert len(per_source(a[T.DIAGNOSTICS.name])) == 2
+    assert set(per_source(a[T.DIAGNOSTICS.name])) == {T.PLANT_STATUS, T.ECU_STATUS, T.EVENT_STATUS}
 
 
 def test_a_realtime_run_misses_no_command(tmp_path: Path, domain_id: int):
@@ -353,8 +360,8 @@ def test_ctrl_c_ends_everything_and_finishes_the_bag(tmp_path: Path, domain_id: 
     with AnyReader([bag]) as reader:
         names = {c.topic for c in reader.connections}
         assert reader.message_count > 0 and T.WHEEL_SPEEDS.name in names
-    for node in ("plant_node", "ecu_node", "logger_node"):
-        assert "motoabs-published" in (bag.with_name("bag.logs") / f"{node}.log").read_text(), node
+    for node in ("plant_node", "ecu_node", "logger_node"):  # each ended cleanly
+        assert "Traceback" not in (bag.with_name("bag.logs") / f"{node}.log").read_text(), node
 
 
 def test_the_player_republishes_the_bag_with_its_timing(

@@ -190,8 +190,8 @@ def read_runs(
                 st.ecu_report = ecu
             for status in msg.status:
                 if status.name == T.EVENT_STATUS:
-                    name, at = T.event_from_values({kv.key: kv.value for kv in status.values})
-                    st.events.append(Event(at, name))
+                    name, event_s = T.event_from_values({kv.key: kv.value for kv in status.values})
+                    st.events.append(Event(event_s, name))
     controller = ""
     out = []
     for st in stops:
@@ -334,3 +334,27 @@ def read_sensors(bag: str | Path) -> SensorRecord:
     names.check(bag)
     samples = [sample_from_msgs(k / NS, *sensors[k]) for k in sorted(sensors)]
     return SensorRecord(samples, report, dict(counts))
+
+
+@dataclass
+class NodeSummary:
+    """A node's last account of its run in a bag (``topics.summary_values``)."""
+
+    published: dict[str, int]
+    figures: dict[str, float]
+
+
+def read_summaries(bag: str | Path) -> dict[str, NodeSummary]:
+    """The last summary each node put on /diagnostics, by node name (``plant_node``, ...)."""
+    out: dict[str, NodeSummary] = {}
+    names = _Names()
+    for m in read_messages(bag):
+        if names(m.topic) != T.DIAGNOSTICS.name:
+            continue
+        for status in decode(m.data, m.msgtype).status:
+            if status.name.endswith(T.SUMMARY_SUFFIX):
+                published, figures = T.summary_from_values(
+                    {kv.key: kv.value for kv in status.values}
+                )
+                out[status.name[: -len(T.SUMMARY_SUFFIX)]] = NodeSummary(published, figures)
+    return out

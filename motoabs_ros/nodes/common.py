@@ -4,7 +4,6 @@ counts."""
 from __future__ import annotations
 
 import gc
-import json
 import os
 import signal
 import sys
@@ -18,10 +17,7 @@ from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedE
 from rclpy.node import Node
 
 from ..errors import ConfigError, MotoabsError
-from .topics import qos
-
-#: The line each node prints on exit with how many messages it published per topic.
-COUNTS_PREFIX = "motoabs-published "
+from .topics import qos, summary_name, summary_values
 
 
 class GraphNode(Protocol):
@@ -53,9 +49,41 @@ class CountingPublisher:
         self._pub.publish(msg)
         self._counts[self.topic] += 1
 
+    def wait_for_all_acked(self, timeout_s: float) -> bool:
+        """Until every reliable subscriber has what was published (True), or the timeout."""
+        from rclpy.duration import Duration
+
+        return bool(self._pub.wait_for_all_acked(Duration(nanoseconds=int(timeout_s * 1e9))))
+
     def get_subscription_count(self) -> int:
         """Matched subscriptions."""
         return self._pub.get_subscription_count()
+
+
+def publish_summary(
+    name: str,
+    pub_diag: CountingPublisher,
+    published: Counter[str],
+    figures: dict[str, float],
+    stamp: Any,
+) -> None:
+    """``name``'s account of its run so far (``topics.summary_values``, this message counted) on
+    /diagnostics, held until the logger has it: the node may end right after."""
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+
+    counts = Counter(published)
+    counts[pub_diag.topic] += 1
+    values = summary_values(counts, figures)
+    status = DiagnosticStatus(
+        level=DiagnosticStatus.OK,
+        name=summary_name(name),
+        message="summary",
+        values=[KeyValue(key=k, value=v) for k, v in values.items()],
+    )
+    msg = DiagnosticArray(status=[status])
+    msg.header.stamp = stamp
+    pub_diag.publish(msg)
+    pub_diag.wait_for_all_acked(1.0)
 
 
 #: Environment variable choosing the executor: ``events`` (default) or ``single``.
@@ -130,7 +158,6 @@ def main_for(
     finally:
         if node is not None:
             node.close()
-            print(COUNTS_PREFIX + json.dumps(dict(node.published)), flush=True)
             node.destroy_node()
         rclpy.try_shutdown()
     return status

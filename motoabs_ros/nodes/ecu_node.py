@@ -30,7 +30,7 @@ from ..config import Layout, build, config_dir, load_param_file
 from ..ecu.ecu import ECU_FILE_LAYOUT, ECU_NODE, EcuConfig, EcuNodeParams, ecu_config_from_params
 from ..signals import EcuOutput
 from . import topics as T
-from .common import CountingPublisher, main_for, make_executor, spin_while_up
+from .common import CountingPublisher, main_for, make_executor, publish_summary, spin_while_up
 from .convert import NS, OutputEncoder, StatusEncoder, sample_from_msgs, stamp_ns, time_msg
 from .params import NodeParams
 
@@ -150,6 +150,12 @@ class EcuNode(Node):
         """The plant's run state: once it has stopped, no sample is due any more."""
         if msg.frame_id in T.STOP_MESSAGES:
             self.plant_stopped = True
+            figures = {
+                "answered": float(self.answered),
+                "incomplete_ticks": float(self.incomplete),
+                "late_messages": float(self.late),
+            }
+            publish_summary(ECU_NODE, self.pub_diag, self.published, figures, msg.stamp)
 
     # --- gathering ---------------------------------------------------------------------------
     def _expected(self) -> list[int]:

@@ -23,7 +23,6 @@ When the bike is at rest it reports the stop on ``/diagnostics`` and, with
 
 from __future__ import annotations
 
-import json
 import math
 import sys
 import time
@@ -52,7 +51,7 @@ from ..model.plant import (
     plant_config_from_params,
 )
 from . import topics as T
-from .common import CountingPublisher, main_for, make_executor
+from .common import CountingPublisher, main_for, make_executor, publish_summary
 from .convert import (
     NS,
     SampleEncoder,
@@ -69,7 +68,6 @@ from .stamps import TickStamps
 
 STATUS_NAME = T.PLANT_STATUS
 #: The line the plant prints at the stop with its wall-clock figures (JSON), for the launcher.
-TIMING_PREFIX = "motoabs-timing "
 
 
 LAYOUT: Layout = PLANT_FILE_LAYOUT
@@ -467,10 +465,11 @@ class PlantNode(Node):
         if len(self.plant.events) > self.events_sent:
             self.publish_events()
         self.stop_reported = True
-        self.pub_state.publish(Header(stamp=time_msg(self._stamp(self.plant.tick)), frame_id=word))
+        stamp = time_msg(self._stamp(self.plant.tick))
+        self.pub_state.publish(Header(stamp=stamp, frame_id=word))
         p = self.plant
         timing = self.timing()
-        print(TIMING_PREFIX + json.dumps(timing), flush=True)
+        publish_summary(PLANT_NODE, self.pub_diag, self.published, timing, stamp)
         self.get_logger().info(
             f"{word} after {p.time_s:.2f} s, "
             f"{p.distance_m:.3f} m, misses {self.ledger.misses}, "

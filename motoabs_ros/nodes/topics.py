@@ -89,6 +89,34 @@ def event_from_values(values: Mapping[str, str]) -> tuple[str, float]:
     return values["event"], float(values["stamp_s"])
 
 
+#: A node's account of its run so far, a status of its own on /diagnostics at the end of each
+#: stop (the plant after its stop report, the ECU when it reads it): name "<node>: summary",
+#: values :func:`summary_values` (what it published per topic, this status included, and its
+#: figures: the plant's wall-clock rate and latency, the ECU's answered ticks). The launcher
+#: reads the last of each node from the bag. Wall-clock figures: left out of the lockstep
+#: comparisons of payloads.
+SUMMARY_SUFFIX = ": summary"
+
+
+def summary_name(node: str) -> str:
+    """The status name of ``node``'s summary."""
+    return node + SUMMARY_SUFFIX
+
+
+def summary_values(published: Mapping[str, int], figures: Mapping[str, float]) -> dict[str, str]:
+    """The key-values of one summary: ``published.TOPIC`` counts and ``figure.NAME`` values."""
+    out = {f"published.{k}": str(v) for k, v in sorted(published.items())}
+    out.update({f"figure.{k}": repr(float(v)) for k, v in figures.items()})
+    return out
+
+
+def summary_from_values(values: Mapping[str, str]) -> tuple[dict[str, int], dict[str, float]]:
+    """(published per topic, figures) of one summary's key-values."""
+    published = {k[10:]: int(v) for k, v in values.items() if k.startswith("published.")}
+    figures = {k[7:]: float(v) for k, v in values.items() if k.startswith("figure.")}
+    return published, figures
+
+
 SENSOR_TOPICS = (WHEEL_SPEEDS, IMU, MASTER_PRESSURE, CALIPER_PRESSURE)
 #: What the logger records by default: every topic of the graph.
 RECORDED = (
