@@ -477,7 +477,7 @@ class PlantNode(Node):
         )
 
     def close(self) -> None:
-        """Nothing to flush: the counts are printed by main."""
+        """Nothing to flush: the summary went out with the stop report."""
 
 
 def main(args: list[str] | None = None) -> int:
