@@ -167,6 +167,10 @@ def check_known(flat: Mapping[str, Any], layout: Layout, where: str = "") -> Non
         raise ConfigError(f"{where}{name}: unknown parameter{hint}")
 
 
+#: The type of a string-array parameter field (``topics: STRINGS = param(...)``).
+STRINGS = tuple[str, ...]
+
+
 def check_value(name: str, value: Any, typ: Any, meta: Mapping[str, Any]) -> Any:
     """Check one value against its declared type and range; return it or raise ConfigError."""
     if typ is float:
@@ -187,6 +191,12 @@ def check_value(name: str, value: Any, typ: Any, meta: Mapping[str, Any]) -> Any
     elif typ is bool:
         if not isinstance(value, bool):
             raise ConfigError(f"{name}: expected true or false, got {value!r}")
+    elif typ == STRINGS:
+        if not isinstance(value, (list, tuple)) or not all(isinstance(v, str) for v in value):
+            raise ConfigError(
+                f"{name}: expected a list of strings, got {type(value).__name__} {value!r}"
+            )
+        return tuple(value)
     elif typ is str:
         if not isinstance(value, str):
             hint = (

@@ -32,7 +32,7 @@ from ..signals import EcuOutput
 from . import topics as T
 from .common import CountingPublisher, main_for, make_executor, publish_summary, spin_while_up
 from .convert import NS, OutputEncoder, StatusEncoder, sample_from_msgs, stamp_ns, time_msg
-from .params import NodeParams
+from .params import NODE_OPTIONS, NodeParams
 
 STATUS_NAME = T.ECU_STATUS
 #: Incomplete ticks older than this many newer ones are dropped (a sensor message lost).
@@ -66,7 +66,7 @@ class EcuNode(Node):
     """Wraps one :class:`~motoabs_ros.ecu.ecu.Ecu`."""
 
     def __init__(self) -> None:
-        super().__init__(ECU_NODE)
+        super().__init__(ECU_NODE, **NODE_OPTIONS)
         self.published: Counter[str] = Counter()
         self.params = NodeParams(
             self,

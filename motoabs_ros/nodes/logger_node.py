@@ -16,19 +16,21 @@ import struct
 import sys
 import time
 from collections import Counter
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Header
 
 from ..bag.writer import FLUSH_INTERVAL_S, BagWriter
+from ..config import STRINGS, Layout, build, config_dir, load_param_file, param
 from ..errors import ConfigError
 from . import topics as T
 from .common import CountingPublisher, StopFlag, main_for, make_executor
+from .params import NODE_OPTIONS, NodeParams
 
 LOGGER_NODE = "logger_node"
 #: A CDR header then builtin_interfaces/Time: the stamp of any message that starts with a Header.
@@ -59,63 +61,63 @@ def qos_dict(q: QoSProfile) -> dict[str, Any]:
     }
 
 
+@dataclass(frozen=True)
+class LoggerParams:
+    """The logger's parameters (config/logger.yaml; ``bag_path`` from the launcher), read-only."""
+
+    bag_path: str = param("folder of the bag to write (must not exist or be empty)")
+    topics: STRINGS = param(
+        "topics to record (relative names follow the node's namespace and remaps; the bag holds "
+        "them as resolved); '*' adds every other topic that appears"
+    )
+    close_after_stop: bool = param(
+        "close the bag and end once the plant reports the stop on bike/run_state"
+    )
+    progress_every: int = param(
+        "motor commands between two logger/progress messages (the plant paces on them)", 1, 10**6
+    )
+    flush_interval_s: float = param(
+        "longest wall time between two flushes of the bag: what a killed logger can lose at most",
+        0.01,
+        60.0,
+    )
+
+    def validate(self, where: str) -> None:
+        """A bag folder is required."""
+        if not self.bag_path:
+            raise ConfigError(f"{where}bag_path: missing; pass -p bag_path:=<new folder>")
+
+
+LOGGER_LAYOUT: Layout = (("", LoggerParams),)
+
+
+def logger_defaults() -> dict[str, Any]:
+    """What the logger runs with when no file or override says otherwise: the shipped
+    config/logger.yaml, recording every topic of the graph, closing after the stop."""
+    return {
+        "bag_path": "",
+        "topics": [t.ros_name for t in T.RECORDED],
+        "close_after_stop": True,
+        "progress_every": 5,
+        "flush_interval_s": FLUSH_INTERVAL_S,
+        **load_param_file(config_dir() / "logger.yaml", LOGGER_NODE),
+    }
+
+
 class LoggerNode(Node):
     """Subscribes each configured topic raw and writes what arrives."""
 
     def __init__(self, stop: StopFlag) -> None:
-        super().__init__(LOGGER_NODE)
+        super().__init__(LOGGER_NODE, **NODE_OPTIONS)
         self.stop = stop
         self.last_rx = time.monotonic()
         self.published: Counter[str] = Counter()
-        bag = self.declare_parameter(
-            "bag_path",
-            "",
-            ParameterDescriptor(
-                description="folder of the bag to write (must not exist or be empty)",
-                read_only=True,
-            ),
-        ).value
-        names = self.declare_parameter(
-            "topics",
-            [t.ros_name for t in T.RECORDED],
-            ParameterDescriptor(
-                description="topics to record (relative names follow the node's namespace and "
-                "remaps; the bag holds them as resolved); '*' adds every other topic that appears",
-                read_only=True,
-            ),
-        ).value
-        close_after_stop = self.declare_parameter(
-            "close_after_stop",
-            True,
-            ParameterDescriptor(
-                description="close the bag and end once the plant reports the stop "
-                "on /diagnostics",
-                read_only=True,
-            ),
-        ).value
-        self.every = self.declare_parameter(
-            "progress_every",
-            5,
-            ParameterDescriptor(
-                description="motor commands between two /logger/progress messages", read_only=True
-            ),
-        ).value
-        flush_s = self.declare_parameter(
-            "flush_interval_s",
-            FLUSH_INTERVAL_S,
-            ParameterDescriptor(
-                description="longest wall time between two flushes of the bag: what a killed "
-                "logger can lose at most",
-                floating_point_range=[
-                    FloatingPointRange(from_value=0.01, to_value=60.0, step=0.0)
-                ],
-                read_only=True,
-            ),
-        ).value
-        if not bag:
-            raise ConfigError("bag_path: missing; pass -p bag_path:=<new folder>")
-        if self.every < 1:
-            raise ConfigError(f"progress_every: {self.every} is out of range; accepted 1 or more")
+        self.params = NodeParams(
+            self, LOGGER_LAYOUT, logger_defaults(), lambda flat: build(LoggerParams, flat)
+        )
+        cfg: LoggerParams = self.params.config
+        bag, names, close_after_stop = cfg.bag_path, cfg.topics, cfg.close_after_stop
+        self.every, flush_s = cfg.progress_every, cfg.flush_interval_s
         self.bag = BagWriter(Path(bag), flush_interval_s=flush_s)
         self.pub_progress = CountingPublisher(self, Header, T.LOGGER_PROGRESS, self.published)
         self.wildcard = "*" in names

@@ -28,28 +28,31 @@ from rclpy.exceptions import (
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
-from ..config import Layout, check_known, check_value, lookup_spec
+from ..config import STRINGS, Layout, check_known, check_value, lookup_spec
 from ..errors import ConfigError
 
 C = TypeVar("C")
 
-_PTYPES = {
+_PTYPES: dict[Any, int] = {
     float: ParameterType.PARAMETER_DOUBLE,
     int: ParameterType.PARAMETER_INTEGER,
     bool: ParameterType.PARAMETER_BOOL,
     str: ParameterType.PARAMETER_STRING,
+    STRINGS: ParameterType.PARAMETER_STRING_ARRAY,
 }
-_RCLPY_TYPES = {
+_RCLPY_TYPES: dict[Any, Parameter.Type] = {
     float: Parameter.Type.DOUBLE,
     int: Parameter.Type.INTEGER,
     bool: Parameter.Type.BOOL,
     str: Parameter.Type.STRING,
+    STRINGS: Parameter.Type.STRING_ARRAY,
 }
-_TYPE_WORDS = {
+_TYPE_WORDS: dict[Any, str] = {
     float: "a double (write it with a decimal point)",
     int: "an integer",
     bool: "true or false",
     str: "a string",
+    STRINGS: "a list of strings",
 }
 
 
@@ -82,6 +85,20 @@ def descriptor(
     return d
 
 
+#: Keyword arguments of every node's ``Node.__init__``: rclpy declares whatever the parameter
+#: files and ``-p`` give, so that :class:`NodeParams` can list them by the public API (rclpy has
+#: no public accessor of the overrides) before declaring each again with its descriptor.
+NODE_OPTIONS: dict[str, Any] = {"automatically_declare_parameters_from_overrides": True}
+
+
+def _rclpy_own(name: str) -> bool:
+    """A parameter rclpy declares itself (sim time, the type description service, QoS
+    overrides)."""
+    return name in ("use_sim_time", "start_type_description_service") or name.startswith(
+        "qos_overrides."
+    )
+
+
 class NodeParams(Generic[C]):
     """The parameters of one node: declared from ``layout``, validated as a whole by ``build``.
 
@@ -107,25 +124,30 @@ class NodeParams(Generic[C]):
         self.values: dict[str, Any] = {}
         node.add_on_set_parameters_callback(self._on_set)
         node.add_post_set_parameters_callback(self._on_post_set)
-        overrides = set(getattr(node, "_parameter_overrides", {}))
-        unknown = sorted(
-            n for n in overrides if lookup_spec(n, layout) is None and not node.has_parameter(n)
-        )
+        # What the files and -p gave, as rclpy declared it on its own (NODE_OPTIONS): read by the
+        # public API, then declared again below with its descriptor and checked.
+        given = {
+            n: node.get_parameter(n).value
+            for n in node.list_parameters([], 0).names
+            if not _rclpy_own(n)
+        }
+        unknown = sorted(n for n in given if lookup_spec(n, layout) is None)
         if unknown:  # a typo in a parameter file is refused, not ignored
             check_known(dict.fromkeys(unknown), layout)
-        names = sorted((set(defaults) | overrides) - set(unknown))
+        names = sorted(set(defaults) | set(given))
         for name in names:
-            if node.has_parameter(name):
-                continue
             spec = lookup_spec(name, layout)
-            if spec is None:  # not ours (unknown names were refused above): rclpy's own
+            if spec is None:
                 continue
             typ, meta = spec
+            if name in given:
+                node.undeclare_parameter(name)  # declared without a descriptor
             default = defaults.get(name, _RCLPY_TYPES[typ])
             try:
+                # the file's value, if any, overrides the default here (rclpy's own rule)
                 node.declare_parameter(name, default, descriptor(name, typ, meta, apply is None))
             except InvalidParameterTypeException:
-                got = node._parameter_overrides[name].value  # noqa: SLF001 - the offending file value
+                got = given[name]  # the offending file value
                 hint = (
                     " (YAML reads on/off/yes/no as booleans: quote it)"
                     if typ is str and isinstance(got, bool)
@@ -135,6 +157,8 @@ class NodeParams(Generic[C]):
                     f"{name}: expected {_TYPE_WORDS[typ]}{hint}, got {type(got).__name__} {got!r}"
                 ) from None
             except InvalidParameterValueException:
+                if not self._refused and name in given:  # refused by rclpy's own range check
+                    check_value(name, given[name], typ, meta)  # raises, saying why
                 raise ConfigError(self._refused or f"{name}: refused") from None
         self._declaring = False
         for name in names:

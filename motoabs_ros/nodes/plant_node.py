@@ -62,7 +62,7 @@ from .convert import (
     stamp_ns,
     time_msg,
 )
-from .params import NodeParams
+from .params import NODE_OPTIONS, NodeParams
 from .plant_run import StopLedger, plant_report
 from .stamps import TickStamps
 
@@ -90,7 +90,7 @@ class PlantNode(Node):
     """Owns one :class:`~motoabs_ros.model.plant.Plant` and runs it on one of the two clocks."""
 
     def __init__(self) -> None:
-        super().__init__(PLANT_NODE)
+        super().__init__(PLANT_NODE, **NODE_OPTIONS)
         self.published: Counter[str] = Counter()
         self.stop_running = False  # a stop is being braked: plant parameters wait for its end
         self.run_index = 0

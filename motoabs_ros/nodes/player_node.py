@@ -12,71 +12,68 @@ from __future__ import annotations
 import sys
 import time
 from collections import Counter
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
-from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
 
 from ..bag.reader import ScanReport, read_messages, read_metadata
+from ..config import STRINGS, Layout, build, param
 from ..errors import BagError, ConfigError
 from . import topics as T
 from .common import CountingPublisher, main_for, make_executor, spin_while_up
 from .convert import time_msg
+from .params import NODE_OPTIONS, NodeParams
 
 PLAYER_NODE = "player_node"
+
+
+@dataclass(frozen=True)
+class PlayerParams:
+    """The player's parameters (``-p NAME:=VALUE``), read-only."""
+
+    bag_path: str = param("bag folder to play")
+    rate: float = param("playback speed factor (2.0: twice as fast)", 0.01, 1000.0)
+    topics: STRINGS = param("topics to play, as recorded ([''], the default: all)")
+    publish_clock: bool = param("publish the recorded log time on /clock")
+    exit_when_done: bool = param("end the node when the bag has been played")
+    wait_for_subscribers_s: float = param(
+        "wait this long for a subscriber on every played topic before starting", 0.0, 600.0
+    )
+
+    def validate(self, where: str) -> None:
+        """A bag is required."""
+        if not self.bag_path or self.bag_path == ".":
+            raise ConfigError(f"{where}bag_path: missing; pass -p bag_path:=<bag folder>")
+
+
+PLAYER_LAYOUT: Layout = (("", PlayerParams),)
+#: An empty string array cannot be declared (rclpy cannot tell its type): [''] means all topics.
+PLAYER_DEFAULTS: dict[str, Any] = {
+    "bag_path": "",
+    "rate": 1.0,
+    "topics": [""],
+    "publish_clock": False,
+    "exit_when_done": True,
+    "wait_for_subscribers_s": 0.0,
+}
 
 
 class PlayerNode(Node):
     """Plays one bag once."""
 
     def __init__(self) -> None:
-        super().__init__(PLAYER_NODE)
+        super().__init__(PLAYER_NODE, **NODE_OPTIONS)
         self.published: Counter[str] = Counter()
-        ro = {"read_only": True}
-        self.bag = Path(
-            self.declare_parameter(
-                "bag_path", "", ParameterDescriptor(description="bag folder to play", **ro)
-            ).value
+        self.params = NodeParams(
+            self, PLAYER_LAYOUT, PLAYER_DEFAULTS, lambda flat: build(PlayerParams, flat)
         )
-        self.rate = self.declare_parameter(
-            "rate",
-            1.0,
-            ParameterDescriptor(
-                description="playback speed factor (2.0: twice as fast)",
-                floating_point_range=[
-                    FloatingPointRange(from_value=0.01, to_value=1000.0, step=0.0)
-                ],
-                **ro,
-            ),
-        ).value
-        wanted = self.declare_parameter(
-            "topics", [""], ParameterDescriptor(description="topics to play (empty: all)", **ro)
-        ).value
-        self.clock = self.declare_parameter(
-            "publish_clock",
-            False,
-            ParameterDescriptor(description="publish the recorded log time on /clock", **ro),
-        ).value
-        self.exit_when_done = self.declare_parameter(
-            "exit_when_done",
-            True,
-            ParameterDescriptor(description="end the node when the bag has been played", **ro),
-        ).value
-        self.wait_s = self.declare_parameter(
-            "wait_for_subscribers_s",
-            0.0,
-            ParameterDescriptor(
-                description="wait this long for a subscriber on every played topic "
-                "before starting",
-                floating_point_range=[
-                    FloatingPointRange(from_value=0.0, to_value=600.0, step=0.0)
-                ],
-                **ro,
-            ),
-        ).value
-        if not str(self.bag) or str(self.bag) == ".":
-            raise ConfigError("bag_path: missing; pass -p bag_path:=<bag folder>")
+        cfg: PlayerParams = self.params.config
+        self.bag, self.rate, wanted = Path(cfg.bag_path), cfg.rate, cfg.topics
+        self.clock, self.exit_when_done = cfg.publish_clock, cfg.exit_when_done
+        self.wait_s = cfg.wait_for_subscribers_s
         meta = read_metadata(self.bag)
         recorded = {
             t["topic_metadata"]["name"]: t["topic_metadata"]["type"]

@@ -1,0 +1,47 @@
+"""Every node takes its parameters one way (the dataclass path of nodes/params.py): a bad value
+from ``-p`` or a file ends the node with one line naming the parameter, and exit 2."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+
+def _node(module: str, domain_id: int, *params: str) -> subprocess.CompletedProcess[str]:
+    args = [sys.executable, "-m", f"motoabs_ros.nodes.{module}", "--ros-args"]
+    for p in params:
+        args += ["-p", p]
+    env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id))
+    return subprocess.run(args, env=env, capture_output=True, text=True, timeout=60)
+
+
+@pytest.mark.parametrize(
+    ("module", "params", "words"),
+    [
+        ("logger_node", ("progress_every:=0",), "progress_every: 0 is out of range"),
+        (
+            "logger_node",
+            ("bag_path:=/tmp/x", "flush_interval_s:=1"),
+            "flush_interval_s: expected a double",
+        ),
+        ("logger_node", (), "bag_path: missing"),
+        ("logger_node", ("bag_path:=/tmp/x", "topics:=5"), "topics: expected a list of strings"),
+        ("logger_node", ("bag_path:=/tmp/x", "bogus_option:=1"), "bogus_option"),
+        ("player_node", ("bag_path:=/tmp/x", "rate:=0.0"), "rate: 0.0 is out of range"),
+        ("player_node", (), "bag_path: missing"),
+        ("plant_node", ("scenario.v0_kmh:=65",), "scenario.v0_kmh: expected a double"),
+        ("ecu_node", ("controller:=abs9",), "controller"),
+    ],
+)
+def test_a_bad_node_parameter_is_one_line_and_exit_2(
+    module: str, params: tuple[str, ...], words: str, domain_id: int, tmp_path: Path
+) -> None:
+    res = _node(module, domain_id, *(p.replace("/tmp/x", str(tmp_path / "b")) for p in params))
+    lines = [ln for ln in res.stderr.splitlines() if ln.strip()]
+    assert res.returncode == 2, res.stderr + res.stdout
+    assert len(lines) == 1 and words in lines[0] and "Traceback" not in res.stderr, res.stderr
+    assert not (tmp_path / "b").exists()  # nothing written
