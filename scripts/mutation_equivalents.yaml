@@ -51,3 +51,11 @@ motoabs_ros.ecu.monitor.xǁMonitorǁ_modulator_check__mutmut_10: >-
 motoabs_ros.ecu.monitor.xǁMonitorǁ_modulator_check__mutmut_11: >-
   'pc > p0 (1 - share)' to '>=': differs only with the caliper exactly at that fraction of its
   starting pressure.
+motoabs_ros.ecu.monitor.xǁMonitorǁ_screen_slow__mutmut_87: >-
+  '<=' to '<' at the upper end of the band a reading toward rest may take: differs only with
+  the reading exactly at the last accepted one (or 0) plus 1 m/s^2.
+motoabs_ros.ecu.monitor.xǁMonitorǁ_front_repeats__mutmut_11: >-
+  '> frozen_pressure_step' to '>=': differs only with the caliper exactly 0.3 MPa from its last
+  reading.
+motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_9: >-
+  'speed > abs_min' to '>=': differs only with the speed estimate exactly at 5 km/h.

@@ -541,23 +541,90 @@ def test_a_released_wheel_must_spin_up_as_fast_as_the_deceleration_says(
     assert (rec is not None and rec.confirmed_s is not None) is fault, mon.memory
 
 
+@pytest.mark.parametrize("slow_path", [False, True])
 @pytest.mark.parametrize(("front_radps", "fault"), [(0.0, False), (20.0, True)])
-def test_the_deceleration_may_end_at_once_when_the_front_wheel_stops(ecu_cfg, front_radps, fault):
+def test_the_deceleration_may_end_at_once_when_the_front_wheel_stops(
+    ecu_cfg, front_radps, fault, slow_path
+):
     """The last ticks of a stop on a road of mu x1.1 from 120 km/h: the deceleration falls from
     27 to 0 m/s^2 in three ticks (15.1 and 20 m/s^2 in one, above the 15 the accelerometer may
     change by). With the front wheel at 0 the bike is at rest (or the wheel locked) and a
     reading between the last one and 0 is taken; with the wheel still turning the same jumps
-    are a fault (ACCEL_RATE)."""
+    are a fault (ACCEL_RATE). The same whether the sample takes the screen's healthy path or,
+    with the master reading missing, the one-signal-at-a-time checks."""
     mon = Monitor(ecu_cfg.monitor)
     for k, accel in enumerate((-23.6, -27.2, -12.1, -6.9, 0.01, -0.02)):
         front = (3.0 if k < 2 else front_radps) + 0.01 * k
         front = 0.0 if front_radps == 0.0 and k >= 2 else front
-        s = SensorSample(0.01 * k, front, 5.2 + 0.01 * k, accel, 8e6, 7e6)
+        master = None if slow_path else 8e6
+        s = SensorSample(0.01 * k, front, 5.2 + 0.01 * k, accel, master, 7e6)
         got = mon.screen(s)
         if not fault:
             assert got.accel_x_mps2 == accel
     assert ("ACCEL_RATE" in mon.memory) is fault
-    assert (mon.memory["ACCEL_RATE"].confirmed_s is not None) if fault else mon.lamp_on_s is None
+    if fault:
+        assert mon.memory["ACCEL_RATE"].confirmed_s is not None
+    else:
+        assert set(mon.memory) <= {"MASTER_PRESSURE_TIMEOUT"}
+
+
+@pytest.mark.parametrize(
+    ("reading", "suffix"),
+    [(None, "TIMEOUT"), (math.nan, "INVALID"), (math.inf, "INVALID"), (1e9, "RANGE")],
+)
+@pytest.mark.parametrize("signal", range(5))
+def test_a_reading_that_is_missing_invalid_or_out_of_range_has_its_own_code(
+    ecu_cfg, signal, reading, suffix
+):
+    """<SIGNAL>_TIMEOUT for a missing reading, _INVALID for NaN or inf, _RANGE for one past the
+    sensor's range, confirmed on confirm_samples (2) in a row, on the signal it names."""
+    names = ("front_wheel", "rear_wheel", "accel", "master_pressure", "caliper_pressure")
+    mon = Monitor(ecu_cfg.monitor)
+    for k in range(ecu_cfg.monitor.confirm_samples):
+        values: list[float | None] = [100.0, 100.0, -5.0 + 0.01 * k, 8e6, 6e6]
+        values[signal] = reading
+        mon.screen(SensorSample(0.01 * k, *values))
+    code = f"{names[signal].upper()}_{suffix}"
+    assert set(mon.memory) == {code}
+    assert mon.memory[code].signal == names[signal] and mon.memory[code].confirmed_s == 0.01
+
+
+@pytest.mark.parametrize("swing", [False, True])
+def test_a_front_wheel_frozen_is_found_on_the_slow_path_too(ecu_cfg, swing):
+    """The rear reading missing sends every sample through the one-signal-at-a-time checks:
+    a front reading that repeats while braking hard (6 m/s^2), or while braking gently with the
+    caliper swinging 0.5 MPa a tick, is FRONT_WHEEL_FROZEN on its tenth repeat."""
+    p = ecu_cfg.monitor
+    mon = Monitor(p)
+    for k in range(p.frozen_samples + 1):
+        accel = (-1.0 if swing else -6.0) + 0.001 * k
+        caliper = 5e6 + (5e5 if swing and k % 2 else 0.0)
+        mon.screen(SensorSample(0.01 * k, 80.0, None, accel, 8e6, caliper))
+    rec = mon.memory.get("FRONT_WHEEL_FROZEN")
+    assert rec is not None and rec.confirmed_s is not None, mon.memory
+
+
+def test_a_front_wheel_faster_than_the_estimate_blames_the_estimate(ecu_cfg):
+    """The braked front wheel 1 m/s above a 20 m/s estimate (beyond 3 % + 0.5 m/s): the estimate
+    runs low, from the accelerometer: SPEED_ESTIMATE_LOW after estimate_samples (3)."""
+    p = ecu_cfg.monitor
+    r = ecu_cfg.params.wheel_radius_m
+    mon = Monitor(p)
+    for k in range(p.estimate_samples):
+        _wheels(mon, ecu_cfg, k, 21.2 / r, 21.2 / r, -2.0 + 0.001 * k)
+    rec = mon.memory.get("SPEED_ESTIMATE_LOW")
+    assert rec is not None and rec.signal == "accel"
+    assert rec.confirmed_s == pytest.approx(0.01 * (p.estimate_samples - 1))
+
+
+def test_below_the_abs_speed_the_rear_wheel_s_pull_is_no_measure_of_the_accelerometer(ecu_cfg):
+    """The same steady pull that is an ACCEL_BIAS at speed is none at 1 m/s (below the ABS speed
+    of 5 km/h: the bike is about to stop and the estimate is not used)."""
+    p = ecu_cfg.monitor
+    mon = Monitor(p)
+    for k in range(p.accel_bias_settle_samples + 40):
+        _cross(mon, ecu_cfg, k, 1.0, 1.0, -2.0 + 0.001 * k, speed=1.0, corr=-0.03)
+    assert "ACCEL_BIAS" not in mon.memory
 
 
 @pytest.mark.parametrize("v0_kmh", [0.3, 0.5, 0.7, 30.0])
