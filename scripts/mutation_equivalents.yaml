@@ -59,3 +59,14 @@ motoabs_ros.ecu.monitor.xǁMonitorǁ_front_repeats__mutmut_11: >-
   reading.
 motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_9: >-
   'speed > abs_min' to '>=': differs only with the speed estimate exactly at 5 km/h.
+motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_216: >-
+  'bias > bias_max' to '>=': differs only with the low-passed bias exactly at 1 m/s^2.
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_46: &fastpath >-
+  narrows the screen's unrolled healthy path: a sample it no longer takes falls to _screen_slow,
+  which applies the same checks one signal at a time and gives the same readings, memory and
+  held values (test_the_healthy_path_of_the_screen_equals_the_checks_one_signal_at_a_time
+  holds the two paths equal on random walks); only slower.
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_68: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_79: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_88: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_96: *fastpath

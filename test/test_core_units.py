@@ -722,3 +722,28 @@ def test_the_healthy_path_of_the_screen_equals_the_checks_one_signal_at_a_time(e
         c: (r.count, r.detected_s, r.confirmed_s) for c, r in slow.memory.items()
     }
     assert repr(fast._held) == repr(slow._held)
+
+
+def test_a_caliper_above_the_master_is_a_caliper_fault(ecu_cfg):
+    """The caliper 0.5 MPa above the master (the spool relieves it to the master, so at most
+    0.3 over): CALIPER_ABOVE_MASTER on the caliper's signal after caliper_over_samples (2)."""
+    p = ecu_cfg.monitor
+    mon = Monitor(p)
+    for k in range(p.caliper_over_samples):
+        _wheels(mon, ecu_cfg, k, 80.0, 80.0, -5.0 - 0.001 * k, pm=5e6, pc=5.5e6)
+    rec = mon.memory.get("CALIPER_ABOVE_MASTER")
+    assert rec is not None and rec.signal == "caliper_pressure" and rec.confirmed_s == 0.01
+
+
+def test_a_caliper_that_refills_while_the_cam_is_held_at_full_lift_is_no_fault(ecu_cfg):
+    """Full release held for 1 s: the caliper follows the cam down to 1 MPa, then the check
+    valve's orifice refills it at 3 MPa/s, past 70 % of where it started. Only the first three
+    samples at full lift are judged (then the caliper was down): no MODULATOR_NO_RESPONSE."""
+    p = ecu_cfg.monitor
+    ticks = math.ceil(p.modulator_travel_rad / (p.cam_speed_radps * 0.01))
+    mon = Monitor(p)
+    for k in range(100):
+        pc = 5e6 - 4e6 * min(1.0, k / ticks) + (3e6 * 0.01 * (k - ticks) if k > ticks else 0.0)
+        _wheels(mon, ecu_cfg, k, 80.0, 80.0, -5.0 - 0.001 * k, pc=pc, cmd=-1.0 if k else 0.0)
+    assert pc > 0.7 * 5e6  # refilled past what a dead motor would show
+    assert "MODULATOR_NO_RESPONSE" not in mon.memory

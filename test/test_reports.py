@@ -274,3 +274,29 @@ def test_the_longest_lock_of_a_stop_that_never_locks_is_zero():
     locked = [0.0] * 5 + [1.0] * 7 + [0.0] * 3 + [1.0] * 2
     assert longest_lock_s(_constructed([0.0] * 17, slip=locked)) == pytest.approx(0.07)
     assert longest_lock_s(_constructed([0.0], slip=[1.0])) == 0.0  # one sample: no duration
+
+
+def test_a_fault_is_credited_to_the_checks_that_implicate_its_sensor():
+    """A caliper reading stuck at 0 is first caught by FRONT_WHEEL_NO_RECOVERY (the released
+    wheel that does not spin up implicates the caliper too): that is the row's code; a check of
+    another sensor, and one before the fault acted, are not."""
+    from motoabs_ros.ecu.monitor import FaultRecord
+    from motoabs_ros.model.faults import parse_fault
+    from motoabs_ros.model.plant import Event
+    from motoabs_ros.sim.closedloop import Run
+    from motoabs_ros.sim.metrics import fault_rows
+
+    spec = parse_fault("caliper_pressure:zero@0.3")
+    run = Run(faults=(spec,), events=[Event(0.3, f"fault {spec.label()}")])
+    run.detections = [
+        FaultRecord("REAR_WHEEL_LOW", "rear_wheel", 0.35, 0.4, 3),  # another sensor's
+        FaultRecord("FRONT_WHEEL_NO_RECOVERY", "front_wheel", 0.5, 0.55, 5),
+        FaultRecord("CALIPER_PRESSURE_RATE", "caliper_pressure", 0.2, None, 1),  # before it
+    ]
+    (row,) = fault_rows(run)
+    assert (row["code"], row["detected_s"], row["confirmed_s"]) == (
+        "FRONT_WHEEL_NO_RECOVERY",
+        0.5,
+        0.55,
+    )
+    assert (row["sensor"], row["kind"], row["injected_s"]) == ("caliper_pressure", "zero", 0.3)
