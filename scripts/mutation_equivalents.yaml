@@ -70,3 +70,22 @@ motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_68: *fastpath
 motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_79: *fastpath
 motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_88: *fastpath
 motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_96: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_104: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_126: *fastpath
+motoabs_ros.model.bike.x_loads__mutmut_32: >-
+  'nf < weight' to '<=': differs only with the front load exactly at the bike's weight.
+motoabs_ros.model.bike.x_loads__mutmut_36: >-
+  the lifted flag False to None: the flag is only read as a truth value.
+motoabs_ros.model.hydraulics.xǁModulatorǁstep__mutmut_21: >-
+  the short cut for a cam at rest at home, unpowered, is no longer taken: the full motor step
+  then leaves cam angle, speed and lift exactly 0 too (target 0, relaxation of 0, clamp at
+  home), so the state is the same; only slower.
+motoabs_ros.model.hydraulics.xǁModulatorǁstep__mutmut_34: >-
+  'direction > 0' to '>=': at direction 0 (no drive) the target speed is 0 times either factor.
+motoabs_ros.model.hydraulics.xǁModulatorǁstep__mutmut_44: >-
+  'speed > 0' to '>=': at exactly 0 both give 0.
+motoabs_ros.model.hydraulics.xǁModulatorǁstep__mutmut_98: >-
+  'relieved < fluid' to '<=': with the two equal either is taken.
+motoabs_ros.ecu.lift.xǁLiftGuardǁ__init____mutmut_6: >-
+  the release count starts at None instead of 0: every path sets it to 0 before it is counted up
+  (the guard starts not lifted, and the not-lifted branch resets it).

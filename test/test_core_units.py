@@ -568,6 +568,19 @@ def test_the_deceleration_may_end_at_once_when_the_front_wheel_stops(
         assert set(mon.memory) <= {"MASTER_PRESSURE_TIMEOUT"}
 
 
+def test_toward_rest_a_reading_may_not_overshoot_zero_by_more_than_the_allowance(ecu_cfg):
+    """With the front wheel at 0 after 27 m/s^2 of deceleration, +0.9 m/s^2 (inside 0 + 1) is
+    taken, +1.5 is not (ACCEL_RATE), on either path of the screen."""
+    for master in (8e6, None):
+        got = []
+        for end in (0.9, 1.5):
+            mon = Monitor(ecu_cfg.monitor)
+            mon.screen(SensorSample(0.0, 3.0, 5.2, -27.2, master, 7e6))
+            got.append(mon.screen(SensorSample(0.01, 0.0, 5.2, end, master, 7e6)).accel_x_mps2)
+            assert ("ACCEL_RATE" in mon.memory) is (end > 1.0)
+        assert got == [0.9, -27.2]  # the rejected one is replaced by the last good reading
+
+
 @pytest.mark.parametrize(
     ("reading", "suffix"),
     [(None, "TIMEOUT"), (math.nan, "INVALID"), (math.inf, "INVALID"), (1e9, "RANGE")],
@@ -747,3 +760,67 @@ def test_a_caliper_that_refills_while_the_cam_is_held_at_full_lift_is_no_fault(e
         _wheels(mon, ecu_cfg, k, 80.0, 80.0, -5.0 - 0.001 * k, pc=pc, cmd=-1.0 if k else 0.0)
     assert pc > 0.7 * 5e6  # refilled past what a dead motor would show
     assert "MODULATOR_NO_RESPONSE" not in mon.memory
+
+
+def test_without_noise_the_sensors_do_not_depend_on_the_seed(plant_cfg):
+    """Noise off: exact readings, still quantised, the encoders' pulse phase at 0; the seed then
+    changes nothing (it only draws noise and that phase)."""
+    runs = []
+    for seed in (1, 2):
+        plant = Plant(plant_cfg.with_scenario(noise=False, seed=seed, faults=""))
+        samples = []
+        for _ in range(60):
+            samples.append(plant.sample())
+            plant.advance(0.0)
+        runs.append(samples)
+    assert runs[0] == runs[1]
+    noisy = Plant(plant_cfg.with_scenario(noise=True, seed=1, faults=""))
+    assert noisy.sample() != runs[0][0]  # the check can fail: noise on, the readings move
+
+
+class _Recording(Off):
+    """A law that never drives the motor and keeps what the ECU handed it."""
+
+    passive = False
+
+    def __init__(self) -> None:
+        super().__init__(OffGains())
+        self.seen: list[ControlInputs] = []
+
+    def command(self, x: ControlInputs) -> float:
+        self.seen.append(x)
+        return 0.0
+
+
+def test_the_wheel_deceleration_the_law_reads_starts_at_zero(ecu_cfg):
+    """A front wheel turning steadily: the filtered wheel acceleration handed to the law is 0 from
+    the first sample on (the filter starts at rest, not at some value it then forgets)."""
+    from motoabs_ros.ecu.ecu import Ecu
+
+    law = _Recording()
+    ecu = Ecu(ecu_cfg.params, law, ecu_cfg.monitor, ecu_cfg.lift)
+    r = ecu_cfg.params.wheel_radius_m
+    for k in range(5):
+        accel = -0.5 + (0.01 if k % 2 else -0.01)
+        ecu.step(SensorSample(0.01 * k, 20.0 / r, 20.0 / r, accel, 1e5, 1e5))
+    assert law.seen and all(x.wheel_accel_mps2 == 0.0 for x in law.seen), law.seen
+
+
+def test_without_the_pitch_model_lift_off_events_carry_their_sub_step_s_time(plant_cfg):
+    """The bike that cannot pitch (front load clamped at the weight): the rear lifts and lands
+    with events stamped in seconds, inside the tick where the truth turns lifted / grounded."""
+    bike = dataclasses.replace(plant_cfg.params.bike, pitch_dof=False)
+    cfg = dataclasses.replace(
+        plant_cfg.with_scenario(lever="t3_asphalt_65_off_high", noise=False, faults=""),
+        params=dataclasses.replace(plant_cfg.params, bike=bike),
+    )
+    plant = Plant(cfg)
+    lifted = [False]
+    while not plant.ended:
+        plant.advance(0.0)
+        lifted.append(plant.lifted)
+    tick = plant.tick_s
+    ups = [e.stamp_s for e in plant.events if e.name == "rear_lift_off"]
+    assert ups and all(isinstance(t, float) for t in ups)
+    first = lifted.index(True)  # the first tick that ended lifted
+    assert (first - 1) * tick <= ups[0] < first * tick
