@@ -1,5 +1,5 @@
-"""``motoabs run``: start plant, ECU and logger as processes, wait for the plant's stop report
-(a message on bike/run_state), summarise from the bag.
+"""``motoabs run``: start plant, ECU and logger as processes, wait for the stop, summarise from
+the bag.
 
 The nodes run as separate processes (``python -m motoabs_ros.nodes.<node> --ros-args
 --params-file ...``), each in its own session so that a Ctrl-C reaches the launcher only,
@@ -32,8 +32,6 @@ from .errors import ConfigError, MotoabsError
 
 #: How long a node may take to end after SIGINT before SIGTERM, then SIGKILL.
 END_GRACE_S = 10.0
-#: The nodes that end by themselves once the (last) stop is reported.
-ENDS_AFTER_STOP = ("plant_node", "logger_node")
 PACE_WINDOW_TICKS = 50
 
 
@@ -221,10 +219,10 @@ def _conduct(
     namespace: str,
     timeout_s: float,
 ) -> None:
-    """Follow the run on its messages: wait for each stop's report on bike/run_state; before
-    each further stop set its parameters on the plant and the ECU through their parameter
-    services and call bike/start; after the last report, return (the caller ends the nodes:
-    the logger last, finishing the one bag)."""
+    """Brake every further stop on the running graph: wait for a stop's report on
+    bike/run_state, set the next stop's parameters on the plant and the ECU through their
+    parameter services, call bike/start; after the last report, return (the caller ends the
+    nodes: the logger last, finishing the one bag)."""
     import rclpy
     from rcl_interfaces.srv import SetParameters
     from rclpy.parameter import Parameter
@@ -260,21 +258,14 @@ def _conduct(
 
         def wait(done: Callable[[], bool], what: str) -> None:
             deadline = time.monotonic() + timeout_s
-            ended: dict[str, float] = {}  # a node that ended normally: when it was seen so
             while not done():
                 for p in graph.procs:
                     code = p.popen.poll()
-                    if code is None:
-                        continue
-                    # the last stop's plant ends after its report, the logger after it: give the
-                    # report a moment to arrive before calling that a failure
-                    seen = ended.setdefault(p.name, time.monotonic())
-                    if code == 0 and p.name in ENDS_AFTER_STOP and time.monotonic() < seen + 2.0:
-                        continue
-                    raise LaunchError(
-                        f"{p.name} exited with status {code}: {p.last_error()} ({what}; "
-                        f"log: {p.log_path})"
-                    )
+                    if code is not None:
+                        raise LaunchError(
+                            f"{p.name} exited with status {code} {what}: {p.last_error()} "
+                            f"(log: {p.log_path})"
+                        )
                 if time.monotonic() > deadline:
                     raise LaunchError(f"no progress within {timeout_s:.0f} s {what}")
                 executor.spin_once(timeout_sec=0.05)
@@ -413,14 +404,13 @@ def run_graph(
         )
         plant = graph.procs[-1]
         logger = graph.procs[1]
-        # The run ends on the plant's stop report (bike/run_state), for one stop as for a batch.
-        _conduct(graph, next_stops, domain_id, namespace, timeout_s)
         if batch:
+            _conduct(graph, next_stops, domain_id, namespace, timeout_s)
             return graph
-        deadline = time.monotonic() + END_GRACE_S
-        # After its report the plant exits 0; the logger, told by that report, closes the bag and
-        # exits 0 too (it may be first: the plant's last summary waits to be acknowledged). Any
-        # other exit is a failed node.
+        deadline = time.monotonic() + timeout_s
+        # The run ends with the plant: it reports the stop and exits 0; the logger, told by that
+        # report, closes the bag and exits 0 too (it may be first: the plant's last summary waits
+        # to be acknowledged). Any other exit is a failed node.
         while True:
             plant_done = plant.popen.poll() == 0
             for p in graph.procs:
@@ -435,10 +425,10 @@ def run_graph(
                 break
             if time.monotonic() > deadline:
                 raise LaunchError(
-                    f"plant_node did not end within {END_GRACE_S:.0f} s of its stop report: "
+                    f"plant_node did not report a stop within {timeout_s:.0f} s: "
                     f"{plant.last_error()} (log: {plant.log_path})"
                 )
-            time.sleep(0.05)
+            time.sleep(0.1)
     finally:
         # a second Ctrl-C or SIGTERM must not cut the ending short (the logger is finishing the
         # bag)
