@@ -824,3 +824,50 @@ def test_without_the_pitch_model_lift_off_events_carry_their_sub_step_s_time(pla
     assert ups and all(isinstance(t, float) for t in ups)
     first = lifted.index(True)  # the first tick that ended lifted
     assert (first - 1) * tick <= ups[0] < first * tick
+
+
+@pytest.mark.parametrize("confirmed_s", [0.37, None])
+def test_a_fault_record_reads_back_from_the_ecu_s_status_exactly(confirmed_s):
+    """The ECU's fault memory travels as ``fault.CODE`` key-values (nodes/topics.py): each
+    record, confirmed or not, reads back as it was."""
+    from motoabs_ros.ecu.monitor import FaultRecord
+    from motoabs_ros.nodes import topics as T
+
+    rec = FaultRecord("ACCEL_BIAS", "accel", 0.1 + 0.2, confirmed_s, 7)
+    key, value = T.fault_entry(rec)
+    assert key == "fault.ACCEL_BIAS"
+    assert T.fault_from_entry(key, value) == rec
+
+
+def test_with_the_master_transmitter_at_full_scale_any_slowing_of_the_front_wheel_is_possible(
+    ecu_cfg,
+):
+    """A saturated master reading (full scale 15 MPa): the true pressure may be higher, so the
+    front wheel may slow by more than the brake gain allows at 15 MPa (here 50 rad/s in a tick,
+    the bound at 15 MPa being 41): taken, on the slow path too (the rear reading missing)."""
+    full = ecu_cfg.monitor.pressure_max_pa
+    mon = Monitor(ecu_cfg.monitor)
+    mon.screen(SensorSample(0.0, 100.0, None, -5.0, 1.4e7, 1e7))  # climbing to full scale
+    got = mon.screen(SensorSample(0.01, 50.0, None, -5.01, full, 1e7))
+    assert got.front_wheel_radps == 50.0 and "FRONT_WHEEL_RATE" not in mon.memory
+    short = Monitor(ecu_cfg.monitor)  # the check can fail: below full scale the same is too fast
+    short.screen(SensorSample(0.0, 100.0, None, -5.0, 1.4e7, 1e7))
+    assert (
+        short.screen(SensorSample(0.01, 50.0, None, -5.01, 1.4e7, 1e7)).front_wheel_radps == 100.0
+    )
+    assert "FRONT_WHEEL_RATE" in short.memory
+
+
+def test_the_state_left_at_a_tip_over_is_finite(plant_cfg):
+    """Without ABS the campaign's squeeze from 65 km/h on asphalt of grip x1.15 pitches the bike
+    over; the pitch diverges there (no finite rate of its own), so the state the stop ends with
+    has the pitch clamped at the tip-over angle and its rate 0, every figure finite."""
+    cfg = plant_cfg.with_scenario(
+        lever="t4_asphalt_65_smc_pwm_moderate", mu_scale=1.15, noise=False, faults=""
+    )
+    plant = Plant(cfg)
+    while not plant.ended:
+        plant.advance(0.0)
+    assert plant.outcome == "tipped over" and plant.tip_over_s is not None
+    assert math.isfinite(plant.pitch_radps) and math.isfinite(plant.pitch_rad)
+    assert plant.pitch_rad == plant.bike.tip_over_rad

@@ -300,3 +300,21 @@ def test_a_fault_is_credited_to_the_checks_that_implicate_its_sensor():
         0.55,
     )
     assert (row["sensor"], row["kind"], row["injected_s"]) == ("caliper_pressure", "zero", 0.3)
+
+
+def test_the_first_confirmation_counts_even_at_time_zero():
+    """Two checks confirmed for one fault, one at 0.0 s: that one is the row's confirmation."""
+    from motoabs_ros.ecu.monitor import FaultRecord
+    from motoabs_ros.model.faults import parse_fault
+    from motoabs_ros.model.plant import Event
+    from motoabs_ros.sim.closedloop import Run
+    from motoabs_ros.sim.metrics import fault_rows
+
+    spec = parse_fault("accel:stuck@0.0")
+    run = Run(faults=(spec,), events=[Event(0.0, f"fault {spec.label()}")])
+    run.detections = [
+        FaultRecord("ACCEL_BIAS", "accel", 0.2, 0.5, 5),
+        FaultRecord("ACCEL_FROZEN", "accel", 0.0, 0.0, 1),
+    ]
+    (row,) = fault_rows(run)
+    assert (row["code"], row["confirmed_s"]) == ("ACCEL_FROZEN", 0.0)

@@ -83,21 +83,7 @@ def _optional_float(text: str | None) -> float | None:
 
 def fault_memory(report: dict[str, str]) -> list[FaultRecord]:
     """The ECU's fault memory as its diagnostics carry it (``fault.CODE`` entries)."""
-    out = []
-    for key, value in report.items():
-        if not key.startswith("fault."):
-            continue
-        f = dict(item.split("=", 1) for item in value.split(";"))
-        out.append(
-            FaultRecord(
-                key[len("fault.") :],
-                f["signal"],
-                float(f["detected_s"]),
-                _optional_float(f["confirmed_s"]),
-                int(f["count"]),
-            )
-        )
-    return out
+    return [T.fault_from_entry(k, v) for k, v in report.items() if k.startswith("fault.")]
 
 
 class _Names:

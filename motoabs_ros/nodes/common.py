@@ -66,9 +66,10 @@ def publish_summary(
     published: Counter[str],
     figures: dict[str, float],
     stamp: Any,
+    wait_s: float = 1.0,
 ) -> None:
     """``name``'s account of its run so far (``topics.summary_values``, this message counted) on
-    /diagnostics, held until the logger has it: the node may end right after."""
+    /diagnostics, held up to ``wait_s`` until the logger has it (a node that ends right after)."""
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
     counts = Counter(published)
@@ -83,7 +84,8 @@ def publish_summary(
     msg = DiagnosticArray(status=[status])
     msg.header.stamp = stamp
     pub_diag.publish(msg)
-    pub_diag.wait_for_all_acked(1.0)
+    if wait_s > 0.0:
+        pub_diag.wait_for_all_acked(wait_s)
 
 
 #: Environment variable choosing the executor: ``events`` (default) or ``single``.

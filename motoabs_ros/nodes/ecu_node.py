@@ -112,6 +112,7 @@ class EcuNode(Node):
             )
         self.pub_controller.publish(String(data=self.ecu.controller.name))
         self.plant_stopped = False  # the plant reported the stop: no sample is due any more
+        self.summary_due: tuple[Any, float] | None = None  # (the report's stamp, when it came)
         self.create_subscription(Header, T.RUN_STATE.ros_name, self._on_state, T.qos(T.RUN_STATE))
         wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(
@@ -137,6 +138,7 @@ class EcuNode(Node):
     def _new_run(self, key: int) -> None:
         """Samples resume after a gap in the stamps: the plant brakes a new stop (bike/start).
         A fresh ECU with the current parameters answers it, as at power-on."""
+        self._summarise_when_done(now=True)
         self.ecu = self.params.config.ecu.make()
         self.plant_stopped = False
         self.last_output = None
@@ -150,12 +152,27 @@ class EcuNode(Node):
         """The plant's run state: once it has stopped, no sample is due any more."""
         if msg.frame_id in T.STOP_MESSAGES:
             self.plant_stopped = True
-            figures = {
-                "answered": float(self.answered),
-                "incomplete_ticks": float(self.incomplete),
-                "late_messages": float(self.late),
-            }
-            publish_summary(ECU_NODE, self.pub_diag, self.published, figures, msg.stamp)
+            self.summary_due = (msg.stamp, time.monotonic())
+            self._summarise_when_done()
+
+    def _summarise_when_done(self, now: bool = False) -> None:
+        """The ECU's account of the stop (``topics.summary_values``), once it has answered the
+        last sample (the tick before the report's), half a second after the report, or ``now``
+        (the next stop begins)."""
+        if self.summary_due is None:
+            return
+        stamp, since = self.summary_due
+        last = stamp_ns(stamp) - self.tick_ns
+        done = now or self.last_answered is not None and self.last_answered >= last
+        if not done and time.monotonic() - since < 0.5:
+            return
+        self.summary_due = None
+        figures = {
+            "answered": float(self.answered),
+            "incomplete_ticks": float(self.incomplete),
+            "late_messages": float(self.late),
+        }
+        publish_summary(ECU_NODE, self.pub_diag, self.published, figures, stamp, wait_s=0.0)
 
     # --- gathering ---------------------------------------------------------------------------
     def _expected(self) -> list[int]:
@@ -212,6 +229,7 @@ class EcuNode(Node):
         for key in sorted(self.pending):
             if now - self.first_seen[key] > timeout:
                 self._answer(key)
+        self._summarise_when_done()
         moving = (
             self.last_output is not None
             and self.last_output.speed_est_mps * 3.6 >= self.ecu.p.abs_min_speed_kmh
@@ -284,11 +302,9 @@ class EcuNode(Node):
             "degraded_s": repr(mon.degraded_s),
             "active_codes": ",".join(mon.active_codes()),
         }
-        for code, rec in mon.memory.items():
-            values[f"fault.{code}"] = (
-                f"signal={rec.signal};detected_s={rec.detected_s!r};"
-                f"confirmed_s={rec.confirmed_s!r};count={rec.count}"
-            )
+        for rec in mon.memory.values():
+            key, value = T.fault_entry(rec)
+            values[key] = value
         self.pub_diag.publish(self.status_encoder.encode(values, level, message, stamp))
 
     def run(self) -> None:

@@ -10,6 +10,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
+from ..ecu.monitor import FaultRecord
+
 if TYPE_CHECKING:
     from rclpy.qos import QoSProfile
 
@@ -87,6 +89,31 @@ def event_values(name: str, stamp_s: float) -> dict[str, str]:
 def event_from_values(values: Mapping[str, str]) -> tuple[str, float]:
     """(name, stamp in s of the stop's own time) of one event's status."""
     return values["event"], float(values["stamp_s"])
+
+
+def fault_entry(record: FaultRecord) -> tuple[str, str]:
+    """One record of the ECU's fault memory as a key-value of its status: ``fault.CODE`` ->
+    ``signal=S;detected_s=T;confirmed_s=T|None;count=N`` (times with ``repr``: read back
+    exactly). Read back with :func:`fault_from_entry`."""
+    fields = record.as_dict()
+    code = fields.pop("code")
+    text = ";".join(
+        f"{k}={v!r}" if isinstance(v, float) else f"{k}={v}" for k, v in fields.items()
+    )
+    return f"fault.{code}", text
+
+
+def fault_from_entry(key: str, value: str) -> FaultRecord:
+    """The record of one ``fault.CODE`` key-value (:func:`fault_entry`)."""
+    f = dict(item.split("=", 1) for item in value.split(";"))
+    confirmed = f["confirmed_s"]
+    return FaultRecord(
+        key[len("fault.") :],
+        f["signal"],
+        float(f["detected_s"]),
+        None if confirmed in ("", "None") else float(confirmed),
+        int(f["count"]),
+    )
 
 
 #: A node's account of its run so far, a status of its own on /diagnostics at the end of each
