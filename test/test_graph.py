@@ -135,6 +135,21 @@ def test_the_bag_holds_every_message_the_nodes_published(lockstep_runs):
     assert {k: len(v) for k, v in topics.items()} == dict(published)
 
 
+def test_each_node_s_account_reads_back_from_the_bag(lockstep_runs, lockstep_bags):
+    """The plant's and the ECU's summaries, read from the bag in this process (what the launcher
+    reports as ``published`` and ``timing``): the same counts as the run's JSON, the plant's
+    wall-clock figures, the ECU's answered ticks one per sample."""
+    from motoabs_ros.bag.run import read_summaries
+
+    summary, topics = lockstep_runs[0]
+    got = read_summaries(lockstep_bags[0])
+    assert set(got) == {"plant_node", "ecu_node"}
+    assert {n: s.published for n, s in got.items()} == summary["published"]
+    assert got["plant_node"].figures == summary["timing"]
+    assert got["plant_node"].figures["realtime_factor"] > 1.0
+    assert got["ecu_node"].figures["answered"] == len(topics[T.WHEEL_SPEEDS.name])
+
+
 def test_stamps_strictly_increase_and_every_sample_has_its_command(lockstep_runs):
     _, topics = lockstep_runs[0]
     for name in [*STAMPED_PER_TICK, T.CLOCK.name]:
