@@ -89,3 +89,5 @@ motoabs_ros.model.hydraulics.xǁModulatorǁstep__mutmut_98: >-
 motoabs_ros.ecu.lift.xǁLiftGuardǁ__init____mutmut_6: >-
   the release count starts at None instead of 0: every path sets it to 0 before it is counted up
   (the guard starts not lifted, and the not-lifted branch resets it).
+motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_28: >-
+  'front > rear (1 + ratio) + margin' to '>=': differs only with the front reading exactly there.

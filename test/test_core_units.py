@@ -871,3 +871,28 @@ def test_the_state_left_at_a_tip_over_is_finite(plant_cfg):
     assert plant.outcome == "tipped over" and plant.tip_over_s is not None
     assert math.isfinite(plant.pitch_radps) and math.isfinite(plant.pitch_rad)
     assert plant.pitch_rad == plant.bike.tip_over_rad
+
+
+def test_the_law_is_first_asked_at_the_second_sample_with_one_period(ecu_cfg):
+    """The first sample has no period before it: the estimate starts there and the law is first
+    asked at the second sample, with dt one tick (10 ms), never with a made-up period."""
+    from motoabs_ros.ecu.ecu import Ecu
+
+    law = _Recording()
+    ecu = Ecu(ecu_cfg.params, law, ecu_cfg.monitor, ecu_cfg.lift)
+    r = ecu_cfg.params.wheel_radius_m
+    for k in range(4):
+        ecu.step(SensorSample(0.01 * k, 20.0 / r, 20.0 / r, -0.5 + 0.01 * (k % 2), 1e5, 1e5))
+    assert [x.dt_s for x in law.seen] == pytest.approx([0.01, 0.01, 0.01])
+
+
+def test_an_accelerometer_reading_a_hard_push_forward_is_still_checked_against_the_rear(ecu_cfg):
+    """A reading of +12 m/s^2 (no braking bike accelerates so: a faulty sensor) lets the estimate
+    run high; the grounded rear wheel 2 m/s below it says so (SPEED_ESTIMATE_HIGH): the gentle-
+    braking gate asks for a deceleration under 11 m/s^2, not for an acceleration under it."""
+    p = ecu_cfg.monitor
+    mon = Monitor(p)
+    for k in range(p.reference_samples):
+        _cross(mon, ecu_cfg, k, 17.9, 18.0, 12.0 + 0.001 * k)
+    rec = mon.memory.get("SPEED_ESTIMATE_HIGH")
+    assert rec is not None and rec.confirmed_s is not None
