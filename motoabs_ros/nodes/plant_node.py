@@ -469,7 +469,9 @@ class PlantNode(Node):
         self.pub_state.publish(Header(stamp=stamp, frame_id=word))
         p = self.plant
         timing = self.timing()
-        publish_summary(PLANT_NODE, self.pub_diag, self.published, timing, stamp)
+        # held until the logger has it only when the node ends next (a graph kept up goes on)
+        wait_s = 1.0 if self.run_params.exit_after_stop else 0.0
+        publish_summary(PLANT_NODE, self.pub_diag, self.published, timing, stamp, wait_s)
         self.get_logger().info(
             f"{word} after {p.time_s:.2f} s, "
             f"{p.distance_m:.3f} m, misses {self.ledger.misses}, "
