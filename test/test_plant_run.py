@@ -8,7 +8,14 @@ import pytest
 
 from motoabs_ros.model.plant import Plant
 from motoabs_ros.nodes import topics as T
-from motoabs_ros.nodes.plant_run import StopLedger, percentiles_ms, plant_report
+from motoabs_ros.nodes.plant_run import (
+    DiagnosticsSchedule,
+    StopCycle,
+    StopLedger,
+    percentiles_ms,
+    plant_report,
+    plant_warns,
+)
 
 
 def test_a_command_is_taken_once_for_its_tick_and_a_missing_one_is_a_counted_miss():
@@ -55,3 +62,50 @@ def test_the_report_reads_back_exactly_and_the_full_one_names_the_stop(plant_cfg
     assert [e.name for e in plant.events] == ["road slippery x1 at 5 m"]
     name, at = T.event_from_values(T.event_values(plant.events[0].name, plant.events[0].stamp_s))
     assert (name, at) == (plant.events[0].name, plant.events[0].stamp_s)  # read back exactly
+
+
+def test_a_next_stop_is_taken_only_between_stops_and_once():
+    cycle = StopCycle()
+    cycle.begin()
+    assert cycle.running and not cycle.ask()  # braking: refused
+    cycle.end()
+    assert not cycle.ask()  # braked, but its report is not out yet
+    cycle.report()
+    assert cycle.ask() and cycle.requested
+    assert not cycle.ask()  # asked for already
+    cycle.begin()
+    assert cycle.running and not cycle.requested and not cycle.reported
+
+
+def test_a_missed_tick_is_the_watchdogs_and_its_warnings_thin_out(plant_cfg):
+    plant = Plant(plant_cfg)
+    ledger = StopLedger()
+    ledger.answered(0, -1.0, 0.0)
+    assert ledger.apply(plant, 0) is None and plant.last_command == -1.0
+    said = [ledger.apply(plant, k) for k in range(1, 301)]
+    trip = plant.watchdog_ticks + 1  # the miss at which the driver gives up on the command
+    assert "watchdog switched the motor off" in said[trip - 1]
+    assert plant.watchdog_trips == 1 and plant.last_command in (0.0, 1.0)
+    plain = [i + 1 for i, w in enumerate(said) if w is not None and i + 1 != trip]
+    assert plain == [m for m in range(1, 11) if m != trip] + [100, 200, 300]
+    assert ledger.misses == 300
+
+
+def test_diagnostics_go_out_every_period_and_at_once_with_an_event():
+    sched = DiagnosticsSchedule.every(0.05, 0.01)
+    due = [k for k in range(13) if sched.due(k, event=(k == 7))]
+    assert due == [0, 5, 7, 12]  # the event at 7 restarts the period
+    assert DiagnosticsSchedule.every(0.001, 0.01).period_ticks == 1
+
+
+def test_the_status_warns_while_lifted_faulted_or_held_by_the_watchdog(plant_cfg):
+    plant = Plant(plant_cfg)
+    assert not plant_warns(plant)
+    plant.lifted = True
+    assert plant_warns(plant)
+    plant.lifted = False
+    plant.stale_ticks = plant.watchdog_ticks + 1
+    assert plant_warns(plant)
+    faulty = Plant(plant_cfg.with_scenario(faults="front_wheel:dropout@0.0"))
+    faulty.sample()
+    assert plant_warns(faulty)

@@ -63,7 +63,7 @@ from .convert import (
     time_msg,
 )
 from .params import NODE_OPTIONS, NodeParams
-from .plant_run import StopLedger, plant_report
+from .plant_run import DiagnosticsSchedule, StopCycle, StopLedger, plant_report, plant_warns
 from .stamps import TickStamps
 
 STATUS_NAME = T.PLANT_STATUS
@@ -92,7 +92,7 @@ class PlantNode(Node):
     def __init__(self) -> None:
         super().__init__(PLANT_NODE, **NODE_OPTIONS)
         self.published: Counter[str] = Counter()
-        self.stop_running = False  # a stop is being braked: plant parameters wait for its end
+        self.cycle = StopCycle()  # braking starts once the graph is up (run)
         self.run_index = 0
         self.params = NodeParams(
             self,
@@ -133,12 +133,10 @@ class PlantNode(Node):
         self.logger_tick: int | None = (
             None  # last tick the logger has written (-1: ready, nothing yet)
         )
-        self.start_requested = False
         self.create_service(Trigger, T.START_SERVICE, self._on_start)
         self.executor_ = make_executor()
         self.executor_.add_node(self)
-        self.stop_reported = False
-        self.next_diag_tick = 0
+        self.diag_schedule = self._diag_schedule()
         sc = cfg.plant.scenario
         self.get_logger().info(
             f"{sc.surface}, {sc.v0_kmh} km/h, {sc.lever} lever, clock {cfg.run.clock}"
@@ -149,7 +147,7 @@ class PlantNode(Node):
         """The node's parameters checked as a whole; a change is refused while a stop runs and
         for how the node runs (run.*), which is fixed at start."""
         cfg = build_config(flat)
-        if self.stop_running:
+        if self.cycle.running:
             raise ConfigError(
                 "a stop is running: plant parameters change between stops (after its report "
                 "on bike/run_state)"
@@ -166,14 +164,13 @@ class PlantNode(Node):
     def _on_start(self, request: Trigger.Request, response: Trigger.Response) -> Any:
         """bike/start: brake the next stop with the current parameters (refused while one runs
         or before the first has been reported)."""
-        if self.stop_running or not self.stop_reported or self.start_requested:
+        if not self.cycle.ask():
             response.success = False
             response.message = (
                 f"a stop is running (tick {self.plant.tick}); call bike/start after its report "
                 "on bike/run_state"
             )
             return response
-        self.start_requested = True
         sc = self.params.config.plant.scenario
         response.success = True
         response.message = (
@@ -188,6 +185,9 @@ class PlantNode(Node):
 
     def _tick_stamps(self) -> TickStamps:
         return TickStamps(self.t0_ns, self.tick_ns, None if self.lockstep else self._now_ns)
+
+    def _diag_schedule(self) -> DiagnosticsSchedule:
+        return DiagnosticsSchedule.every(self.run_params.diagnostics_period_s, self.plant.tick_s)
 
     def _tick_of(self, stamp: int) -> int:
         """The tick a stamp belongs to (an answer carries its sample's stamp)."""
@@ -227,10 +227,7 @@ class PlantNode(Node):
                     p.publish(m)
         self.pub_truth.publish(self.truth_encoder.encode(plant.truth(), stamp))
         event = len(plant.events) > self.events_sent
-        if k >= self.next_diag_tick or event:
-            self.next_diag_tick = k + max(
-                1, round(self.run_params.diagnostics_period_s / plant.tick_s)
-            )
+        if self.diag_schedule.due(k, event):
             self.publish_diagnostics(plant.events[-1].name if event else "braking", full=event)
         if event:
             self.publish_events()
@@ -270,9 +267,7 @@ class PlantNode(Node):
 
         The per-tick status refills one message (its keys never change); a full report, with
         other keys, is a message of its own."""
-        p = self.plant
-        warn = p.lifted or bool(p.faults.injected_s) or p.stale_ticks > p.watchdog_ticks
-        level = DiagnosticStatus.WARN if warn else DiagnosticStatus.OK
+        level = DiagnosticStatus.WARN if plant_warns(self.plant) else DiagnosticStatus.OK
         values = self.report(full, message in T.STOP_MESSAGES)
         stamp = time_msg(self._stamp(self.plant.tick))
         self.pub_diag.publish(self.status_encoder.encode(values, level, message, stamp))
@@ -327,12 +322,12 @@ class PlantNode(Node):
     def run(self) -> None:
         """Wait for the graph, brake to rest on the configured clock, report the stop, end; or,
         without ``run.exit_after_stop``, brake the next stop each time bike/start is called."""
-        self.stop_running = True  # the first stop is this configuration's
+        self.cycle.begin()  # the first stop is this configuration's
         self.wait_for_graph()
         self.get_logger().info("graph connected: braking")
         self.brake()
         while not self.run_params.exit_after_stop:
-            self.wait_until(lambda: self.start_requested, math.inf)
+            self.wait_until(lambda: self.cycle.requested, math.inf)
             self.next_stop()
             self.brake()
         # at rest: stay up until every subscriber has the stop report: the logger says so, else
@@ -345,21 +340,20 @@ class PlantNode(Node):
 
     def brake(self) -> None:
         """One stop on the configured clock, to its report."""
-        self.stop_running = True
+        self.cycle.begin()
         try:
             if self.lockstep:
                 self.run_lockstep()
             else:
                 self.run_realtime()
         finally:
-            self.stop_running = False
+            self.cycle.end()
         self.report_stop()
 
     def next_stop(self) -> None:
         """A fresh bike with the current parameters, its stamps a second after the last stop's
         (the ECU takes the jump for a new run), handshake on its sample 0 as at the start."""
-        self.start_requested = False
-        self.stop_running = True
+        self.cycle.begin()
         self.run_index += 1
         cfg = self.params.config
         last = self._stamp(self.plant.tick)
@@ -372,8 +366,7 @@ class PlantNode(Node):
             self.t0_ns = self._now_ns()
         self.stamps = self._tick_stamps()
         self.ledger = StopLedger()
-        self.stop_reported = False
-        self.next_diag_tick = 0
+        self.diag_schedule = self._diag_schedule()
         self.logger_tick = -1 if self.logger_tick is not None else None
         sc = cfg.plant.scenario
         self.get_logger().info(
@@ -391,24 +384,11 @@ class PlantNode(Node):
         self.ledger.ticked(time.perf_counter())
 
     def _apply(self, tick: int) -> None:
-        """Integrate the tick with the command that answered it, or without one (a miss: the
-        ledger counts it, the log says so, and the driver's watchdog decides)."""
-        command = self.ledger.take(tick)
-        if command is not None:
-            self.plant.advance(command)
-            return
-        misses = self.ledger.misses
-        trips = self.plant.watchdog_trips
-        self.plant.advance(None)
-        if self.plant.watchdog_trips > trips:
-            self.get_logger().warning(
-                f"no command for {self.plant.stale_ticks} ticks (tick {tick}): "
-                "watchdog switched the motor off"
-            )
-        elif misses <= 10 or misses % 100 == 0:
-            self.get_logger().warning(
-                f"no command for tick {tick} in time ({misses} missed so far)"
-            )
+        """Integrate the tick (``StopLedger.apply``: a miss is counted and the driver's watchdog
+        decides) and log what it says of a miss."""
+        warning = self.ledger.apply(self.plant, tick)
+        if warning is not None:
+            self.get_logger().warning(warning)
 
     def _done(self) -> bool:
         return self.plant.ended or self.plant.time_s >= self.run_params.max_duration_s
@@ -464,7 +444,7 @@ class PlantNode(Node):
         self.publish_diagnostics(word)
         if len(self.plant.events) > self.events_sent:
             self.publish_events()
-        self.stop_reported = True
+        self.cycle.report()
         stamp = time_msg(self._stamp(self.plant.tick))
         self.pub_state.publish(Header(stamp=stamp, frame_id=word))
         p = self.plant

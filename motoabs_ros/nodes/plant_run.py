@@ -1,8 +1,9 @@
-"""The plant node's bookkeeping of one stop, without rclpy (tested on its own): the commands that
-answered each tick, the wall-clock figures, and the report the plant puts on its diagnostics.
+"""The plant node's bookkeeping, without rclpy (tested on its own): where the node is between
+stops, the commands that answered each tick and what a tick without one does, the wall-clock
+figures, when diagnostics are due and the report and level they carry.
 
-The node wires these to topics and timers; what a missing command does to the bike is the core's
-rule (``Plant.advance(None)``: the motor driver's watchdog).
+The node wires these to topics, timers and its log; what a missing command does to the bike is
+the core's rule (``Plant.advance(None)``: the motor driver's watchdog).
 """
 
 from __future__ import annotations
@@ -25,6 +26,36 @@ def percentiles_ms(values_s: list[float]) -> dict[str, float]:
         "p99_ms": float(np.percentile(a, 99)),
         "max_ms": float(a.max()),
     }
+
+
+@dataclass
+class StopCycle:
+    """Where the node is between stops: braking one, its report out (a next stop may be asked
+    for on bike/start), or the next one asked for. Plant parameters change only between stops."""
+
+    running: bool = False  # braking a stop: plant parameters wait for its end
+    reported: bool = False
+    requested: bool = False
+
+    def ask(self) -> bool:
+        """A next stop is asked for: True if taken (refused while one runs, before the first is
+        reported, or when one is asked for already)."""
+        if self.running or not self.reported or self.requested:
+            return False
+        self.requested = True
+        return True
+
+    def begin(self) -> None:
+        """A stop starts braking."""
+        self.running, self.requested, self.reported = True, False, False
+
+    def end(self) -> None:
+        """The stop's braking is over (at rest, over the front wheel, or cut off)."""
+        self.running = False
+
+    def report(self) -> None:
+        """Its report is out."""
+        self.reported = True
 
 
 @dataclass
@@ -57,6 +88,25 @@ class StopLedger:
             self.misses += 1
         return command
 
+    def apply(self, plant: Plant, tick: int) -> str | None:
+        """Integrate ``tick`` with the command that answered it, or without one (a miss: the
+        driver's watchdog decides). Returns what the node should log of a miss: the watchdog's
+        trip always, a plain miss the first ten times and every hundredth after; else None."""
+        command = self.take(tick)
+        if command is not None:
+            plant.advance(command)
+            return None
+        trips = plant.watchdog_trips
+        plant.advance(None)
+        if plant.watchdog_trips > trips:
+            return (
+                f"no command for {plant.stale_ticks} ticks (tick {tick}): "
+                "watchdog switched the motor off"
+            )
+        if self.misses <= 10 or self.misses % 100 == 0:
+            return f"no command for tick {tick} in time ({self.misses} missed so far)"
+        return None
+
     def ticked(self, wall_s: float) -> None:
         """A tick began."""
         self.tick_wall.append(wall_s)
@@ -77,6 +127,35 @@ class StopLedger:
             jitter = list(np.abs(periods - plant.tick_s))
             out.update({f"jitter_{k}": v for k, v in percentiles_ms(jitter).items()})
         return out
+
+
+@dataclass
+class DiagnosticsSchedule:
+    """When the plant's status goes out: every ``period_ticks`` ticks, and at once with an
+    event."""
+
+    period_ticks: int
+    next_tick: int = 0
+
+    @classmethod
+    def every(cls, period_s: float, tick_s: float) -> DiagnosticsSchedule:
+        """A status every ``period_s`` of simulated time (at least every tick)."""
+        return cls(max(1, round(period_s / tick_s)))
+
+    def due(self, tick: int, event: bool) -> bool:
+        """True if a status goes out at ``tick`` (the next one then a period later)."""
+        if tick >= self.next_tick or event:
+            self.next_tick = tick + self.period_ticks
+            return True
+        return False
+
+
+def plant_warns(plant: Plant) -> bool:
+    """The bike's status is WARN while the rear wheel is lifted, an injected fault acts or the
+    watchdog holds the motor off; OK otherwise."""
+    return (
+        plant.lifted or bool(plant.faults.injected_s) or plant.stale_ticks > plant.watchdog_ticks
+    )
 
 
 def plant_report(
