@@ -45,3 +45,38 @@ def test_a_bad_node_parameter_is_one_line_and_exit_2(
     assert res.returncode == 2, res.stderr + res.stdout
     assert len(lines) == 1 and words in lines[0] and "Traceback" not in res.stderr, res.stderr
     assert not (tmp_path / "b").exists()  # nothing written
+
+
+_INTERRUPTED_WHILE_BUILT = """
+import sys
+import rclpy
+from std_msgs.msg import Header
+from motoabs_ros.nodes.common import main_for
+
+def make():
+    node = rclpy.create_node("half_built")
+    if sys.argv[1] == "interrupted":
+        rclpy.shutdown()  # what rclpy's SIGINT handler does
+    node.create_publisher(Header, "x", 1)  # fails on the shut-down context
+    raise RuntimeError("a real fault while building")
+
+sys.exit(main_for("half_built", make))
+"""
+
+
+@pytest.mark.parametrize("case", ["interrupted", "faulty"])
+def test_an_interrupt_while_a_node_is_built_ends_it_quietly_and_a_fault_still_shows(
+    case: str, domain_id: int
+):
+    env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id))
+    r = subprocess.run(
+        [sys.executable, "-c", _INTERRUPTED_WHILE_BUILT, case],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    if case == "interrupted":
+        assert r.returncode == 0 and "Traceback" not in r.stderr, r.stderr
+    else:
+        assert r.returncode == 1 and "RuntimeError: a real fault while building" in r.stderr

@@ -157,6 +157,11 @@ def main_for(
     except MotoabsError as exc:
         print(f"{name}: error: {exc}", file=sys.stderr, flush=True)
         status = 2
+    except Exception:
+        if rclpy.ok():
+            raise
+        # Ctrl-C or SIGTERM while the node was being built: rclpy's handler shut the context
+        # down under it, and its next call into rcl failed on that (an interrupt, not a fault)
     finally:
         if node is not None:
             node.close()
