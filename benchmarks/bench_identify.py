@@ -30,7 +30,7 @@ from motoabs_ros.ecu.ecu import load_ecu_config
 from motoabs_ros.identify.chain import bag_folders, clean, points_from_bags, tyre_document
 from motoabs_ros.identify.compare import covered, curve_difference, table4_stops
 from motoabs_ros.identify.config import GENES, load_identify_config
-from motoabs_ros.identify.fit import Objective, fit_ga, fit_lsq, measure_shape, tyre_of
+from motoabs_ros.identify.fit import Objective, eq8, fit_ga, fit_lsq, measure_shape, tyre_of
 from motoabs_ros.identify.points import Points
 from motoabs_ros.model.plant import load_plant_config
 from motoabs_ros.model.tyre import adhesion, adhesion_and_slope, coefficients
@@ -60,7 +60,9 @@ def record(surface: str, out: Path) -> None:
 
 
 def spread(tyres: list, region) -> float:
-    """Largest difference in mu between any two of ``tyres`` over the region."""
+    """Largest difference in mu between any two of ``tyres`` over the region (nan: none)."""
+    if not tyres:
+        return float("nan")
     s, v = region.grid()
     mus = np.array([adhesion(t, s, v) for t in tyres])
     return float((mus.max(axis=0) - mus.min(axis=0)).max())
@@ -175,10 +177,31 @@ def surface_report(surface: str, bags_root: Path, seeds: int, speed_only: bool =
         }
         print(f"{surface} {method}: {json.dumps(clean(out[method]))}", flush=True)
     out["truth_values"] = {g: getattr(truth, g) for g in GENES}
+    # Can the points tell the plant's own tyre at all? Its eq. 8 error on them, and least
+    # squares started at it: where that fit leaves the truth, the data prefer another curve,
+    # and no fit of these points can be asked to find the truth there.
+    x_true = np.array([getattr(truth, g) for g in GENES])
+    from_truth = fit_lsq(points, cfg, x_true)
+    out["truth_on_points"] = {
+        "eq8_sum": eq8(points, truth)[0],
+        "lsq_from_truth": {
+            "eq8_sum": from_truth.eq8_sum,
+            "against_truth": curve_difference(from_truth.tyre, truth, region),
+            "locked_mu_by_speed_kmh": {
+                str(v): [float(adhesion(t, 1.0, v / 3.6)) for t in (truth, from_truth.tyre)]
+                for v in (20, 25, 30, 35, 40)
+            },
+            "table4_stops": table4_stops(plant, ecu, surface, from_truth.tyre, 5),
+        },
+    }
+    print(
+        f"{surface} truth on the points: {json.dumps(clean(out['truth_on_points']))}", flush=True
+    )
     out["points_to_yaml_s"] = t_points + fits["ga"].seconds + _yaml_s(surface, fits["ga"], points)
     # repeatability
     ga_runs = [fit_ga(points, cfg, seed) for seed in range(1, seeds + 1)]
     genes = np.array([f.genes for f in ga_runs])
+    raw = np.array([f.unpolished for f in ga_runs if f.unpolished is not None])
     out["ga_seeds"] = {
         "seeds": seeds,
         "curve_spread": spread([f.tyre for f in ga_runs], region),
@@ -187,6 +210,20 @@ def surface_report(surface: str, bags_root: Path, seeds: int, speed_only: bool =
         ),
         "rms_against_truth": max(curve_difference(f.tyre, truth, region)["rms"] for f in ga_runs),
         "cost": [f.cost for f in ga_runs],
+        # the same runs before their least-squares polish (ga.polish): the GA alone
+        "curve_spread_unpolished": spread(
+            [tyre_of(f.unpolished) for f in ga_runs if f.unpolished is not None], region
+        ),
+        "polished": sum(f.unpolished is not None for f in ga_runs),
+        # what the data determine: the GA alone ends anywhere on the floor of a flat valley, so
+        # its seeds spread along what the points leave free (the polish then settles them all
+        # at one point of it: its spread is the method's, not the data's)
+        "gene_sd_share_of_box_unpolished": {
+            g: float(np.std(raw[:, i]) / (cfg.box[g].hi - cfg.box[g].lo))
+            for i, g in enumerate(GENES)
+        }
+        if len(raw)
+        else {},
         "gene_sd_share_of_box": {
             g: float(np.std(genes[:, i]) / (cfg.box[g].hi - cfg.box[g].lo))
             for i, g in enumerate(GENES)
@@ -274,7 +311,8 @@ def main() -> int:
             f"truth max {lsq['against_truth']['max_abs']:.4f} rms "
             f"{lsq['against_truth']['rms']:.4f}\n"
             f"  points to yaml {r['points_to_yaml_s']:.1f} s; {r['ga_seeds']['seeds']} GA seeds: "
-            f"curves within {r['ga_seeds']['curve_spread']:.4f}, worst vs truth "
+            f"curves within {r['ga_seeds']['curve_spread']:.4f} (before the polish "
+            f"{r['ga_seeds']['curve_spread_unpolished']:.4f}), worst vs truth "
             f"{r['ga_seeds']['max_against_truth']:.4f}; LSQ from {r['lsq_starts']['starts']} "
             f"starts: within {r['lsq_starts']['curve_spread']:.4f}\n"
             f"  5 % outliers: GA vs truth max "
@@ -285,13 +323,26 @@ def main() -> int:
             f"{pe['plain_loop_ms']:.0f} ms in a plain loop "
             f"({pe['speedup_over_plain']:.0f}x)"
         )
+        tp = r["truth_on_points"]
+        print(
+            f"  the plant's own tyre on these points: eq8 {tp['eq8_sum']:.3f}; least squares "
+            f"started at it ends at eq8 {tp['lsq_from_truth']['eq8_sum']:.3f}, "
+            f"{tp['lsq_from_truth']['against_truth']['max_abs']:.4f} from it"
+        )
         for key in ("ga", "lsq"):
             for row in r[key]["table4_stops"]:
                 print(
                     f"  {key:3s} Table 4 {row['row']:8s} identified "
                     f"{row['identified_tyre_m']:.2f} m, true {row['true_tyre_m']:.2f} m "
                     f"({100 * row['relative']:+.2f} %)"
+                    + (" tipped over" if row["tipped_over"][1] else "")
                 )
+        for row in tp["lsq_from_truth"]["table4_stops"]:
+            print(
+                f"  least squares from the truth: Table 4 {row['row']:8s} "
+                f"{row['identified_tyre_m']:.2f} m"
+                + (" tipped over" if row["tipped_over"][1] else "")
+            )
     if args.json:
         Path(args.json).write_text(json.dumps(clean(results), indent=1))
     return 0

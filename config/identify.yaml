@@ -22,6 +22,7 @@ identify:
       mutation_step_end: 0.01       # a hundredth in the last: wide first, fine at the end (a constant 0.1 left the seeds' curves 0.04-0.05 apart)
       islands: 2                    # two independent populations a pass, the better kept: with one of 200, one seed in six settled in a side valley (README)
       passes: 2                     # the second pass weights each point by the slope of the first pass's curve
+      polish: true                  # then one least-squares descent from the GA's best (kept if it lowers the cost): the GA finds the valley, the descent its floor: 10 seeds' asphalt curves 0.0009 apart with it, 0.017 without (README)
       huber_k: 3.0                  # residuals beyond 3 sigma count linearly: a wrong point pulls little
     box:                            # the search ranges of the eleven genes (Vv in m/s)
       mu_max:                       # measured from the points first (paper s. 2.4) and both fits start there; searched too, because on asphalt the bike lifts before the tyre peaks, so the peak is never seen

@@ -15,7 +15,7 @@ from motoabs_ros import cli
 from motoabs_ros.errors import IdentifyError
 from motoabs_ros.identify.compare import Region, covered, curve_difference
 from motoabs_ros.identify.config import GENES, load_identify_config
-from motoabs_ros.identify.fit import fit_ga, fit_lsq, measure_shape
+from motoabs_ros.identify.fit import fit_ga, fit_lsq, measure_shape, tyre_of
 from motoabs_ros.identify.points import (
     FIRST_SAMPLE,
     MISSING,
@@ -163,6 +163,33 @@ def test_the_same_seed_gives_the_same_tyre_and_another_a_different_search(plant_
     assert a.values() != c.values()
 
 
+def test_the_polish_brings_the_seeds_together_and_never_raises_the_cost(plant_cfg, small_ga):
+    """ga.polish: the GA's best taken down its valley by least squares. Two short GA runs end
+    apart; polished, their curves agree far more closely, each at no higher cost."""
+    tyre = plant_cfg.surfaces["asphalt"]
+    pts = known_points(tyre, n=800)
+    short = dataclasses.replace(small_ga, ga=dataclasses.replace(small_ga.ga, generations=40))
+    runs = [fit_ga(pts, short, seed) for seed in (5, 6)]
+    region = covered(pts, short.cover, 2.0)
+    s, v = region.grid()
+
+    def apart(genes_a, genes_b) -> float:
+        return float(
+            np.abs(adhesion(tyre_of(genes_a), s, v) - adhesion(tyre_of(genes_b), s, v)).max()
+        )
+
+    raw = [r.unpolished for r in runs]
+    assert raw[0] is not None and raw[1] is not None
+    before, after = apart(raw[0], raw[1]), apart(runs[0].genes, runs[1].genes)
+    assert after < 0.2 * before, (before, after)
+    for r in runs:  # the GA's last best, then the polished cost, on the same objective
+        assert r.history[-1] <= r.history[-2] and r.cost == pytest.approx(r.history[-1])
+    off = dataclasses.replace(short, ga=dataclasses.replace(short.ga, polish=False))
+    plain = fit_ga(pts, off, 5)
+    assert plain.unpolished is None
+    np.testing.assert_array_equal(plain.genes, runs[0].unpolished)
+
+
 def test_outliers_pull_the_robust_fit_little(plant_cfg, small_ga):
     tyre = plant_cfg.surfaces["slippery"]
     pts = known_points(tyre)
@@ -289,3 +316,39 @@ def test_points_from_elsewhere_may_leave_the_slip_spread_out(tmp_path):
     assert list(pts.slip_sigma) == [0.0, 0.01]  # an empty cell: an exact slip
     with pytest.raises(IdentifyError, match="no such file; give a CSV of points"):
         read_points_csv(tmp_path / "none.csv")
+
+
+def test_the_summary_says_a_stop_went_over_the_front_wheel_instead_of_a_distance():
+    from motoabs_ros.cli_identify import summary_lines
+
+    r = {
+        "surface_name": "asphalt",
+        "source": "12 bag(s)",
+        "method": "ga",
+        "seed": 1,
+        "points": {"used": 1162, "left_out": {"at rest": 3}},
+        "region": {
+            "slip": [0.0, 1.0],
+            "speed_mps": [1.4, 19.4],
+            "covered_cells": 48,
+            "cells_in_span": 260,
+        },
+        "error": {"eq8_sum": 4.9, "rms": 0.065},
+        "seconds": 1.0,
+        "evaluations": 10,
+        "values": {"mu_max": 1.24},
+        "against_truth": {
+            "max_abs": 0.023,
+            "rms": 0.008,
+            "table4_stops": [
+                {"row": "locked", "identified_tyre_m": 8.78, "true_tyre_m": 14.27,
+                 "relative": -0.38, "tipped_over": [0, 1]},
+                {"row": "smc_pwm", "identified_tyre_m": 14.83, "true_tyre_m": 14.82,
+                 "relative": 0.0004, "tipped_over": [0, 0]},
+            ],
+        },
+    }  # fmt: skip
+    locked, smc = summary_lines(r, Path("t.yaml"))[-2:]
+    assert "over the front wheel at 8.78 m on the identified tyre" in locked
+    assert "stopped in 14.27 m on the true one" in locked and "%" not in locked
+    assert smc.endswith("stopped in 14.82 m on the true one (+0.04 %)")

@@ -81,6 +81,10 @@ class GaParams:
     passes: int = param(
         "fits, each weighting the points by the slope of the previous pass's curve", 1, 10
     )
+    polish: bool = param(
+        "after the GA, a least-squares descent from its best on the same objective, kept if "
+        "it lowers the cost: the GA finds the valley, the gradient its floor"
+    )
     huber_k: float = param(
         "weighted residuals beyond this many sigmas count linearly (robust to outliers)",
         0.1,

@@ -15,6 +15,10 @@ least-squares fit from the same start to compare it with.
    times the curve's slope: on the steep flank one pulse of the encoder is a large mu), and
    residuals beyond ``huber_k`` sigmas count linearly (Huber), so a few wrong points pull
    little. The plain eq. 8 sum and rms are what is reported.
+   With ``ga.polish`` the GA's best is then taken down to the floor of its valley by one
+   least-squares descent (step 3) on the same objective, kept if it lowers the cost: the GA
+   finds the valley, where a descent from the measured start alone may not; the descent
+   finds the floor, which the GA's last mutations only come near (a hybrid, or memetic, GA).
 3. **Least squares** (scipy ``least_squares``, trust-region reflective, Huber loss) minimises the
    same objective from the same start, inside the same box.
 """
@@ -232,6 +236,8 @@ class Fit:
     history: list[float] = field(default_factory=list)
     #: what the points said before the fit (its start)
     shape: Shape | None = None
+    #: the GA's own best before the least-squares polish (None: not polished)
+    unpolished: np.ndarray | None = None
 
     def values(self) -> dict[str, float]:
         """The identified values, by name."""
@@ -320,9 +326,21 @@ def fit_ga(points: Points, cfg: IdentifyConfig, seed: int | None = None) -> Fit:
         obj.reweight(x)
         # independent populations: one caught in a side valley does not decide the pass
         runs = [island(x) for _ in range(ga_p.islands)]
-        x, _, best_history = min(runs, key=lambda r: r[1])
+        x, cost, best_history = min(runs, key=lambda r: r[1])
         history.extend(best_history)
-    return _outcome("ga", points, obj, x, t0, evals[0], shape, seed, history)
+    unpolished = None
+    if ga_p.polish:
+        # the GA ends near the valley's floor, a step of its last mutation away at best:
+        # a descent from there finds the floor itself, whichever seed led there
+        y, n = _descend(obj, x, lo, hi, ga_p.huber_k)
+        evals[0] += n
+        polished = float(obj.cost(y[None, :])[0])
+        if polished <= cost:
+            unpolished, x = x, y
+            history.append(polished)
+    fit = _outcome("ga", points, obj, x, t0, evals[0], shape, seed, history)
+    fit.unpolished = unpolished
+    return fit
 
 
 def _outcome(
@@ -356,11 +374,28 @@ def _outcome(
     )
 
 
-def fit_lsq(points: Points, cfg: IdentifyConfig, start: np.ndarray | None = None) -> Fit:
-    """Least squares (scipy, trust-region reflective, Huber loss) on the GA's objective, from
-    the same start (or ``start``), inside the same box."""
+def _descend(
+    obj: Objective, x: np.ndarray, lo: np.ndarray, hi: np.ndarray, huber_k: float
+) -> tuple[np.ndarray, int]:
+    """One least-squares descent (scipy, trust-region reflective, Huber loss) of ``obj`` from
+    ``x`` inside the box: the genes it ends at and the evaluations it took."""
     from scipy.optimize import least_squares
 
+    def residuals(genes: np.ndarray) -> np.ndarray:
+        r = obj.residuals(genes[None, :])[0]
+        # mu_s above mu_max is not a tyre (TyreParams refuses it): one more, large residual
+        over = 1e3 * max(0.0, float(genes[1] - genes[0]))
+        return np.append(np.where(np.isfinite(r), r, 1e6), over)
+
+    sol = least_squares(
+        residuals, x, bounds=(lo, hi), loss="huber", f_scale=huber_k, x_scale="jac"
+    )
+    return np.clip(sol.x, lo, hi), int(sol.nfev)
+
+
+def fit_lsq(points: Points, cfg: IdentifyConfig, start: np.ndarray | None = None) -> Fit:
+    """Least squares on the GA's objective, from the same start (or ``start``), inside the
+    same box."""
     _check(points, cfg)
     t0 = time.perf_counter()
     shape = measure_shape(points)
@@ -370,16 +405,6 @@ def fit_lsq(points: Points, cfg: IdentifyConfig, start: np.ndarray | None = None
     evaluations = 0
     for _ in range(cfg.ga.passes):
         obj.reweight(x)
-
-        def residuals(genes: np.ndarray) -> np.ndarray:
-            r = obj.residuals(genes[None, :])[0]
-            # mu_s above mu_max is not a tyre (TyreParams refuses it): one more, large residual
-            over = 1e3 * max(0.0, float(genes[1] - genes[0]))
-            return np.append(np.where(np.isfinite(r), r, 1e6), over)
-
-        sol = least_squares(
-            residuals, x, bounds=(lo, hi), loss="huber", f_scale=cfg.ga.huber_k, x_scale="jac"
-        )
-        x = np.clip(sol.x, lo, hi)
-        evaluations += int(sol.nfev)
+        x, n = _descend(obj, x, lo, hi, cfg.ga.huber_k)
+        evaluations += n
     return _outcome("lsq", points, obj, x, t0, evaluations, shape)
