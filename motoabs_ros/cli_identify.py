@@ -236,9 +236,14 @@ def summary_lines(r: dict[str, Any], out: Path) -> list[str]:
             "the covered cells"
         )
         for row in truth.get("table4_stops", []):
+            # a stop that goes over the front wheel has no stopping distance: where it went over
+            true, ident = (
+                "over the front wheel at" if tipped else "stopped in"
+                for tipped in row["tipped_over"]  # [true tyre, identified tyre]
+            )
             lines.append(
-                f"  Table 4 {row['row']:8s} {row['identified_tyre_m']:.2f} m on the identified "
-                f"tyre, {row['true_tyre_m']:.2f} m on the true one "
-                f"({100 * row['relative']:+.2f} %)"
+                f"  Table 4 {row['row']:8s} {ident} {row['identified_tyre_m']:.2f} m on the "
+                f"identified tyre, {true} {row['true_tyre_m']:.2f} m on the true one"
+                + ("" if any(row["tipped_over"]) else f" ({100 * row['relative']:+.2f} %)")
             )
     return lines
