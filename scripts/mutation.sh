@@ -27,9 +27,12 @@ case "${1:-}" in
     .venv/bin/python scripts/mutation_report.py --sample
     exit ;;
   --sample-resume)
+    # the sample's mutants whose status is "not checked", matched by their whole names (a
+    # substring match would take mutmut_10..19 for mutmut_1)
     # shellcheck disable=SC2046
     .venv/bin/mutmut run --max-children "$(nproc)" $(.venv/bin/mutmut results --all true \
-      | grep -F -f mutants/sample.txt | grep ': not checked$' | sed 's/^ *//; s/: .*//')
+      | sed 's/^ *//' | awk -F': ' 'NR == FNR { s[$0]; next } ($1 in s) && $2 == "not checked" { print $1 }' \
+        mutants/sample.txt -)
     .venv/bin/python scripts/mutation_report.py --sample
     exit ;;
   --resume) .venv/bin/mutmut run --max-children "$(nproc)" ;;
