@@ -91,3 +91,15 @@ motoabs_ros.ecu.lift.xǁLiftGuardǁ__init____mutmut_6: >-
   (the guard starts not lifted, and the not-lifted branch resets it).
 motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_28: >-
   'front > rear (1 + ratio) + margin' to '>=': differs only with the front reading exactly there.
+motoabs_ros.model.plant.xǁPlantǁ__post_init____mutmut_7: >-
+  the next segment's start at None instead of 0.0 before the first segment is entered:
+  _enter_segment(0.0) sets it on the next line, before anything reads it.
+motoabs_ros.model.plant.xǁPlantǁadvance__mutmut_11: >-
+  the drive's sign for a zero command taken as + instead of -: a zero command has no duty, so
+  the drive is +0.0 or -0.0, which the modulator treats alike (0.0 == -0.0, and neither is > 0).
+motoabs_ros.model.plant.xǁPlantǁ_step_motion__mutmut_175: >-
+  '>=' to '>' at a segment's start: differs only with the distance travelled exactly equal to
+  the start (a float sum of sub-step lengths), and then by one sub-step.
+motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_33: >-
+  the first modulator reference's cam 0.0 to 1.0: its caliper is NaN, which never equals itself,
+  so the first sample with both pressures replaces the reference before its cam is read.

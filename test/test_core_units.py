@@ -15,7 +15,7 @@ from motoabs_ros.ecu.controllers import ControlInputs, Off, OffGains
 from motoabs_ros.ecu.monitor import ACCEL, Monitor
 from motoabs_ros.errors import ConfigError
 from motoabs_ros.model.faults import parse_schedule, schedule_text
-from motoabs_ros.model.hydraulics import Modulator
+from motoabs_ros.model.hydraulics import LeverProgramme, Modulator
 from motoabs_ros.model.plant import Plant
 from motoabs_ros.signals import SensorSample
 
@@ -896,3 +896,56 @@ def test_an_accelerometer_reading_a_hard_push_forward_is_still_checked_against_t
         _cross(mon, ecu_cfg, k, 17.9, 18.0, 12.0 + 0.001 * k)
     rec = mon.memory.get("SPEED_ESTIMATE_HIGH")
     assert rec is not None and rec.confirmed_s is not None
+
+
+def test_a_surface_and_a_road_asked_for_together_keep_the_road(plant_cfg):
+    """``with_scenario(surface=...)`` alone makes the surface the whole road; with a road given
+    too, the road stands (the surface then only names the start's tyre)."""
+    alone = plant_cfg.with_scenario(road="asphalt:5,slippery").with_scenario(surface="slippery")
+    assert alone.scenario.road == "" and alone.road.text() == "slippery"
+    both = plant_cfg.with_scenario(surface="slippery", road="asphalt:5,slippery")
+    assert both.scenario.road == "asphalt:5,slippery"
+    assert both.road.text() == "asphalt:5,slippery"
+
+
+def test_a_bike_at_rest_when_the_rider_brakes_has_already_stopped(plant_cfg):
+    plant = Plant(plant_cfg.with_scenario(v0_kmh=0.0))
+    assert plant.ended and plant.stopped and plant.outcome == "stopped"
+    assert plant.stop_time_s == 0.0
+    rolling = Plant(plant_cfg.with_scenario(v0_kmh=0.5))
+    assert not rolling.ended and rolling.outcome is None
+
+
+def test_a_step_lever_is_untouched_at_the_instant_the_rider_starts(plant_cfg):
+    """A ramp of 0 s (a step): 0 Pa at t = 0, the whole squeeze just after (the first sample
+    reads the lever before it is touched, like every other programme)."""
+    step = LeverProgramme(8e6, 0.0, 0.0, 8e6, 0.0, 0.0, 0.0)
+    assert step.pressure_pa(0.0) == 0.0 and step.pressure_pa(-1.0) == 0.0
+    assert step.pressure_pa(1e-9) == 8e6
+
+
+def test_the_accelerometer_bias_is_estimated_only_after_the_settle_window(ecu_cfg):
+    """A steady pull of 3 m/s^2 from sample 0: the low-pass of the bias (window 0.2 s, so 0.05
+    of the way each 10 ms sample) starts after accel_bias_settle_samples, and the first sample
+    it exceeds accel_bias_max_mps2 (1 m/s^2) is the fault's detection, computed here from the
+    filter's closed form."""
+    p = ecu_cfg.monitor
+    mon = Monitor(p)
+    pull = 3.0  # m/s^2: a correction of 0.03 m/s each 10 ms sample
+    k = 0.01 / p.accel_bias_window_s
+    n = next(i for i in range(1, 1000) if pull * (1.0 - (1.0 - k) ** i) > p.accel_bias_max_mps2)
+    first = p.accel_bias_settle_samples  # samples 0..settle-1 only settle
+    for s in range(first + n + 10):
+        _cross(mon, ecu_cfg, s, 20.0, 20.0, -2.0 + 0.001 * s, corr=-0.01 * pull)
+    rec = mon.memory["ACCEL_BIAS"]
+    assert rec.detected_s == pytest.approx(0.01 * (first + n - 1))
+
+
+def test_a_bad_gain_names_the_file_it_came_from(ecu_cfg):
+    from motoabs_ros.ecu.controllers import make_controller
+
+    flat = dict(ecu_cfg.flat)
+    flat["smc_pwm.lambda_s"] = -1.0
+    with pytest.raises(ConfigError) as err:
+        make_controller("smc_pwm", flat, "my_ecu.yaml: ")
+    assert str(err.value).startswith("my_ecu.yaml: smc_pwm.lambda_s: -1.0")

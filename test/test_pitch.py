@@ -109,8 +109,9 @@ def test_lift_off_is_reported_past_a_height_and_touch_down_at_the_road(plant_cfg
     flips = int(abs(lifted[1:].astype(int) - lifted[:-1].astype(int)).sum())
     assert flips == 4  # two lifts, two landings: no chatter
     t = run.array("truths", "stamp_s")
-    for at in ups:  # the tick after the event is pitched past the height
+    for at in ups:  # the tick after the event is pitched past the height, the one before not
         assert pitch[t > at][0] >= lift_rad
+        assert pitch[t <= at][-1] < lift_rad
     for at in downs:
         assert pitch[t > at][0] == 0.0
 

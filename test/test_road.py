@@ -167,3 +167,14 @@ def test_smc_pwm_keeps_the_wheel_out_of_lock_after_a_high_to_low_step(plant_cfg,
     # the same check catches a lock: without ABS the wheel stays locked through that second
     off = run_stop(cfg, ecu_cfg.make("off"))
     assert longest_lock_s(off, jump, jump + 1.0) > 0.9
+
+
+def test_the_grip_scale_takes_its_range_ends_and_nothing_beyond(plant_cfg):
+    from motoabs_ros.model.road import MU_SCALE_RANGE
+
+    lo, hi = MU_SCALE_RANGE
+    for k in (lo, hi):
+        assert parse_road("asphalt", plant_cfg.surfaces, k).segments[0].mu_scale == k
+    for k in (lo * 0.999, hi * 1.001):
+        with pytest.raises(ConfigError, match="out of range|mu_scale"):
+            parse_road("asphalt", plant_cfg.surfaces, k)
