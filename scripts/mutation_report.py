@@ -9,7 +9,7 @@ equivalent (a change no test can see, with the reason), prints the score per pac
 With ``--sample`` the score is that of the mutants in ``mutants/sample.txt``
 (scripts/mutation_sample.py), given with its 95 % Wilson interval.
 
-Usage: python scripts/mutation_report.py [--sample]   (after bash scripts/mutation.sh)
+Usage: python scripts/mutation_report.py [--sample [--sample-file F]] [--out PAGE]   (after bash scripts/mutation.sh)
 """
 
 from __future__ import annotations
@@ -81,9 +81,16 @@ def main() -> int:
     if not status:
         print("no mutmut results: run bash scripts/mutation.sh first", file=sys.stderr)
         return 2
-    sampled = "--sample" in sys.argv[1:]
+    args = sys.argv[1:]
+    sampled = "--sample" in args
+    sample_file = REPO / "mutants" / "sample.txt"
+    out = OUT
+    if "--out" in args:  # another page than docs/mutation.md (a second sample's)
+        out = Path(args[args.index("--out") + 1])
+    if "--sample-file" in args:  # another sample than the last one drawn
+        sample_file = Path(args[args.index("--sample-file") + 1])
     if sampled:
-        names = set((REPO / "mutants" / "sample.txt").read_text().split())
+        names = set(sample_file.read_text().split())
         status = {k: v for k, v in status.items() if k in names}
     equivalent: dict[str, str] = (
         yaml.safe_load(EQUIVALENTS.read_text()) or {} if EQUIVALENTS.exists() else {}
@@ -150,7 +157,7 @@ def main() -> int:
         lines += ["", "## Equivalent mutants", ""]
         for name, why in sorted(equivalent.items()):
             lines.append(f"- `{name}`: {why}")
-    OUT.write_text("\n".join(lines) + "\n")
+    out.write_text("\n".join(lines) + "\n")
     for pkg, score in sorted(scores.items()):
         c = counts[pkg]
         lo, hi = wilson(c["killed"], c["killed"] + c["survived"])
@@ -159,7 +166,7 @@ def main() -> int:
             f"{c['killed'] + c['survived']}, 95 % interval {100 * lo:.1f}-{100 * hi:.1f} %; "
             f"{c['equivalent']} equivalent, {c['not checked']} not checked)"
         )
-    print(f"{len(open_survivors)} surviving mutants listed in {OUT.relative_to(REPO)}")
+    print(f"{len(open_survivors)} surviving mutants listed in {out}")
     return 0
 
 
