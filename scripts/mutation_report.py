@@ -9,7 +9,8 @@ equivalent (a change no test can see, with the reason), prints the score per pac
 With ``--sample`` the score is that of the mutants in ``mutants/sample.txt``
 (scripts/mutation_sample.py), given with its 95 % Wilson interval.
 
-Usage: python scripts/mutation_report.py [--sample [--sample-file F]] [--out PAGE]   (after bash scripts/mutation.sh)
+Usage: python scripts/mutation_report.py [--sample [--sample-file F]] [--out PAGE]
+(after bash scripts/mutation.sh)
 """
 
 from __future__ import annotations
