@@ -103,3 +103,9 @@ motoabs_ros.model.plant.xǁPlantǁ_step_motion__mutmut_175: >-
 motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_33: >-
   the first modulator reference's cam 0.0 to 1.0: its caliper is NaN, which never equals itself,
   so the first sample with both pressures replaces the reference before its cam is read.
+motoabs_ros.model.plant.xǁIntegrationParamsǁvalidate__mutmut_7: >-
+  '> 1e-6' to '>= 1e-6' on how far tick_s / step_s is from a whole number: differs only with the
+  ratio exactly 1e-6 off one.
+motoabs_ros.sim.metrics.x_summarise__mutmut_141: >-
+  the slip-band share taken as the mean of the band even when no sample is in the ABS phase:
+  the mean of an empty array is NaN too (numpy warns), the value the guard gives.

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import pytest
@@ -95,3 +96,18 @@ def test_tip_over_angle_is_the_cg_over_the_front_contact(plant_cfg):
     # just past it gravity pitches the bike further even with no grip at all
     _, acc = pitched(b, 5.0, 0.0, b.tip_over_rad + 0.01, 0.0)
     assert acc > 0.0
+
+
+def test_a_divergent_pitch_keeps_the_body_on_the_front_contact(plant_cfg):
+    """Where the grip's pull on the rising front outgrows the body's inertia (Ip <= (mu z - x) M x)
+    the pitch acceleration is +inf, and the loads are those of the body turning about the
+    contact: Nf = M (g - th'^2 z), the whole of it on the front, decelerating by (mu Nf + Fw)/M."""
+    p = dataclasses.replace(plant_cfg.params.bike, pitch_inertia_kgm2=1.0)
+    v, mu, th, rate = 10.0, 1.4, 0.3, 2.0
+    ld, acc = pitched(p, v, mu, th, rate)
+    assert acc == math.inf
+    z = p.cg_to_front_m * math.sin(th) + p.cg_height_m * math.cos(th)
+    nf = p.mass_kg * (GRAVITY_MPS2 - rate * rate * z)
+    fw = p.wind_coeff_n_per_m2s2 * v * v
+    assert ld.front_n == pytest.approx(nf) and ld.rear_n == 0.0 and ld.lifted
+    assert ld.decel_mps2 == pytest.approx((mu * nf + fw) / p.mass_kg)

@@ -949,3 +949,12 @@ def test_a_bad_gain_names_the_file_it_came_from(ecu_cfg):
     with pytest.raises(ConfigError) as err:
         make_controller("smc_pwm", flat, "my_ecu.yaml: ")
     assert str(err.value).startswith("my_ecu.yaml: smc_pwm.lambda_s: -1.0")
+
+
+def test_a_pulsing_lever_without_room_to_squeeze_says_the_rule_it_breaks():
+    lever = LeverProgramme(8e6, 0.1, 0.0, 8e6, 0.0, 0.4, 0.35)  # 0.35 release + 0.1 ramp > 0.4
+    with pytest.raises(ConfigError) as err:
+        lever.validate("lever.x.")
+    msg = str(err.value)
+    assert msg.startswith("lever.x.pulse_release_s: 0.35 leaves no squeeze")
+    assert msg.endswith("give 0 < pulse_release_s < pulse_period_s - ramp_s")

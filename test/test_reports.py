@@ -265,6 +265,9 @@ def test_the_release_period_is_the_median_time_between_release_starts():
     assert release_period_s(_constructed(cycle * 5), to_s=0.15) is None  # three starts needed
     assert release_period_s(_constructed(cycle * 2)) is None
     assert release_period_s(_constructed([0.4] * 30)) is None  # never a release
+    half = [-0.5, 1.0, 1.0] * 5  # a decompress of exactly half the tick is a release
+    assert release_period_s(_constructed(half)) == pytest.approx(0.03)
+    assert release_period_s(_constructed([-0.49, 1.0, 1.0] * 5)) is None  # less is not
 
 
 def test_the_longest_lock_of_a_stop_that_never_locks_is_zero():
