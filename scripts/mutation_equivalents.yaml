@@ -109,3 +109,6 @@ motoabs_ros.model.plant.xǁIntegrationParamsǁvalidate__mutmut_7: >-
 motoabs_ros.sim.metrics.x_summarise__mutmut_141: >-
   the slip-band share taken as the mean of the band even when no sample is in the ABS phase:
   the mean of an empty array is NaN too (numpy warns), the value the guard gives.
+motoabs_ros.ecu.ecu.xǁSpeedEstimatorǁupdate__mutmut_27: >-
+  '<' to '<=' on the rear wheel's gate: differs only with the rear reading exactly the gate away
+  from the prediction.

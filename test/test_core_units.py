@@ -617,6 +617,28 @@ def test_a_front_wheel_frozen_is_found_on_the_slow_path_too(ecu_cfg, swing):
     assert rec is not None and rec.confirmed_s is not None, mon.memory
 
 
+@pytest.mark.parametrize("rear", [None, 80.0])
+def test_a_front_wheel_repeating_gently_with_a_steady_caliper_is_not_frozen(ecu_cfg, rear):
+    """Braking at 1 m/s^2 a wheel changes by under half a pulse a tick and may repeat: with the
+    caliper steady at 5 MPa (no swing that would have moved it) that is no fault, either path."""
+    p = ecu_cfg.monitor
+    mon = Monitor(p)
+    for k in range(3 * p.frozen_samples):
+        mon.screen(SensorSample(0.01 * k, 80.0, rear, -1.0 + 0.001 * k, 8e6, 5e6))
+    assert "FRONT_WHEEL_FROZEN" not in mon.memory, mon.memory
+
+
+def test_a_grounded_rear_faster_than_the_estimate_blames_the_rear_wheel(ecu_cfg):
+    """Braking gently, the rear wheel 2 m/s above the 20 m/s estimate (margin 1 m/s) and the
+    front with the estimate: REAR_WHEEL_HIGH on the rear wheel after reference_samples."""
+    mon = Monitor(ecu_cfg.monitor)
+    n = ecu_cfg.monitor.reference_samples
+    for k in range(n):
+        _cross(mon, ecu_cfg, k, 20.0, 22.0, -2.0 + 0.001 * k)
+    rec = mon.memory.get("REAR_WHEEL_HIGH")
+    assert rec is not None and rec.signal == "rear_wheel" and rec.confirmed_s == 0.01 * (n - 1)
+
+
 def test_a_front_wheel_faster_than_the_estimate_blames_the_estimate(ecu_cfg):
     """The braked front wheel 1 m/s above a 20 m/s estimate (beyond 3 % + 0.5 m/s): the estimate
     runs low, from the accelerometer: SPEED_ESTIMATE_LOW after estimate_samples (3)."""
