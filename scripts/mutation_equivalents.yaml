@@ -112,3 +112,4 @@ motoabs_ros.sim.metrics.x_summarise__mutmut_141: >-
 motoabs_ros.ecu.ecu.xǁSpeedEstimatorǁupdate__mutmut_27: >-
   '<' to '<=' on the rear wheel's gate: differs only with the rear reading exactly the gate away
   from the prediction.
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_51: *fastpath
