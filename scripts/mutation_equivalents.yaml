@@ -113,3 +113,7 @@ motoabs_ros.ecu.ecu.xǁSpeedEstimatorǁupdate__mutmut_27: >-
   '<' to '<=' on the rear wheel's gate: differs only with the rear reading exactly the gate away
   from the prediction.
 motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_51: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_87: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_111: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_117: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_125: *fastpath
