@@ -117,3 +117,6 @@ motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_87: *fastpath
 motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_111: *fastpath
 motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_117: *fastpath
 motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_125: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_24: >-
+  the previous rise of the front wheel starts as "" instead of None: it is only read as
+  '(prev_rise or 0.0)', where both give 0.0.

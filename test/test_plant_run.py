@@ -52,6 +52,8 @@ def test_the_report_reads_back_exactly_and_the_full_one_names_the_stop(plant_cfg
     for _ in range(50):
         plant.sample()
         plant.advance(1.0)
+    fresh = plant_report(Plant(plant_cfg), 0, False, "lockstep", 0, 0.0)
+    assert fresh["lifted"] == "False" and fresh["stopped"] == "False"  # flags read back as bools
     short = plant_report(plant, 2, False, "lockstep", 0, 0.0)
     assert float(short["distance_m"]) == plant.distance_m and short["misses"] == "2"
     assert "events" not in short
