@@ -120,3 +120,6 @@ motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_125: *fastpath
 motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_24: >-
   the previous rise of the front wheel starts as "" instead of None: it is only read as
   '(prev_rise or 0.0)', where both give 0.0.
+motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_36: >-
+  the count of modulator samples judged starts as None instead of 0: the first sample with both
+  pressures finds no reference (its caliper NaN) and sets the count to 0 before it is compared.
