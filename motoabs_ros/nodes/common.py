@@ -160,8 +160,8 @@ def main_for(
     except Exception:
         if rclpy.ok():
             raise
-        # Ctrl-C or SIGTERM while the node was being built: rclpy's handler shut the context
-        # down under it, and its next call into rcl failed on that (an interrupt, not a fault)
+        # Ctrl-C or SIGTERM shut the context down under the node (seen while it was being
+        # built): the rcl call that then failed did so on that, an interrupt, not a fault
     finally:
         if node is not None:
             node.close()
