@@ -354,14 +354,19 @@ def _cross(mon, ecu_cfg, k, front_mps, rear_mps, accel, speed=20.0, slip=0.0, pc
     mon.cross_check(s, speed, slip, r, 5.0 / 3.6, 0.0, 0.01, corr)
 
 
+def _gently_braked(ecu_cfg, front_mps: float, rear_mps: float) -> Monitor:
+    """A monitor after reference_samples cross-checks braking at 2 m/s^2 with these wheels."""
+    mon = Monitor(ecu_cfg.monitor)
+    for k in range(ecu_cfg.monitor.reference_samples):
+        _cross(mon, ecu_cfg, k, front_mps, rear_mps, -2.0 + 0.001 * k)
+    return mon
+
+
 def test_a_grounded_rear_slower_than_the_estimate_blames_the_estimate(ecu_cfg):
     """Braking gently, the rear wheel 2 m/s below the estimate (margin 1 m/s) and the front no
     faster: the estimate runs high, from the accelerometer, after reference_samples (5)."""
-    mon = Monitor(ecu_cfg.monitor)
     n = ecu_cfg.monitor.reference_samples
-    for k in range(n):
-        _cross(mon, ecu_cfg, k, 17.9, 18.0, -2.0 + 0.001 * k)
-    rec = mon.memory.get("SPEED_ESTIMATE_HIGH")
+    rec = _gently_braked(ecu_cfg, 17.9, 18.0).memory.get("SPEED_ESTIMATE_HIGH")
     assert rec is not None and rec.signal == "accel" and rec.confirmed_s == 0.01 * (n - 1)
     ahead = Monitor(ecu_cfg.monitor)  # the front faster than the rear: not this check's case
     for k in range(n):
@@ -631,11 +636,8 @@ def test_a_front_wheel_repeating_gently_with_a_steady_caliper_is_not_frozen(ecu_
 def test_a_grounded_rear_faster_than_the_estimate_blames_the_rear_wheel(ecu_cfg):
     """Braking gently, the rear wheel 2 m/s above the 20 m/s estimate (margin 1 m/s) and the
     front with the estimate: REAR_WHEEL_HIGH on the rear wheel after reference_samples."""
-    mon = Monitor(ecu_cfg.monitor)
     n = ecu_cfg.monitor.reference_samples
-    for k in range(n):
-        _cross(mon, ecu_cfg, k, 20.0, 22.0, -2.0 + 0.001 * k)
-    rec = mon.memory.get("REAR_WHEEL_HIGH")
+    rec = _gently_braked(ecu_cfg, 20.0, 22.0).memory.get("REAR_WHEEL_HIGH")
     assert rec is not None and rec.signal == "rear_wheel" and rec.confirmed_s == 0.01 * (n - 1)
 
 
