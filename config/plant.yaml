@@ -261,6 +261,7 @@
       command_timeout_s: 1.0  # lockstep: a command later than this counts a miss (the driver's watchdog decides)
       pace_window_ticks: 0    # lockstep: ticks ahead of the logger allowed; the launcher sets 50 when recording (queues stay far below the depth of 1000)
       wait_for_logger: false  # hold tick 0 for the logger's ready; the launcher sets true
+      report_to: ""           # hold tick 0 until this node subscribes to bike/run_state (the launcher names its own)
       start_timeout_s: 30.0   # how long to wait for the ECU and logger to come up
       max_duration_s: 30.0    # a stop still rolling after this is cut off
       exit_after_stop: true   # the run ends with the stop (false: the node stays up until ended)

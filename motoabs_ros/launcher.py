@@ -32,6 +32,8 @@ from .errors import ConfigError, MotoabsError
 
 #: How long a node may take to end after SIGINT before SIGTERM, then SIGKILL.
 END_GRACE_S = 10.0
+#: The launcher's own node, which follows the run on the plant's stop reports.
+LAUNCHER_NODE = "motoabs_launcher"
 PACE_WINDOW_TICKS = 50
 
 
@@ -69,6 +71,8 @@ class GraphRun:
     bag: Path
     logs: Path
     procs: list[Proc] = field(default_factory=list)
+    #: each stop's outcome as the plant reported it on bike/run_state (``stopped``, ...)
+    outcomes: list[str] = field(default_factory=list)
 
     def summaries(self) -> dict[str, Any]:
         """Each node's last account of its run, as recorded in the bag (``bag.run.NodeSummary``
@@ -212,6 +216,10 @@ def _at_least(items: list[int], n: int) -> bool:
     return len(items) >= n
 
 
+#: After the plant has ended, how long its last report may still be on its way to the launcher.
+REPORT_GRACE_S = 2.0
+
+
 def _conduct(
     graph: GraphRun,
     next_stops: Sequence[tuple[dict[str, object], dict[str, object]]],
@@ -219,10 +227,11 @@ def _conduct(
     namespace: str,
     timeout_s: float,
 ) -> None:
-    """Brake every further stop on the running graph: wait for a stop's report on
-    bike/run_state, set the next stop's parameters on the plant and the ECU through their
-    parameter services, call bike/start; after the last report, return (the caller ends the
-    nodes: the logger last, finishing the one bag)."""
+    """Follow the run on bike/run_state and brake every further stop on the running graph: wait
+    for a stop's report, set the next stop's parameters on the plant and the ECU through their
+    parameter services, call bike/start; return on the last stop's report (its outcome in
+    ``graph.outcomes``). Until then a node that exits has failed; with the last report on its
+    way, the plant and the logger may end first (0: they end with their stop)."""
     import rclpy
     from rcl_interfaces.srv import SetParameters
     from rclpy.parameter import Parameter
@@ -235,7 +244,7 @@ def _conduct(
     rclpy.init(context=ctx, domain_id=domain_id)
     try:
         node = rclpy.create_node(
-            "motoabs_launcher",
+            LAUNCHER_NODE,
             namespace=namespace or "/",
             context=ctx,
             start_parameter_services=False,
@@ -243,11 +252,13 @@ def _conduct(
         executor = rclpy.executors.SingleThreadedExecutor(context=ctx)
         executor.add_node(node)
         reports: list[int] = []
+        plant = next(p for p in graph.procs if p.name == "plant_node")
 
         def on_state(msg: Header) -> None:
             stamp = msg.stamp.sec * 1_000_000_000 + msg.stamp.nanosec
             if msg.frame_id in T.STOP_MESSAGES and (not reports or stamp > reports[-1]):
                 reports.append(stamp)
+                graph.outcomes.append(msg.frame_id)
 
         node.create_subscription(Header, T.RUN_STATE.ros_name, on_state, T.qos(T.RUN_STATE))
         setters = {
@@ -256,16 +267,19 @@ def _conduct(
         }
         start = node.create_client(Trigger, T.START_SERVICE)
 
-        def wait(done: Callable[[], bool], what: str) -> None:
+        def wait(done: Callable[[], bool], what: str, last: bool = False) -> None:
             deadline = time.monotonic() + timeout_s
             while not done():
                 for p in graph.procs:
                     code = p.popen.poll()
-                    if code is not None:
+                    ending = last and code == 0 and p.name in ("plant_node", "logger_node")
+                    if code is not None and not ending:
                         raise LaunchError(
                             f"{p.name} exited with status {code} {what}: {p.last_error()} "
                             f"(log: {p.log_path})"
                         )
+                if last and plant.popen.poll() == 0:  # its last report may still be in flight
+                    deadline = min(deadline, time.monotonic() + REPORT_GRACE_S)
                 if time.monotonic() > deadline:
                     raise LaunchError(f"no progress within {timeout_s:.0f} s {what}")
                 executor.spin_once(timeout_sec=0.05)
@@ -294,7 +308,8 @@ def _conduct(
             if not answer.success:
                 raise LaunchError(f"stop {i + 1}: bike/start refused: {answer.message}")
         n = len(next_stops) + 1
-        wait(functools.partial(_at_least, reports, n), f"waiting for the report of stop {n}")
+        what = f"waiting for the report of stop {n}" if next_stops else "before the stop's report"
+        wait(functools.partial(_at_least, reports, n), what, last=True)
         node.destroy_node()
     finally:
         rclpy.shutdown(context=ctx)
@@ -365,6 +380,7 @@ def run_graph(
         **plant_overrides,
         "run.clock": clock,
         "run.wait_for_logger": True,
+        "run.report_to": LAUNCHER_NODE,  # the run is followed on the stop reports
         "run.exit_after_stop": not batch,
         "run.pace_window_ticks": PACE_WINDOW_TICKS if lockstep else 0,
     }
@@ -404,31 +420,19 @@ def run_graph(
         )
         plant = graph.procs[-1]
         logger = graph.procs[1]
-        if batch:
-            _conduct(graph, next_stops, domain_id, namespace, timeout_s)
-            return graph
-        deadline = time.monotonic() + timeout_s
-        # The run ends with the plant: it reports the stop and exits 0; the logger, told by that
-        # report, closes the bag and exits 0 too (it may be first: the plant's last summary waits
-        # to be acknowledged). Any other exit is a failed node.
-        while True:
-            plant_done = plant.popen.poll() == 0
-            for p in graph.procs:
-                code = p.popen.poll()
-                normal = code == 0 and p in (plant, logger)
-                if code is not None and not normal:
-                    raise LaunchError(
-                        f"{p.name} exited with status {code}: {p.last_error()} (log: {p.log_path})"
-                    )
-            if plant_done:
-                _wait(logger, END_GRACE_S)  # it is closing the bag; past the grace it is told to
-                break
-            if time.monotonic() > deadline:
+        # The run is followed on the plant's reports (bike/run_state); a single run then ends with
+        # the plant, which exits 0 once the logger has the report, and the logger, which closes
+        # the bag on it and exits 0 too. A batch's nodes stay up until they are ended below.
+        _conduct(graph, next_stops, domain_id, namespace, timeout_s)
+        if not batch:
+            _wait(plant, END_GRACE_S)
+            code = plant.popen.poll()
+            if code not in (None, 0):
                 raise LaunchError(
-                    f"plant_node did not report a stop within {timeout_s:.0f} s: "
-                    f"{plant.last_error()} (log: {plant.log_path})"
+                    f"plant_node exited with status {code} after its stop: {plant.last_error()} "
+                    f"(log: {plant.log_path})"
                 )
-            time.sleep(0.1)
+            _wait(logger, END_GRACE_S)  # it is closing the bag; past the grace it is told to
     finally:
         # a second Ctrl-C or SIGTERM must not cut the ending short (the logger is finishing the
         # bag)

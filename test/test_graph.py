@@ -305,6 +305,26 @@ def test_a_realtime_run_misses_no_command(tmp_path: Path, domain_id: int):
     assert 0.0 <= lag["p50_ms"] <= lag["p99_ms"] < 5.0, attempts
 
 
+def test_a_single_realtime_run_ends_on_the_plant_s_report(tmp_path: Path, domain_id: int):
+    """The launcher follows the run on bike/run_state, not on output or on an exit alone: each of
+    two realtime runs (where a stop is short against discovery) hands it the report, then the
+    plant and the logger end by themselves (before ``run.report_to`` the launcher's own node
+    missed the report in 4 of 10 such runs here: its match with the plant came too late)."""
+    from motoabs_ros.launcher import run_graph
+
+    for i in range(2):
+        graph = run_graph(
+            plant_overrides={"scenario.surface": "slippery", "scenario.v0_kmh": 45.0},
+            ecu_overrides={},
+            clock="realtime",
+            bag=tmp_path / f"bag{i}",
+            domain_id=domain_id,
+        )
+        assert graph.outcomes == ["stopped"]
+        codes = {p.name: p.popen.returncode for p in graph.procs}
+        assert codes["plant_node"] == 0 and codes["logger_node"] == 0, codes
+
+
 def test_a_node_that_fails_stops_the_run_and_is_named(tmp_path: Path, domain_id: int):
     bad = tmp_path / "ecu.yaml"
     import re
@@ -347,7 +367,11 @@ def test_a_node_that_fails_stops_the_run_and_is_named(tmp_path: Path, domain_id:
 
     env_before = dict(os.environ)
     with pytest.raises(
-        LaunchError, match=r"ecu_node exited with status 2: .*controller: unknown value 'bogus'"
+        LaunchError,
+        match=(
+            r"ecu_node exited with status 2 before the stop's report: "
+            r".*controller: unknown value 'bogus'"
+        ),
     ):
         run_graph(
             plant_overrides={},

@@ -13,7 +13,7 @@ from test_cli import motoabs
 
 from motoabs_ros.bag.run import read_run, read_runs
 from motoabs_ros.errors import BagError, ConfigError
-from motoabs_ros.launcher import run_graph
+from motoabs_ros.launcher import GraphRun, run_graph
 from motoabs_ros.nodes import topics as T
 from motoabs_ros.sim.closedloop import run_stop
 
@@ -34,10 +34,10 @@ def params(surface: str, v0: float, lever: str, seed: int) -> dict[str, object]:
     }
 
 
-def batch(bag: Path, rest: list[tuple[dict[str, object], dict[str, object]]]) -> None:
+def batch(bag: Path, rest: list[tuple[dict[str, object], dict[str, object]]]) -> GraphRun:
     """The first of STOPS, then ``rest`` (plant, ECU parameters), through one lockstep graph."""
     first = STOPS[0]
-    run_graph(
+    return run_graph(
         plant_overrides=params(*first[:3], first[4]),
         ecu_overrides={"controller": first[3]},
         clock="lockstep",
@@ -50,7 +50,10 @@ def batch(bag: Path, rest: list[tuple[dict[str, object], dict[str, object]]]) ->
 def test_one_graph_brakes_several_stops_each_as_in_process(tmp_path, plant_cfg, ecu_cfg):
     """Three stops, three controllers, one graph and one bag: each stop read back equals its
     in-process stop (1e-9), its stamps from 0 s, the stops a second apart in the bag."""
-    batch(tmp_path / "bag", [(params(*s[:3], s[4]), {"controller": s[3]}) for s in STOPS[1:]])
+    graph = batch(
+        tmp_path / "bag", [(params(*s[:3], s[4]), {"controller": s[3]}) for s in STOPS[1:]]
+    )
+    assert graph.outcomes == ["stopped"] * 3  # the launcher followed the run on the reports
     runs = read_runs(tmp_path / "bag", plant_cfg)
     assert len(runs) == 3
     for (surface, v0, lever, controller, seed), got in zip(STOPS, runs, strict=True):

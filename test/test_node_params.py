@@ -80,3 +80,22 @@ def test_an_interrupt_while_a_node_is_built_ends_it_quietly_and_a_fault_still_sh
         assert r.returncode == 0 and "Traceback" not in r.stderr, r.stderr
     else:
         assert r.returncode == 1 and "RuntimeError: a real fault while building" in r.stderr
+
+
+def test_a_plant_waiting_for_a_report_subscriber_that_never_comes_says_which(
+    domain_id: int,
+) -> None:
+    """``run.report_to``: the plant holds tick 0 until that node subscribes to bike/run_state (the
+    launcher names its own, so it never misses the stop report); one that never comes is named in
+    one line, exit 2."""
+    res = _node(
+        "plant_node",
+        domain_id,
+        "run.report_to:=nobody_listens",
+        "run.start_timeout_s:=1.0",
+    )
+    # the node's own log (its scenario) comes first; the error is one line of its own
+    lines = [ln for ln in res.stderr.splitlines() if ln.strip() and not ln.startswith("[INFO]")]
+    assert res.returncode == 2, res.stderr + res.stdout
+    assert len(lines) == 1 and "Traceback" not in res.stderr, res.stderr
+    assert "nobody_listens (run.report_to) to subscribe to bike/run_state" in lines[0]

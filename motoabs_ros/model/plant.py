@@ -195,6 +195,10 @@ class RunParams:
         "lockstep: ticks the plant may run ahead of the logger (0: do not wait)", 0, 10000
     )
     wait_for_logger: bool = param("hold tick 0 until the logger reports ready on /logger/progress")
+    report_to: str = param(
+        "hold tick 0 until the node of this name subscribes to bike/run_state, so that it gets "
+        "the stop report ('': none; the launcher names its own node)"
+    )
     start_timeout_s: float = param(
         "wall time to wait for the ECU (and logger) before giving up", 0.1, 600.0
     )

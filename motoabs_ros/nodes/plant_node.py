@@ -288,22 +288,32 @@ class PlantNode(Node):
         return True
 
     def wait_for_graph(self) -> None:
-        """Hold tick 0 until the ECU (and the logger, when pacing) listen: no sample is lost."""
+        """Hold tick 0 until the ECU (and the logger, when pacing; and ``run.report_to``) listen:
+        no sample and no report is lost."""
         logger = self.run_params.wait_for_logger
         need = 2 if logger else 1
         timeout = self.run_params.start_timeout_s
+        report_to = self.run_params.report_to
+
+        def reported() -> bool:
+            return not report_to or any(
+                info.node_name == report_to
+                for info in self.get_subscriptions_info_by_topic(self.pub_state.topic)
+            )
 
         def ready() -> bool:
             subs = all(
                 p.get_subscription_count() >= need
                 for p in (self.pub_wheels, self.pub_imu, self.pub_master, self.pub_caliper)
             )
-            return subs and (not logger or self.logger_tick is not None)
+            return subs and reported() and (not logger or self.logger_tick is not None)
 
         if not self.wait_until(ready, timeout):
             missing = (
                 "the logger (no ready on /logger/progress)"
                 if logger and self.logger_tick is None
+                else f"{report_to} (run.report_to) to subscribe to bike/run_state"
+                if not reported()
                 else "ecu_node (no subscriber on the sensor topics)"
             )
             raise ConfigError(
@@ -337,6 +347,8 @@ class PlantNode(Node):
         while time.monotonic() < linger and not (logger and self.logger_closing):
             self.spin_for(0.05)
         self.wait_until(lambda: False, 0.2)  # what is still in flight to the logger
+        # and the report itself, to every subscriber (the launcher follows the run on it)
+        self.pub_state.wait_for_all_acked(max(0.0, linger - time.monotonic()))
 
     def brake(self) -> None:
         """One stop on the configured clock, to its report."""
