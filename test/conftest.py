@@ -1,4 +1,9 @@
-"""Shared fixtures: the shipped parameter files, loaded once."""
+"""Shared fixtures: the shipped parameter files, loaded once.
+
+Sweeps (a test that repeats many stops along paths other tests cover) carry pytest-cov's
+``@pytest.mark.no_cover``: the coverage tracer slows the stop loop about 3.7x (one false-alarm
+sweep: 60 s traced, 16 s not), and coverage is counted by every other test.
+"""
 
 from __future__ import annotations
 

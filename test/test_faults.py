@@ -30,6 +30,7 @@ from motoabs_ros.sim.faultcampaign import (
     abs_lever,
     ecu_dies,
     false_alarms,
+    format_campaign,
     healthy_stops,
     no_worse_than_no_abs,
     run_campaign,
@@ -308,6 +309,7 @@ def test_every_motor_fault_lights_the_lamp_and_switches_the_motor_off(campaign):
 CORNERS = [(v, k) for v in (20.0, 60.0, 90.0, 120.0, 130.0) for k in (0.5, 0.6, 0.95, 1.1, 1.15)]
 
 
+@pytest.mark.no_cover  # a sweep: untraced (conftest)
 @pytest.mark.parametrize("controller", ["smc_pwm", "p1r4"])
 def test_no_false_alarm_at_the_corners_of_the_robustness_grid(plant_cfg, ecu_cfg, controller):
     """Every stop of the grid's corners with ABS that ends at rest, on both surfaces, with the
@@ -364,6 +366,45 @@ def test_what_goes_undetected_leaves_the_stop_as_it_was(campaign):
             assert abs(r["distance_m"] / r["healthy_m"] - 1.0) < 0.02, r
 
 
+def test_the_healthy_sweep_is_built_as_stated_and_a_slice_of_it_raises_no_alarm(
+    plant_cfg, ecu_cfg
+):
+    """The sweep's makeup (the sweeps below run untraced; this one is counted): every paper row
+    with every law, the seeds of each surface and law, each speed with every lever and law; a
+    slice through all of it passes with no lamp and no repeated detection."""
+    from motoabs_ros.sim.paper import ROWS
+
+    stops = healthy_stops(2, speeds_kmh=(40.0,))
+    laws = ("smc_pwm", "p1r4", "off")
+    assert len(stops) == 3 * len(ROWS) + 2 * 3 * 2 + 2 * 4 * 3
+    seeded = [s for s in stops if s["seed"] == 0]
+    assert {(s["surface"], s["controller"]) for s in seeded} == {
+        (surface, law) for surface in STOPS for law in laws
+    }
+    swept = [s for s in stops if s["v0_kmh"] == 40.0]
+    assert {(s["surface"], s["lever"], s["controller"]) for s in swept} == {
+        (surface, lever, law)
+        for surface in STOPS
+        for lever in ("low", "moderate", "high", "locked")
+        for law in laws
+    }
+    alarms = false_alarms(plant_cfg, ecu_cfg, stops[::5])
+    assert [a for a in alarms if a["lamp_on_s"] is not None or a["failsafe_s"] is not None] == []
+    assert all(d["count"] == 1 for a in alarms for d in a["detections"]), alarms
+
+
+def test_the_campaign_table_has_a_line_a_row_and_marks_a_tip_over(campaign):
+    text = format_campaign(campaign)
+    lines = text.splitlines()
+    assert lines[0].split()[:3] == ["surface", "sensor", "kind"] and set(lines[1]) == {"-"}
+    assert len(lines) == 2 + len(campaign)
+    for r, line in zip(campaign, lines[2:], strict=True):
+        assert line.split()[:2] == [r["surface"], r["sensor"]]
+        gone = (r["distance_m"], r["healthy_m"], r["no_abs_m"])
+        assert ("TIP" in line) == (None in gone)  # over the front wheel
+
+
+@pytest.mark.no_cover  # a sweep: untraced (conftest)
 @pytest.mark.parametrize("surface", list(STOPS))
 def test_no_false_alarm_in_any_healthy_stop(plant_cfg, ecu_cfg, surface):
     """The paper's rows with every law, 100 noise seeds a law, 10-130 km/h with every lever and
