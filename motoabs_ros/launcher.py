@@ -281,6 +281,11 @@ def _conduct(
                 if last and plant.popen.poll() == 0:  # its last report may still be in flight
                     deadline = min(deadline, time.monotonic() + REPORT_GRACE_S)
                 if time.monotonic() > deadline:
+                    if last and plant.popen.poll() == 0:
+                        raise LaunchError(
+                            f"plant_node ended, but its stop report never reached the launcher "
+                            f"({what}); check that nothing remaps or blocks bike/run_state"
+                        )
                     raise LaunchError(f"no progress within {timeout_s:.0f} s {what}")
                 executor.spin_once(timeout_sec=0.05)
 
