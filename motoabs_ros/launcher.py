@@ -35,6 +35,18 @@ END_GRACE_S = 10.0
 #: The launcher's own node, which follows the run on the plant's stop reports.
 LAUNCHER_NODE = "motoabs_launcher"
 PACE_WINDOW_TICKS = 50
+#: The Fast DDS profile of the graph's processes (faster discovery announcements; the file says
+#: why), used unless the user names one of their own in either variable.
+DISCOVERY_PROFILE = "fastdds_discovery.xml"
+PROFILE_VARS = ("FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_FILE")
+
+
+def discovery_env() -> dict[str, str]:
+    """The environment that gives the graph's processes this package's discovery profile ({} if
+    the user has set one)."""
+    if any(os.environ.get(v) for v in PROFILE_VARS):
+        return {}
+    return {PROFILE_VARS[0]: str(config_dir() / DISCOVERY_PROFILE)}
 
 
 class LaunchError(MotoabsError):
@@ -370,7 +382,11 @@ def run_graph(
         raise ConfigError(f"--bag: folder {bag} exists and is not empty; pick a new one")
     logs = bag.with_name(bag.name + ".logs")
     logs.mkdir(parents=True, exist_ok=True)
-    env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), PYTHONUNBUFFERED="1")
+    discovery = discovery_env()
+    # the launcher's own participant too (read when this process first starts DDS)
+    for key, value in discovery.items():
+        os.environ.setdefault(key, value)
+    env = dict(os.environ, **discovery, ROS_DOMAIN_ID=str(domain_id), PYTHONUNBUFFERED="1")
     sim: dict[str, object] = {"use_sim_time": lockstep}
     plant_files = plant_config or [cfg / "plant.yaml"]
     graph = GraphRun(bag, logs)

@@ -327,6 +327,27 @@ def test_a_single_realtime_run_ends_on_the_plant_s_report(tmp_path: Path, domain
         assert codes["plant_node"] == 0 and codes["logger_node"] == 0, codes
 
 
+def test_the_graph_gets_the_discovery_profile_unless_the_user_names_one(monkeypatch):
+    """The launcher's Fast DDS profile (faster announcements) is a well-formed profile of the
+    two announcement periods, used unless either of Fast DDS's variables is set already."""
+    import xml.etree.ElementTree as ET
+
+    from motoabs_ros.launcher import PROFILE_VARS, discovery_env
+
+    for var in PROFILE_VARS:
+        monkeypatch.delenv(var, raising=False)
+    path = Path(discovery_env()["FASTRTPS_DEFAULT_PROFILES_FILE"])
+    ns = {"f": "http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"}
+    found = ET.parse(path).getroot().find(".//f:discovery_config", ns)
+    assert found is not None
+    lease = found.find("f:leaseAnnouncement/f:nanosec", ns)
+    assert lease is not None and int(lease.text or "") == 500_000_000
+    for var in PROFILE_VARS:
+        monkeypatch.setenv(var, "/home/user/my_profile.xml")
+        assert discovery_env() == {}
+        monkeypatch.delenv(var)
+
+
 def test_a_node_that_fails_stops_the_run_and_is_named(tmp_path: Path, domain_id: int):
     bad = tmp_path / "ecu.yaml"
     import re

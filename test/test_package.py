@@ -75,7 +75,7 @@ def test_ament_index_finds_the_package_and_its_executables(install: Path):
     for exe in EXECUTABLES:  # where `ros2 run motoabs_ros <exe>` looks
         path = prefix / "lib" / "motoabs_ros" / exe
         assert path.is_file() and os.access(path, os.X_OK), path
-    for name in ("plant.yaml", "ecu.yaml", "logger.yaml"):
+    for name in ("plant.yaml", "ecu.yaml", "logger.yaml", "fastdds_discovery.xml"):
         assert (share / "config" / name).is_file()
     assert (share / "package.xml").is_file()
 
