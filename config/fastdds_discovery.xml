@@ -1,11 +1,12 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!--
-  Fast DDS discovery for the processes the launcher starts (`motoabs run`, `motoabs paper` through the graph; the
-  launcher points FASTRTPS_DEFAULT_PROFILES_FILE here unless it is set already; other RMWs
-  ignore it). A participant announces itself every 0.5 s instead of Fast DDS's 3 s, and twenty
-  times at 0.1 s when it starts: the launcher's match with the plant otherwise came one 3 s
-  announcement late in about one run of five here (the plant holds tick 0 until the launcher
-  listens), measured as 0 late starts in 18 runs with this file.
+  Fast DDS discovery for the processes the launcher starts (`motoabs run`, and `motoabs paper`
+  through the graph). The launcher points FASTRTPS_DEFAULT_PROFILES_FILE here unless it or
+  FASTDDS_DEFAULT_PROFILES_FILE is set already; other RMWs ignore it. A participant announces
+  itself every 0.5 s instead of Fast DDS's 3 s, and twenty times at 0.1 s when it starts: the
+  launcher's match with the plant otherwise came one 3 s announcement late in about one run of
+  five here (the plant holds tick 0 until the launcher listens); with this file, no late start
+  in 26 runs (README, "Typed contracts").
 -->
 <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <participant profile_name="motoabs_participant" is_default_profile="true">
