@@ -325,6 +325,9 @@ def test_a_single_realtime_run_ends_on_the_plant_s_report(tmp_path: Path, domain
         assert graph.outcomes == ["stopped"]
         codes = {p.name: p.popen.returncode for p in graph.procs}
         assert codes["plant_node"] == 0 and codes["logger_node"] == 0, codes
+        # the shipped discovery profile is read without complaint (Fast DDS logs XMLPARSER
+        # errors for a profile it cannot read, and goes on with its defaults)
+        assert not [p.name for p in graph.procs if "XMLPARSER" in p.log_path.read_text()]
 
 
 def test_the_graph_gets_the_discovery_profile_unless_the_user_names_one(monkeypatch):
