@@ -1,11 +1,14 @@
 """Shared fixtures: the shipped parameter files, loaded once.
 
-Sweeps (a test that repeats many stops along paths other tests cover) carry pytest-cov's
-``@pytest.mark.no_cover``: the coverage tracer slows the stop loop about 3.7x (one false-alarm
-sweep: 60 s traced, 16 s not), and coverage is counted by every other test.
+Sweeps (a test that repeats many stops along paths other tests cover) are marked
+``@pytest.mark.sweep`` and run with coverage paused: the coverage tracer slows the stop loop
+about 3.7x (one false-alarm sweep: 60 s traced, 16 s not), and coverage is counted by every
+other test. (pytest-cov's own ``no_cover`` mark fails under ``--no-cov``, as mutmut runs.)
 """
 
 from __future__ import annotations
+
+from collections.abc import Iterator
 
 import pytest
 
@@ -21,6 +24,26 @@ def plant_cfg() -> PlantConfig:
 @pytest.fixture(scope="session")
 def ecu_cfg() -> EcuConfig:
     return load_ecu_config()
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    config.addinivalue_line(
+        "markers", "sweep: repeats many stops along covered paths; runs with coverage paused"
+    )
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_call(item: pytest.Item) -> Iterator[None]:
+    """A sweep's call runs with pytest-cov's measurement paused (when it measures at all)."""
+    controller = None
+    if item.get_closest_marker("sweep") is not None:
+        plugin = item.config.pluginmanager.getplugin("_cov")
+        controller = getattr(plugin, "cov_controller", None)
+    if controller is not None:
+        controller.pause()
+    yield
+    if controller is not None:
+        controller.resume()
 
 
 _DOMAINS = iter(range(1000))

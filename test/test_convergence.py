@@ -32,7 +32,7 @@ def _median_stop(cfgs, controller: str, ecu_cfg) -> float:
     )
 
 
-@pytest.mark.no_cover  # a sweep: untraced (conftest)
+@pytest.mark.sweep  # untraced: conftest
 @pytest.mark.parametrize("row", ABS_ROWS, ids=lambda r: r.programme)
 def test_halving_and_quartering_the_step_with_the_abs_in_the_loop(plant_cfg, ecu_cfg, row):
     medians = []
@@ -68,7 +68,7 @@ def _neighbours(plant_cfg, ecu_cfg, row, **vary):
     return np.array(out)
 
 
-@pytest.mark.no_cover  # a sweep: untraced (conftest)
+@pytest.mark.sweep  # untraced: conftest
 @pytest.mark.parametrize("row", ABS_ROWS, ids=lambda r: r.programme)
 def test_the_stop_grows_smoothly_with_the_start_speed(plant_cfg, ecu_cfg, row):
     # v0 - 5 .. v0 + 5 km/h by 1 km/h. Braking at a steady deceleration a, d = v^2 / (2 a):
@@ -84,7 +84,7 @@ def test_the_stop_grows_smoothly_with_the_start_speed(plant_cfg, ecu_cfg, row):
     assert steps.min() > -0.1, d
 
 
-@pytest.mark.no_cover  # a sweep: untraced (conftest)
+@pytest.mark.sweep  # untraced: conftest
 @pytest.mark.parametrize("row", ABS_ROWS, ids=lambda r: r.programme)
 def test_the_abs_stop_barely_moves_with_the_rider_s_squeeze(plant_cfg, ecu_cfg, row):
     # rider pressures x 0.90 .. 1.10 by 0.02: with the ABS on, the tyre, not the hand, sets the

@@ -309,7 +309,7 @@ def test_every_motor_fault_lights_the_lamp_and_switches_the_motor_off(campaign):
 CORNERS = [(v, k) for v in (20.0, 60.0, 90.0, 120.0, 130.0) for k in (0.5, 0.6, 0.95, 1.1, 1.15)]
 
 
-@pytest.mark.no_cover  # a sweep: untraced (conftest)
+@pytest.mark.sweep  # untraced: conftest
 @pytest.mark.parametrize("controller", ["smc_pwm", "p1r4"])
 def test_no_false_alarm_at_the_corners_of_the_robustness_grid(plant_cfg, ecu_cfg, controller):
     """Every stop of the grid's corners with ABS that ends at rest, on both surfaces, with the
@@ -404,7 +404,7 @@ def test_the_campaign_table_has_a_line_a_row_and_marks_a_tip_over(campaign):
         assert ("TIP" in line) == (None in gone)  # over the front wheel
 
 
-@pytest.mark.no_cover  # a sweep: untraced (conftest)
+@pytest.mark.sweep  # untraced: conftest
 @pytest.mark.parametrize("surface", list(STOPS))
 def test_no_false_alarm_in_any_healthy_stop(plant_cfg, ecu_cfg, surface):
     """The paper's rows with every law, 100 noise seeds a law, 10-130 km/h with every lever and

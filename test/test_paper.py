@@ -232,7 +232,7 @@ def test_json_rows_carry_the_documented_fields(results):
             assert set(r["experiment"]) == {"time_s", "distance_m", "decel_mps2"}
 
 
-@pytest.mark.no_cover  # a sweep: untraced (conftest)
+@pytest.mark.sweep  # untraced: conftest
 def test_halving_the_step_moves_every_row_by_under_half_a_percent(plant_cfg, ecu_cfg):
     # closed-loop rows included, as medians over the same seeds
     fine = plant_cfg.with_step(plant_cfg.params.integration.step_s / 2)

@@ -108,7 +108,7 @@ def test_a_grip_scale_scales_the_adhesion_the_plant_brakes_with(plant_cfg):
         assert expected > 0.5 * scale * GRAVITY_MPS2
 
 
-@pytest.mark.no_cover  # a sweep: untraced (conftest)
+@pytest.mark.sweep  # untraced: conftest
 @pytest.mark.parametrize("controller", ["off", "smc_pwm"])
 @pytest.mark.parametrize("road", ["asphalt:6,slippery", "slippery:6,asphalt"])
 def test_the_integration_step_still_converges_across_a_jump(plant_cfg, ecu_cfg, road, controller):
