@@ -34,6 +34,8 @@ from .errors import ConfigError, MotoabsError
 END_GRACE_S = 10.0
 #: The launcher's own node, which follows the run on the plant's stop reports.
 LAUNCHER_NODE = "motoabs_launcher"
+#: After the plant has ended, how long its last report may still be on its way to the launcher.
+REPORT_GRACE_S = 2.0
 PACE_WINDOW_TICKS = 50
 #: The Fast DDS profile of the graph's processes (faster discovery announcements; the file says
 #: why), used unless the user names one of their own in either variable.
@@ -228,10 +230,6 @@ def _at_least(items: list[int], n: int) -> bool:
     return len(items) >= n
 
 
-#: After the plant has ended, how long its last report may still be on its way to the launcher.
-REPORT_GRACE_S = 2.0
-
-
 def _conduct(
     graph: GraphRun,
     next_stops: Sequence[tuple[dict[str, object], dict[str, object]]],
@@ -290,10 +288,11 @@ def _conduct(
                             f"{p.name} exited with status {code} {what}: {p.last_error()} "
                             f"(log: {p.log_path})"
                         )
-                if last and plant.popen.poll() == 0:  # its last report may still be in flight
+                plant_ended = last and plant.popen.poll() == 0
+                if plant_ended:  # its last report may still be in flight
                     deadline = min(deadline, time.monotonic() + REPORT_GRACE_S)
                 if time.monotonic() > deadline:
-                    if last and plant.popen.poll() == 0:
+                    if plant_ended:
                         raise LaunchError(
                             f"plant_node ended, but its stop report never reached the launcher "
                             f"({what}); check that nothing remaps or blocks bike/run_state"
@@ -382,11 +381,10 @@ def run_graph(
         raise ConfigError(f"--bag: folder {bag} exists and is not empty; pick a new one")
     logs = bag.with_name(bag.name + ".logs")
     logs.mkdir(parents=True, exist_ok=True)
-    discovery = discovery_env()
-    # the launcher's own participant too (read when this process first starts DDS)
-    for key, value in discovery.items():
-        os.environ.setdefault(key, value)
-    env = dict(os.environ, **discovery, ROS_DOMAIN_ID=str(domain_id), PYTHONUNBUFFERED="1")
+    # the discovery profile for the nodes and the launcher's own participant (Fast DDS reads it
+    # when this process first starts DDS)
+    os.environ.update(discovery_env())
+    env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), PYTHONUNBUFFERED="1")
     sim: dict[str, object] = {"use_sim_time": lockstep}
     plant_files = plant_config or [cfg / "plant.yaml"]
     graph = GraphRun(bag, logs)
