@@ -18,6 +18,8 @@ setup(
     install_requires=[
         "setuptools",
         "numpy>=2.0,<3",
+        # the plant's sub-step compiled from its one Python source (model/jit.py)
+        "numba>=0.60,<1",
         "PyYAML>=6,<7",
         "matplotlib>=3.7,<4",
         "mcap>=1.2,<2",

@@ -29,29 +29,51 @@ import sys
 import time
 
 from motoabs_ros.ecu.ecu import EcuConfig, load_ecu_config
-from motoabs_ros.model.bike import loads
+from motoabs_ros.model import bike as bike_model
+from motoabs_ros.model import jit
+from motoabs_ros.model import tyre as tyre_model
+from motoabs_ros.model.bike import loads_k
 from motoabs_ros.model.plant import load_plant_config
-from motoabs_ros.model.tyre import adhesion_and_slope, coefficients
+from motoabs_ros.model.tyre import adhesion_and_slope, coefficients_k
 from motoabs_ros.sim.closedloop import run_stop
 
 
-def bare_loop(cfg, sim_s: float) -> None:
-    """The tyre and wheel equations alone: a constant brake torque, no ECU, no sensors, no
-    hydraulics."""
-    b, tyre = cfg.params.bike, cfg.surfaces[cfg.scenario.surface]
+def make_bare(coefficients, adhesion, loads):  # type: ignore[no-untyped-def]
+    """The tyre and wheel equations alone, over the given functions: a constant brake torque, no
+    ECU, no sensors, no hydraulics."""
+
+    def bare(b, tyre, h, v0, steps):  # type: ignore[no-untyped-def]
+        r = b.wheel_radius_m
+        v = v0
+        w = v / r
+        tb = 300.0
+        for _ in range(steps):
+            vs = max(v, 0.1)
+            mu, dmu = adhesion((v - w * r) / vs, coefficients(tyre, v))
+            ld = loads(b, v, mu, 0.01)
+            rate = (ld.front_n * mu * r - tb) / b.front_inertia_kgm2
+            jac = min(0.0, -ld.front_n * r * r * dmu / (b.front_inertia_kgm2 * vs))
+            w = max(0.0, w + h * rate / (1.0 - h * jac))
+            v = max(0.0, v - ld.decel_mps2 * h)
+        return v
+
+    return bare
+
+
+#: The bare loop interpreted (the baseline: the same equations as Python runs them) and compiled.
+BARE = make_bare(*(jit.python_of(f) for f in (coefficients_k, adhesion_and_slope, loads_k)))
+BARE_COMPILED = (
+    jit.numba.njit(make_bare(coefficients_k, adhesion_and_slope, loads_k)) if jit.ENABLED else None
+)
+
+
+def bare_loop(cfg, sim_s: float, compiled: bool = False) -> None:  # type: ignore[no-untyped-def]
+    """The bare loop for ``sim_s`` of the scenario of ``cfg``."""
+    b = bike_model.packed(cfg.params.bike)
+    tyre = tyre_model.packed(cfg.surfaces[cfg.scenario.surface])
     h = cfg.params.integration.step_s
-    r = b.wheel_radius_m
-    v = cfg.scenario.v0_kmh / 3.6
-    w = v / r
-    tb = 300.0
-    for _ in range(int(sim_s / h)):
-        vs = max(v, 0.1)
-        mu, dmu = adhesion_and_slope((v - w * r) / vs, coefficients(tyre, v))
-        ld = loads(b, v, mu, 0.01)
-        rate = (ld.front_n * mu * r - tb) / b.front_inertia_kgm2
-        jac = min(0.0, -ld.front_n * r * r * dmu / (b.front_inertia_kgm2 * vs))
-        w = max(0.0, w + h * rate / (1.0 - h * jac))
-        v = max(0.0, v - ld.decel_mps2 * h)
+    fn = BARE_COMPILED if compiled else BARE
+    fn(b, tyre, h, cfg.scenario.v0_kmh / 3.6, int(sim_s / h))
 
 
 def breakdown(plant, ecu_cfg: EcuConfig, n: int) -> None:  # type: ignore[no-untyped-def]
@@ -91,9 +113,15 @@ def breakdown(plant, ecu_cfg: EcuConfig, n: int) -> None:  # type: ignore[no-unt
         best(f) / k * 1e6
         for f, k in ((ecu_only, ticks), (sensors_only, ticks), (substeps_only, steps))
     )
+    with jit.interpreted():
+        a_py = best(substeps_only) / steps * 1e6
     print(
         f"breakdown          : ECU {e:.1f} us a tick, sensors {s_:.1f} us a tick, plant "
         f"{a:.2f} us a sub-step ({ticks} ticks, {steps} sub-steps)"
+    )
+    print(
+        f"plant, interpreted : {a_py:.2f} us a sub-step -> the compiled kernel "
+        f"{a_py / a:.1f}x faster (per-tick Python included)"
     )
 
 
@@ -188,7 +216,10 @@ def main() -> None:
         return
     plant = load_plant_config().with_scenario(surface="asphalt", v0_kmh=65.0, lever="moderate")
     ecu_cfg = load_ecu_config()
-    full, bare, sim_s = [], [], 0.0
+    full, bare, bare_c, sim_s = [], [], [], 0.0
+    run_stop(plant, ecu_cfg.make("smc_pwm"), record=False)  # the kernel loaded (or compiled)
+    if BARE_COMPILED is not None:
+        bare_loop(plant, 0.01, compiled=True)
     for _ in range(args.repeat):
         t0 = time.perf_counter()
         run = run_stop(plant, ecu_cfg.make("smc_pwm"), record=False)
@@ -197,11 +228,21 @@ def main() -> None:
         t0 = time.perf_counter()
         bare_loop(plant, sim_s)
         bare.append(time.perf_counter() - t0)
+        if BARE_COMPILED is not None:
+            t0 = time.perf_counter()
+            bare_loop(plant, sim_s, compiled=True)
+            bare_c.append(time.perf_counter() - t0)
     f, b = min(full), min(bare)
-    print(f"stop: {sim_s:.3f} s simulated, best of {args.repeat}")
+    print(f"stop: {sim_s:.3f} s simulated, best of {args.repeat}; kernel compiled: {jit.ENABLED}")
     print(f"full closed loop   : {f * 1e3:7.2f} ms wall  -> {sim_s / f:7.1f}x real time")
-    print(f"bare tyre+wheel    : {b * 1e3:7.2f} ms wall  -> {sim_s / b:7.1f}x real time")
-    print(f"full / bare cost   : {f / b:7.2f}")
+    print(f"bare tyre+wheel    : {b * 1e3:7.2f} ms wall  -> {sim_s / b:7.1f}x real time (Python)")
+    print(f"full / bare cost   : {f / b:7.2f}  (target <= 1.5)")
+    if bare_c:
+        c = min(bare_c)
+        print(
+            f"bare, compiled     : {c * 1e3:7.2f} ms wall  -> {sim_s / c:7.1f}x real time; "
+            f"full / compiled bare {f / c:.1f}"
+        )
     print(f"target >= 100x     : {'met' if sim_s / f >= 100 else 'NOT met'}")
     print(
         f"bare loop          : {b / (sim_s / plant.params.integration.step_s) * 1e6:.2f} us a step"

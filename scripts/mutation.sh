@@ -12,6 +12,9 @@
 # The report (scripts/mutation_report.py) prints the score per package and every surviving
 # mutant that scripts/mutation_equivalents.yaml does not explain, and writes docs/mutation.md.
 set -euo pipefail
+# mutmut swaps each function for a trampoline in Python: the kernel must run interpreted (the
+# same source; model/jit.py) for a mutant of it to act
+export MOTOABS_JIT=0
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
 [ -x .venv/bin/python ] || bash scripts/setup_venv.sh

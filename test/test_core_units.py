@@ -14,8 +14,10 @@ from hypothesis import strategies as st
 from motoabs_ros.ecu.controllers import ControlInputs, Off, OffGains
 from motoabs_ros.ecu.monitor import ACCEL, Monitor
 from motoabs_ros.errors import ConfigError
+from motoabs_ros.model import plant as plant_module
 from motoabs_ros.model.faults import parse_schedule, schedule_text
 from motoabs_ros.model.hydraulics import LeverProgramme, Modulator
+from motoabs_ros.model.jit import interpreted
 from motoabs_ros.model.plant import Plant
 from motoabs_ros.signals import SensorSample
 
@@ -676,15 +678,19 @@ def test_the_stop_falls_inside_its_last_sub_step_where_the_speed_reaches_zero(pl
     )
     plant = Plant(cfg)
     seen: list[tuple[float, float, float]] = []  # (start time, speed, distance) of each sub-step
-    step = plant._step_motion
+    with interpreted():  # the kernel as Python, so that its sub-step can be watched
+        step = plant_module.step_motion
 
-    def watched(caliper_pa: float, h: float, t_s: float) -> None:
-        seen.append((t_s, plant.speed_mps, plant.distance_m))
-        step(caliper_pa, h, t_s)
+        def watched(x, b, tyre, k, caliper_pa, h, t_s, *rest):  # type: ignore[no-untyped-def]
+            seen.append((t_s, plant.speed_mps, plant.distance_m))
+            return step(x, b, tyre, k, caliper_pa, h, t_s, *rest)
 
-    plant._step_motion = watched  # type: ignore[method-assign]
-    while not plant.ended:
-        plant.advance(0.0)
+        plant_module.step_motion = watched
+        try:
+            while not plant.ended:
+                plant.advance(0.0)
+        finally:
+            plant_module.step_motion = step
     assert plant.outcome == "stopped" and len(seen) >= 3
     h = plant.step_s
     t_last, v_last, d_last = seen[-1]

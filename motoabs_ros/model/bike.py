@@ -5,10 +5,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 from ..config import param
 from ..errors import ConfigError
+from .jit import kernel, python_of
 
 GRAVITY_MPS2 = 9.81
 
@@ -55,6 +56,33 @@ class BikeParams:
         return math.atan2(self.cg_to_front_m, self.cg_height_m)
 
 
+class BikeK(NamedTuple):
+    """The bike's parameters as the compiled kernel takes them (BikeParams' fields and the two
+    derived lengths)."""
+
+    mass_kg: float
+    wheel_radius_m: float
+    cg_height_m: float
+    wheelbase_m: float
+    cg_to_rear_m: float
+    wind_coeff_n_per_m2s2: float
+    wind_height_m: float
+    front_inertia_kgm2: float
+    brake_gain_nm_per_pa: float
+    rear_spin_down_radps2: float
+    pitch_dof: bool
+    pitch_inertia_kgm2: float
+    cg_to_front_m: float
+    tip_over_rad: float
+
+
+def packed(p: BikeParams) -> BikeK:
+    """``p`` as the kernel takes it."""
+    values: dict[str, Any] = {name: float(getattr(p, name)) for name in BikeK._fields}
+    values["pitch_dof"] = bool(p.pitch_dof)
+    return BikeK(**values)
+
+
 class Loads(NamedTuple):
     """Normal loads and the resulting body deceleration at one instant."""
 
@@ -64,7 +92,8 @@ class Loads(NamedTuple):
     lifted: bool
 
 
-def loads(p: BikeParams, speed_mps: float, mu_front: float, mu_rear: float) -> Loads:
+@kernel
+def loads_k(p: BikeK, speed_mps: float, mu_front: float, mu_rear: float) -> Loads:
     """Solve eq. 4 with M*a = Fw + Fxf + Fxr for a (instantaneous load transfer).
 
     ``a`` is the deceleration (positive when braking). Nf depends on a and a on Nf, which
@@ -85,8 +114,9 @@ def loads(p: BikeParams, speed_mps: float, mu_front: float, mu_rear: float) -> L
     return Loads(weight, 0.0, (fw + mu_front * weight) / m, True)
 
 
-def pitched(
-    p: BikeParams, speed_mps: float, mu_front: float, pitch_rad: float, pitch_radps: float
+@kernel
+def pitched_k(
+    p: BikeK, speed_mps: float, mu_front: float, pitch_rad: float, pitch_radps: float
 ) -> tuple[Loads, float]:
     """Loads, deceleration of the front contact and pitch acceleration with the rear in the air.
 
@@ -120,3 +150,15 @@ def pitched(
     nf = max(0.0, m * (base + x * acc))
     a_cg = (mu_front * nf + fw) / m
     return Loads(nf, 0.0, a_cg + z * acc + x * pitch_radps * pitch_radps, True), acc
+
+
+def loads(p: BikeParams | BikeK, speed_mps: float, mu_front: float, mu_rear: float) -> Loads:
+    """:func:`loads_k` for a caller outside the kernel (``p`` as configured)."""
+    return python_of(loads_k)(p, speed_mps, mu_front, mu_rear)  # type: ignore[arg-type]
+
+
+def pitched(
+    p: BikeParams | BikeK, speed_mps: float, mu_front: float, pitch_rad: float, pitch_radps: float
+) -> tuple[Loads, float]:
+    """:func:`pitched_k` for a caller outside the kernel (``p`` as configured)."""
+    return python_of(pitched_k)(p, speed_mps, mu_front, pitch_rad, pitch_radps)  # type: ignore[arg-type]

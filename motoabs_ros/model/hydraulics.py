@@ -8,12 +8,48 @@ the pressure falls). PWM: the motor is driven for |U0| of the sample period.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
+from typing import Any, NamedTuple
+
+import numpy as np
 
 from ..config import param
 from ..errors import ConfigError
 from .bike import GRAVITY_MPS2
+from .jit import kernel, python_of
+
+
+class LeverK(NamedTuple):
+    """A lever programme as the compiled kernel takes it (LeverProgramme's fields)."""
+
+    plateau_pa: float
+    ramp_s: float
+    ease_at_s: float
+    hold_pa: float
+    ease_s: float
+    pulse_period_s: float
+    pulse_release_s: float
+
+
+@kernel
+def lever_pressure(p: LeverK, t_s: float) -> float:
+    """Master pressure at time ``t_s`` after the rider starts to brake, Pa."""
+    if t_s <= 0.0:
+        return 0.0
+    if p.pulse_period_s > 0.0:
+        t_s = t_s % p.pulse_period_s  # t_s > 0 here: the same as C fmod
+        if t_s >= p.pulse_period_s - p.pulse_release_s:
+            return 0.0
+    if t_s < p.ramp_s:
+        return p.plateau_pa * t_s / p.ramp_s
+    if p.ease_at_s <= 0.0 or t_s <= p.ease_at_s:
+        return p.plateau_pa
+    if t_s >= p.ease_at_s + p.ease_s:
+        return p.hold_pa
+    share = (t_s - p.ease_at_s) / p.ease_s
+    return p.plateau_pa + (p.hold_pa - p.plateau_pa) * share
 
 
 @dataclass(frozen=True)
@@ -66,23 +102,19 @@ class LeverProgramme:
                     "0 < pulse_release_s < pulse_period_s - ramp_s"
                 )
 
-    def pressure_pa(self, t_s: float) -> float:
-        """Master pressure at time ``t_s`` after the rider starts to brake."""
-        if t_s <= 0.0:
-            return 0.0
-        if self.pulse_period_s > 0.0:
-            t_s = math.fmod(t_s, self.pulse_period_s)
-            if t_s >= self.pulse_period_s - self.pulse_release_s:
-                return 0.0
-        if t_s < self.ramp_s:
-            return self.plateau_pa * t_s / self.ramp_s
-        if self.ease_at_s <= 0.0 or t_s <= self.ease_at_s:
-            return self.plateau_pa
-        if t_s >= self.ease_at_s + self.ease_s:
-            return self.hold_pa
-        share = (t_s - self.ease_at_s) / self.ease_s
-        return self.plateau_pa + (self.hold_pa - self.plateau_pa) * share
+    @functools.cached_property
+    def packed(self) -> LeverK:
+        """This programme as the kernel takes it."""
+        return LeverK(*(float(getattr(self, name)) for name in LeverK._fields))
 
+    def pressure_pa(self, t_s: float) -> float:
+        """Master pressure at time ``t_s`` after the rider starts to brake, Pa
+        (:func:`lever_pressure`)."""
+        return _lever_pressure(self.packed, t_s)
+
+
+#: :func:`lever_pressure` as Python runs it (for one call, cheaper than entering the kernel).
+_lever_pressure = python_of(lever_pressure)
 
 CAM_LAWS = ("harmonic", "linear")
 
@@ -128,34 +160,154 @@ class ModulatorParams:
             )
 
 
+class ModK(NamedTuple):
+    """The modulator's parameters as the compiled kernel takes them, with the cam law's
+    constants."""
+
+    cam_travel_rad: float
+    cam_lift_m: float
+    linear: bool
+    spool_area_m2: float
+    caliper_compliance_m3_per_pa: float
+    valve_open_lift_m: float
+    orifice_coeff_m3_per_s_sqrt_pa: float
+    cam_no_load_speed_radps: float
+    cam_stall_torque_nm: float
+    member_damping_ns_per_m: float
+    k_lift: float
+    k_angle: float
+    weight_n: float
+
+
+def packed(p: ModulatorParams) -> ModK:
+    """``p`` as the kernel takes it."""
+    values: dict[str, Any] = {
+        "linear": p.cam_law == "linear",
+        "k_lift": p.cam_lift_m * 0.5,
+        "k_angle": math.pi / p.cam_travel_rad,
+        "weight_n": p.member_mass_kg * GRAVITY_MPS2,
+    }
+    for name in ModK._fields:
+        if name not in values:
+            values[name] = float(getattr(p, name))
+    return ModK(**values)
+
+
+#: Where the modulator's state sits in its array (the kernel steps it in place).
+CAM, CAM_RATE, FLUID, CALIPER, TORQUE = range(5)
+
+
+@kernel
+def lift_m(p: ModK, cam_rad: float) -> float:
+    """Cam lift h(theta): harmonic law (zero slope at both ends) or linear, m."""
+    if p.linear:
+        return p.cam_lift_m * cam_rad / p.cam_travel_rad
+    return p.k_lift * (1.0 - math.cos(p.k_angle * cam_rad))
+
+
+@kernel
+def lift_slope(p: ModK, cam_rad: float) -> float:
+    """dh/dtheta at cam angle ``cam_rad``, m/rad."""
+    if p.linear:
+        return p.cam_lift_m / p.cam_travel_rad
+    return p.k_lift * p.k_angle * math.sin(p.k_angle * cam_rad)
+
+
+@kernel
+def modulator_step(
+    p: ModK,
+    x: Any,
+    drive: float,
+    master_pa: float,
+    dt_s: float,
+    motor_gain: float,
+    valve_decay: float,
+) -> float:
+    """Advance the state ``x`` (indexed by CAM...TORQUE) by ``dt_s`` with motor drive in [-1, 1]
+    (sign of U0); ``motor_gain`` and ``valve_decay`` are the relaxations over ``dt_s``
+    (:meth:`Modulator.factors`). Returns the caliper pressure, Pa."""
+    # Eq. 1-3 without the inertia term: force on the driven member and the torque it takes at
+    # the cam.
+    dlift = lift_slope(p, x[CAM])
+    member_mps = dlift * x[CAM_RATE]
+    force_n = p.weight_n + p.member_damping_ns_per_m * member_mps + x[CALIPER] * p.spool_area_m2
+    x[TORQUE] = force_n * dlift
+    if drive == 0.0 and x[CAM] == 0.0 and x[CAM_RATE] == 0.0:
+        # At home, still and unpowered: the gearbox holds the cam there (the motor part below
+        # would leave both exactly 0); only the fluid moves.
+        lift = 0.0
+    else:
+        # DC motor: lifting (drive < 0) works against the load, returning is helped by it; the
+        # gearbox is not back-drivable, so an idle motor holds the cam.
+        direction = -drive
+        load = x[TORQUE] / p.cam_stall_torque_nm
+        speed = 1.0 + (-load if direction > 0.0 else load)
+        speed = 1.5 if speed > 1.5 else speed if speed > 0.0 else 0.0
+        target = direction * p.cam_no_load_speed_radps * speed
+        x[CAM_RATE] += (target - x[CAM_RATE]) * motor_gain
+        x[CAM] += x[CAM_RATE] * dt_s
+        if x[CAM] <= 0.0:
+            x[CAM], x[CAM_RATE] = 0.0, max(x[CAM_RATE], 0.0)
+        elif x[CAM] >= p.cam_travel_rad:
+            x[CAM], x[CAM_RATE] = p.cam_travel_rad, min(x[CAM_RATE], 0.0)
+        lift = lift_m(p, x[CAM])
+    displaced = p.spool_area_m2 * lift
+    c = p.caliper_compliance_m3_per_pa
+    # Check-valve orifice: master -> caliper only, always open (the fail-safe path).
+    gap = master_pa - x[CALIPER]
+    fluid = x[FLUID]
+    if gap > 0.0:
+        fluid += p.orifice_coeff_m3_per_s_sqrt_pa * math.sqrt(gap) * dt_s
+    relieved = master_pa * c + displaced
+    if lift <= p.valve_open_lift_m:
+        # Connected through the spool: exact first-order relaxation toward master pressure.
+        fluid = relieved + (fluid - relieved) * valve_decay
+    # The spool relieves back to the master cylinder: the caliper never exceeds master
+    # pressure.
+    fluid = relieved if relieved < fluid else fluid
+    x[FLUID] = fluid
+    pa = (fluid - displaced) / c
+    x[CALIPER] = pa if pa > 0.0 else 0.0
+    return x[CALIPER]  # type: ignore[no-any-return]
+
+
+class _State:
+    """One entry of the modulator's state array as a float attribute."""
+
+    def __init__(self, index: int) -> None:
+        self.index = index
+
+    def __get__(self, obj: Modulator, owner: object = None) -> float:
+        return float(obj.x[self.index])
+
+    def __set__(self, obj: Modulator, value: float) -> None:
+        obj.x[self.index] = value
+
+
 class Modulator:
-    """State of the modulator: cam angle, cam speed and the fluid held on the caliper side."""
+    """State of the modulator: cam angle, cam speed and the fluid held on the caliper side (an
+    array the kernel steps in place; the attributes read and write it)."""
+
+    cam_rad = _State(CAM)
+    cam_radps = _State(CAM_RATE)
+    fluid_m3 = _State(FLUID)  # above the zero-pressure volume with the piston at idle
+    caliper_pa = _State(CALIPER)
+    cam_torque_nm = _State(TORQUE)
 
     def __init__(self, p: ModulatorParams) -> None:
         self.p = p
-        self.cam_rad = 0.0
-        self.cam_radps = 0.0
-        self.fluid_m3 = 0.0  # above the zero-pressure volume with the piston at idle
-        self.caliper_pa = 0.0
-        self.cam_torque_nm = 0.0
-        self._k_lift = p.cam_lift_m * 0.5
-        self._k_angle = math.pi / p.cam_travel_rad
-        self._linear = p.cam_law == "linear"
-        self._weight_n = p.member_mass_kg * GRAVITY_MPS2
+        self.k = packed(p)
+        self.x = np.zeros(5)
         self._dt_s = math.nan  # the step the factors below are for (none yet)
         self._motor_gain = self._valve_decay = math.nan
 
     def lift_m(self) -> float:
-        """Cam lift h(theta): harmonic law (zero slope at both ends) or linear."""
-        if self._linear:
-            return self.p.cam_lift_m * self.cam_rad / self.p.cam_travel_rad
-        return self._k_lift * (1.0 - math.cos(self._k_angle * self.cam_rad))
+        """Cam lift h(theta) at the present cam angle, m."""
+        return python_of(lift_m)(self.k, self.cam_rad)
 
     def lift_slope_m_per_rad(self) -> float:
         """dh/dtheta at the present cam angle."""
-        if self._linear:
-            return self.p.cam_lift_m / self.p.cam_travel_rad
-        return self._k_lift * self._k_angle * math.sin(self._k_angle * self.cam_rad)
+        return python_of(lift_slope)(self.k, self.cam_rad)
 
     def state_name(self) -> str:
         """idle (connected to master), decompress or compress, as in docs/model.md s. 1."""
@@ -165,64 +317,18 @@ class Modulator:
             return "compress"
         return "idle" if self.lift_m() <= self.p.valve_open_lift_m else "hold"
 
-    def _factors(self, dt_s: float) -> None:
+    def factors(self, dt_s: float) -> tuple[float, float]:
         """The motor's and the valve's relaxation over ``dt_s`` (the plant's step never changes,
         so they are computed once)."""
-        p = self.p
-        self._dt_s = dt_s
-        self._motor_gain = 1.0 - math.exp(-dt_s / p.motor_time_const_s)
-        self._valve_decay = math.exp(-dt_s / p.valve_time_const_s)
+        if dt_s != self._dt_s:
+            p = self.p
+            self._dt_s = dt_s
+            self._motor_gain = 1.0 - math.exp(-dt_s / p.motor_time_const_s)
+            self._valve_decay = math.exp(-dt_s / p.valve_time_const_s)
+        return self._motor_gain, self._valve_decay
 
     def step(self, drive: float, master_pa: float, dt_s: float) -> float:
         """Advance by ``dt_s`` with motor drive in [-1, 1] (sign of U0); return caliper pressure,
         Pa."""
-        p = self.p
-        if dt_s != self._dt_s:
-            self._factors(dt_s)
-        # Eq. 1-3 without the inertia term: force on the driven member and the torque it takes at
-        # the cam.
-        dlift = self.lift_slope_m_per_rad()
-        member_mps = dlift * self.cam_radps
-        force_n = (
-            self._weight_n
-            + p.member_damping_ns_per_m * member_mps
-            + self.caliper_pa * p.spool_area_m2
-        )
-        self.cam_torque_nm = force_n * dlift
-        if drive == 0.0 and self.cam_rad == 0.0 and self.cam_radps == 0.0:
-            # At home, still and unpowered: the gearbox holds the cam there (the motor part below
-            # would leave both exactly 0); only the fluid moves.
-            lift = 0.0
-        else:
-            # DC motor: lifting (drive < 0) works against the load, returning is helped by it; the
-            # gearbox is not back-drivable, so an idle motor holds the cam.
-            direction = -drive
-            load = self.cam_torque_nm / p.cam_stall_torque_nm
-            speed = 1.0 + (-load if direction > 0.0 else load)
-            speed = 1.5 if speed > 1.5 else speed if speed > 0.0 else 0.0
-            target = direction * p.cam_no_load_speed_radps * speed
-            self.cam_radps += (target - self.cam_radps) * self._motor_gain
-            self.cam_rad += self.cam_radps * dt_s
-            if self.cam_rad <= 0.0:
-                self.cam_rad, self.cam_radps = 0.0, max(self.cam_radps, 0.0)
-            elif self.cam_rad >= p.cam_travel_rad:
-                self.cam_rad, self.cam_radps = p.cam_travel_rad, min(self.cam_radps, 0.0)
-            lift = self.lift_m()
-        displaced = p.spool_area_m2 * lift
-        c = p.caliper_compliance_m3_per_pa
-        # Check-valve orifice: master -> caliper only, always open (the fail-safe path).
-        gap = master_pa - self.caliper_pa
-        fluid = self.fluid_m3
-        if gap > 0.0:
-            fluid += p.orifice_coeff_m3_per_s_sqrt_pa * math.sqrt(gap) * dt_s
-        relieved = master_pa * c + displaced
-        if lift <= p.valve_open_lift_m:
-            # Connected through the spool: exact first-order relaxation toward master pressure.
-            fluid = relieved + (fluid - relieved) * self._valve_decay
-        # The spool relieves back to the master cylinder: the caliper never exceeds master
-        # pressure.
-        fluid = relieved if relieved < fluid else fluid
-        self.fluid_m3 = fluid
-        pa = (fluid - displaced) / c
-        self.caliper_pa = pa if pa > 0.0 else 0.0
-        return self.caliper_pa
+        gain, decay = self.factors(dt_s)
+        return float(modulator_step(self.k, self.x, drive, master_pa, dt_s, gain, decay))

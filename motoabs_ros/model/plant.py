@@ -23,15 +23,29 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from ..config import Layout, build, build_map, choose, config_dir, load_param_file, param
 from ..errors import ConfigError
 from ..signals import SensorSample, Truth
-from .bike import GRAVITY_MPS2, BikeParams, Loads, loads, pitched
+from . import bike as bike_model
+from . import hydraulics
+from . import tyre as tyre_model
+from .bike import GRAVITY_MPS2, BikeK, BikeParams, Loads, loads, loads_k, pitched_k
 from .faults import FaultInjector, FaultSpec, parse_schedule
-from .hydraulics import LeverProgramme, Modulator, ModulatorParams
+from .hydraulics import (
+    LeverK,
+    LeverProgramme,
+    ModK,
+    Modulator,
+    ModulatorParams,
+    lever_pressure,
+    modulator_step,
+)
+from .jit import kernel
 from .road import MU_SCALE_RANGE, Road, parse_road
 from .sensors import SensorParams, SensorSuite
-from .tyre import TyreParams, adhesion_and_slope, coefficients
+from .tyre import TyreK, TyreParams, adhesion_and_slope, coefficients_k
 
 PLANT_NODE = "plant_node"
 #: Share of the weight the rear must carry again before a lift-off counts as over (no pitch).
@@ -264,6 +278,251 @@ def true_slip(speed_mps: float, wheel_radps: float, radius_m: float, floor_mps: 
     return (speed_mps - wheel_radps * radius_m) / max(speed_mps, floor_mps)
 
 
+#: Where the plant's state sits in its array (the kernel steps it in place; the Plant's attributes
+#: read and write it): speeds, distance, encoder angles, pitch, the rear lift, how the stop ended,
+#: the loads of the last sub-step, and the count of events waiting in the event buffer.
+(
+    SPEED,
+    FRONT,
+    REAR,
+    DIST,
+    FRONT_ANGLE,
+    REAR_ANGLE,
+    PITCH,
+    PITCH_RATE,
+    PITCH_MAX,
+    LIFTED_S,
+    LIFTED,
+    OUTCOME,
+    STOP_T,
+    TIP_T,
+    LOAD_FRONT,
+    LOAD_REAR,
+    LOAD_DECEL,
+    LOAD_LIFTED,
+    N_EVENTS,
+) = range(19)
+#: Outcome codes in the state array (0: the stop goes on).
+_STOPPED, _TIPPED = 1.0, 2.0
+#: Event codes in the event buffer, and their names.
+EV_LIFT_OFF, EV_TOUCH_DOWN, EV_STOPPED, EV_TIP_OVER = 1.0, 2.0, 3.0, 4.0
+EVENT_NAMES = {1: "rear_lift_off", 2: "rear_touch_down", 3: "stopped", 4: "tip_over"}
+#: Rows of the event buffer; the kernel hands back before it can fill up (at most two events a
+#: sub-step).
+EVENT_ROOM = 64
+
+
+@kernel
+def _push(x: Any, ev: Any, code: float, t_s: float) -> None:
+    """Append an event to the buffer."""
+    n = int(x[N_EVENTS])
+    ev[n, 0], ev[n, 1] = code, t_s
+    x[N_EVENTS] = n + 1
+
+
+@kernel
+def _keep_loads(x: Any, ld: Loads) -> None:
+    """The loads of this sub-step, kept for the truth."""
+    x[LOAD_FRONT], x[LOAD_REAR], x[LOAD_DECEL] = ld.front_n, ld.rear_n, ld.decel_mps2
+    x[LOAD_LIFTED] = 1.0 if ld.lifted else 0.0
+
+
+@kernel
+def body(
+    x: Any,
+    b: BikeK,
+    v: float,
+    mu: float,
+    h: float,
+    t_s: float,
+    ld: Loads,
+    lift_rad: float,
+    ev: Any,
+) -> Loads:
+    """Loads and deceleration of one sub-step from eq. 4's ``ld``; pitch integrated while the rear
+    is up. A tip-over in this sub-step sets the outcome (the stop has ended)."""
+    if not b.pitch_dof:
+        # No rotation: the front load is clamped at the weight. Lift-off is reported with
+        # hysteresis: touch-down needs the rear to carry a real load.
+        lifted = x[LIFTED] != 0.0
+        if (
+            ld.lifted
+            and not lifted
+            or lifted
+            and ld.rear_n > TOUCH_DOWN_SHARE * b.mass_kg * GRAVITY_MPS2
+        ):
+            lifted = not lifted
+            x[LIFTED] = 1.0 if lifted else 0.0
+            _push(x, ev, EV_LIFT_OFF if lifted else EV_TOUCH_DOWN, t_s)
+        if ld.lifted:
+            x[LIFTED_S] += h
+        _keep_loads(x, ld)
+        return ld
+    if x[PITCH] <= 0.0 and not ld.lifted:
+        _keep_loads(x, ld)
+        return ld
+    ld, acc = pitched_k(b, v, mu, x[PITCH], x[PITCH_RATE])
+    x[PITCH_RATE] += acc * h
+    x[PITCH] += x[PITCH_RATE] * h
+    x[LIFTED_S] += h
+    _keep_loads(x, ld)
+    if x[PITCH] <= 0.0:
+        # The rear wheel lands; its tyre and suspension take the pitch rate.
+        x[PITCH] = x[PITCH_RATE] = 0.0
+        if x[LIFTED] != 0.0:
+            x[LIFTED] = 0.0
+            _push(x, ev, EV_TOUCH_DOWN, t_s + h)
+        return ld
+    x[PITCH_MAX] = max(x[PITCH_MAX], min(x[PITCH], b.tip_over_rad))
+    if x[LIFTED] == 0.0 and x[PITCH] >= lift_rad:
+        x[LIFTED] = 1.0
+        _push(x, ev, EV_LIFT_OFF, t_s + h)
+    if x[PITCH] >= b.tip_over_rad or math.isinf(acc):
+        # the state at the tip-over (a divergent pitch leaves no finite one of its own)
+        x[PITCH] = min(x[PITCH], b.tip_over_rad)
+        if not math.isfinite(x[PITCH_RATE]):
+            x[PITCH_RATE] = 0.0
+        x[OUTCOME], x[TIP_T] = _TIPPED, t_s + h
+        _push(x, ev, EV_TIP_OVER, t_s + h)
+    return ld
+
+
+@kernel
+def step_motion(
+    x: Any,
+    b: BikeK,
+    tyre: TyreK,
+    k: float,
+    caliper_pa: float,
+    h: float,
+    t_s: float,
+    floor: float,
+    lift_rad: float,
+    next_segment_m: float,
+    ev: Any,
+) -> bool:
+    """One sub-step of body, front wheel (implicit) and rear wheel. True when the front wheel has
+    reached the next segment of the road (at ``next_segment_m``)."""
+    r = b.wheel_radius_m
+    v, w = x[SPEED], x[FRONT]
+    vs = floor if floor > v else v
+    coeffs = coefficients_k(tyre, v)
+    mu = k * adhesion_and_slope((v - w * r) / vs, coeffs)[0]
+    rolling = tyre.c1 + tyre.c2 * v
+    ld = loads_k(b, v, mu, rolling)  # the rear on the road: eq. 4 as it stands
+    if x[PITCH] > 0.0 or ld.lifted or not b.pitch_dof:
+        ld = body(x, b, v, mu, h, t_s, ld, lift_rad, ev)
+        if x[OUTCOME] != 0.0:
+            return False
+    else:
+        _keep_loads(x, ld)
+    v_new = v - ld.decel_mps2 * h
+    # Front wheel: Iw dw/dt = Fx R - Kb Ps, implicit in w and taken against the speed at the
+    # step's end (slip is relative to it), linearised in w (dS/dw = -R/V). The unstable branch
+    # past the peak (positive Jacobian) is taken explicitly.
+    vs_end = floor if floor > v_new else v_new
+    mu_w, dmu_w = adhesion_and_slope((v_new - w * r) / vs_end, coeffs)
+    mu_w, dmu_w = k * mu_w, k * dmu_w
+    inertia = b.front_inertia_kgm2
+    rate = (ld.front_n * mu_w * r - b.brake_gain_nm_per_pa * caliper_pa) / inertia
+    jac = -ld.front_n * r * r * dmu_w / (inertia * vs_end)
+    jac = jac if jac < 0.0 else 0.0
+    w_new = w + h * rate / (1.0 - h * jac)
+    w_new = w_new if w_new > 0.0 else 0.0
+    if v_new <= 0.0:
+        frac = v / (ld.decel_mps2 * h)
+        x[DIST] += 0.5 * v * frac * h
+        x[FRONT_ANGLE] += 0.5 * w * frac * h
+        x[SPEED] = x[FRONT] = x[REAR] = 0.0
+        x[STOP_T] = t_s + frac * h
+        x[OUTCOME] = _STOPPED
+        _push(x, ev, EV_STOPPED, x[STOP_T])
+        return False
+    x[DIST] += 0.5 * (v + v_new) * h
+    x[FRONT_ANGLE] += 0.5 * (w + w_new) * h
+    x[SPEED], x[FRONT] = v_new, w_new
+    if ld.lifted:
+        rear = x[REAR] - b.rear_spin_down_radps2 * h
+        x[REAR] = rear if rear > 0.0 else 0.0
+    else:
+        x[REAR] = v_new / r
+    x[REAR_ANGLE] += x[REAR] * h
+    return x[DIST] >= next_segment_m  # type: ignore[no-any-return]
+
+
+@kernel
+def substeps(
+    x: Any,
+    mx: Any,
+    ev: Any,
+    bike_t: tuple[Any, ...],
+    mod_t: tuple[Any, ...],
+    lever_t: tuple[Any, ...],
+    tyre_t: tuple[Any, ...],
+    mu_scale: float,
+    next_segment_m: float,
+    first: int,
+    n_steps: int,
+    h: float,
+    time_s: float,
+    on_s: float,
+    sign: float,
+    floor: float,
+    lift_rad: float,
+    motor_gain: float,
+    valve_decay: float,
+) -> tuple[int, bool]:
+    """Sub-steps ``first`` to ``n_steps - 1`` of the tick from ``time_s``, the motor driven for
+    ``on_s`` of it in direction ``sign``: plant state ``x``, modulator state ``mx``, events into
+    ``ev``. The parameters come as plain tuples (cheap to hand over) of the kernel's records.
+
+    Returns (the next sub-step, whether the road's next segment was reached): the caller changes
+    the tyre and calls again for the rest of the tick, as it does when the event buffer is
+    nearly full."""
+    b, mod, lever, tyre = BikeK(*bike_t), ModK(*mod_t), LeverK(*lever_t), TyreK(*tyre_t)
+    for i in range(first, n_steps):
+        duty = (on_s - i * h) / h
+        drive = sign * (1.0 if duty > 1.0 else duty if duty > 0.0 else 0.0)
+        master_pa = lever_pressure(lever, time_s + (i + 1) * h)
+        caliper_pa = modulator_step(mod, mx, drive, master_pa, h, motor_gain, valve_decay)
+        if x[OUTCOME] == 0.0:
+            t_s = time_s + i * h
+            if step_motion(
+                x, b, tyre, mu_scale, caliper_pa, h, t_s, floor, lift_rad, next_segment_m, ev
+            ):
+                return i + 1, True
+        if x[N_EVENTS] > EVENT_ROOM - 4:
+            return i + 1, False
+    return n_steps, False
+
+
+class _Slot:
+    """One entry of the plant's state array as a float attribute."""
+
+    def __init__(self, index: int) -> None:
+        self.index = index
+
+    def __get__(self, obj: Plant, owner: object = None) -> float:
+        return float(obj._x[self.index])
+
+    def __set__(self, obj: Plant, value: float) -> None:
+        obj._x[self.index] = value
+
+
+class _Moment:
+    """A time in the state array that may not have come yet (NaN there, None here)."""
+
+    def __init__(self, index: int) -> None:
+        self.index = index
+
+    def __get__(self, obj: Plant, owner: object = None) -> float | None:
+        t = float(obj._x[self.index])
+        return None if math.isnan(t) else t
+
+    def __set__(self, obj: Plant, value: float | None) -> None:
+        obj._x[self.index] = math.nan if value is None else value
+
+
 @dataclass
 class Event:
     """Something worth reporting during a stop."""
@@ -276,22 +535,46 @@ class Event:
 
 @dataclass
 class Plant:
-    """Bike, tyre, hydraulics and sensors, advanced one tick at a time."""
+    """Bike, tyre, hydraulics and sensors, advanced one tick at a time.
+
+    The sub-steps of a tick run in the compiled kernel (:func:`substeps`, docs/model.md); the
+    state lives in an array the kernel steps in place, read and written through the attributes
+    below. Sensors, faults and the motor driver's watchdog stay in Python, once a tick."""
 
     config: PlantConfig
     events: list[Event] = field(default_factory=list)
 
+    speed_mps = _Slot(SPEED)
+    front_radps = _Slot(FRONT)
+    rear_radps = _Slot(REAR)
+    distance_m = _Slot(DIST)
+    front_angle_rad = _Slot(FRONT_ANGLE)
+    rear_angle_rad = _Slot(REAR_ANGLE)
+    pitch_rad = _Slot(PITCH)  # nose down positive: the rear is up by L sin(pitch)
+    pitch_radps = _Slot(PITCH_RATE)
+    pitch_max_rad = _Slot(PITCH_MAX)
+    lifted_s = _Slot(LIFTED_S)  # time with the rear wheel in the air
+    stop_time_s = _Moment(STOP_T)
+    tip_over_s = _Moment(TIP_T)
+
     def __post_init__(self) -> None:
         cfg = self.config
         p = cfg.params
+        self._x = np.zeros(N_EVENTS + 1)
+        self._x[STOP_T] = self._x[TIP_T] = math.nan
+        self._ev = np.zeros((EVENT_ROOM, 2))
         self.road = cfg.road
         self._segment = -1
         self._next_segment_m = 0.0
         self.tyre, self.mu_scale = cfg.surfaces[self.road.segments[0].surface], 1.0
+        self._tyre_t: tuple[Any, ...] = ()
         self._enter_segment(0.0)  # the first segment: tyre and grip scale, no event
         self.lever = cfg.levers[cfg.scenario.lever]
         self.bike = p.bike
         self.modulator = Modulator(p.modulator)
+        self._bike_t = tuple(bike_model.packed(p.bike))
+        self._mod_t = tuple(hydraulics.packed(p.modulator))
+        self._lever_t = tuple(self.lever.packed)
         self.sensors = SensorSuite(p.sensors, cfg.scenario.seed, cfg.scenario.noise)
         self.faults = FaultInjector(
             cfg.scenario.fault_specs(), cfg.scenario.seed, p.sensors.pressure_range_pa
@@ -313,18 +596,10 @@ class Plant:
         # The bike was rolling before the lever: the encoders' first window already counts.
         self.front_angle_rad = self.front_radps * self.tick_s
         self.rear_angle_rad = self.rear_radps * self.tick_s
-        self.stop_time_s: float | None = None if self.speed_mps > 0.0 else 0.0
-        #: STOPPED or TIPPED_OVER once the stop has ended, None while it goes on.
-        self.outcome: str | None = None if self.speed_mps > 0.0 else STOPPED
-        self.tip_over_s: float | None = None
+        if self.speed_mps <= 0.0:
+            self.stop_time_s, self._x[OUTCOME] = 0.0, _STOPPED
         self._decel_mps2 = 0.0
-        self._tick_start_speed = self.speed_mps
         self._loads = loads(p.bike, self.speed_mps, 0.0, 0.0)
-        self.lifted = False
-        self.pitch_rad = 0.0  # nose down positive: the rear is up by L sin(pitch)
-        self.pitch_radps = 0.0
-        self.pitch_max_rad = 0.0
-        self.lifted_s = 0.0  # time with the rear wheel in the air
         self._lift_rad = math.asin(min(1.0, LIFT_OFF_HEIGHT_M / p.bike.wheelbase_m))
         self._floor_mps = p.integration.slip_speed_floor_mps
 
@@ -335,12 +610,42 @@ class Plant:
         self._segment += 1
         seg = self.road.segments[self._segment]
         self.tyre, self.mu_scale = self.config.surfaces[seg.surface], seg.mu_scale
+        self._tyre_t = tuple(tyre_model.packed(self.tyre))
         starts = self.road.starts_m
         nxt = self._segment + 1
         self._next_segment_m = starts[nxt] if nxt < len(starts) else math.inf
         if self._segment > 0:
             at = starts[self._segment]
             self.events.append(Event(t_s, f"road {seg.surface} x{seg.mu_scale:g} at {at:g} m"))
+
+    @property
+    def outcome(self) -> str | None:
+        """STOPPED or TIPPED_OVER once the stop has ended, None while it goes on."""
+        code = self._x[OUTCOME]
+        return None if code == 0.0 else STOPPED if code == _STOPPED else TIPPED_OVER
+
+    @property
+    def lifted(self) -> bool:
+        """True while the rear wheel is off the road (as reported: with hysteresis)."""
+        return bool(self._x[LIFTED] != 0.0)
+
+    @lifted.setter
+    def lifted(self, value: bool) -> None:
+        self._x[LIFTED] = 1.0 if value else 0.0
+
+    @property
+    def _loads(self) -> Loads:
+        """Normal loads and deceleration of the last sub-step."""
+        x = self._x
+        return Loads(
+            float(x[LOAD_FRONT]), float(x[LOAD_REAR]), float(x[LOAD_DECEL]), bool(x[LOAD_LIFTED])
+        )
+
+    @_loads.setter
+    def _loads(self, ld: Loads) -> None:
+        x = self._x
+        x[LOAD_FRONT], x[LOAD_REAR], x[LOAD_DECEL] = ld.front_n, ld.rear_n, ld.decel_mps2
+        x[LOAD_LIFTED] = 1.0 if ld.lifted else 0.0
 
     @property
     def stopped(self) -> bool:
@@ -405,29 +710,24 @@ class Plant:
 
     def truth(self) -> Truth:
         """Ground truth at the current tick."""
-        v = self.speed_mps
-        slip = true_slip(
-            v,
-            self.front_radps,
-            self.bike.wheel_radius_m,
-            self.config.params.integration.slip_speed_floor_mps,
-        )
-        ld = self._loads
+        x, m = self._x.tolist(), self.modulator.x.tolist()  # one read of each state array
+        v, w = x[SPEED], x[FRONT]
+        slip = true_slip(v, w, self.bike.wheel_radius_m, self._floor_mps)
         return Truth(
             self.time_s,
-            self.distance_m,
+            x[DIST],
             v,
             self._decel_mps2,
-            self.front_radps,
+            w,
             slip,
-            ld.front_n,
-            ld.rear_n,
-            self.lifted,
+            x[LOAD_FRONT],
+            x[LOAD_REAR],
+            x[LIFTED] != 0.0,
             self.lever.pressure_pa(self.time_s),
-            self.modulator.caliper_pa,
-            self.modulator.cam_rad,
-            self.stopped,
-            self.pitch_rad,
+            m[hydraulics.CALIPER],
+            m[hydraulics.CAM],
+            not math.isnan(x[STOP_T]),
+            x[PITCH],
         )
 
     def advance(self, command: float | None) -> None:
@@ -439,125 +739,50 @@ class Plant:
         on_s = abs(command) * self.tick_s
         sign = 1.0 if command > 0 else -1.0
         start_speed = self.speed_mps
-        time_s, pressure, step = self.time_s, self.lever.pressure_pa, self.modulator.step
-        for i in range(self.n_steps):
-            duty = (on_s - i * h) / h
-            drive = sign * (1.0 if duty > 1.0 else duty if duty > 0.0 else 0.0)
-            caliper_pa = step(drive, pressure(time_s + (i + 1) * h), h)
-            if self.outcome is None:
-                self._step_motion(caliper_pa, h, time_s + i * h)
+        gain, decay = self.modulator.factors(h)
+        x, i = self._x, 0
+        while i < self.n_steps:
+            i, reached = substeps(
+                x,
+                self.modulator.x,
+                self._ev,
+                self._bike_t,
+                self._mod_t,
+                self._lever_t,
+                self._tyre_t,
+                self.mu_scale,
+                self._next_segment_m,
+                i,
+                self.n_steps,
+                h,
+                self.time_s,
+                on_s,
+                sign,
+                self._floor_mps,
+                self._lift_rad,
+                gain,
+                decay,
+            )
+            if x[N_EVENTS] != 0.0:
+                self._take_events()
+            if reached:
+                t_s = self.time_s + (i - 1) * h  # the sub-step that reached it
+                while self.distance_m >= self._next_segment_m:
+                    self._enter_segment(t_s + h)
         self.tick += 1
         self.time_s = self.tick * self.tick_s
         self._decel_mps2 = (start_speed - self.speed_mps) / self.tick_s
 
-    def _step_motion(self, caliper_pa: float, h: float, t_s: float) -> None:
-        """One sub-step of body, front wheel (implicit) and rear wheel."""
-        b, tyre = self.bike, self.tyre
-        r = b.wheel_radius_m
-        v, w = self.speed_mps, self.front_radps
-        floor = self._floor_mps
-        vs = floor if floor > v else v
-        coeffs = coefficients(tyre, v)
-        k = self.mu_scale
-        mu = k * adhesion_and_slope((v - w * r) / vs, coeffs)[0]
-        rolling = tyre.c1 + tyre.c2 * v
-        ld: Loads | None
-        if self.pitch_rad <= 0.0:
-            ld = loads(b, v, mu, rolling)  # the rear on the road: eq. 4 as it stands
-            if ld.lifted or not b.pitch_dof:
-                ld = self._body(v, mu, rolling, h, t_s, ld)
-            else:
-                self._loads = ld
-        else:
-            ld = self._body(v, mu, rolling, h, t_s)
-        if ld is None:
-            return
-        v_new = v - ld.decel_mps2 * h
-        # Front wheel: Iw dw/dt = Fx R - Kb Ps, implicit in w and taken against the speed at the
-        # step's end (slip is relative to it), linearised in w (dS/dw = -R/V). The unstable branch
-        # past the peak (positive Jacobian) is taken explicitly.
-        vs_end = floor if floor > v_new else v_new
-        mu_w, dmu_w = adhesion_and_slope((v_new - w * r) / vs_end, coeffs)
-        mu_w, dmu_w = k * mu_w, k * dmu_w
-        inertia = b.front_inertia_kgm2
-        rate = (ld.front_n * mu_w * r - b.brake_gain_nm_per_pa * caliper_pa) / inertia
-        jac = -ld.front_n * r * r * dmu_w / (inertia * vs_end)
-        jac = jac if jac < 0.0 else 0.0
-        w_new = w + h * rate / (1.0 - h * jac)
-        w_new = w_new if w_new > 0.0 else 0.0
-        if v_new <= 0.0:
-            frac = v / (ld.decel_mps2 * h)
-            self.distance_m += 0.5 * v * frac * h
-            self.front_angle_rad += 0.5 * w * frac * h
-            self.speed_mps = self.front_radps = self.rear_radps = 0.0
-            self.stop_time_s = t_s + frac * h
-            self.outcome = STOPPED
-            self.events.append(Event(self.stop_time_s, "stopped"))
-            return
-        self.distance_m += 0.5 * (v + v_new) * h
-        self.front_angle_rad += 0.5 * (w + w_new) * h
-        self.speed_mps, self.front_radps = v_new, w_new
-        if ld.lifted:
-            rear = self.rear_radps - b.rear_spin_down_radps2 * h
-            self.rear_radps = rear if rear > 0.0 else 0.0
-        else:
-            self.rear_radps = v_new / r
-        self.rear_angle_rad += self.rear_radps * h
-        while self.distance_m >= self._next_segment_m:
-            self._enter_segment(t_s + h)
+    def _take_events(self) -> None:
+        """The kernel's events, in the order they came, into :attr:`events`."""
+        n = int(self._x[N_EVENTS])
+        for code, t_s in self._ev[:n].tolist():
+            self.events.append(Event(t_s, EVENT_NAMES[int(code)]))
+        self._x[N_EVENTS] = 0.0
 
-    def _body(
-        self, v: float, mu: float, rolling: float, h: float, t_s: float, ld: Loads | None = None
-    ) -> Loads | None:
-        """Loads and deceleration of one sub-step (``ld``: eq. 4's, when already solved); pitch
-        integrated while the rear is up.
 
-        None: the bike tipped over the front wheel in this sub-step (the stop has ended)."""
-        b = self.bike
-        if ld is None:
-            ld = loads(b, v, mu, rolling)
-        if not b.pitch_dof:
-            # No rotation: the front load is clamped at the weight. Lift-off is reported with
-            # hysteresis: touch-down needs the rear to carry a real load.
-            if (
-                ld.lifted
-                and not self.lifted
-                or self.lifted
-                and ld.rear_n > TOUCH_DOWN_SHARE * b.mass_kg * GRAVITY_MPS2
-            ):
-                self.lifted = not self.lifted
-                self.events.append(
-                    Event(t_s, "rear_lift_off" if self.lifted else "rear_touch_down")
-                )
-            if ld.lifted:
-                self.lifted_s += h
-            self._loads = ld
-            return ld
-        if self.pitch_rad <= 0.0 and not ld.lifted:
-            self._loads = ld
-            return ld
-        ld, acc = pitched(b, v, mu, self.pitch_rad, self.pitch_radps)
-        self.pitch_radps += acc * h
-        self.pitch_rad += self.pitch_radps * h
-        self.lifted_s += h
-        self._loads = ld
-        if self.pitch_rad <= 0.0:
-            # The rear wheel lands; its tyre and suspension take the pitch rate.
-            self.pitch_rad = self.pitch_radps = 0.0
-            if self.lifted:
-                self.lifted = False
-                self.events.append(Event(t_s + h, "rear_touch_down"))
-            return ld
-        self.pitch_max_rad = max(self.pitch_max_rad, min(self.pitch_rad, b.tip_over_rad))
-        if not self.lifted and self.pitch_rad >= self._lift_rad:
-            self.lifted = True
-            self.events.append(Event(t_s + h, "rear_lift_off"))
-        if self.pitch_rad >= b.tip_over_rad or math.isinf(acc):
-            # the state at the tip-over (a divergent pitch leaves no finite one of its own)
-            self.pitch_rad = min(self.pitch_rad, b.tip_over_rad)
-            if not math.isfinite(self.pitch_radps):
-                self.pitch_radps = 0.0
-            self.outcome, self.tip_over_s = TIPPED_OVER, t_s + h
-            self.events.append(Event(t_s + h, "tip_over"))
-            return None
-        return ld
+def load_kernel(config: PlantConfig) -> None:
+    """Make the compiled kernel ready in this process: a throwaway plant of ``config`` advances
+    one tick. numba loads the cached kernel on first use (a fraction of a second) and compiles it
+    after an install (seconds); a realtime clock's first tick must wait for neither."""
+    Plant(config).advance(0.0)

@@ -12,12 +12,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from types import SimpleNamespace
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from ..config import param
 from ..errors import ConfigError
+from .jit import kernel, python_of
 
 SCALAR = SimpleNamespace(
     sin=math.sin,
@@ -71,25 +72,63 @@ class TyreParams:
             )
 
 
+class TyreK(NamedTuple):
+    """A surface's parameters as the compiled kernel takes them (the fields of TyreParams)."""
+
+    mu_max: float
+    mu_s: float
+    slip_peak: float
+    slip_stiffness: float
+    c1: float
+    c2: float
+    c3: float
+    c4: float
+    c5: float
+    c6: float
+    c7: float
+
+
+def packed(p: TyreParams) -> TyreK:
+    """``p`` as the kernel takes it."""
+    return TyreK(*(float(getattr(p, name)) for name in TyreK._fields))
+
+
+def _eq7(xp: SimpleNamespace) -> Any:
+    """Eq. 7's coefficients written against the function set ``xp`` (one source for both)."""
+    asin, log1p, tan, atan, minimum = xp.asin, xp.log1p, xp.tan, xp.atan, xp.minimum
+
+    def eq7(p: Any, speed_mps: Any) -> tuple[Any, Any, Any, Any, Any]:
+        v = speed_mps
+        f = p.c1 + p.c2 * v
+        d = p.mu_max + p.c3 * v
+        ratio = minimum(p.mu_s / d, MAX_RATIO)
+        c = 2.0 - (2.0 / math.pi) * asin(ratio) + p.c4 * log1p(v / p.c5)
+        b = p.slip_stiffness / (c * d) + p.c6 * v
+        # SH = f / (B*C*D) with the speed-dependent B: the curve's slope at zero slip is B*C*D, so
+        # mu at zero slip is the rolling resistance f (docs/model.md s. 5).
+        sh = f / (b * c * d)
+        bsm = b * (p.slip_peak + sh)
+        e = (bsm - tan(math.pi / (2.0 * c))) / (bsm - atan(bsm)) + p.c7 * v
+        return d, c, b, minimum(e, MAX_E), sh
+
+    return eq7
+
+
+#: Eq. 7's coefficients at one speed, compiled (the plant's sub-step; ``p`` a :class:`TyreK`).
+coefficients_k = kernel(_eq7(SCALAR))
+_coefficients_vector = _eq7(VECTOR)
+
+
 def coefficients(
-    p: TyreParams, speed_mps: Any, xp: SimpleNamespace = SCALAR
+    p: TyreParams | TyreK, speed_mps: Any, xp: SimpleNamespace = SCALAR
 ) -> tuple[Any, Any, Any, Any, Any]:
     """(D, C, B, E, SH) of eq. 7 at vehicle speed ``speed_mps`` (float with SCALAR, array with
     VECTOR)."""
-    v = speed_mps
-    f = p.c1 + p.c2 * v
-    d = p.mu_max + p.c3 * v
-    ratio = xp.minimum(p.mu_s / d, MAX_RATIO)
-    c = 2.0 - (2.0 / math.pi) * xp.asin(ratio) + p.c4 * xp.log1p(v / p.c5)
-    b = p.slip_stiffness / (c * d) + p.c6 * v
-    # SH = f / (B*C*D) with the speed-dependent B: the curve's slope at zero slip is B*C*D, so mu
-    # at zero slip is the rolling resistance f (docs/model.md s. 5).
-    sh = f / (b * c * d)
-    bsm = b * (p.slip_peak + sh)
-    e = (bsm - xp.tan(math.pi / (2.0 * c))) / (bsm - xp.atan(bsm)) + p.c7 * v
-    return d, c, b, xp.minimum(e, MAX_E), sh
+    eq7 = python_of(coefficients_k) if xp is SCALAR else _coefficients_vector
+    return eq7(p, speed_mps)  # type: ignore[no-any-return]
 
 
+@kernel
 def adhesion_and_slope(
     slip: float, coeffs: tuple[float, float, float, float, float]
 ) -> tuple[float, float]:

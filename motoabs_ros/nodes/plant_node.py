@@ -48,6 +48,7 @@ from ..model.plant import (
     Plant,
     PlantConfig,
     RunParams,
+    load_kernel,
     plant_config_from_params,
 )
 from . import topics as T
@@ -103,6 +104,7 @@ class PlantNode(Node):
         )
         cfg = self.params.config
         self.run_params = cfg.run
+        load_kernel(cfg.plant)  # before any clock runs
         self.plant = Plant(cfg.plant)
         self.events_sent = 0  # the plant's events published so far (publish_events)
         self.tick_ns = int(round(cfg.plant.params.integration.tick_s * NS))

@@ -1,0 +1,71 @@
+"""The plant's compiled kernel: the sub-step equations compiled by numba from their one source.
+
+The tyre, load, pitch, modulator and lever equations are plain functions over floats and tuples
+(no objects), so numba compiles the very source the rest of the package reads: one copy of each
+equation, interpreted or compiled. :func:`kernel` marks such a function. It is compiled on first
+use and cached beside the source (``__pycache__``), so a process after the first loads it in a
+fraction of a second.
+
+Compiled and interpreted runs give the same numbers (IEEE doubles either way, no fast-math, the
+same C library for ``sin`` and friends; the suite checks it stop by stop with
+:func:`interpreted`). The kernel runs interpreted when numba is not installed, when
+``MOTOABS_JIT=0`` is set, or under numba's own ``NUMBA_DISABLE_JIT=1``: slower (the campaign
+figures in the README are compiled), never different.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from typing import Any, TypeVar, cast
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+numba: Any
+try:  # numba is a dependency; without it (or switched off) the same source runs interpreted
+    import numba
+except ImportError:  # pragma: no cover - the venv and CI install it
+    numba = None
+
+#: True when kernel functions are compiled in this process.
+ENABLED = numba is not None and os.environ.get("MOTOABS_JIT", "1") != "0"
+
+
+def kernel(fn: F) -> F:
+    """Compile ``fn`` with numba (nopython, cached; Python's error model, so a division by zero
+    raises as it does interpreted), or leave it as it is when the kernel is off."""
+    if not ENABLED:
+        return fn
+    return cast(F, numba.njit(cache=True)(fn))
+
+
+def python_of(fn: F) -> F:
+    """The interpreted function behind a kernel function (itself when not compiled)."""
+    return cast(F, getattr(fn, "py_func", fn))
+
+
+@contextmanager
+def interpreted() -> Iterator[None]:
+    """Run every kernel function interpreted inside the block (for checking compiled against
+    interpreted results, and for line coverage of the kernel's source).
+
+    Each module of the package that holds a compiled function under a name gets its interpreted
+    one under that name for the block; an interpreted function calls the others by their module
+    names, so the whole sub-step runs as Python."""
+    swapped: list[tuple[Any, str, Any]] = []
+    if ENABLED:
+        dispatcher = numba.core.registry.CPUDispatcher
+        for name, mod in list(sys.modules.items()):
+            if mod is None or not name.startswith("motoabs_ros."):
+                continue
+            for attr, value in list(vars(mod).items()):
+                if isinstance(value, dispatcher):
+                    swapped.append((mod, attr, value))
+                    setattr(mod, attr, value.py_func)
+    try:
+        yield
+    finally:
+        for mod, attr, value in swapped:
+            setattr(mod, attr, value)

@@ -1,0 +1,113 @@
+"""The compiled kernel gives the numbers the same source gives interpreted, to the last bit.
+
+The stops are those of ``scripts/results_digest.py`` (both surfaces, every law, grip jumps, faults
+and the watchdog, both cam laws, the pulsing and the easing rider, the rear lifting with and
+without the pitch model, a tip-over): together they pass every branch of the sub-step. Run
+interpreted here, they also give the kernel's source its line coverage.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib.util
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import numba
+import pytest
+
+from motoabs_ros.ecu.ecu import load_ecu_config
+from motoabs_ros.model import bike, hydraulics, jit, tyre
+from motoabs_ros.model import plant as plant_module
+from motoabs_ros.model.plant import load_plant_config
+from motoabs_ros.sim.closedloop import run_stop
+
+REPO = Path(__file__).resolve().parent.parent
+_spec = importlib.util.spec_from_file_location(
+    "results_digest", REPO / "scripts/results_digest.py"
+)
+assert _spec is not None and _spec.loader is not None
+digest = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(digest)
+
+
+def _stop(name: str) -> dict[str, Any]:
+    """Every field of every tick of the digest's stop ``name``."""
+    _, changes, law, var = next(h for h in digest.HISTORIES if h[0] == name)
+    cfg = digest.variant(load_plant_config(), var).with_scenario(**changes)
+    ecu = load_ecu_config().make(law)
+    run = digest._watchdog_stop(cfg, ecu) if var == "watchdog" else run_stop(cfg, ecu, 8.0)
+    return {
+        "samples": [dataclasses.astuple(s) for s in run.samples],
+        "outputs": [dataclasses.astuple(o) for o in run.outputs],
+        "truths": [dataclasses.astuple(t) for t in run.truths],
+        "events": [(e.stamp_s, e.name) for e in run.events],
+        "end": (run.stop_time_s, run.outcome, run.tip_over_s, run.pitch_max_rad, run.distance_m),
+    }
+
+
+def test_the_kernel_is_compiled_in_this_environment() -> None:
+    """Otherwise the comparison below would compare the interpreter with itself."""
+    assert jit.ENABLED
+    for fn in (plant_module.substeps, plant_module.step_motion, hydraulics.modulator_step):
+        assert isinstance(fn, numba.core.registry.CPUDispatcher)
+
+
+@pytest.mark.parametrize("name", [h[0] for h in digest.HISTORIES])
+def test_a_stop_compiled_equals_the_stop_interpreted_to_the_last_bit(name: str) -> None:
+    compiled = _stop(name)
+    with jit.interpreted():
+        assert not isinstance(plant_module.substeps, numba.core.registry.CPUDispatcher)
+        interpreted = _stop(name)
+    assert isinstance(plant_module.substeps, numba.core.registry.CPUDispatcher)  # restored
+    assert len(compiled["truths"]) > 2
+    assert compiled == interpreted  # floats compared with ==: bit for bit
+
+
+def test_the_digest_stops_pass_every_event_the_kernel_reports() -> None:
+    """Lift-off and touch-down (with and without pitch), a tip-over, a stop, road changes."""
+    names = set()
+    for name in ("no_pitch", "pulse", "tip_over", "many_segments"):
+        names |= {e[1].split(" ")[0] for e in _stop(name)["events"]}
+    assert {"rear_lift_off", "rear_touch_down", "tip_over", "stopped", "road"} <= names
+
+
+def test_the_switch_runs_the_kernel_interpreted_in_a_fresh_process() -> None:
+    """``MOTOABS_JIT=0``: nothing compiled, the same stop to the last bit."""
+    code = (
+        "import json; from motoabs_ros.model import jit, plant; "
+        "from motoabs_ros.ecu.ecu import load_ecu_config; "
+        "from motoabs_ros.sim.closedloop import run_stop; "
+        "r = run_stop(plant.load_plant_config(), load_ecu_config().make('smc_pwm')); "
+        "print(json.dumps([jit.ENABLED, type(plant.substeps).__name__, r.distance_m, "
+        "r.stop_time_s]))"
+    )
+    env = dict(os.environ, MOTOABS_JIT="0")
+    res = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=120
+    )
+    assert res.returncode == 0, res.stderr[-500:]
+    enabled, kind, distance, stop_s = json.loads(res.stdout.strip().splitlines()[-1])
+    run = run_stop(load_plant_config(), load_ecu_config().make("smc_pwm"))
+    assert (enabled, kind) == (False, "function")
+    assert (distance, stop_s) == (run.distance_m, run.stop_time_s)
+
+
+def test_the_kernel_records_match_the_configured_parameters() -> None:
+    """Each record the kernel takes carries its dataclass's values under the same names."""
+    cfg = load_plant_config()
+    p = cfg.params
+    b = bike.packed(p.bike)
+    assert b.mass_kg == p.bike.mass_kg and b.pitch_dof is p.bike.pitch_dof
+    assert b.tip_over_rad == p.bike.tip_over_rad and b.cg_to_front_m == p.bike.cg_to_front_m
+    t = tyre.packed(cfg.surfaces["slippery"])
+    assert t._asdict() == dataclasses.asdict(cfg.surfaces["slippery"])
+    m = hydraulics.packed(p.modulator)
+    assert m.linear == (p.modulator.cam_law == "linear")
+    assert m.cam_stall_torque_nm == p.modulator.cam_stall_torque_nm
+    lever = cfg.levers["moderate"]
+    assert lever.packed._asdict() == dataclasses.asdict(lever)
