@@ -113,15 +113,18 @@ def breakdown(plant, ecu_cfg: EcuConfig, n: int) -> None:  # type: ignore[no-unt
         best(f) / k * 1e6
         for f, k in ((ecu_only, ticks), (sensors_only, ticks), (substeps_only, steps))
     )
-    with jit.interpreted():
-        a_py = best(substeps_only) / steps * 1e6
     print(
         f"breakdown          : ECU {e:.1f} us a tick, sensors {s_:.1f} us a tick, plant "
         f"{a:.2f} us a sub-step ({ticks} ticks, {steps} sub-steps)"
     )
+    if not jit.ENABLED:
+        print("plant, interpreted : the kernel is off (MOTOABS_JIT=0 or no numba): as above")
+        return
+    with jit.interpreted():  # the compiled plant's state arrays, read by the interpreter
+        a_py = best(substeps_only) / steps * 1e6
     print(
-        f"plant, interpreted : {a_py:.2f} us a sub-step -> the compiled kernel "
-        f"{a_py / a:.1f}x faster (per-tick Python included)"
+        f"plant, interpreted : {a_py:.2f} us a sub-step on arrays -> the compiled kernel "
+        f"{a_py / a:.1f}x faster (per-tick Python included; MOTOABS_JIT=0 runs on lists)"
     )
 
 

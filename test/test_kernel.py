@@ -83,17 +83,18 @@ def test_the_switch_runs_the_kernel_interpreted_in_a_fresh_process() -> None:
         "from motoabs_ros.ecu.ecu import load_ecu_config; "
         "from motoabs_ros.sim.closedloop import run_stop; "
         "r = run_stop(plant.load_plant_config(), load_ecu_config().make('smc_pwm')); "
-        "print(json.dumps([jit.ENABLED, type(plant.substeps).__name__, r.distance_m, "
-        "r.stop_time_s]))"
+        "x = plant.Plant(plant.load_plant_config())._x; "
+        "print(json.dumps([jit.ENABLED, type(plant.substeps).__name__, type(x).__name__, "
+        "r.distance_m, r.stop_time_s]))"
     )
     env = dict(os.environ, MOTOABS_JIT="0")
     res = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=120
     )
     assert res.returncode == 0, res.stderr[-500:]
-    enabled, kind, distance, stop_s = json.loads(res.stdout.strip().splitlines()[-1])
+    enabled, kind, state, distance, stop_s = json.loads(res.stdout.strip().splitlines()[-1])
     run = run_stop(load_plant_config(), load_ecu_config().make("smc_pwm"))
-    assert (enabled, kind) == (False, "function")
+    assert (enabled, kind, state) == (False, "function", "list")
     assert (distance, stop_s) == (run.distance_m, run.stop_time_s)
 
 
@@ -111,3 +112,23 @@ def test_the_kernel_records_match_the_configured_parameters() -> None:
     assert m.cam_stall_torque_nm == p.modulator.cam_stall_torque_nm
     lever = cfg.levers["moderate"]
     assert lever.packed._asdict() == dataclasses.asdict(lever)
+
+
+def test_a_full_event_buffer_hands_back_and_the_stop_goes_on_unchanged(monkeypatch) -> None:
+    """With room for one event only, the kernel hands back to the plant after each event; the
+    events and every tick are those of the stop with the usual buffer."""
+    usual = {name: _stop(name) for name in ("no_pitch", "tip_over", "pulse")}
+    with jit.interpreted():
+        monkeypatch.setattr(plant_module, "EVENT_ROOM", 4)  # hand back once one event waits
+        for name, stop in usual.items():
+            assert len(stop["events"]) >= 2
+            assert _stop(name) == stop
+
+
+def test_load_kernel_leaves_the_plant_compiled_and_ready() -> None:
+    cfg = load_plant_config()
+    plant_module.load_kernel(cfg)
+    assert plant_module.substeps.signatures  # a compiled entry exists in this process
+    plant = plant_module.Plant(cfg)
+    plant.advance(1.0)
+    assert plant.tick == 1 and plant.distance_m > 0.0

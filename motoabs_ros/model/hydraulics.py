@@ -13,12 +13,10 @@ import math
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
-import numpy as np
-
 from ..config import param
 from ..errors import ConfigError
 from .bike import GRAVITY_MPS2
-from .jit import kernel, python_of
+from .jit import kernel, python_of, state
 
 
 class LeverK(NamedTuple):
@@ -297,7 +295,7 @@ class Modulator:
     def __init__(self, p: ModulatorParams) -> None:
         self.p = p
         self.k = packed(p)
-        self.x = np.zeros(5)
+        self.x = state(5)
         self._dt_s = math.nan  # the step the factors below are for (none yet)
         self._motor_gain = self._valve_decay = math.nan
 

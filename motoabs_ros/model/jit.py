@@ -21,6 +21,8 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import Any, TypeVar, cast
 
+import numpy as np
+
 F = TypeVar("F", bound=Callable[..., Any])
 
 numba: Any
@@ -39,6 +41,18 @@ def kernel(fn: F) -> F:
     if not ENABLED:
         return fn
     return cast(F, numba.njit(cache=True)(fn))
+
+
+def state(n: int) -> Any:
+    """A zeroed state vector the kernel steps in place: an array when compiled, a list of floats
+    when interpreted (the interpreter reads and writes a list's floats several times faster than
+    an array's elements; the numbers are the same IEEE doubles either way)."""
+    return np.zeros(n) if ENABLED else [0.0] * n
+
+
+def values(x: Any) -> list[float]:
+    """The entries of a state vector as Python floats."""
+    return x.tolist() if isinstance(x, np.ndarray) else list(x)
 
 
 def python_of(fn: F) -> F:

@@ -23,13 +23,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from ..config import Layout, build, build_map, choose, config_dir, load_param_file, param
 from ..errors import ConfigError
 from ..signals import SensorSample, Truth
 from . import bike as bike_model
-from . import hydraulics
+from . import hydraulics, jit
 from . import tyre as tyre_model
 from .bike import GRAVITY_MPS2, BikeK, BikeParams, Loads, loads, loads_k, pitched_k
 from .faults import FaultInjector, FaultSpec, parse_schedule
@@ -316,7 +314,7 @@ EVENT_ROOM = 64
 def _push(x: Any, ev: Any, code: float, t_s: float) -> None:
     """Append an event to the buffer."""
     n = int(x[N_EVENTS])
-    ev[n, 0], ev[n, 1] = code, t_s
+    ev[2 * n], ev[2 * n + 1] = code, t_s
     x[N_EVENTS] = n + 1
 
 
@@ -358,9 +356,7 @@ def body(
             x[LIFTED_S] += h
         _keep_loads(x, ld)
         return ld
-    if x[PITCH] <= 0.0 and not ld.lifted:
-        _keep_loads(x, ld)
-        return ld
+    # here the rear is up (pitch above 0) or has just unloaded (eq. 4's rear load 0)
     ld, acc = pitched_k(b, v, mu, x[PITCH], x[PITCH_RATE])
     x[PITCH_RATE] += acc * h
     x[PITCH] += x[PITCH_RATE] * h
@@ -560,9 +556,9 @@ class Plant:
     def __post_init__(self) -> None:
         cfg = self.config
         p = cfg.params
-        self._x = np.zeros(N_EVENTS + 1)
+        self._x = jit.state(N_EVENTS + 1)
         self._x[STOP_T] = self._x[TIP_T] = math.nan
-        self._ev = np.zeros((EVENT_ROOM, 2))
+        self._ev = jit.state(2 * EVENT_ROOM)  # (code, time) of each event, in a row
         self.road = cfg.road
         self._segment = -1
         self._next_segment_m = 0.0
@@ -710,7 +706,7 @@ class Plant:
 
     def truth(self) -> Truth:
         """Ground truth at the current tick."""
-        x, m = self._x.tolist(), self.modulator.x.tolist()  # one read of each state array
+        x, m = jit.values(self._x), jit.values(self.modulator.x)  # one read of each state
         v, w = x[SPEED], x[FRONT]
         slip = true_slip(v, w, self.bike.wheel_radius_m, self._floor_mps)
         return Truth(
@@ -776,7 +772,8 @@ class Plant:
     def _take_events(self) -> None:
         """The kernel's events, in the order they came, into :attr:`events`."""
         n = int(self._x[N_EVENTS])
-        for code, t_s in self._ev[:n].tolist():
+        ev = jit.values(self._ev[: 2 * n])
+        for code, t_s in zip(ev[::2], ev[1::2]):
             self.events.append(Event(t_s, EVENT_NAMES[int(code)]))
         self._x[N_EVENTS] = 0.0
 
