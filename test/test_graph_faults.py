@@ -221,15 +221,19 @@ def test_a_run_started_with_sigint_ignored_still_ends_on_ctrl_c(tmp_path: Path, 
     assert not any(node_pids(n, domain_id) for n in NODES)
 
 
-@pytest.mark.parametrize("after_s", [0.5, 1.0, 6.0])
+@pytest.mark.parametrize("after_s", [0.5, 1.0, 4.5])
 def test_a_logger_killed_outright_loses_at_most_its_flush_interval(
-    tmp_path: Path, domain_id: int, after_s: float
+    tmp_path: Path, domain_id: int, after_s: float, plant_cfg, ecu_cfg
 ):
-    """SIGKILL of the logger during a 6.9 s realtime stop; then `motoabs bag recover`."""
+    """SIGKILL of the logger during a 6 s realtime stop; then `motoabs bag recover`."""
     from rosbags.highlevel import AnyReader
 
     from motoabs_ros.bag.writer import FLUSH_INTERVAL_S
 
+    # the kill must land well inside the stop (a kill at its very end races the stop's report)
+    scenario = dict(surface="slippery", lever="low", v0_kmh=130.0)
+    stop_s = run_stop(plant_cfg.with_scenario(**scenario), ecu_cfg.make("off")).stop_time_s
+    assert stop_s is not None and stop_s > after_s + 1.0
     bag = tmp_path / "bag"
     proc = start_run(
         bag,

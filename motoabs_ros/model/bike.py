@@ -92,7 +92,6 @@ class Loads(NamedTuple):
     lifted: bool
 
 
-@kernel
 def loads_k(p: BikeK, speed_mps: float, mu_front: float, mu_rear: float) -> Loads:
     """Solve eq. 4 with M*a = Fw + Fxf + Fxr for a (instantaneous load transfer).
 
@@ -114,7 +113,9 @@ def loads_k(p: BikeK, speed_mps: float, mu_front: float, mu_rear: float) -> Load
     return Loads(weight, 0.0, (fw + mu_front * weight) / m, True)
 
 
-@kernel
+loads_k = kernel(loads_k)
+
+
 def pitched_k(
     p: BikeK, speed_mps: float, mu_front: float, pitch_rad: float, pitch_radps: float
 ) -> tuple[Loads, float]:
@@ -150,6 +151,9 @@ def pitched_k(
     nf = max(0.0, m * (base + x * acc))
     a_cg = (mu_front * nf + fw) / m
     return Loads(nf, 0.0, a_cg + z * acc + x * pitch_radps * pitch_radps, True), acc
+
+
+pitched_k = kernel(pitched_k)
 
 
 def loads(p: BikeParams | BikeK, speed_mps: float, mu_front: float, mu_rear: float) -> Loads:

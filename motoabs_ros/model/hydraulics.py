@@ -31,7 +31,6 @@ class LeverK(NamedTuple):
     pulse_release_s: float
 
 
-@kernel
 def lever_pressure(p: LeverK, t_s: float) -> float:
     """Master pressure at time ``t_s`` after the rider starts to brake, Pa."""
     if t_s <= 0.0:
@@ -48,6 +47,9 @@ def lever_pressure(p: LeverK, t_s: float) -> float:
         return p.hold_pa
     share = (t_s - p.ease_at_s) / p.ease_s
     return p.plateau_pa + (p.hold_pa - p.plateau_pa) * share
+
+
+lever_pressure = kernel(lever_pressure)
 
 
 @dataclass(frozen=True)
@@ -195,7 +197,6 @@ def packed(p: ModulatorParams) -> ModK:
 CAM, CAM_RATE, FLUID, CALIPER, TORQUE = range(5)
 
 
-@kernel
 def lift_m(p: ModK, cam_rad: float) -> float:
     """Cam lift h(theta): harmonic law (zero slope at both ends) or linear, m."""
     if p.linear:
@@ -203,7 +204,9 @@ def lift_m(p: ModK, cam_rad: float) -> float:
     return p.k_lift * (1.0 - math.cos(p.k_angle * cam_rad))
 
 
-@kernel
+lift_m = kernel(lift_m)
+
+
 def lift_slope(p: ModK, cam_rad: float) -> float:
     """dh/dtheta at cam angle ``cam_rad``, m/rad."""
     if p.linear:
@@ -211,7 +214,9 @@ def lift_slope(p: ModK, cam_rad: float) -> float:
     return p.k_lift * p.k_angle * math.sin(p.k_angle * cam_rad)
 
 
-@kernel
+lift_slope = kernel(lift_slope)
+
+
 def modulator_step(
     p: ModK,
     x: Any,
@@ -267,6 +272,9 @@ def modulator_step(
     pa = (fluid - displaced) / c
     x[CALIPER] = pa if pa > 0.0 else 0.0
     return x[CALIPER]  # type: ignore[no-any-return]
+
+
+modulator_step = kernel(modulator_step)
 
 
 class _State:

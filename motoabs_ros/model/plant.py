@@ -310,7 +310,6 @@ EVENT_NAMES = {1: "rear_lift_off", 2: "rear_touch_down", 3: "stopped", 4: "tip_o
 EVENT_ROOM = 64
 
 
-@kernel
 def _push(x: Any, ev: Any, code: float, t_s: float) -> None:
     """Append an event to the buffer."""
     n = int(x[N_EVENTS])
@@ -318,14 +317,18 @@ def _push(x: Any, ev: Any, code: float, t_s: float) -> None:
     x[N_EVENTS] = n + 1
 
 
-@kernel
+_push = kernel(_push)
+
+
 def _keep_loads(x: Any, ld: Loads) -> None:
     """The loads of this sub-step, kept for the truth."""
     x[LOAD_FRONT], x[LOAD_REAR], x[LOAD_DECEL] = ld.front_n, ld.rear_n, ld.decel_mps2
     x[LOAD_LIFTED] = 1.0 if ld.lifted else 0.0
 
 
-@kernel
+_keep_loads = kernel(_keep_loads)
+
+
 def body(
     x: Any,
     b: BikeK,
@@ -383,7 +386,9 @@ def body(
     return ld
 
 
-@kernel
+body = kernel(body)
+
+
 def step_motion(
     x: Any,
     b: BikeK,
@@ -446,7 +451,9 @@ def step_motion(
     return x[DIST] >= next_segment_m  # type: ignore[no-any-return]
 
 
-@kernel
+step_motion = kernel(step_motion)
+
+
 def substeps(
     x: Any,
     mx: Any,
@@ -490,6 +497,9 @@ def substeps(
         if x[N_EVENTS] > EVENT_ROOM - 4:
             return i + 1, False
     return n_steps, False
+
+
+substeps = kernel(substeps)
 
 
 class _Slot:

@@ -1,17 +1,16 @@
 """Pacejka magic-formula adhesion with speed-dependent parameters (eq. 7, Table 2; docs/model.md
 s. 5).
 
-One formula serves two callers: the plant steps it on plain floats (``math``
-functions, fast per call) and plots/identification evaluate it on numpy
-arrays. :data:`SCALAR` and :data:`VECTOR` are the two function sets it is
-written against, so there is a single copy of the equations.
+One formula serves two callers: the plant's compiled kernel steps it on floats (``math``
+functions) and plots/identification evaluate it on numpy arrays; :func:`coefficients_k` takes
+either, choosing the function set by the type of the speed, so there is a single copy of the
+equations.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from types import SimpleNamespace
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -19,27 +18,6 @@ import numpy as np
 from ..config import param
 from ..errors import ConfigError
 from .jit import kernel, python_of
-
-SCALAR = SimpleNamespace(
-    sin=math.sin,
-    cos=math.cos,
-    atan=math.atan,
-    asin=math.asin,
-    tan=math.tan,
-    log1p=math.log1p,
-    minimum=min,
-    maximum=max,
-)
-VECTOR = SimpleNamespace(
-    sin=np.sin,
-    cos=np.cos,
-    atan=np.arctan,
-    asin=np.arcsin,
-    tan=np.tan,
-    log1p=np.log1p,
-    minimum=np.minimum,
-    maximum=np.maximum,
-)
 
 #: mu_s / D is clipped here: asin(1) would put C at 1, where tan(pi / 2C) has no finite value.
 MAX_RATIO = 0.995
@@ -93,42 +71,39 @@ def packed(p: TyreParams) -> TyreK:
     return TyreK(*(float(getattr(p, name)) for name in TyreK._fields))
 
 
-def _eq7(xp: SimpleNamespace) -> Any:
-    """Eq. 7's coefficients written against the function set ``xp`` (one source for both)."""
-    asin, log1p, tan, atan, minimum = xp.asin, xp.log1p, xp.tan, xp.atan, xp.minimum
-
-    def eq7(p: Any, speed_mps: Any) -> tuple[Any, Any, Any, Any, Any]:
-        v = speed_mps
-        f = p.c1 + p.c2 * v
-        d = p.mu_max + p.c3 * v
-        ratio = minimum(p.mu_s / d, MAX_RATIO)
-        c = 2.0 - (2.0 / math.pi) * asin(ratio) + p.c4 * log1p(v / p.c5)
-        b = p.slip_stiffness / (c * d) + p.c6 * v
-        # SH = f / (B*C*D) with the speed-dependent B: the curve's slope at zero slip is B*C*D, so
-        # mu at zero slip is the rolling resistance f (docs/model.md s. 5).
-        sh = f / (b * c * d)
-        bsm = b * (p.slip_peak + sh)
-        e = (bsm - tan(math.pi / (2.0 * c))) / (bsm - atan(bsm)) + p.c7 * v
-        return d, c, b, minimum(e, MAX_E), sh
-
-    return eq7
-
-
-#: Eq. 7's coefficients at one speed, compiled (the plant's sub-step; ``p`` a :class:`TyreK`).
-coefficients_k = kernel(_eq7(SCALAR))
-_coefficients_vector = _eq7(VECTOR)
+def coefficients_k(p: Any, speed_mps: Any) -> tuple[Any, Any, Any, Any, Any]:
+    """(D, C, B, E, SH) of eq. 7 at vehicle speed ``speed_mps``: a float (``math``: the
+    kernel, fast per call) or a numpy array (``numpy``: figures and identification). ``p``: a
+    :class:`TyreK` in the kernel, or anything with TyreParams' fields."""
+    v = speed_mps
+    scalar = isinstance(v, float)  # a compile-time constant in the kernel
+    f = p.c1 + p.c2 * v
+    d = p.mu_max + p.c3 * v
+    ratio = min(p.mu_s / d, MAX_RATIO) if scalar else np.minimum(p.mu_s / d, MAX_RATIO)
+    asin = math.asin(ratio) if scalar else np.arcsin(ratio)
+    log = math.log1p(v / p.c5) if scalar else np.log1p(v / p.c5)
+    c = 2.0 - (2.0 / math.pi) * asin + p.c4 * log
+    b = p.slip_stiffness / (c * d) + p.c6 * v
+    # SH = f / (B*C*D) with the speed-dependent B: the curve's slope at zero slip is B*C*D, so mu
+    # at zero slip is the rolling resistance f (docs/model.md s. 5).
+    sh = f / (b * c * d)
+    bsm = b * (p.slip_peak + sh)
+    tan = math.tan(math.pi / (2.0 * c)) if scalar else np.tan(math.pi / (2.0 * c))
+    atan = math.atan(bsm) if scalar else np.arctan(bsm)
+    e = (bsm - tan) / (bsm - atan) + p.c7 * v
+    e = min(e, MAX_E) if scalar else np.minimum(e, MAX_E)
+    return d, c, b, e, sh
 
 
-def coefficients(
-    p: TyreParams | TyreK, speed_mps: Any, xp: SimpleNamespace = SCALAR
-) -> tuple[Any, Any, Any, Any, Any]:
-    """(D, C, B, E, SH) of eq. 7 at vehicle speed ``speed_mps`` (float with SCALAR, array with
-    VECTOR)."""
-    eq7 = python_of(coefficients_k) if xp is SCALAR else _coefficients_vector
-    return eq7(p, speed_mps)  # type: ignore[no-any-return]
+coefficients_k = kernel(coefficients_k)
 
 
-@kernel
+def coefficients(p: TyreParams | TyreK, speed_mps: Any) -> tuple[Any, Any, Any, Any, Any]:
+    """:func:`coefficients_k` for a caller outside the kernel (``p`` as configured; float or
+    array speed)."""
+    return python_of(coefficients_k)(p, speed_mps)
+
+
 def adhesion_and_slope(
     slip: float, coeffs: tuple[float, float, float, float, float]
 ) -> tuple[float, float]:
@@ -142,6 +117,9 @@ def adhesion_and_slope(
     return d * math.sin(ang), d * math.cos(ang) * c / (1.0 + phi * phi) * dphi
 
 
+adhesion_and_slope = kernel(adhesion_and_slope)
+
+
 def adhesion(p: TyreParams, slip: Any, speed_mps: Any) -> Any:
     """mu_x(S, Vv) of eq. 7, broadcast over numpy arrays of slip and speed.
 
@@ -150,7 +128,7 @@ def adhesion(p: TyreParams, slip: Any, speed_mps: Any) -> Any:
     """
     slip = np.asarray(slip, dtype=float)
     speed = np.asarray(speed_mps, dtype=float)
-    d, c, b, e, sh = coefficients(p, speed, VECTOR)
+    d, c, b, e, sh = coefficients(p, speed)
     s = slip + sh
     bs = b * s
     return d * np.sin(c * np.arctan(bs - e * (bs - np.arctan(bs))))
