@@ -16,7 +16,7 @@ from typing import Any, NamedTuple
 from ..config import param
 from ..errors import ConfigError
 from .bike import GRAVITY_MPS2
-from .jit import kernel, python_of, state
+from .jit import Slot, kernel, python_of, state
 
 
 class LeverK(NamedTuple):
@@ -277,28 +277,15 @@ def modulator_step(
 modulator_step = kernel(modulator_step)
 
 
-class _State:
-    """One entry of the modulator's state array as a float attribute."""
-
-    def __init__(self, index: int) -> None:
-        self.index = index
-
-    def __get__(self, obj: Modulator, owner: object = None) -> float:
-        return float(obj.x[self.index])
-
-    def __set__(self, obj: Modulator, value: float) -> None:
-        obj.x[self.index] = value
-
-
 class Modulator:
     """State of the modulator: cam angle, cam speed and the fluid held on the caliper side (an
     array the kernel steps in place; the attributes read and write it)."""
 
-    cam_rad = _State(CAM)
-    cam_radps = _State(CAM_RATE)
-    fluid_m3 = _State(FLUID)  # above the zero-pressure volume with the piston at idle
-    caliper_pa = _State(CALIPER)
-    cam_torque_nm = _State(TORQUE)
+    cam_rad = Slot("x", CAM)
+    cam_radps = Slot("x", CAM_RATE)
+    fluid_m3 = Slot("x", FLUID)  # above the zero-pressure volume with the piston at idle
+    caliper_pa = Slot("x", CALIPER)
+    cam_torque_nm = Slot("x", TORQUE)
 
     def __init__(self, p: ModulatorParams) -> None:
         self.p = p

@@ -55,6 +55,20 @@ def values(x: Any) -> list[float]:
     return x.tolist() if isinstance(x, np.ndarray) else list(x)
 
 
+class Slot:
+    """One entry of a state vector its owner holds as attribute ``vector``, read and written as a
+    float attribute (the kernel steps the vector; the owner's callers see names)."""
+
+    def __init__(self, vector: str, index: int) -> None:
+        self.vector, self.index = vector, index
+
+    def __get__(self, obj: Any, owner: object = None) -> float:
+        return float(getattr(obj, self.vector)[self.index])
+
+    def __set__(self, obj: Any, value: float) -> None:
+        getattr(obj, self.vector)[self.index] = value
+
+
 def python_of(fn: F) -> F:
     """The interpreted function behind a kernel function (itself when not compiled)."""
     return cast(F, getattr(fn, "py_func", fn))

@@ -502,31 +502,15 @@ def substeps(
 substeps = kernel(substeps)
 
 
-class _Slot:
-    """One entry of the plant's state array as a float attribute."""
-
-    def __init__(self, index: int) -> None:
-        self.index = index
-
-    def __get__(self, obj: Plant, owner: object = None) -> float:
-        return float(obj._x[self.index])
-
-    def __set__(self, obj: Plant, value: float) -> None:
-        obj._x[self.index] = value
-
-
-class _Moment:
+class _Moment(jit.Slot):
     """A time in the state array that may not have come yet (NaN there, None here)."""
 
-    def __init__(self, index: int) -> None:
-        self.index = index
-
-    def __get__(self, obj: Plant, owner: object = None) -> float | None:
-        t = float(obj._x[self.index])
+    def __get__(self, obj: Any, owner: object = None) -> float | None:  # type: ignore[override]
+        t = float(getattr(obj, self.vector)[self.index])
         return None if math.isnan(t) else t
 
-    def __set__(self, obj: Plant, value: float | None) -> None:
-        obj._x[self.index] = math.nan if value is None else value
+    def __set__(self, obj: Any, value: float | None) -> None:
+        getattr(obj, self.vector)[self.index] = math.nan if value is None else value
 
 
 @dataclass
@@ -550,18 +534,18 @@ class Plant:
     config: PlantConfig
     events: list[Event] = field(default_factory=list)
 
-    speed_mps = _Slot(SPEED)
-    front_radps = _Slot(FRONT)
-    rear_radps = _Slot(REAR)
-    distance_m = _Slot(DIST)
-    front_angle_rad = _Slot(FRONT_ANGLE)
-    rear_angle_rad = _Slot(REAR_ANGLE)
-    pitch_rad = _Slot(PITCH)  # nose down positive: the rear is up by L sin(pitch)
-    pitch_radps = _Slot(PITCH_RATE)
-    pitch_max_rad = _Slot(PITCH_MAX)
-    lifted_s = _Slot(LIFTED_S)  # time with the rear wheel in the air
-    stop_time_s = _Moment(STOP_T)
-    tip_over_s = _Moment(TIP_T)
+    speed_mps = jit.Slot("_x", SPEED)
+    front_radps = jit.Slot("_x", FRONT)
+    rear_radps = jit.Slot("_x", REAR)
+    distance_m = jit.Slot("_x", DIST)
+    front_angle_rad = jit.Slot("_x", FRONT_ANGLE)
+    rear_angle_rad = jit.Slot("_x", REAR_ANGLE)
+    pitch_rad = jit.Slot("_x", PITCH)  # nose down positive: the rear is up by L sin(pitch)
+    pitch_radps = jit.Slot("_x", PITCH_RATE)
+    pitch_max_rad = jit.Slot("_x", PITCH_MAX)
+    lifted_s = jit.Slot("_x", LIFTED_S)  # time with the rear wheel in the air
+    stop_time_s = _Moment("_x", STOP_T)
+    tip_over_s = _Moment("_x", TIP_T)
 
     def __post_init__(self) -> None:
         cfg = self.config
