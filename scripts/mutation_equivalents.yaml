@@ -123,3 +123,19 @@ motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_24: >-
 motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_36: >-
   the count of modulator samples judged starts as None instead of 0: the first sample with both
   pressures finds no reference (its caliper NaN) and sets the count to 0 before it is compared.
+# Third sample (seed 3, 2026-12-18), on the model as the compiled kernel has it:
+motoabs_ros.model.bike.x_loads_k__mutmut_32: >-
+  'nf < weight' to '<=': differs only with the front load exactly at the bike's weight (the
+  same change as x_loads__mutmut_32 before the kernel).
+motoabs_ros.model.hydraulics.x_modulator_step__mutmut_67: >-
+  '>= cam_travel_rad' to '>' at full lift: differs only with the cam landing exactly on full
+  travel; once past it the clamp acts the same (cam at travel, its speed no longer positive), and
+  a cam held there by a lifting motor overshoots again on the next step and is clamped again.
+motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_11: >-
+  the any-bad flag starts as None instead of False: it is only read as 'not self._any_bad'.
+motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_106: >-
+  the front wheel's rise of a sample without a previous front reading is "" instead of None: it
+  is kept as the previous rise, which is only read as '(prev_rise or 0.0)'.
+motoabs_ros.ecu.monitor.xǁMonitorǁ_screen_slow__mutmut_86: >-
+  '<=' to '<' at the lower end of the accelerometer's rest band: differs only with the reading
+  exactly at the band's edge.

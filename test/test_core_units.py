@@ -11,14 +11,15 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from motoabs_ros.ecu.controllers import ControlInputs, Off, OffGains
+from motoabs_ros.config import config_dir
+from motoabs_ros.ecu.controllers import ControlInputs, Off, OffGains, SmcGains, SmcPwm
 from motoabs_ros.ecu.monitor import ACCEL, Monitor
 from motoabs_ros.errors import ConfigError
 from motoabs_ros.model import plant as plant_module
 from motoabs_ros.model.faults import parse_schedule, schedule_text
 from motoabs_ros.model.hydraulics import LeverProgramme, Modulator
 from motoabs_ros.model.jit import interpreted
-from motoabs_ros.model.plant import Plant
+from motoabs_ros.model.plant import Plant, load_plant_config
 from motoabs_ros.signals import SensorSample
 
 MASTER_PA = 8e6
@@ -988,3 +989,36 @@ def test_a_pulsing_lever_without_room_to_squeeze_says_the_rule_it_breaks():
     msg = str(err.value)
     assert msg.startswith("lever.x.pulse_release_s: 0.35 leaves no squeeze")
     assert msg.endswith("give 0 < pulse_release_s < pulse_period_s - ramp_s")
+
+
+def test_the_sliding_mode_law_takes_no_error_rate_on_its_first_tick():
+    """Eq. 10's backward difference needs a previous error: on the first tick dE/dt is 0, so a
+    slip at the target asks for nothing, and the law's sliding variable is the error alone."""
+    gains = SmcGains(target_slip=0.2, lambda_s=0.05, boundary=0.5)
+    law = SmcPwm(gains)
+    x = ControlInputs(slip=0.2, wheel_accel_mps2=-10.0, speed_mps=20.0, dt_s=0.01)
+    assert law.command(x) == 0.0 and law.sliding == 0.0
+    # the second tick differences against the first: slip 0.01 higher in 10 ms
+    y = ControlInputs(slip=0.21, wheel_accel_mps2=-10.0, speed_mps=20.0, dt_s=0.01)
+    assert law.command(y) == pytest.approx((-0.01 + 0.05 * (-0.01 / 0.01)) / 0.5)
+
+
+def test_a_plant_config_from_several_files_names_them_all_and_takes_the_last_value(tmp_path):
+    over = tmp_path / "faster.yaml"
+    over.write_text("plant_node:\n  ros__parameters:\n    scenario:\n      v0_kmh: 50.0\n")
+    base = config_dir() / "plant.yaml"
+    cfg = load_plant_config([base, over])
+    assert cfg.source == f"{base} + {over}"
+    assert cfg.scenario.v0_kmh == 50.0
+
+
+def test_the_summary_carries_the_ecu_s_detections_in_the_order_they_came(plant_cfg, ecu_cfg):
+    from motoabs_ros.sim.closedloop import run_stop
+    from motoabs_ros.sim.metrics import summarise
+
+    cfg = plant_cfg.with_scenario(faults="front_wheel:zero@0.3;modulator:motor_open@0.2")
+    run = run_stop(cfg, ecu_cfg.make("smc_pwm"))
+    got = summarise(run).detections
+    assert len(got) >= 1
+    assert got == [d.as_dict() for d in sorted(run.detections, key=lambda d: d.detected_s)]
+    assert [d["detected_s"] for d in got] == sorted(d["detected_s"] for d in got)

@@ -416,3 +416,22 @@ def test_no_false_alarm_in_any_healthy_stop(plant_cfg, ecu_cfg, surface):
     # a single unconfirmed detection is allowed (and shown by `motoabs faults`), a run of them is
     # not
     assert all(d["count"] == 1 for a in alarms for d in a["detections"]), alarms
+
+
+@pytest.mark.parametrize(("surface", "at_s"), [("asphalt", 0.16), ("slippery", 0.17)])
+def test_a_motor_that_opens_with_the_cam_lifted_is_found_once_the_cam_should_be_home(
+    plant_cfg, ecu_cfg, surface, at_s
+):
+    """The motor's circuit opens while the cam is lifted (mid-release): the gearbox holds the cam
+    there, the ECU commands compress, its model of the cam goes home, and the caliper stays below
+    the master: the at-home check (the spool should connect them) confirms it within a quarter of
+    a second. (Without that check the open-travel one finds it only a second later, at the next
+    whole release.)"""
+    cfg = plant_cfg.with_scenario(
+        surface=surface, lever="moderate", faults=f"modulator:motor_open@{at_s}"
+    )
+    run = run_stop(cfg, ecu_cfg.make("smc_pwm"))
+    cams = [t.cam_rad for t in run.truths if abs(t.stamp_s - at_s) < 1e-9]
+    assert cams and cams[0] > 0.6  # the cam was well off home when the motor opened
+    found = [d.detected_s for d in run.detections if d.code == "MODULATOR_NO_RESPONSE"]
+    assert found and found[0] - at_s < 0.25

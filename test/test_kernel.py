@@ -114,17 +114,6 @@ def test_the_kernel_records_match_the_configured_parameters() -> None:
     assert lever.packed._asdict() == dataclasses.asdict(lever)
 
 
-def test_a_full_event_buffer_hands_back_and_the_stop_goes_on_unchanged(monkeypatch) -> None:
-    """With room for one event only, the kernel hands back to the plant after each event; the
-    events and every tick are those of the stop with the usual buffer."""
-    usual = {name: _stop(name) for name in ("no_pitch", "tip_over", "pulse")}
-    with jit.interpreted():
-        monkeypatch.setattr(plant_module, "EVENT_ROOM", 4)  # hand back once one event waits
-        for name, stop in usual.items():
-            assert len(stop["events"]) >= 2
-            assert _stop(name) == stop
-
-
 def test_load_kernel_leaves_the_plant_compiled_and_ready() -> None:
     cfg = load_plant_config()
     plant_module.load_kernel(cfg)

@@ -8,8 +8,10 @@ import numpy as np
 import pytest
 
 from motoabs_ros.config import load_param_file
+from motoabs_ros.model import plant as plant_module
 from motoabs_ros.model.bike import GRAVITY_MPS2
 from motoabs_ros.model.hydraulics import LeverProgramme
+from motoabs_ros.model.jit import interpreted
 from motoabs_ros.model.plant import Plant, plant_config_from_params
 from motoabs_ros.model.tyre import adhesion
 from motoabs_ros.sim.closedloop import run_stop
@@ -306,3 +308,35 @@ def test_cam_law_lift_and_its_slope_agree(plant_cfg, law):
     m.cam_rad = 0.0
     # the linear cam has its full slope at idle; the harmonic one none (the slow first release)
     assert (m.lift_slope_m_per_rad() > 0.0) == (law == "linear")
+
+
+def test_a_full_event_buffer_hands_back_and_the_stop_goes_on_unchanged(
+    plant_cfg, ecu_cfg, monkeypatch
+):
+    """With room for one waiting event only, the kernel hands back to the plant after each event
+    (interpreted, where its buffer size is read at run time); events and every tick are those of
+    the stop with the usual buffer. The stops lift the rear (with and without pitch) and tip
+    over."""
+    no_pitch = dataclasses.replace(
+        plant_cfg,
+        params=dataclasses.replace(
+            plant_cfg.params, bike=dataclasses.replace(plant_cfg.params.bike, pitch_dof=False)
+        ),
+    )
+    cases = [
+        no_pitch.with_scenario(lever="locked", v0_kmh=90.0),
+        plant_cfg.with_scenario(lever="locked", v0_kmh=130.0, mu_scale=1.6),
+    ]
+
+    def stop(cfg):  # type: ignore[no-untyped-def]
+        run = run_stop(cfg, ecu_cfg.make("none"), max_duration_s=8.0)
+        return [(e.stamp_s, e.name) for e in run.events], [
+            dataclasses.astuple(t) for t in run.truths
+        ]
+
+    with interpreted():
+        usual = [stop(c) for c in cases]
+        monkeypatch.setattr(plant_module, "EVENT_ROOM", 4)  # hand back once one event waits
+        small = [stop(c) for c in cases]
+    assert all(len(events) >= 2 for events, _ in usual)
+    assert small == usual

@@ -2,9 +2,10 @@
 
 The tyre, load, pitch, modulator and lever equations are plain functions over floats and tuples
 (no objects), so numba compiles the very source the rest of the package reads: one copy of each
-equation, interpreted or compiled. :func:`kernel` marks such a function. It is compiled on first
-use and cached beside the source (``__pycache__``), so a process after the first loads it in a
-fraction of a second.
+equation, interpreted or compiled. :func:`kernel` wraps such a function, by assignment
+(``f = kernel(f)``) rather than as a decorator: mutmut leaves decorated functions out of mutation
+testing. It is compiled on first use and cached beside the source (``__pycache__``), so a process
+after the first loads it in a fraction of a second.
 
 Compiled and interpreted runs give the same numbers (IEEE doubles either way, no fast-math, the
 same C library for ``sin`` and friends; the suite checks it stop by stop with
