@@ -50,9 +50,14 @@ def main() -> None:
     for _ in range(args.repeat):
         dt, pool = timed("process pool, 2 workers", lambda: execute(plant, ecu, stops, 2), n)
         pool_s = min(pool_s, dt)
+    import dask
     from distributed import Client, LocalCluster
 
+    # Dask's statistical profiler samples each worker's stack every 10 ms: with a compute-bound
+    # pure-Python task it took the median stop from 10.8 to 16.4 ms (one worker, the same stop
+    # 40 times); a campaign cluster is better off without it (README, Campaigns)
     with (
+        dask.config.set({"distributed.worker.profile.enabled": False}),
         LocalCluster(
             n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
         ) as c,
