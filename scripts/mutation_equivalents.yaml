@@ -72,6 +72,7 @@ motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_88: *fastpath
 motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_96: *fastpath
 motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_104: *fastpath
 motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_126: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_69: *fastpath
 motoabs_ros.model.bike.x_loads__mutmut_32: >-
   'nf < weight' to '<=': differs only with the front load exactly at the bike's weight.
 motoabs_ros.model.bike.x_loads__mutmut_36: >-

@@ -1022,3 +1022,29 @@ def test_the_summary_carries_the_ecu_s_detections_in_the_order_they_came(plant_c
     assert len(got) >= 1
     assert got == [d.as_dict() for d in sorted(run.detections, key=lambda d: d.detected_s)]
     assert [d["detected_s"] for d in got] == sorted(d["detected_s"] for d in got)
+
+
+def test_a_gentle_tick_starts_the_front_wheel_s_repeat_count_again(ecu_cfg):
+    """Repeats of the front reading count only while the bike slows hard; a tick below 3 m/s^2
+    (where a wheel may repeat) starts the count again: six repeats, a gentle one, then eight more
+    are not ten in a row, and the ninth after the gentle tick confirms (frozen_samples 10)."""
+    assert ecu_cfg.monitor.frozen_samples == 10
+    r = ecu_cfg.params.wheel_radius_m
+    ecu = ecu_cfg.make("smc_pwm")
+    for k in range(6):
+        ecu.step(_sample(k, r)[0])
+    held = _sample(6, r)[0].front_wheel_radps
+    ticks = iter(range(6, 100))
+
+    def repeat(accel: float | None = None) -> None:
+        s = dataclasses.replace(_sample(next(ticks), r)[0], front_wheel_radps=held)
+        ecu.step(s if accel is None else dataclasses.replace(s, accel_x_mps2=accel))
+
+    for _ in range(6):
+        repeat()
+    repeat(accel=-2.5)  # gentle: not counted, and the count starts again
+    for _ in range(8):
+        repeat()
+    assert "FRONT_WHEEL_FROZEN" not in ecu.monitor.memory, ecu.monitor.memory
+    repeat()
+    assert "FRONT_WHEEL_FROZEN" in ecu.monitor.memory
