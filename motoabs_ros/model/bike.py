@@ -57,8 +57,8 @@ class BikeParams:
 
 
 class BikeK(NamedTuple):
-    """The bike's parameters as the compiled kernel takes them (BikeParams' fields and the two
-    derived lengths)."""
+    """The bike's parameters as the compiled kernel takes them (BikeParams' fields, the CG's
+    distance behind the front axle and the tip-over pitch)."""
 
     mass_kg: float
     wheel_radius_m: float
