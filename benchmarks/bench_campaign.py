@@ -53,9 +53,8 @@ def main() -> None:
     import dask
     from distributed import Client, LocalCluster
 
-    # Dask's statistical profiler samples each worker's stack every 10 ms: with a compute-bound
-    # pure-Python task it took the median stop from 10.8 to 16.4 ms (one worker, the same stop
-    # 40 times); a campaign cluster is better off without it (README, Campaigns)
+    # Dask's statistical profiler samples each worker's stack every 10 ms, a cost beside
+    # compute-bound stops of a few ms; a campaign cluster is better off without it (README)
     with (
         dask.config.set({"distributed.worker.profile.enabled": False}),
         LocalCluster(

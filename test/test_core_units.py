@@ -265,18 +265,32 @@ def test_a_check_that_implicates_two_signals_fails_safe_instead_of_degrading(ecu
     assert only.degraded_s == 0.4 and only.failsafe_s is None
 
 
-@pytest.mark.parametrize("repeats", [9, 10])
-def test_a_front_wheel_that_repeats_while_braking_is_frozen_on_its_tenth_reading(ecu_cfg, repeats):
-    """frozen_samples (10): ten identical front readings in a row while the bike slows harder
-    than 3 m/s^2 confirm FRONT_WHEEL_FROZEN (healthy stops repeat at most 7)."""
-    assert ecu_cfg.monitor.frozen_samples == 10
+def _braking_then_front_held(ecu_cfg):  # type: ignore[no-untyped-def]
+    """An ECU after six samples of a bike slowing at 5 m/s^2, and a function that steps it one
+    tick further with the front reading held at tick 6's (``accel``: the accelerometer's reading
+    instead of the usual)."""
     r = ecu_cfg.params.wheel_radius_m
     ecu = ecu_cfg.make("smc_pwm")
     for k in range(6):
         ecu.step(_sample(k, r)[0])
     held = _sample(6, r)[0].front_wheel_radps
-    for k in range(6, 6 + repeats):
-        ecu.step(dataclasses.replace(_sample(k, r)[0], front_wheel_radps=held))
+    ticks = iter(range(6, 1000))
+
+    def repeat(accel: float | None = None) -> None:
+        s = dataclasses.replace(_sample(next(ticks), r)[0], front_wheel_radps=held)
+        ecu.step(s if accel is None else dataclasses.replace(s, accel_x_mps2=accel))
+
+    return ecu, repeat
+
+
+@pytest.mark.parametrize("repeats", [9, 10])
+def test_a_front_wheel_that_repeats_while_braking_is_frozen_on_its_tenth_reading(ecu_cfg, repeats):
+    """frozen_samples (10): ten identical front readings in a row while the bike slows harder
+    than 3 m/s^2 confirm FRONT_WHEEL_FROZEN (healthy stops repeat at most 7)."""
+    assert ecu_cfg.monitor.frozen_samples == 10
+    ecu, repeat = _braking_then_front_held(ecu_cfg)
+    for _ in range(repeats):
+        repeat()
     rec = ecu.monitor.memory.get("FRONT_WHEEL_FROZEN")
     if repeats < 10:
         assert rec is None
@@ -1029,17 +1043,7 @@ def test_a_gentle_tick_starts_the_front_wheel_s_repeat_count_again(ecu_cfg):
     (where a wheel may repeat) starts the count again: six repeats, a gentle one, then eight more
     are not ten in a row, and the ninth after the gentle tick confirms (frozen_samples 10)."""
     assert ecu_cfg.monitor.frozen_samples == 10
-    r = ecu_cfg.params.wheel_radius_m
-    ecu = ecu_cfg.make("smc_pwm")
-    for k in range(6):
-        ecu.step(_sample(k, r)[0])
-    held = _sample(6, r)[0].front_wheel_radps
-    ticks = iter(range(6, 100))
-
-    def repeat(accel: float | None = None) -> None:
-        s = dataclasses.replace(_sample(next(ticks), r)[0], front_wheel_radps=held)
-        ecu.step(s if accel is None else dataclasses.replace(s, accel_x_mps2=accel))
-
+    ecu, repeat = _braking_then_front_held(ecu_cfg)
     for _ in range(6):
         repeat()
     repeat(accel=-2.5)  # gentle: not counted, and the count starts again

@@ -633,9 +633,7 @@ class Plant:
 
     @_loads.setter
     def _loads(self, ld: Loads) -> None:
-        x = self._x
-        x[LOAD_FRONT], x[LOAD_REAR], x[LOAD_DECEL] = ld.front_n, ld.rear_n, ld.decel_mps2
-        x[LOAD_LIFTED] = 1.0 if ld.lifted else 0.0
+        jit.python_of(_keep_loads)(self._x, ld)
 
     @property
     def stopped(self) -> bool:
