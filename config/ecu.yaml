@@ -4,7 +4,7 @@
     controller: smc_pwm       # smc_pwm | p1r4 | none (no ABS; "off" is accepted too); can be changed while running
     node:                     # the node only (not the ECU's logic): how it waits for samples
       sample_timeout_s: 0.005 # realtime: half a tick after a tick's first message, answer with what came
-      lockstep_sample_timeout_s: 0.5  # lockstep: long, so that a busy machine never looks like a lost message
+      lockstep_sample_timeout_s: 0.5  # lockstep: long (awake wall time), so that a busy machine never looks like a lost message
       overrun_s: 0.2          # realtime: the ECU's own loop stalled 20 ticks: it cannot have controlled anything
       tick_s: 0.01            # the plant's sample period
     ecu:

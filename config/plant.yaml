@@ -258,7 +258,7 @@
         pulse_release_s: 0.12
     run:
       clock: lockstep         # lockstep (simulated time, deterministic) | realtime (100 Hz wall clock)
-      command_timeout_s: 1.0  # lockstep: a command later than this counts a miss (the driver's watchdog decides)
+      command_timeout_s: 1.0  # lockstep: a command later than this (awake wall time) counts a miss (the driver's watchdog decides)
       pace_window_ticks: 0    # lockstep: ticks ahead of the logger allowed; the launcher sets 50 when recording (queues stay far below the depth of 1000)
       wait_for_logger: false  # hold tick 0 for the logger's ready; the launcher sets true
       report_to: ""           # hold tick 0 until this node subscribes to bike/run_state (the launcher names its own)

@@ -6,6 +6,7 @@ independent of the project's own.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import signal
@@ -21,6 +22,7 @@ import yaml
 from conftest import next_domain_id
 from rosbags.highlevel import AnyReader
 
+from motoabs_ros.bag.run import read_summaries
 from motoabs_ros.nodes import topics as T
 from motoabs_ros.sim.closedloop import run_stop
 from motoabs_ros.sim.metrics import summarise
@@ -502,3 +504,67 @@ def test_the_player_republishes_the_bag_with_its_timing(
     assert len(came) == len(stamps_s)
     slope = np.polyfit(stamps_s - stamps_s[0], came - came[0], 1)[0]
     assert slope == pytest.approx(0.5, rel=0.1), slope
+
+
+def _process_tree(root: int) -> list[int]:
+    """``root`` and every process below it, from /proc."""
+    children: defaultdict[int, list[int]] = defaultdict(list)
+    for d in Path("/proc").iterdir():
+        if d.name.isdigit():
+            try:
+                stat = (d / "stat").read_text()
+            except OSError:
+                continue
+            children[int(stat.rsplit(")", 1)[1].split()[1])].append(int(d.name))
+    out, todo = [], [root]
+    while todo:
+        pid = todo.pop()
+        out.append(pid)
+        todo += children[pid]
+    return out
+
+
+def _signal(pids: list[int], sig: int) -> None:
+    """Send ``sig`` to each of ``pids`` still there."""
+    for pid in pids:
+        with contextlib.suppress(ProcessLookupError):
+            os.kill(pid, sig)
+
+
+def test_a_lockstep_stop_frozen_whole_gives_the_numbers_of_the_in_process_run(
+    tmp_path, plant_cfg, ecu_cfg
+):
+    """A loaded host or a throttled container stops every process of the graph at once, for
+    longer than the plant's command timeout (1 s) and the ECU's sample timeout (0.5 s): after
+    each freeze the nodes must go on where they were (no miss counted, no tick answered without
+    its readings), so the stop is still the in-process one to the last digit."""
+    bag = tmp_path / "bag"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "motoabs_ros.cli", "run", "--bag", str(bag), "--domain-id",
+         str(next_domain_id()), "--json", "--no-plot"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=REPO,
+    )  # fmt: skip
+    log = bag.with_name(bag.name + ".logs") / "plant_node.log"
+    freezes = 0
+    deadline = time.monotonic() + 120
+    try:
+        while proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.15)
+            if not (log.exists() and "graph connected" in log.read_text()):
+                continue  # braking: freeze it
+            frozen = _process_tree(proc.pid)
+            _signal(frozen, signal.SIGSTOP)
+            time.sleep(1.3)
+            _signal(frozen, signal.SIGCONT)
+            freezes += 1
+    finally:
+        _signal(_process_tree(proc.pid), signal.SIGCONT)
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 0, err + out
+    summary = json.loads(out.strip().splitlines()[-1])
+    ref = summarise(run_stop(plant_cfg, ecu_cfg.make()))
+    assert freezes >= 2  # the stop braked through several
+    assert summary["misses"] == 0
+    assert read_summaries(bag)["ecu_node"].figures["incomplete_ticks"] == 0
+    assert abs(summary["distance_m"] - ref.distance_m) / ref.distance_m < 1e-9
+    assert abs(summary["time_s"] - ref.time_s) / ref.time_s < 1e-9

@@ -1,8 +1,9 @@
-"""Tick stamps (nodes/stamps.py): lockstep simulated time, realtime the clock when taken."""
+"""Tick stamps (nodes/stamps.py): lockstep simulated time, realtime the clock when taken; the
+awake clock of the timeouts."""
 
 from __future__ import annotations
 
-from motoabs_ros.nodes.stamps import TickStamps
+from motoabs_ros.nodes.stamps import AwakeClock, TickStamps
 
 TICK = 10_000_000
 
@@ -32,3 +33,14 @@ def test_a_stamp_the_plant_never_sent_maps_to_the_nearest_tick():
     assert s.tick(10_000_000) == 1  # the ECU's own count for tick 1, 0.3 ms off its stamp
     assert s.tick(30_000_000) == 3  # one period past the last stamp taken
     assert s.tick(60_000_000) == 6
+
+
+def test_the_awake_clock_counts_a_freeze_as_one_short_step_and_steady_time_in_full():
+    now = iter([10.0, 10.04, 10.08, 11.38, 11.42, 11.42, 11.40])
+    c = AwakeClock(0.1, lambda: next(now))
+    assert abs(c() - 0.04) < 1e-12  # read at 10.04: 40 ms counted
+    assert abs(c() - 0.08) < 1e-12
+    assert abs(c() - 0.18) < 1e-12  # 1.3 s frozen: counted as 0.1 s
+    assert abs(c() - 0.22) < 1e-12  # and steady again
+    assert abs(c() - 0.22) < 1e-12  # a clock that did not move adds nothing
+    assert abs(c() - 0.22) < 1e-12  # nor one that went back

@@ -209,7 +209,7 @@ class EcuNodeParams:
     )
     lockstep_sample_timeout_s: float = param(
         "lockstep: the same wait (long: the graph is paced by the answers, "
-        "and a slow machine must not look like a lost message)",
+        "and a slow machine must not look like a lost message; counted while the node runs)",
         0.001,
         10.0,
     )

@@ -201,7 +201,10 @@ class RunParams:
         choices=CLOCKS,
     )
     command_timeout_s: float = param(
-        "lockstep: wall time to wait for a command before counting a miss", 0.001, 60.0
+        "lockstep: wall time to wait for a command before counting a miss (counted while the "
+        "node runs: a frozen host is not a miss)",
+        0.001,
+        60.0,
     )
     pace_window_ticks: int = param(
         "lockstep: ticks the plant may run ahead of the logger (0: do not wait)", 0, 10000

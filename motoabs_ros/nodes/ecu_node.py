@@ -17,6 +17,7 @@ import functools
 import sys
 import time
 from collections import Counter
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -33,6 +34,7 @@ from . import topics as T
 from .common import CountingPublisher, main_for, make_executor, publish_summary, spin_while_up
 from .convert import NS, OutputEncoder, StatusEncoder, sample_from_msgs, stamp_ns, time_msg
 from .params import NODE_OPTIONS, NodeParams
+from .stamps import AwakeClock
 
 STATUS_NAME = T.ECU_STATUS
 #: Incomplete ticks older than this many newer ones are dropped (a sensor message lost).
@@ -79,6 +81,9 @@ class EcuNode(Node):
         self.ecu = cfg.ecu.make()
         self.node_params = cfg.node
         self.lockstep = bool(self.get_parameter("use_sim_time").value)
+        # the wall time of the timeouts: in lockstep only while this node ran (a frozen host is
+        # not a lost message); in realtime the plain clock, whose stalls are overruns
+        self.wall: Callable[[], float] = AwakeClock() if self.lockstep else time.monotonic
         self.pub_command = CountingPublisher(self, JointState, T.MOTOR_COMMAND, self.published)
         self.pub_estimate = CountingPublisher(self, JointState, T.ESTIMATE, self.published)
         self.pub_controller = CountingPublisher(self, String, T.CONTROLLER, self.published)
@@ -92,7 +97,7 @@ class EcuNode(Node):
         self.last_answered: int | None = None  # stamp, ns
         self.run_start: int | None = None  # stamp of the stop's first sample, ns
         self.run_ticks = 0  # ticks answered since
-        self.last_answer_wall = time.monotonic()
+        self.last_answer_wall = self.wall()
         self.last_output: EcuOutput | None = None
         self.status_encoder = StatusEncoder(STATUS_NAME, "motoabs_ecu")
         self._last_watch: float | None = None
@@ -152,7 +157,7 @@ class EcuNode(Node):
         """The plant's run state: once it has stopped, no sample is due any more."""
         if msg.frame_id in T.STOP_MESSAGES:
             self.plant_stopped = True
-            self.summary_due = (msg.stamp, time.monotonic())
+            self.summary_due = (msg.stamp, self.wall())
             self._summarise_when_done()
 
     def _summarise_when_done(self, now: bool = False) -> None:
@@ -164,7 +169,7 @@ class EcuNode(Node):
         stamp, since = self.summary_due
         last = stamp_ns(stamp) - self.tick_ns
         done = now or self.last_answered is not None and self.last_answered >= last
-        if not done and time.monotonic() - since < 0.5:
+        if not done and self.wall() - since < 0.5:
             return
         self.summary_due = None
         figures = {
@@ -193,7 +198,7 @@ class EcuNode(Node):
         parts = self.pending.get(key)
         if parts is None:
             parts = self.pending[key] = [None] * 4
-            self.first_seen[key] = time.monotonic()
+            self.first_seen[key] = self.wall()
         parts[slot] = msg
         if all(parts[i] is not None for i in self._expected()):
             self._answer(key)
@@ -206,7 +211,7 @@ class EcuNode(Node):
 
     def _watch(self) -> None:
         """Wall-clock watch: answer ticks whose messages did not all come, and ticks with none."""
-        now = time.monotonic()
+        now = self.wall()
         if (
             not self.lockstep
             and self._last_watch is not None
@@ -268,7 +273,7 @@ class EcuNode(Node):
         command, estimate = self.encoder.encode(out, stamp)
         self.pub_command.publish(command)
         self.pub_estimate.publish(estimate)
-        self.last_answered, self.last_answer_wall, self.last_output = key, time.monotonic(), out
+        self.last_answered, self.last_answer_wall, self.last_output = key, self.wall(), out
         self.answered += 1
         self.publish_diagnostics(out, stamp)
 

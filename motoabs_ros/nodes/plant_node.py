@@ -65,7 +65,7 @@ from .convert import (
 )
 from .params import NODE_OPTIONS, NodeParams
 from .plant_run import DiagnosticsSchedule, StopCycle, StopLedger, plant_report, plant_warns
-from .stamps import TickStamps
+from .stamps import AwakeClock, TickStamps
 
 STATUS_NAME = T.PLANT_STATUS
 #: The line the plant prints at the stop with its wall-clock figures (JSON), for the launcher.
@@ -280,10 +280,12 @@ class PlantNode(Node):
         self.executor_.spin_once(timeout_sec=timeout_s)
 
     def wait_until(self, ready: Callable[[], bool], timeout_s: float) -> bool:
-        """Spin until ``ready()`` or the wall-clock timeout; True if ready."""
-        deadline = time.monotonic() + timeout_s
+        """Spin until ``ready()`` or the timeout (wall-clock seconds this node was awake: a
+        frozen host does not use it up, ``AwakeClock``); True if ready."""
+        clock = AwakeClock()
+        deadline = clock() + timeout_s
         while not ready():
-            left = deadline - time.monotonic()
+            left = deadline - clock()
             if left <= 0.0:
                 return False
             self.spin_for(min(left, 0.05))
