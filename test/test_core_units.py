@@ -903,6 +903,27 @@ def test_with_the_master_transmitter_at_full_scale_any_slowing_of_the_front_whee
     assert "FRONT_WHEEL_RATE" in short.memory
 
 
+def test_the_slow_screen_bounds_the_front_wheel_by_the_master_pressure_when_it_is_highest(
+    ecu_cfg,
+):
+    """The rider squeezes hard (master 2 -> 10 MPa in a tick, the caliper reading still at
+    1 MPa) while the rear reading is missing (the slow path): the front wheel may slow by what
+    the brake gain allows at the highest pressure of the two samples, the master's (bound
+    2.667e-4 x 1e7 x 0.01 + 1.5 = 28.2 rad/s), not at the highest of the others (the last
+    sample's master, 2 MPa: 6.8 rad/s): a drop of 15 rad/s is taken, one of 35 is a rate
+    fault."""
+    p = ecu_cfg.monitor
+    bound = p.wheel_decel_per_pa_radps2 * 1e7 * 0.01 + p.wheel_margin_radps
+    at_caliper = p.wheel_decel_per_pa_radps2 * 2e6 * 0.01 + p.wheel_margin_radps
+    assert at_caliper < 15.0 < bound < 35.0
+    for drop, taken in ((15.0, True), (35.0, False)):
+        mon = Monitor(p)
+        mon.screen(SensorSample(0.0, 100.0, None, -5.0, 2e6, 1e6))
+        got = mon.screen(SensorSample(0.01, 100.0 - drop, None, -5.01, 1e7, 1e6))
+        assert (got.front_wheel_radps == 100.0 - drop) is taken
+        assert ("FRONT_WHEEL_RATE" in mon.memory) is not taken
+
+
 def test_the_state_left_at_a_tip_over_is_finite(plant_cfg):
     """Without ABS the campaign's squeeze from 65 km/h on asphalt of grip x1.15 pitches the bike
     over; the pitch diverges there (no finite rate of its own), so the state the stop ends with
@@ -984,6 +1005,25 @@ def test_the_accelerometer_bias_is_estimated_only_after_the_settle_window(ecu_cf
         _cross(mon, ecu_cfg, s, 20.0, 20.0, -2.0 + 0.001 * s, corr=-0.01 * pull)
     rec = mon.memory["ACCEL_BIAS"]
     assert rec.detected_s == pytest.approx(0.01 * (first + n - 1))
+
+
+def test_the_bias_settle_window_restarts_in_full_after_the_rear_is_not_taken(ecu_cfg):
+    """The same pull, but the estimator leaves the rear wheel out for some samples in the middle
+    of the settle window (a landing wheel, a rejected reading): the window starts again from
+    zero when it is taken again, so the detection comes as many samples after the first one
+    taken again as it came after sample 0 above."""
+    p = ecu_cfg.monitor
+    mon = Monitor(p)
+    pull = 3.0
+    k = 0.01 / p.accel_bias_window_s
+    n = next(i for i in range(1, 1000) if pull * (1.0 - (1.0 - k) ** i) > p.accel_bias_max_mps2)
+    first = p.accel_bias_settle_samples
+    gap = range(5, 8)  # not taken: no correction
+    for s in range(gap.stop + first + n + 10):
+        corr = None if s in gap else -0.01 * pull
+        _cross(mon, ecu_cfg, s, 20.0, 20.0, -2.0 + 0.001 * s, corr=corr)
+    rec = mon.memory["ACCEL_BIAS"]
+    assert rec.detected_s == pytest.approx(0.01 * (gap.stop + first + n - 1))
 
 
 def test_a_bad_gain_names_the_file_it_came_from(ecu_cfg):
