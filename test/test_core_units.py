@@ -903,25 +903,118 @@ def test_with_the_master_transmitter_at_full_scale_any_slowing_of_the_front_whee
     assert "FRONT_WHEEL_RATE" in short.memory
 
 
-def test_the_slow_screen_bounds_the_front_wheel_by_the_master_pressure_when_it_is_highest(
-    ecu_cfg,
-):
-    """The rider squeezes hard (master 2 -> 10 MPa in a tick, the caliper reading still at
-    1 MPa) while the rear reading is missing (the slow path): the front wheel may slow by what
-    the brake gain allows at the highest pressure of the two samples, the master's (bound
-    2.667e-4 x 1e7 x 0.01 + 1.5 = 28.2 rad/s), not at the highest of the others (the last
-    sample's master, 2 MPa: 6.8 rad/s): a drop of 15 rad/s is taken, one of 35 is a rate
-    fault."""
+def _slow(mon: Monitor, t: float, front: float, accel: float, pm: float, pc: float):
+    """One sample through the monitor's screen with the rear reading missing (the slow path)."""
+    return mon.screen(SensorSample(t, front, None, accel, pm, pc))
+
+
+@pytest.mark.parametrize("highest", ["master", "caliper", "last master", "last caliper"])
+def test_the_slow_screen_bounds_the_front_wheel_by_the_highest_of_four_pressures(ecu_cfg, highest):
+    """The front wheel may slow in a sample by what the brake gain allows at the highest of
+    the master and caliper pressures of this sample and the last (a reading may lag the
+    pressure that acted): 10 MPa at any of the four places and 1 MPa at the others gives the
+    bound 2.667e-4 x 1e7 x 0.01 + 1.5 = 28.2 rad/s, so a drop of 15 rad/s is taken whichever
+    place it is (at 1 MPa the bound would be 4.2), and one of 35 is a rate fault of the front
+    wheel (the rear reading missing: the one-signal-at-a-time path)."""
     p = ecu_cfg.monitor
     bound = p.wheel_decel_per_pa_radps2 * 1e7 * 0.01 + p.wheel_margin_radps
-    at_caliper = p.wheel_decel_per_pa_radps2 * 2e6 * 0.01 + p.wheel_margin_radps
-    assert at_caliper < 15.0 < bound < 35.0
+    assert p.wheel_decel_per_pa_radps2 * 1e6 * 0.01 + p.wheel_margin_radps < 15.0 < bound < 35.0
+    where = ["last master", "last caliper", "master", "caliper"].index(highest)
+    pressures = [1e6] * 4
+    pressures[where] = 1e7
     for drop, taken in ((15.0, True), (35.0, False)):
         mon = Monitor(p)
-        mon.screen(SensorSample(0.0, 100.0, None, -5.0, 2e6, 1e6))
-        got = mon.screen(SensorSample(0.01, 100.0 - drop, None, -5.01, 1e7, 1e6))
+        _slow(mon, 0.0, 100.0, -5.0, pressures[0], pressures[1])
+        got = _slow(mon, 0.01, 100.0 - drop, -5.01, pressures[2], pressures[3])
         assert (got.front_wheel_radps == 100.0 - drop) is taken
+        rec = mon.memory.get("FRONT_WHEEL_RATE")
+        assert (rec is None) is taken
+        assert taken or rec.signal == "front_wheel"
+
+
+@pytest.mark.parametrize("full", ["master", "caliper", "last master", "last caliper"])
+def test_on_the_slow_path_a_pressure_at_full_scale_in_either_sample_lets_any_slowing_through(
+    ecu_cfg, full
+):
+    """A transmitter at full scale (15 MPa) may read less than the pressure that acted, so any
+    slowing of the front wheel is possible, whichever of the four readings clipped: a drop of
+    50 rad/s (the bound at 15 MPa is 41.5) is taken, and the reading at full scale itself is in
+    range (no fault at all)."""
+    p = ecu_cfg.monitor
+    where = ["last master", "last caliper", "master", "caliper"].index(full)
+    pressures = [1e6] * 4
+    pressures[where] = p.pressure_max_pa
+    assert p.wheel_decel_per_pa_radps2 * p.pressure_max_pa * 0.01 + p.wheel_margin_radps < 50.0
+    mon = Monitor(p)
+    first = _slow(mon, 0.0, 100.0, -5.0, pressures[0], pressures[1])
+    got = _slow(mon, 0.01, 50.0, -5.01, pressures[2], pressures[3])
+    assert got.front_wheel_radps == 50.0
+    assert (first.master_pressure_pa, first.caliper_pressure_pa) == tuple(pressures[:2])
+    assert (got.master_pressure_pa, got.caliper_pressure_pa) == tuple(pressures[2:])
+    assert [c for c in mon.memory if not c.startswith("REAR_")] == []
+
+
+def test_on_the_slow_path_the_front_wheel_may_spin_up_by_the_tyre_bound_and_its_margin(ecu_cfg):
+    """Up by at most wheel_spinup_max x the period + the margin (2000 x 0.01 + 1.5 = 21.5
+    rad/s): a rise of 21 is taken, one of 22 is a rate fault."""
+    p = ecu_cfg.monitor
+    bound = p.wheel_spinup_max_radps2 * 0.01 + p.wheel_margin_radps
+    assert 21.0 < bound < 22.0
+    for rise, taken in ((21.0, True), (22.0, False)):
+        mon = Monitor(p)
+        _slow(mon, 0.0, 50.0, -5.0, 1e6, 1e6)
+        got = _slow(mon, 0.01, 50.0 + rise, -5.01, 1e6, 1e6)
+        assert (got.front_wheel_radps == 50.0 + rise) is taken
         assert ("FRONT_WHEEL_RATE" in mon.memory) is not taken
+
+
+@pytest.mark.parametrize(("last", "reading"), [(-5.0, -5.9), (0.8, -0.5)])
+def test_at_rest_the_slow_screen_takes_an_accelerometer_step_within_the_rest_band(
+    ecu_cfg, last, reading
+):
+    """With the front wheel at 0 the deceleration may end at once: a reading between the last
+    one and 0, widened by accel_rest (1 m/s^2) at both ends, is taken even when it steps
+    further than the jerk bound allows in the period (here 0.2 ms apart: 0.3 m/s^2). Below a
+    braking reading (-5 -> -5.9) and below 0 after a positive one (0.8 -> -0.5) are inside
+    the band; 1.2 m/s^2 beyond it is a rate fault."""
+    p = ecu_cfg.monitor
+    gap = 0.0002
+    assert abs(reading - last) > p.accel_jerk_max_mps3 * gap
+    low = min(last, 0.0) - p.accel_rest_mps2
+    for a, taken in ((reading, True), (low - 0.2, False)):
+        mon = Monitor(p)
+        _slow(mon, 0.0, 0.0, last, 1e6, 1e6)
+        got = _slow(mon, gap, 0.0, a, 1e6, 1e6)
+        assert (got.accel_x_mps2 == a) is taken
+        assert ("ACCEL_RATE" in mon.memory) is not taken
+
+
+def test_on_the_slow_path_a_confirmed_missing_reading_is_passed_on_as_missing(ecu_cfg):
+    """The rear reading missing once is bridged with the last one taken; missing twice in a row
+    (confirm_samples) it is a confirmed fault and the screened sample says it is missing."""
+    p = ecu_cfg.monitor
+    assert p.confirm_samples == 2
+    mon = Monitor(p)
+    mon.screen(SensorSample(0.0, 100.0, 100.0, -5.0, 1e6, 1e6))
+    assert _slow(mon, 0.01, 99.5, -5.01, 1e6, 1e6).rear_wheel_radps == 100.0
+    assert mon.memory["REAR_WHEEL_TIMEOUT"].confirmed_s is None
+    assert _slow(mon, 0.02, 99.0, -5.02, 1e6, 1e6).rear_wheel_radps is None
+    assert mon.memory["REAR_WHEEL_TIMEOUT"].confirmed_s == 0.02
+
+
+def test_on_the_slow_path_a_front_reading_that_changes_restarts_its_repeat_count(ecu_cfg):
+    """Braking at 5 m/s^2 (above frozen_min_decel) the front reading repeats twice, changes,
+    then repeats: FRONT_WHEEL_FROZEN comes on the ninth repeat after the change
+    (frozen_samples 10 identical readings), not one sooner."""
+    p = ecu_cfg.monitor
+    assert p.frozen_samples == 10
+    mon = Monitor(p)
+    fronts = [100.0, 100.0, 100.0, 99.0] + [99.0] * 9
+    for k, f in enumerate(fronts):
+        _slow(mon, 0.01 * k, f, -5.0 - 0.001 * k, 1e6, 1e6)
+        if k < len(fronts) - 1:
+            assert "FRONT_WHEEL_FROZEN" not in mon.memory, k
+    assert mon.memory["FRONT_WHEEL_FROZEN"].detected_s == pytest.approx(0.01 * (len(fronts) - 1))
 
 
 def test_the_state_left_at_a_tip_over_is_finite(plant_cfg):
@@ -1092,3 +1185,69 @@ def test_a_gentle_tick_starts_the_front_wheel_s_repeat_count_again(ecu_cfg):
     assert "FRONT_WHEEL_FROZEN" not in ecu.monitor.memory, ecu.monitor.memory
     repeat()
     assert "FRONT_WHEEL_FROZEN" in ecu.monitor.memory
+
+
+def _ecu_file(tmp_path, change) -> str:
+    """The shipped ecu.yaml with ``change(params)`` applied, written to a file; its path."""
+    import yaml
+
+    doc = yaml.safe_load((config_dir() / "ecu.yaml").read_text())
+    change(next(iter(doc.values()))["ros__parameters"])
+    path = tmp_path / "my_ecu.yaml"
+    path.write_text(yaml.safe_dump(doc))
+    return str(path)
+
+
+@pytest.mark.parametrize(
+    ("part", "name", "value", "says"),
+    [
+        ("smc_pwm", "lambda_s", -1.0, "smc_pwm.lambda_s: -1.0 is out of range"),
+        ("monitor", "confirm_samples", 0, "monitor.confirm_samples: 0 is out of range"),
+        ("lift", "lead_s", -1.0, "lift.lead_s: -1.0 is out of range"),
+        ("ecu", "rear_gain", -1.0, "ecu.rear_gain: -1.0 is out of range"),
+        ("node", "tick_s", -1.0, "node.tick_s: -1.0 is out of range"),
+    ],
+)
+def test_a_bad_value_in_any_part_of_an_ecu_file_names_the_file_first(
+    tmp_path, part, name, value, says
+):
+    """The error of a file is one line that starts with the file's path, then the parameter:
+    the controller gains (checked for every law as the file is read), the monitor, the lift
+    guard, the estimator and the node's own part alike."""
+    from motoabs_ros.ecu.ecu import load_ecu_config
+
+    path = _ecu_file(tmp_path, lambda p: p[part].__setitem__(name, value))
+    with pytest.raises(ConfigError) as err:
+        load_ecu_config(path)
+    assert str(err.value).startswith(f"{path}: {says}")
+
+
+def test_the_controller_of_an_ecu_file_missing_or_unknown_is_named_with_the_file(tmp_path):
+    from motoabs_ros.ecu.ecu import load_ecu_config
+
+    path = _ecu_file(tmp_path, lambda p: p.pop("controller"))
+    with pytest.raises(ConfigError) as err:
+        load_ecu_config(path)
+    assert str(err.value) == (
+        f"{path}: controller: missing; add it (accepted: smc_pwm, p1r4, none)"
+    )
+    path = _ecu_file(tmp_path, lambda p: p.__setitem__("controller", "pid"))
+    with pytest.raises(ConfigError) as err:
+        load_ecu_config(path)
+    assert str(err.value).startswith(f"{path}: controller: unknown value 'pid'; accepted: ")
+
+
+def test_ecu_parameters_without_a_source_are_refused_without_a_prefix(ecu_cfg):
+    """From a node's parameters (no file): the message starts with the parameter itself."""
+    from motoabs_ros.ecu.ecu import ecu_config_from_params
+
+    flat = dict(ecu_cfg.flat)
+    flat["monitor.confirm_samples"] = 0
+    with pytest.raises(ConfigError) as err:
+        ecu_config_from_params(flat)
+    assert str(err.value).startswith("monitor.confirm_samples: 0 is out of range")
+    flat = dict(ecu_cfg.flat)
+    del flat["controller"]
+    with pytest.raises(ConfigError) as err:
+        ecu_config_from_params(flat)
+    assert str(err.value).startswith("controller: missing; add it")
