@@ -1251,3 +1251,97 @@ def test_ecu_parameters_without_a_source_are_refused_without_a_prefix(ecu_cfg):
     with pytest.raises(ConfigError) as err:
         ecu_config_from_params(flat)
     assert str(err.value).startswith("controller: missing; add it")
+
+
+def test_the_sub_step_must_divide_the_tick_and_may_equal_it():
+    """tick_s / step_s a whole number >= 1: 10 ms in 1 ms or in one step is accepted, 3 ms or
+    4 ms (3.33 and 2.5 steps) is refused in one line naming both."""
+    from motoabs_ros.model.plant import IntegrationParams
+
+    for step in (0.001, 0.01):
+        IntegrationParams(tick_s=0.01, step_s=step, slip_speed_floor_mps=0.5).validate("plant.")
+    for step in (0.003, 0.004):
+        with pytest.raises(ConfigError) as err:
+            IntegrationParams(tick_s=0.01, step_s=step, slip_speed_floor_mps=0.5).validate("p.")
+        assert str(err.value) == f"p.step_s: {step} does not divide tick_s 0.01; pick a divisor"
+
+
+def test_a_moment_of_the_plant_reads_back_as_set_and_none_as_not_yet(plant_cfg):
+    """stop_time_s and tip_over_s live in the kernel's state array (NaN: not yet); set from
+    Python they read back as given, None included."""
+    plant = Plant(plant_cfg)
+    assert plant.stop_time_s is None and plant.tip_over_s is None
+    plant.stop_time_s = 1.25
+    assert plant.stop_time_s == 1.25
+    plant.stop_time_s = None
+    assert plant.stop_time_s is None
+
+
+def test_a_lever_that_eases_up_or_eases_while_pulsing_is_refused_with_the_fix():
+    """Easing off to a hold above the peak, or easing off while pulsing: one line each, the
+    rule and what to do."""
+    up = LeverProgramme(8e6, 0.1, 0.5, 9e6, 0.1, 0.0, 0.0)
+    with pytest.raises(ConfigError) as err:
+        up.validate("lever.x.")
+    assert str(err.value) == (
+        "lever.x.hold_pa: 9000000.0 exceeds plateau_pa 8000000.0; easing off lowers the pressure"
+    )
+    both = LeverProgramme(8e6, 0.1, 0.5, 4e6, 0.1, 0.4, 0.1)
+    with pytest.raises(ConfigError) as err:
+        both.validate("lever.x.")
+    assert str(err.value) == (
+        "lever.x.ease_at_s: 0.5 with pulse_period_s 0.4; a pulsing rider lets go instead of "
+        "easing off (set one of them to 0)"
+    )
+
+
+def test_the_kernel_wrapper_compiles_with_a_cache_when_on_and_leaves_the_function_when_off(
+    monkeypatch,
+):
+    """jit.kernel: with the kernel off the function itself; on, numba's dispatcher of that very
+    function, nopython and cached on disk (no compilation is triggered here)."""
+    import numba
+
+    from motoabs_ros.model import jit
+
+    def twice(x: float) -> float:
+        return 2.0 * x
+
+    monkeypatch.setattr(jit, "ENABLED", False)
+    assert jit.kernel(twice) is twice
+    monkeypatch.setattr(jit, "ENABLED", True)
+    compiled = jit.kernel(twice)
+    assert isinstance(compiled, numba.core.registry.CPUDispatcher)
+    assert compiled.py_func is twice and jit.python_of(compiled) is twice
+    assert compiled.targetoptions.get("nopython") is True
+    assert type(compiled._cache).__name__ == "FunctionCache"  # cache=True (else NullCache)
+
+
+def test_a_slot_reads_and_writes_one_entry_of_its_owners_vector():
+    from motoabs_ros.model import jit
+
+    class Owner:
+        speed = jit.Slot("x", 1)
+
+        def __init__(self) -> None:
+            self.x = [0.0, 3.5, 0.0]
+
+    o = Owner()
+    assert o.speed == 3.5
+    o.speed = 7.0
+    assert o.x == [0.0, 7.0, 0.0]
+
+
+def test_loading_the_kernel_runs_one_tick_of_a_throwaway_plant(plant_cfg, monkeypatch):
+    """load_kernel(config): one call of the sub-steps, with the plant of that config (numba then
+    has the kernel compiled or loaded before any clock starts)."""
+    calls = []
+    real = plant_module.substeps
+
+    def counted(*args):
+        calls.append(args)
+        return real(*args)
+
+    monkeypatch.setattr(plant_module, "substeps", counted)
+    plant_module.load_kernel(plant_cfg)
+    assert len(calls) == 1

@@ -79,6 +79,26 @@ def test_a_bad_fault_is_one_line_naming_what_is_accepted(text, words):
     assert words in str(exc.value) and "\n" not in str(exc.value)
 
 
+def test_a_gain_or_offset_that_is_not_finite_is_refused_without_the_noise_bound():
+    """Only noise must also be >= 0: an infinite gain or offset is told it must be finite."""
+    for text in ("accel:gain:inf@0.3", "accel:offset:nan@0.3"):
+        with pytest.raises(ConfigError) as exc:
+            parse_fault(text)
+        arg = text.split(":")[2].split("@")[0]
+        kind = text.split(":")[1]
+        assert str(exc.value) == (
+            f"fault {text!r}: {kind} argument {arg!r} must be a finite number"
+        )
+
+
+def test_a_stuck_motor_holds_the_last_command_before_the_fault():
+    """motor_stuck at 0.1 s: the drive it had on the tick before (0.7) stays, whatever is asked
+    from the fault on; before the fault each command passes as it is."""
+    inj = FaultInjector(parse_schedule("modulator:motor_stuck@0.1"), 1, 1.5e7)
+    assert [inj.apply_command(t, c) for t, c in ((0.08, 0.2), (0.09, 0.7))] == [0.2, 0.7]
+    assert [inj.apply_command(t, c) for t, c in ((0.1, -0.3), (0.11, -1.0))] == [0.7, 0.7]
+
+
 def test_a_fault_outside_the_run_or_twice_on_one_sensor_is_refused():
     with pytest.raises(ConfigError, match="outside the run"):
         parse_schedule("accel:zero@31", max_duration_s=30.0)

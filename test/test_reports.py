@@ -263,6 +263,9 @@ def test_the_release_period_is_the_median_time_between_release_starts():
     cycle = [-1.0, -1.0, 1.0, 0.3, 1.0, 1.0]  # a release starts every 60 ms (0.3 holds)
     assert release_period_s(_constructed(cycle * 5)) == pytest.approx(0.06)
     assert release_period_s(_constructed(cycle * 5), to_s=0.15) is None  # three starts needed
+    run = _constructed(cycle * 5)
+    third = float(run.array("outputs", "stamp_s")[18])  # the third start counted, at 0.18 s
+    assert release_period_s(run, to_s=third) == pytest.approx(0.06)  # up to it, inclusive
     assert release_period_s(_constructed(cycle * 2)) is None
     assert release_period_s(_constructed([0.4] * 30)) is None  # never a release
     half = [-0.5, 1.0, 1.0] * 5  # a decompress of exactly half the tick is a release
