@@ -1345,3 +1345,75 @@ def test_loading_the_kernel_runs_one_tick_of_a_throwaway_plant(plant_cfg, monkey
     monkeypatch.setattr(plant_module, "substeps", counted)
     plant_module.load_kernel(plant_cfg)
     assert len(calls) == 1
+
+
+def _plant_file(tmp_path, change) -> str:
+    """The shipped plant.yaml with ``change(params)`` applied, written to a file; its path."""
+    import yaml
+
+    doc = yaml.safe_load((config_dir() / "plant.yaml").read_text())
+    change(next(iter(doc.values()))["ros__parameters"])
+    path = tmp_path / "my_plant.yaml"
+    path.write_text(yaml.safe_dump(doc))
+    return str(path)
+
+
+@pytest.mark.parametrize(
+    ("part", "name", "value", "says"),
+    [
+        ("bike", "mass_kg", -1.0, "bike.mass_kg: -1.0 is out of range"),
+        ("tyre", "asphalt", {"mu_max": -1.0}, "tyre.asphalt.mu_max: -1.0 is out of range"),
+        ("lever", "low", {"ramp_s": -1.0}, "lever.low.ramp_s: -1.0 is out of range"),
+        ("scenario", "v0_kmh", -1.0, "scenario.v0_kmh: -1.0 is out of range"),
+        ("run", "command_timeout_s", -1.0, "run.command_timeout_s: -1.0 is out of range"),
+    ],
+)
+def test_a_bad_value_in_any_part_of_a_plant_file_names_the_file_first(
+    tmp_path, part, name, value, says
+):
+    """As for the ECU's file: the path, then the parameter, whichever part it is in."""
+
+    def change(p: dict) -> None:
+        if isinstance(value, dict):
+            p[part][name].update(value)
+        else:
+            p[part][name] = value
+
+    path = _plant_file(tmp_path, change)
+    with pytest.raises(ConfigError) as err:
+        load_plant_config(path)
+    assert str(err.value).startswith(f"{path}: {says}")
+
+
+def test_plant_parameters_without_a_source_are_refused_without_a_prefix():
+    """From a node's parameters (no file): the message starts with the parameter itself."""
+    from motoabs_ros.config import load_param_file
+    from motoabs_ros.model.plant import PLANT_FILE_LAYOUT, PLANT_NODE, plant_config_from_params
+
+    flat = load_param_file(config_dir() / "plant.yaml", PLANT_NODE, PLANT_FILE_LAYOUT)
+    flat["bike.mass_kg"] = -1.0
+    with pytest.raises(ConfigError) as err:
+        plant_config_from_params(flat)
+    assert str(err.value).startswith("bike.mass_kg: -1.0 is out of range")
+
+
+def test_an_empty_list_of_plant_files_reads_the_shipped_one():
+    assert (
+        load_plant_config([])
+        == load_plant_config()
+        == load_plant_config(config_dir() / "plant.yaml")
+    )
+
+
+def test_the_cg_may_lie_over_the_front_axle_but_not_beyond_it(tmp_path):
+    """cg_to_rear_m up to the wheelbase (over the front axle: every newton on the front wheel)
+    is a bike; beyond it the CG would lie ahead of the front wheel, refused in one line."""
+    at = _plant_file(tmp_path, lambda p: p["bike"].__setitem__("cg_to_rear_m", 1.2))
+    assert load_plant_config(at).params.bike.cg_to_rear_m == 1.2
+    beyond = _plant_file(tmp_path, lambda p: p["bike"].__setitem__("cg_to_rear_m", 1.3))
+    with pytest.raises(ConfigError) as err:
+        load_plant_config(beyond)
+    assert str(err.value) == (
+        f"{beyond}: bike.cg_to_rear_m: 1.3 exceeds wheelbase_m 1.2; the CG must lie between "
+        "the axles"
+    )

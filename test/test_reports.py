@@ -324,3 +324,20 @@ def test_the_first_confirmation_counts_even_at_time_zero():
     ]
     (row,) = fault_rows(run)
     assert (row["code"], row["confirmed_s"]) == ("ACCEL_FROZEN", 0.0)
+
+
+def test_a_stop_lasts_to_its_interpolated_rest_and_a_cut_off_one_to_its_last_tick(
+    plant_cfg, ecu_cfg
+):
+    """The braking time of a stop is the instant the bike came to rest inside its last
+    sub-step, not the tick after it; a stop cut off before rest lasts to its last sample, and
+    its mean deceleration is v0 over that time."""
+    done = run_stop(plant_cfg, ecu_cfg.make("smc_pwm"))
+    s = summarise(done)
+    assert s.stopped and s.time_s == done.stop_time_s
+    assert done.truths[-1].stamp_s - 0.01 < s.time_s < done.truths[-1].stamp_s
+    cut = run_stop(plant_cfg, ecu_cfg.make("smc_pwm"), max_duration_s=0.5)
+    c = summarise(cut)
+    assert not c.stopped and cut.stop_time_s is None
+    assert c.time_s == cut.truths[-1].stamp_s == pytest.approx(0.5)
+    assert c.decel_mps2 == pytest.approx(cut.v0_mps / 0.5)
