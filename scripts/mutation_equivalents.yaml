@@ -140,3 +140,41 @@ motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_106: >-
 motoabs_ros.ecu.monitor.xǁMonitorǁ_screen_slow__mutmut_86: >-
   '<=' to '<' at the lower end of the accelerometer's rest band: differs only with the reading
   exactly at the band's edge.
+motoabs_ros.model.jit.x_kernel__mutmut_2: >-
+  'cast(F, ...)' to 'cast(None, ...)': typing.cast returns its second argument unchanged; the
+  first is read by the type checker only.
+motoabs_ros.model.plant.x_load_kernel__mutmut_1: >-
+  the throwaway plant's one tick given no command (None) instead of 0.0: the same compiled
+  sub-steps run (the driver's watchdog hands them a float as a command does), and the plant is
+  dropped; what load_kernel is for, having the kernel compiled or loaded, is the same.
+motoabs_ros.model.plant.x_load_kernel__mutmut_3: >-
+  the throwaway plant's command 1.0 instead of 0.0: as above, the same sub-steps compiled, the
+  plant dropped.
+motoabs_ros.model.tyre.x_adhesion__mutmut_3: >-
+  np.asarray(slip) without dtype=float: the next line adds the float shift SH, so an integer
+  or boolean slip becomes float all the same; a float input is unchanged.
+motoabs_ros.model.tyre.x_adhesion__mutmut_5: >-
+  as mutmut_3 (the dtype argument removed).
+motoabs_ros.model.tyre.x_adhesion__mutmut_8: >-
+  np.asarray(speed) without dtype=float: the coefficients multiply it by float parameters (an
+  array of any numeric type takes the numpy path), so the result is float all the same.
+motoabs_ros.model.tyre.x_adhesion__mutmut_10: >-
+  as mutmut_8 (the dtype argument removed).
+motoabs_ros.ecu.monitor.xǁMonitorǁ_screen_slow__mutmut_25: >-
+  '< top' to '<= top' on the pressures before the front-wheel bound: differs only with a
+  reading exactly at 99 % of full scale; the transmitters clip at full scale itself.
+motoabs_ros.ecu.monitor.xǁMonitorǁ_screen_slow__mutmut_65: >-
+  'v <= hi' to 'v < hi' on a reading's range: differs only with a reading exactly at the top
+  of its range (500 rad/s, 40 m/s^2, 1.001 x the pressures' full scale); the transmitters clip
+  at full scale, below that top, and nothing else clips.
+motoabs_ros.ecu.monitor.xǁMonitorǁ_screen_slow__mutmut_73: >-
+  '<=' to '<' at the lower end of a rate bound: differs only with a reading's change exactly
+  equal to a bound computed from the pressures and the period.
+motoabs_ros.ecu.monitor.xǁMonitorǁ_screen_slow__mutmut_75: >-
+  '<=' to '<' at the upper end of a rate bound: as above.
+motoabs_ros.model.faults.xǁFaultInjectorǁapply_sample__mutmut_3: >-
+  '<' to '<=' against the fault time less 1e-9 s: the samples come on the 10 ms tick grid,
+  never exactly 1 ns before a fault time.
+motoabs_ros.sim.metrics.x_summarise__mutmut_40: >-
+  '>= 5 km/h' to '>' for the samples that count toward a lock: differs only with the true
+  speed exactly at 5/3.6 m/s on a sample, which a decelerating bike passes between samples.

@@ -341,3 +341,13 @@ def test_a_stop_lasts_to_its_interpolated_rest_and_a_cut_off_one_to_its_last_tic
     assert not c.stopped and cut.stop_time_s is None
     assert c.time_s == cut.truths[-1].stamp_s == pytest.approx(0.5)
     assert c.decel_mps2 == pytest.approx(cut.v0_mps / 0.5)
+
+
+def test_a_run_with_no_samples_at_all_summarises_to_zero_time_not_an_error():
+    """An empty run (nothing recorded): zero time and distance, no deceleration, not stopped,
+    no slip statistics."""
+    from motoabs_ros.sim.closedloop import Run
+
+    s = summarise(Run())
+    assert (s.time_s, s.distance_m, s.decel_mps2, s.stopped) == (0.0, 0.0, 0.0, False)
+    assert math.isnan(s.slip_in_band_share)
