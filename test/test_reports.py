@@ -86,6 +86,10 @@ def test_a_stop_over_the_front_wheel_is_reported_as_such(tipped):
     assert tipped.outcome == "tipped over"
     assert first.strip().startswith("TIPPED OVER") and f"at {tipped.tip_over_s:.3f} s" in first
     assert not any("stopping distance" in line for line in summary_lines(s))
+    # no figure a stop would have: no braking time, distance or mean deceleration
+    assert (s["outcome"], s["stopped"]) == ("tipped over", False)
+    assert (s["time_s"], s["distance_m"], s["decel_mps2"]) == (None, None, None)
+    assert s["tip_over_s"] == tipped.tip_over_s is not None
 
 
 def test_the_figure_marks_each_fault_the_lamp_and_a_tip_over(faulty, tipped):
@@ -341,6 +345,7 @@ def test_a_stop_lasts_to_its_interpolated_rest_and_a_cut_off_one_to_its_last_tic
     assert not c.stopped and cut.stop_time_s is None
     assert c.time_s == cut.truths[-1].stamp_s == pytest.approx(0.5)
     assert c.decel_mps2 == pytest.approx(cut.v0_mps / 0.5)
+    assert (s.outcome, c.outcome) == ("stopped", "cut off")
 
 
 def test_a_run_with_no_samples_at_all_summarises_to_zero_time_not_an_error():
@@ -350,4 +355,65 @@ def test_a_run_with_no_samples_at_all_summarises_to_zero_time_not_an_error():
 
     s = summarise(Run())
     assert (s.time_s, s.distance_m, s.decel_mps2, s.stopped) == (0.0, 0.0, 0.0, False)
-    assert math.isnan(s.slip_in_band_share)
+    assert math.isnan(s.slip_in_band_share) and math.isnan(s.slip_mean_abs)
+    assert (s.abs_active_share, s.lock_share, s.lock_longest_s) == (0.0, 0.0, 0.0)
+    assert (s.speed_est_err_max_mps, s.speed_est_err_rms_mps) == (0.0, 0.0)
+    assert (s.lift_off_events, s.watchdog_trips, s.detections, s.faults) == (0, 0, [], [])
+
+
+def test_every_figure_of_the_summary_from_a_constructed_run():
+    """Each figure of a stop's summary computed here by hand from the run's literal samples:
+    the ABS share, the slip band (0.08-0.30, both ends in), the mean slip, locks above 5 km/h
+    only, the estimator's worst and rms error, lift-offs and watchdog trips counted from the
+    events, pitch in degrees, and the fault memory sorted by detection time."""
+    from motoabs_ros.ecu.monitor import FaultRecord
+    from motoabs_ros.model.plant import Event
+    from motoabs_ros.signals import EcuOutput, Truth
+    from motoabs_ros.sim.closedloop import Run
+
+    #          slip, true speed, estimate, ABS active
+    ticks = [
+        (0.00, 20.0, 20.0, False),
+        (0.05, 19.0, 19.5, True),  # below the band
+        (0.08, 18.0, 18.0, True),  # its lower end: in
+        (0.20, 17.0, 16.0, True),
+        (0.30, 16.0, 16.2, True),  # its upper end: in
+        (0.31, 15.0, 15.0, True),  # above
+        (0.90, 14.0, 14.0, True),  # locked (at the lock slip itself)
+        (0.95, 1.0, 1.0, True),  # locked, but below 5 km/h: not counted as a lock
+        (0.00, 0.5, 0.9, False),
+    ]
+    run = Run(v0_mps=20.0, distance_m=12.5, stop_time_s=0.085, outcome="stopped")
+    run.pitch_max_rad, run.rear_lifted_s, run.lamp_on_s = 0.1, 0.03, 0.04
+    for k, (slip, speed, est, active) in enumerate(ticks):
+        t = 0.01 * k
+        run.outputs.append(EcuOutput(t, 0.0, est, slip, 0.0, active, "smc_pwm"))
+        run.truths.append(
+            Truth(t, 0.0, speed, 0.0, 0.0, slip, 0.0, 0.0, False, 0.0, 0.0, 0.0, False, 0.0)
+        )
+    run.events = [
+        Event(0.02, "rear_lift_off"),
+        Event(0.03, "rear_touch_down"),
+        Event(0.04, "rear_lift_off"),
+        Event(0.045, "rear_touch_down"),
+        Event(0.05, "watchdog_trip"),
+    ]
+    late = FaultRecord("ACCEL_BIAS", "accel", 0.06, None, 1)
+    early = FaultRecord("FRONT_WHEEL_RATE", "front_wheel", 0.02, 0.03, 2)
+    run.detections = [late, early]
+    s = summarise(run)
+    assert (s.time_s, s.distance_m, s.stopped, s.outcome) == (0.085, 12.5, True, "stopped")
+    assert s.decel_mps2 == pytest.approx(20.0 / 0.085, rel=1e-15)
+    assert s.abs_active_share == pytest.approx(7 / 9, rel=1e-15)
+    assert s.slip_in_band_share == pytest.approx(3 / 7, rel=1e-15)
+    assert s.slip_mean_abs == pytest.approx((0.05 + 0.08 + 0.2 + 0.3 + 0.31 + 0.9 + 0.95) / 7)
+    assert s.lock_share == pytest.approx(1 / 7, rel=1e-15)  # 7 samples at 5 km/h or more
+    assert s.lock_longest_s == pytest.approx(0.01)
+    assert s.speed_est_err_max_mps == pytest.approx(1.0)
+    errors = [0.0, 0.5, 0.0, -1.0, 0.2, 0.0, 0.0, 0.0, 0.4]
+    assert s.speed_est_err_rms_mps == pytest.approx(math.sqrt(sum(e * e for e in errors) / 9))
+    assert (s.lift_off_events, s.watchdog_trips) == (2, 1)
+    assert s.pitch_max_deg == pytest.approx(0.1 * 180.0 / math.pi, rel=1e-15)
+    assert (s.rear_lifted_s, s.lamp_on_s, s.failsafe_s, s.tip_over_s) == (0.03, 0.04, None, None)
+    assert [d["code"] for d in s.detections] == ["FRONT_WHEEL_RATE", "ACCEL_BIAS"]
+    assert s.detections[0] == early.as_dict() and s.faults == []
