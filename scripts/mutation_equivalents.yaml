@@ -178,3 +178,9 @@ motoabs_ros.model.faults.xǁFaultInjectorǁapply_sample__mutmut_3: >-
 motoabs_ros.sim.metrics.x_summarise__mutmut_40: >-
   '>= 5 km/h' to '>' for the samples that count toward a lock: differs only with the true
   speed exactly at 5/3.6 m/s on a sample, which a decelerating bike passes between samples.
+motoabs_ros.sim.metrics.x_fault_rows__mutmut_16: >-
+  '>=' to '>' for a detection no earlier than the fault less 1 us: differs only with a detection
+  stamped exactly 1 us before the fault acted; both come on the tick grid.
+motoabs_ros.sim.metrics.x_summarise__mutmut_144: >-
+  the mean slip of the ABS phase taken also when it has no sample: numpy's mean of nothing is
+  NaN, the value given then anyway (only a warning differs).

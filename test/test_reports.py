@@ -284,6 +284,10 @@ def test_the_longest_lock_of_a_stop_that_never_locks_is_zero():
     locked = [0.0] * 5 + [1.0] * 7 + [0.0] * 3 + [1.0] * 2
     assert longest_lock_s(_constructed([0.0] * 17, slip=locked)) == pytest.approx(0.07)
     assert longest_lock_s(_constructed([0.0], slip=[1.0])) == 0.0  # one sample: no duration
+    # a window: only the locks inside it (the 70 ms lock from 0.05 s lies outside 0.13-0.16)
+    run = _constructed([0.0] * 17, slip=locked)
+    assert longest_lock_s(run, from_s=0.125, to_s=0.165) == pytest.approx(0.02)
+    assert longest_lock_s(run, from_s=0.125, to_s=0.145) == 0.0
 
 
 def test_a_fault_is_credited_to_the_checks_that_implicate_its_sensor():
@@ -417,3 +421,17 @@ def test_every_figure_of_the_summary_from_a_constructed_run():
     assert (s.rear_lifted_s, s.lamp_on_s, s.failsafe_s, s.tip_over_s) == (0.03, 0.04, None, None)
     assert [d["code"] for d in s.detections] == ["FRONT_WHEEL_RATE", "ACCEL_BIAS"]
     assert s.detections[0] == early.as_dict() and s.faults == []
+
+
+def test_a_fault_seen_but_never_confirmed_is_named_by_the_check_that_saw_it():
+    from motoabs_ros.ecu.monitor import FaultRecord
+    from motoabs_ros.model.faults import parse_fault
+    from motoabs_ros.model.plant import Event
+    from motoabs_ros.sim.closedloop import Run
+    from motoabs_ros.sim.metrics import fault_rows
+
+    spec = parse_fault("front_wheel:zero@0.3")
+    run = Run(faults=(spec,), events=[Event(0.3, f"fault {spec.label()}")])
+    run.detections = [FaultRecord("FRONT_WHEEL_RATE", "front_wheel", 0.3, None, 1)]
+    (row,) = fault_rows(run)
+    assert (row["code"], row["detected_s"], row["confirmed_s"]) == ("FRONT_WHEEL_RATE", 0.3, None)
