@@ -184,3 +184,12 @@ motoabs_ros.sim.metrics.x_fault_rows__mutmut_16: >-
 motoabs_ros.sim.metrics.x_summarise__mutmut_144: >-
   the mean slip of the ABS phase taken also when it has no sample: numpy's mean of nothing is
   NaN, the value given then anyway (only a warning differs).
+motoabs_ros.sim.metrics.x_longest_lock_s__mutmut_33: >-
+  '>= 5 km/h' to '>': differs only with the true speed exactly at 5/3.6 m/s on a sample.
+motoabs_ros.ecu.controllers.xǁP1R4ǁcommand__mutmut_6: >-
+  'accel < last' to '<=' for R4 (d2omega/dt2 < 0): differs only with two successive filtered
+  wheel accelerations exactly equal, which a first-order filter of encoder differences does not
+  give while the wheel turns (a locked wheel: no law acts on its repeats, the release is on).
+motoabs_ros.ecu.controllers.xǁP1R4ǁreset__mutmut_1: >-
+  'releasing = False' to 'None' on reset: the flag is only read as a truth value (as
+  command__mutmut_12).

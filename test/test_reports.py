@@ -3,6 +3,7 @@ heatmap cells, and the table of a fault campaign; each checked against the run i
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import struct
 
@@ -288,6 +289,15 @@ def test_the_longest_lock_of_a_stop_that_never_locks_is_zero():
     run = _constructed([0.0] * 17, slip=locked)
     assert longest_lock_s(run, from_s=0.125, to_s=0.165) == pytest.approx(0.02)
     assert longest_lock_s(run, from_s=0.125, to_s=0.145) == 0.0
+    t = run.array("truths", "stamp_s")  # the window's ends are in it, to the sample
+    assert longest_lock_s(run, from_s=t[15], to_s=t[16]) == pytest.approx(0.02)
+    assert longest_lock_s(run, from_s=t[5], to_s=t[5]) == pytest.approx(0.01)
+    # the sample period from the stamps, wherever the stop starts (a later stop of a bag), and
+    # from two samples already
+    later = _constructed([0.0] * 17, slip=locked)
+    later.truths = [dataclasses.replace(tr, stamp_s=tr.stamp_s + 3.0) for tr in later.truths]
+    assert longest_lock_s(later) == pytest.approx(0.07)
+    assert longest_lock_s(_constructed([0.0] * 2, slip=[1.0, 1.0])) == pytest.approx(0.02)
 
 
 def test_a_fault_is_credited_to_the_checks_that_implicate_its_sensor():
