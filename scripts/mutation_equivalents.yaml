@@ -188,8 +188,8 @@ motoabs_ros.sim.metrics.x_longest_lock_s__mutmut_33: >-
   '>= 5 km/h' to '>': differs only with the true speed exactly at 5/3.6 m/s on a sample.
 motoabs_ros.ecu.controllers.xǁP1R4ǁcommand__mutmut_6: >-
   'accel < last' to '<=' for R4 (d2omega/dt2 < 0): differs only with two successive filtered
-  wheel accelerations exactly equal, which a first-order filter of encoder differences does not
-  give while the wheel turns (a locked wheel: no law acts on its repeats, the release is on).
+  wheel accelerations exactly equal, as for the '>=' on k1 (mutmut_9): a first-order filter of
+  encoder differences moves by some bits each tick while the wheel's speed changes.
 motoabs_ros.ecu.controllers.xǁP1R4ǁreset__mutmut_1: >-
   'releasing = False' to 'None' on reset: the flag is only read as a truth value (as
   command__mutmut_12).
