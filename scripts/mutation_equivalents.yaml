@@ -193,3 +193,5 @@ motoabs_ros.ecu.controllers.xǁP1R4ǁcommand__mutmut_6: >-
 motoabs_ros.ecu.controllers.xǁP1R4ǁreset__mutmut_1: >-
   'releasing = False' to 'None' on reset: the flag is only read as a truth value (as
   command__mutmut_12).
+motoabs_ros.ecu.controllers.xǁP1R4ǁ__init____mutmut_3: >-
+  'releasing = False' to 'None' at construction: the flag is only read as a truth value.

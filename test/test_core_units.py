@@ -1417,3 +1417,45 @@ def test_the_cg_may_lie_over_the_front_axle_but_not_beyond_it(tmp_path):
         f"{beyond}: bike.cg_to_rear_m: 1.3 exceeds wheelbase_m 1.2; the CG must lie between "
         "the axles"
     )
+
+
+def test_a_fresh_p1r4_starts_applying_and_releases_only_past_k1():
+    """Before any reset (as the ECU makes it): the first tick applies unless the wheel already
+    slows faster than k1; a released wheel whose deceleration then falls applies again (R4)."""
+    from motoabs_ros.ecu.controllers import P1R4, P1R4Gains
+
+    g = P1R4Gains(k1_mps2=20.0, release_duty=0.8, apply_duty=0.3)
+
+    def tick(law: P1R4, accel: float) -> float:
+        return law.command(ControlInputs(0.01, 0.1, 15.0, accel))
+
+    law = P1R4(g)
+    assert math.isnan(law.sliding)  # a threshold law has no sliding variable
+    assert tick(law, -5.0) == 0.3  # apply
+    assert tick(law, -25.0) == -0.8  # P1: past k1, release
+    assert tick(law, -24.0) == -0.8  # rising: holds the release
+    assert tick(law, -26.0) == -0.8  # past k1 again
+    assert tick(law, -15.0) == -0.8  # below k1, rising: still released
+    assert tick(law, -16.0) == 0.3  # R4: falling, apply
+    assert tick(P1R4(g), -25.0) == -0.8  # fresh, already past k1
+
+
+def test_the_passive_law_has_no_sliding_variable_and_never_drives_the_motor():
+    law = Off(OffGains())
+    assert math.isnan(law.sliding)
+    assert law.command(ControlInputs(0.01, 0.5, 15.0, -30.0)) == 0.0
+
+
+def test_a_config_with_another_step_changes_the_step_only(plant_cfg):
+    half = plant_cfg.with_step(0.0005)
+    assert half.params.integration.step_s == 0.0005
+    assert half.params.integration.tick_s == plant_cfg.params.integration.tick_s
+    assert (
+        dataclasses.replace(half.params, integration=plant_cfg.params.integration)
+        == plant_cfg.params
+    )
+    assert (half.surfaces, half.levers, half.scenario) == (
+        plant_cfg.surfaces,
+        plant_cfg.levers,
+        plant_cfg.scenario,
+    )
