@@ -445,3 +445,21 @@ def test_a_fault_seen_but_never_confirmed_is_named_by_the_check_that_saw_it():
     run.detections = [FaultRecord("FRONT_WHEEL_RATE", "front_wheel", 0.3, None, 1)]
     (row,) = fault_rows(run)
     assert (row["code"], row["detected_s"], row["confirmed_s"]) == ("FRONT_WHEEL_RATE", 0.3, None)
+
+
+def test_the_ground_truth_carries_the_loads_and_says_when_the_bike_is_at_rest(plant_cfg, ecu_cfg):
+    """A slippery SMC-PWM stop (the rear stays down): each tick's true normal loads add up to
+    the weight and the front carries more than its static share while braking; only the last
+    tick's truth says the bike is at rest."""
+    cfg = plant_cfg.with_scenario(
+        lever="t4_slippery_45_smc_pwm_moderate", surface="slippery", v0_kmh=45.0
+    )
+    run = run_stop(cfg, ecu_cfg.make("smc_pwm"))
+    bike = cfg.params.bike
+    weight = bike.mass_kg * 9.81
+    assert run.outcome == "stopped" and not any(t.lifted for t in run.truths)
+    for t in run.truths:
+        assert t.front_load_n + t.rear_load_n == pytest.approx(weight, rel=1e-12)
+    static = weight * bike.cg_to_rear_m / bike.wheelbase_m
+    assert max(t.front_load_n for t in run.truths) > 1.3 * static
+    assert [t.stopped for t in run.truths] == [False] * (len(run.truths) - 1) + [True]
