@@ -195,3 +195,6 @@ motoabs_ros.ecu.controllers.xǁP1R4ǁreset__mutmut_1: >-
   command__mutmut_12).
 motoabs_ros.ecu.controllers.xǁP1R4ǁ__init____mutmut_3: >-
   'releasing = False' to 'None' at construction: the flag is only read as a truth value.
+motoabs_ros.model.bike.x_pitched_k__mutmut_32: >-
+  'den <= 0' to 'den < 0' on the divergence of the rigid pitch: differs only with the pitch
+  inertia exactly equal to (mu z - x) M x, a product of the state's floats.

@@ -65,11 +65,20 @@ def test_pitch_starts_smoothly_where_the_rear_just_unloads(plant_cfg):
     assert ld.decel_mps2 == pytest.approx(grounded.decel_mps2, rel=1e-3)
 
 
-def test_pitched_body_obeys_newton_about_the_cg(plant_cfg):
-    # independent check of the closed form: the vertical and pitch equations with its answer
+@pytest.mark.parametrize("inertia_above_divergence_kgm2", [None, 0.5])
+def test_pitched_body_obeys_newton_about_the_cg(plant_cfg, inertia_above_divergence_kgm2):
+    # independent check of the closed form: the vertical, pitch and horizontal equations with its
+    # answer; also with the pitch inertia just 0.5 kg m^2 above where the rigid pitch diverges
     b = plant_cfg.params.bike
     th, om, mu, v = 0.12, 0.8, 1.3, 12.0
+    if inertia_above_divergence_kgm2 is not None:
+        la0, hg0 = b.wheelbase_m - b.cg_to_rear_m, b.cg_height_m
+        x0 = la0 * math.cos(th) - hg0 * math.sin(th)
+        z0 = la0 * math.sin(th) + hg0 * math.cos(th)
+        bound = (mu * z0 - x0) * b.mass_kg * x0
+        b = dataclasses.replace(b, pitch_inertia_kgm2=bound + inertia_above_divergence_kgm2)
     ld, acc = pitched(b, v, mu, th, om)
+    assert math.isfinite(acc)
     la, hg = b.wheelbase_m - b.cg_to_rear_m, b.cg_height_m
     x = la * math.cos(th) - hg * math.sin(th)
     z = la * math.sin(th) + hg * math.cos(th)
@@ -78,6 +87,17 @@ def test_pitched_body_obeys_newton_about_the_cg(plant_cfg):
     fw = b.wind_coeff_n_per_m2s2 * v * v
     moment = mu * ld.front_n * z - ld.front_n * x - fw * (b.wind_height_m - hg) * math.cos(th)
     assert b.pitch_inertia_kgm2 * acc == pytest.approx(moment)
+    # the front contact decelerates as the CG does plus the body's turn about it
+    a_cg = (mu * ld.front_n + fw) / b.mass_kg
+    assert ld.decel_mps2 == pytest.approx(a_cg + z * acc + x * om * om)
+
+
+def test_a_pitch_rate_that_would_lift_the_front_too_leaves_it_unloaded_not_pulled(plant_cfg):
+    """Pitching at 10 rad/s the body's turn asks more than gravity gives (th'^2 z > g): the road
+    cannot pull the front wheel down, so its load is 0, not negative."""
+    b = plant_cfg.params.bike
+    ld, acc = pitched(b, 10.0, 0.5, 0.3, 10.0)
+    assert ld.front_n == 0.0 and ld.rear_n == 0.0 and ld.lifted
 
 
 def test_a_released_brake_lets_the_pitched_bike_fall_back(plant_cfg):

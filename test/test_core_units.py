@@ -1143,6 +1143,7 @@ def test_the_sliding_mode_law_takes_no_error_rate_on_its_first_tick():
     slip at the target asks for nothing, and the law's sliding variable is the error alone."""
     gains = SmcGains(target_slip=0.2, lambda_s=0.05, boundary=0.5)
     law = SmcPwm(gains)
+    assert math.isnan(law.sliding)  # before any tick: no sliding variable yet
     x = ControlInputs(slip=0.2, wheel_accel_mps2=-10.0, speed_mps=20.0, dt_s=0.01)
     assert law.command(x) == 0.0 and law.sliding == 0.0
     # the second tick differences against the first: slip 0.01 higher in 10 ms
