@@ -198,3 +198,6 @@ motoabs_ros.ecu.controllers.xǁP1R4ǁ__init____mutmut_3: >-
 motoabs_ros.model.bike.x_pitched_k__mutmut_32: >-
   'den <= 0' to 'den < 0' on the divergence of the rigid pitch: differs only with the pitch
   inertia exactly equal to (mu z - x) M x, a product of the state's floats.
+motoabs_ros.model.plant.x_body__mutmut_9: >-
+  '>' to '>=' on the rear load that ends a lift-off without the pitch model: differs only with
+  eq. 4's rear load exactly at 2 % of the weight.

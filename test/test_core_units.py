@@ -1460,3 +1460,37 @@ def test_a_config_with_another_step_changes_the_step_only(plant_cfg):
         plant_cfg.levers,
         plant_cfg.scenario,
     )
+
+
+def test_without_the_pitch_model_a_lift_off_ends_only_once_the_rear_carries_two_percent(
+    plant_cfg,
+):
+    """The no-pitch body's hysteresis, sub-step by sub-step: eq. 4 unloading the rear is one
+    lift-off event; a rear load of 10 N (under 2 % of the weight, 31.4 N) does not end it, nor a
+    repeated unloading; 40 N does (one touch-down), and the lifted time counts the sub-steps the
+    rear carried nothing."""
+    from motoabs_ros.model import bike as bike_module
+    from motoabs_ros.model import jit
+
+    p = dataclasses.replace(plant_cfg.params.bike, pitch_dof=False)
+    b = bike_module.packed(p)
+    weight = p.mass_kg * 9.81
+    assert 10.0 < plant_module.TOUCH_DOWN_SHARE * weight < 40.0
+    x = jit.state(plant_module.N_EVENTS + 1)
+    ev = jit.state(2 * plant_module.EVENT_ROOM)
+    body = jit.python_of(plant_module.body)
+    h = 0.001
+    steps = [
+        bike_module.Loads(weight, 0.0, 12.0, True),  # unloads: lift-off
+        bike_module.Loads(weight, 0.0, 12.0, True),  # still up
+        bike_module.Loads(weight - 10.0, 10.0, 11.9, False),  # 10 N: still up
+        bike_module.Loads(weight, 0.0, 12.0, True),  # up again: no second lift-off
+        bike_module.Loads(weight - 40.0, 40.0, 11.5, False),  # 40 N: down
+    ]
+    for k, ld in enumerate(steps):
+        body(x, b, 15.0, 1.2, h, k * h, ld, 0.0, ev)
+    n = int(x[plant_module.N_EVENTS])
+    events = [(ev[2 * i], ev[2 * i + 1]) for i in range(n)]
+    assert events == [(plant_module.EV_LIFT_OFF, 0.0), (plant_module.EV_TOUCH_DOWN, 4 * h)]
+    assert x[plant_module.LIFTED] == 0.0
+    assert x[plant_module.LIFTED_S] == pytest.approx(3 * h)
