@@ -1188,15 +1188,20 @@ def test_a_gentle_tick_starts_the_front_wheel_s_repeat_count_again(ecu_cfg):
     assert "FRONT_WHEEL_FROZEN" in ecu.monitor.memory
 
 
-def _ecu_file(tmp_path, change) -> str:
-    """The shipped ecu.yaml with ``change(params)`` applied, written to a file; its path."""
+def _changed_file(tmp_path, shipped: str, change) -> str:
+    """The shipped parameter file ``shipped`` (``ecu.yaml``, ``plant.yaml``) with
+    ``change(params)`` applied, written to ``my_<shipped>``; its path."""
     import yaml
 
-    doc = yaml.safe_load((config_dir() / "ecu.yaml").read_text())
+    doc = yaml.safe_load((config_dir() / shipped).read_text())
     change(next(iter(doc.values()))["ros__parameters"])
-    path = tmp_path / "my_ecu.yaml"
+    path = tmp_path / f"my_{shipped}"
     path.write_text(yaml.safe_dump(doc))
     return str(path)
+
+
+def _ecu_file(tmp_path, change) -> str:
+    return _changed_file(tmp_path, "ecu.yaml", change)
 
 
 @pytest.mark.parametrize(
@@ -1349,14 +1354,7 @@ def test_loading_the_kernel_runs_one_tick_of_a_throwaway_plant(plant_cfg, monkey
 
 
 def _plant_file(tmp_path, change) -> str:
-    """The shipped plant.yaml with ``change(params)`` applied, written to a file; its path."""
-    import yaml
-
-    doc = yaml.safe_load((config_dir() / "plant.yaml").read_text())
-    change(next(iter(doc.values()))["ros__parameters"])
-    path = tmp_path / "my_plant.yaml"
-    path.write_text(yaml.safe_dump(doc))
-    return str(path)
+    return _changed_file(tmp_path, "plant.yaml", change)
 
 
 @pytest.mark.parametrize(
