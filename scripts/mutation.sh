@@ -3,7 +3,8 @@
 # mutmut (configured in setup.cfg, [mutmut]). Not run by CI: about an hour on two cores.
 #
 #   bash scripts/mutation.sh            # a fresh run, then the report
-#   bash scripts/mutation.sh --resume   # go on where an interrupted run stopped, then the report
+#   bash scripts/mutation.sh --resume   # go on where an interrupted run stopped, then the report;
+#                                       # in a fresh clone, from scripts/mutation_verdicts.json
 #   bash scripts/mutation.sh --sample N [SEED]  # a seeded random sample: N mutants from each of
 #                                       # model/ and ecu/, N/4 from sim/metrics.py (minutes, not hours)
 #   bash scripts/mutation.sh --sample-resume     # the sample's mutants not run yet, then its report
@@ -38,7 +39,19 @@ case "${1:-}" in
         mutants/sample.txt -)
     .venv/bin/python scripts/mutation_report.py --sample
     exit ;;
-  --resume) .venv/bin/mutmut run --max-children "$(nproc)" ;;
-  *) rm -rf mutants && .venv/bin/mutmut run --max-children "$(nproc)" ;;
+  --resume)
+    # a fresh clone has no mutants/: the saved verdicts go in first, and mutmut keeps those
+    # whose function is unchanged (scripts/mutation_state.py)
+    .venv/bin/python scripts/mutation_state.py restore
+    status=0
+    .venv/bin/mutmut run --max-children "$(nproc)" || status=$?
+    .venv/bin/python scripts/mutation_state.py save
+    [ "$status" -eq 0 ] || exit "$status" ;;
+  *)
+    rm -rf mutants
+    status=0
+    .venv/bin/mutmut run --max-children "$(nproc)" || status=$?
+    .venv/bin/python scripts/mutation_state.py save
+    [ "$status" -eq 0 ] || exit "$status" ;;
 esac
 .venv/bin/python scripts/mutation_report.py

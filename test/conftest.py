@@ -8,6 +8,7 @@ other test. (pytest-cov's own ``no_cover`` mark fails under ``--no-cov``, as mut
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Iterator
 
 import pytest
@@ -44,6 +45,32 @@ def pytest_runtest_call(item: pytest.Item) -> Iterator[None]:
     yield
     if controller is not None:
         controller.resume()
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """Under a mutant of a mutation run, the tests run cheapest first. mutmut passes a mutant's
+    tests in no set order and stops at the first failure, so a killed mutant costs the tests
+    that ran before the one that failed; cheapest first, that is often a fraction of a second
+    instead of minutes of stops. The durations are those mutmut measured on the clean code
+    (``mutmut-stats.json`` in its work directory); a test it has not timed runs last."""
+    import os
+
+    if "__mutmut_" not in os.environ.get("MUTANT_UNDER_TEST", ""):
+        return
+    durations = _mutmut_durations(str(config.rootpath / "mutmut-stats.json"))
+    items.sort(key=lambda item: durations.get(item.nodeid, float("inf")))
+
+
+@functools.cache
+def _mutmut_durations(path: str) -> dict[str, float]:
+    """Each test's duration in seconds from mutmut's stats file (empty if there is none)."""
+    import json
+
+    try:
+        with open(path) as f:
+            return dict(json.load(f)["duration_by_test"])
+    except (OSError, ValueError, KeyError):
+        return {}
 
 
 _DOMAINS = iter(range(1000))
