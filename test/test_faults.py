@@ -99,6 +99,17 @@ def test_a_stuck_motor_holds_the_last_command_before_the_fault():
     assert [inj.apply_command(t, c) for t, c in ((0.1, -0.3), (0.11, -1.0))] == [0.7, 0.7]
 
 
+def test_a_motor_stuck_from_the_first_tick_holds_the_first_command_it_is_given():
+    """motor_stuck at 0 s: no command came before the fault, so the first one asked is the
+    drive that stays (a number, never nothing)."""
+    inj = FaultInjector(parse_schedule("modulator:motor_stuck@0"), 1, 1.5e7)
+    assert [inj.apply_command(t, c) for t, c in ((0.0, 0.4), (0.01, -1.0), (0.02, 1.0))] == [
+        0.4,
+        0.4,
+        0.4,
+    ]
+
+
 def test_a_fault_outside_the_run_or_twice_on_one_sensor_is_refused():
     with pytest.raises(ConfigError, match="outside the run"):
         parse_schedule("accel:zero@31", max_duration_s=30.0)
