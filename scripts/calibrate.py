@@ -16,7 +16,8 @@ Scores: each row's distance error / 1 % and time error / 0.03 s, squared, plus a
 past 85 % of the bound; a row whose paper figures lie beyond the tip-over limit
 (``sim/paper.py``) counts plain squares at one fifth (it cannot be met, and must not pull the
 others); a stop that tips over, 1000, and a tyre whose locked-wheel adhesion exceeds La / HG
-at some speed a steep penalty (the cliff of a tip-over gives the search no slope). SMC-PWM rows:
+at some speed a steep penalty (the cliff of a tip-over gives the search no slope). ABS rows: the
+same squeeze without ABS locks the wheel (slip above 0.9; else the law would idle). SMC-PWM rows:
 slip in 0.08-0.30 for at least 87 % of the ABS phase, no slip above 0.88 and no caliper below
 0.3 MPa in the first cycle. P1R4 rows: at least three release/apply cycles, and the median
 moving by under 0.3 % when the integration step is halved (a threshold law can hang on it;
@@ -58,13 +59,14 @@ from motoabs_ros.ecu.ecu import ECU_FILE_LAYOUT, ECU_NODE, ecu_config_from_param
 from motoabs_ros.errors import ConfigError
 from motoabs_ros.model.plant import PLANT_FILE_LAYOUT, PLANT_NODE, plant_config_from_params
 from motoabs_ros.model.tyre import adhesion
-from motoabs_ros.sim.closedloop import Run
+from motoabs_ros.sim.closedloop import Run, run_stop
 from motoabs_ros.sim.metrics import summarise
 from motoabs_ros.sim.paper import (
     DISTANCE_TOL,
     ROWS,
     TIME_TOL_S,
     PaperRow,
+    row_scenario,
     row_stops,
     sustained_limit_mps2,
 )
@@ -99,6 +101,8 @@ BAND_SHARE = 0.87
 FIRST_CYCLE_MAX_SLIP = 0.88
 FIRST_CYCLE_MIN_PA = 3.0e5
 MIN_CYCLES = 3
+#: slip the same squeeze must reach without ABS for an ABS row (the wheel would lock)
+LOCK_SLIP = 0.9
 MAX_PITCH_DEG = 3.0
 STEP_TOL = 0.005
 STEEP = 30.0
@@ -255,6 +259,13 @@ class Fit:
                 f" band {band:.2f} first-cycle slip {max(peak):.2f} "
                 f"caliper {min(low) / 1e6:.2f} MPa"
             )
+        if row.control != "off":
+            # an ABS row is a stop the ABS must act in: the same squeeze without it locks the
+            # wheel (a squeeze that stays below the lock brakes as well with the law idle)
+            bare = run_stop(pc.with_scenario(**row_scenario(row, 1)), ec.make("off"))
+            slip_max = float(bare.array("truths", "slip").max())
+            err += STEEP * max(0.0, (LOCK_SLIP - slip_max) / 0.05) ** 2
+            extra += f" slip without ABS {slip_max:.2f}"
         if row.control == "p1r4":
             cycles = []
             for r in done:
@@ -471,6 +482,7 @@ def fit_riders(fit: Fit, x: dict[str, float], rows: list[PaperRow]) -> dict[str,
 
 def write(values: dict[str, float]) -> None:
     """Put fitted values into config/*.yaml in place (comments kept)."""
+    written: set[str] = set()
     for path in (PLANT_FILE, ECU_FILE):
         lines = path.read_text().splitlines(keepends=True)
         stack: list[tuple[int, str]] = []
@@ -482,14 +494,23 @@ def write(values: dict[str, float]) -> None:
             while stack and stack[-1][0] >= indent:
                 stack.pop()
             stack.append((indent, m.group(2)))
-            name = ".".join(k for _, k in stack[2:])
+            keys = [k for _, k in stack]
+            # the node's own line (``/**/plant_node:``) is no plain key: names start after
+            # ros__parameters
+            if "ros__parameters" not in keys:
+                continue
+            name = ".".join(keys[keys.index("ros__parameters") + 1 :])
             if name in values and m.group(4):
                 v = values[name]
                 text = repr(float(v)) if isinstance(v, float) else str(v)
                 comment = f"  {m.group(5).strip()}" if m.group(5) else ""
                 lines[i] = f"{m.group(1)}{m.group(2)}: {text}{comment}\n"
+                written.add(name)
         path.write_text("".join(lines))
-    print(f"wrote {len(values)} values into {PLANT_FILE.name} and {ECU_FILE.name}")
+    missing = sorted(set(values) - written)
+    if missing:
+        raise SystemExit(f"calibrate: {len(missing)} values have no line in config/: {missing}")
+    print(f"wrote {len(written)} values into {PLANT_FILE.name} and {ECU_FILE.name}")
 
 
 def main() -> None:
