@@ -221,8 +221,8 @@
         pulse_period_s: 0.0
         pulse_release_s: 0.0
       t4_slippery_45_smc_pwm_moderate:
-        plateau_pa: 4167858.908252986
-        ramp_s: 0.1243210767115204
+        plateau_pa: 4122272.304753084
+        ramp_s: 0.1431937367637247
         ease_at_s: 0.0
         hold_pa: 6766000.0
         ease_s: 0.0

@@ -3,6 +3,9 @@ over noise seeds, the rows beyond the tip-over limit marked from the paper's own
 
 from __future__ import annotations
 
+import importlib.util
+from pathlib import Path
+
 import pytest
 
 from motoabs_ros.model.bike import GRAVITY_MPS2, loads
@@ -15,6 +18,13 @@ from motoabs_ros.sim.paper import (
     compare,
     sustained_limit_mps2,
 )
+
+_SPEC = importlib.util.spec_from_file_location(
+    "row_shape", Path(__file__).resolve().parent.parent / "scripts" / "row_shape.py"
+)
+assert _SPEC is not None and _SPEC.loader is not None
+row_shape = importlib.util.module_from_spec(_SPEC)
+_SPEC.loader.exec_module(row_shape)
 
 
 @pytest.fixture(scope="module")
@@ -38,11 +48,9 @@ KNOWN_MISSES: dict[tuple, str] = {
         "Table 2's speed terms peak mu at full slip mid-stop, so it lifts the rear (README)"
     ),
     (4, "slippery", "off", "locked", 45.0): (
-        "+0.9 %, -0.04 s: the paper's d = v0 t / 2 is a constant deceleration from t = 0; a "
-        "rider's ramp of at least 30 ms misses one of distance and time (README)"
-    ),
-    (4, "slippery", "smc_pwm", "moderate", 45.0): (
-        "-0.6 %, -0.03 s: as the locked row, with a first cycle that may not lock (README)"
+        "+0.9 %, -0.04 s: the slippery tyre, shared with the ABS rows, locks at a mean "
+        "deceleration above the paper's; a slower ramp lengthens the time only with the "
+        "distance: at most 2.02 s for +1.1 % (scripts/row_shape.py, README)"
     ),
     (4, "slippery", "p1r4", "moderate", 45.0): (
         "+1.5 %: P1R4 as stated, k1 above the vehicle's deceleration; median over 20 seeds "
@@ -105,7 +113,7 @@ def test_every_known_miss_says_what_the_row_measures(results, key):
         assert round(r["time_err_s"], 2) == dt_s, r["time_err_s"]
 
 
-def test_the_reasons_of_the_known_misses_hold(results, plant_cfg):
+def test_the_reasons_of_the_known_misses_hold(results, plant_cfg, ecu_cfg):
     b = plant_cfg.params.bike
     # asphalt, locked: the paper's deceleration needs mu = a / g at the lift limit La / HG (La:
     # the centre of gravity to the front contact)
@@ -113,14 +121,26 @@ def test_the_reasons_of_the_known_misses_hold(results, plant_cfg):
     assert locked.lever == "locked"
     front_arm_m = b.wheelbase_m - b.cg_to_rear_m
     assert abs(locked.decel_mps2 / GRAVITY_MPS2 - front_arm_m / b.cg_height_m) < 0.05
-    # slippery, locked: the paper's distance is v0 t / 2, a constant deceleration from t = 0
+    # slippery, locked: ours decelerates harder than the paper's, and no ramp of 30-200 ms at the
+    # row's peak or at 12 MPa gives both figures; the longest time is 2.02 s, then 1.1 % long
     slip_locked = next(
         row
         for row in ROWS
         if row.table == 4 and row.surface == "slippery" and row.lever == "locked"
     )
-    v0 = slip_locked.v0_kmh / 3.6
-    assert slip_locked.distance_m == pytest.approx(v0 * slip_locked.time_s / 2, rel=0.005)
+    r = _row(results, 4, "slippery", "off", "locked", 45.0)
+    assert r["ours"]["decel_mps2"] > r["paper"]["decel_mps2"]
+    swept = row_shape.shapes(slip_locked, plant_cfg, ecu_cfg)
+    assert len(swept) == 10 and all(d is not None for _, _, d, _ in swept)
+    assert not any(
+        abs(d / slip_locked.distance_m - 1.0) <= DISTANCE_TOL
+        and abs(t - slip_locked.time_s) <= TIME_TOL_S
+        for _, _, d, t in swept
+    )
+    _, _, d_long, t_long = max(swept, key=lambda x: x[3])
+    assert (
+        round(t_long, 2) == 2.02 and round(100 * (d_long / slip_locked.distance_m - 1), 1) == 1.1
+    )
     # slippery, P1R4: the median of the 20 seeds and their spread as quoted, above the paper
     p1r4 = _row(results, 4, "slippery", "p1r4", "moderate", 45.0)
     assert DEFAULT_SEEDS == 20 and p1r4["ours"]["stops"] == 20

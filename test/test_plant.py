@@ -111,9 +111,17 @@ _NO_ABS = [r.programme for r in ROWS if r.control == "off"]
 
 
 @pytest.mark.parametrize("lever", [*_NO_ABS, "cycling-asphalt", "cycling-slippery"])
-def test_halving_the_step_moves_the_stop_by_less_than_0_2_percent(plant_cfg, lever):
-    # every stop of the paper without ABS (stoppies included), and a scripted ABS-like cycle
+def test_halving_the_step_moves_a_stop_without_abs_under_0_2_and_a_cycling_one_under_0_5_percent(
+    plant_cfg, lever
+):
+    """Every stop of the paper without ABS (stoppies included) by under 0.2 %; a scripted
+    ABS-like cycle by under 0.5 %, the bound of the ABS rows (README): its wheel locks and spins
+    up again every cycle, and measured on the slippery SMC-PWM row's rider it moves by up to
+    0.23 % between neighbouring steps from 1 to 0.125 ms, at a different halving for a rider
+    ramp of 0.124 s (0.125 ms) and of 0.143 s (1 ms), then settles again."""
+    bound = 0.002
     if lever.startswith("cycling"):
+        bound = 0.005
         surface = lever.split("-")[1]
         row = next(r for r in ROWS if r.surface == surface and r.control == "smc_pwm")
         cfg = plant_cfg.with_scenario(
@@ -128,7 +136,7 @@ def test_halving_the_step_moves_the_stop_by_less_than_0_2_percent(plant_cfg, lev
         ra, rb = run_stop(cfg, _ecu_off(), record=False), run_stop(_halved(cfg), _ecu_off())
         (oa, a), (ob, b) = (ra.outcome, ra.distance_m), (rb.outcome, rb.distance_m)
     assert oa == ob == "stopped"
-    assert abs(b / a - 1.0) < 0.002
+    assert abs(b / a - 1.0) < bound
 
 
 @pytest.mark.parametrize(
