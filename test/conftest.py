@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Iterator
+from types import ModuleType
 
 import pytest
 
@@ -71,6 +72,23 @@ def _mutmut_durations(path: str) -> dict[str, float]:
             return dict(json.load(f)["duration_by_test"])
     except (OSError, ValueError, KeyError):
         return {}
+
+
+def load_script(name: str) -> ModuleType:
+    """The module ``scripts/<name>.py`` (scripts are no package), loaded by path and registered
+    under ``name``, for the tests of its functions."""
+    import importlib.util
+    import sys
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parent.parent / "scripts" / f"{name}.py"
+    spec = importlib.util.spec_from_file_location(name, path)
+    if spec is None or spec.loader is None:
+        raise ImportError(f"{path}: not a Python module")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    return module
 
 
 _DOMAINS = iter(range(1000))

@@ -2,21 +2,16 @@
 
 from __future__ import annotations
 
-import importlib.util
 import shutil
-import sys
 from pathlib import Path
 
 import pytest
+from conftest import load_script
 
 from motoabs_ros.model.plant import load_plant_config
 
 REPO = Path(__file__).resolve().parent.parent
-_SPEC = importlib.util.spec_from_file_location("calibrate", REPO / "scripts" / "calibrate.py")
-assert _SPEC is not None and _SPEC.loader is not None
-calibrate = importlib.util.module_from_spec(_SPEC)
-sys.modules["calibrate"] = calibrate
-_SPEC.loader.exec_module(calibrate)
+calibrate = load_script("calibrate")
 
 
 @pytest.fixture

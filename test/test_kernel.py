@@ -9,7 +9,6 @@ interpreted here, they also give the kernel's source its line coverage.
 from __future__ import annotations
 
 import dataclasses
-import importlib.util
 import json
 import os
 import subprocess
@@ -19,6 +18,7 @@ from typing import Any
 
 import numba
 import pytest
+from conftest import load_script
 
 from motoabs_ros.ecu.ecu import load_ecu_config
 from motoabs_ros.model import bike, hydraulics, jit, tyre
@@ -27,12 +27,7 @@ from motoabs_ros.model.plant import load_plant_config
 from motoabs_ros.sim.closedloop import run_stop
 
 REPO = Path(__file__).resolve().parent.parent
-_spec = importlib.util.spec_from_file_location(
-    "results_digest", REPO / "scripts/results_digest.py"
-)
-assert _spec is not None and _spec.loader is not None
-digest = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(digest)
+digest = load_script("results_digest")
 
 
 def _stop(name: str) -> dict[str, Any]:

@@ -2,20 +2,13 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
-import sys
 from pathlib import Path
 
 import pytest
+from conftest import load_script
 
-_SPEC = importlib.util.spec_from_file_location(
-    "mutation_state", Path(__file__).resolve().parents[1] / "scripts" / "mutation_state.py"
-)
-assert _SPEC is not None and _SPEC.loader is not None
-state = importlib.util.module_from_spec(_SPEC)
-sys.modules["mutation_state"] = state
-_SPEC.loader.exec_module(state)
+state = load_script("mutation_state")
 
 _META = {
     "exit_code_by_key": {"motoabs_ros.model.bike.x_f__mutmut_2": 0, "m.x_f__mutmut_1": 1},

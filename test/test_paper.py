@@ -3,10 +3,8 @@ over noise seeds, the rows beyond the tip-over limit marked from the paper's own
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
-
 import pytest
+from conftest import load_script
 
 from motoabs_ros.model.bike import GRAVITY_MPS2, loads
 from motoabs_ros.model.plant import load_plant_config
@@ -19,12 +17,7 @@ from motoabs_ros.sim.paper import (
     sustained_limit_mps2,
 )
 
-_SPEC = importlib.util.spec_from_file_location(
-    "row_shape", Path(__file__).resolve().parent.parent / "scripts" / "row_shape.py"
-)
-assert _SPEC is not None and _SPEC.loader is not None
-row_shape = importlib.util.module_from_spec(_SPEC)
-_SPEC.loader.exec_module(row_shape)
+row_shape = load_script("row_shape")
 
 
 @pytest.fixture(scope="module")
