@@ -201,3 +201,10 @@ motoabs_ros.model.bike.x_pitched_k__mutmut_32: >-
 motoabs_ros.model.plant.x_body__mutmut_9: >-
   '>' to '>=' on the rear load that ends a lift-off without the pitch model: differs only with
   eq. 4's rear load exactly at 2 % of the weight.
+motoabs_ros.model.plant.x_body__mutmut_17: >-
+  'LIFTED = 1.0' to '2.0' on a lift-off without the pitch model: the flag is read only as
+  'x[LIFTED] != 0.0' or '== 0.0' (body, the plant's lifted property, the ground truth).
+motoabs_ros.model.plant.x_body__mutmut_58: >-
+  'PITCH <= 0' to '< 0' on the landing of the pitched body: differs only when the pitch comes
+  out of its integration at exactly 0.0 (a sum of the state's floats), and then the landing
+  comes one sub-step later.

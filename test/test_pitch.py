@@ -114,6 +114,9 @@ def test_lift_off_is_reported_past_a_height_and_touch_down_at_the_road(plant_cfg
         assert pitch[t <= at][-1] < lift_rad
     for at in downs:
         assert pitch[t > at][0] == 0.0
+    # the time with the rear up is the pitched ticks' time, within a tick for each of the lifts
+    tick_s = float(t[1] - t[0])
+    assert abs(run.rear_lifted_s - (pitch > 0.0).sum() * tick_s) <= len(ups) * tick_s
 
 
 def test_the_estimate_ignores_the_rear_wheel_spinning_on_in_the_air(plant_cfg, ecu_cfg):
