@@ -208,3 +208,16 @@ motoabs_ros.model.plant.x_body__mutmut_58: >-
   'PITCH <= 0' to '< 0' on the landing of the pitched body: differs only when the pitch comes
   out of its integration at exactly 0.0 (a sum of the state's floats), and then the landing
   comes one sub-step later.
+motoabs_ros.model.plant.x_body__mutmut_87: >-
+  'PITCH >= lift_rad' to '>' on the pitched body's lift-off report: differs only with the pitch
+  exactly at the lift-off height's angle (a sum of the state's floats).
+motoabs_ros.model.plant.x_body__mutmut_88: >-
+  'LIFTED = 1.0' to 'None' on the pitched body's lift-off: the interpreted kernel that mutation
+  runs need (MOTOABS_JIT=0, a list) reads None as not equal to 0.0, as 1.0; compiled, numba
+  would refuse to type it, which no interpreted run can show.
+motoabs_ros.model.plant.x_body__mutmut_89: >-
+  'LIFTED = 1.0' to '2.0' on the pitched body's lift-off: the flag is read only against zero
+  (as x_body__mutmut_17).
+motoabs_ros.model.plant.x_body__mutmut_100: >-
+  'PITCH >= tip_over_rad' to '>': differs only with the pitch exactly at the tip-over angle
+  after its integration (a sum of the state's floats); above it, the same tip-over.

@@ -1028,8 +1028,7 @@ def test_the_state_left_at_a_tip_over_is_finite(plant_cfg):
     while not plant.ended:
         plant.advance(0.0)
     assert plant.outcome == "tipped over" and plant.tip_over_s is not None
-    assert math.isfinite(plant.pitch_radps) and math.isfinite(plant.pitch_rad)
-    assert plant.pitch_rad == plant.bike.tip_over_rad
+    assert plant.pitch_radps == 0.0 and plant.pitch_rad == plant.bike.tip_over_rad
 
 
 def test_the_law_is_first_asked_at_the_second_sample_with_one_period(ecu_cfg):
@@ -1492,3 +1491,43 @@ def test_without_the_pitch_model_a_lift_off_ends_only_once_the_rear_carries_two_
     assert events == [(plant_module.EV_LIFT_OFF, 0.0), (plant_module.EV_TOUCH_DOWN, 4 * h)]
     assert x[plant_module.LIFTED] == 0.0
     assert x[plant_module.LIFTED_S] == pytest.approx(3 * h)
+
+
+def test_the_pitched_body_stamps_lift_off_and_tip_over_at_the_end_of_their_sub_step(plant_cfg):
+    """The pitched body, one sub-step at a time (from t = 1 s, h = 1 ms): a pitch rising through
+    the lift-off height is reported lifted with the event at the sub-step's end, 1.001 s; a pitch
+    rising through the tip-over angle with a finite pitch acceleration (the slow tip-over, no
+    divergence) ends the stop there, clamped at the angle, with its event at the same end."""
+    from motoabs_ros.model import bike as bike_module
+    from motoabs_ros.model import jit
+
+    p = plant_cfg.params.bike
+    b = bike_module.packed(p)
+    body = jit.python_of(plant_module.body)
+    ld = bike_module.Loads(p.mass_kg * 9.81, 0.0, 12.0, True)
+    lift_rad, h, t0 = 0.01, 0.001, 1.0
+
+    def events(ev, x):
+        n = int(x[plant_module.N_EVENTS])
+        return [(ev[2 * i], ev[2 * i + 1]) for i in range(n)]
+
+    x = jit.state(plant_module.N_EVENTS + 1)
+    ev = jit.state(2 * plant_module.EVENT_ROOM)
+    x[plant_module.PITCH], x[plant_module.PITCH_RATE] = lift_rad - 0.0005, 1.0
+    body(x, b, 15.0, 1.2, h, t0, ld, lift_rad, ev)
+    assert x[plant_module.PITCH] > lift_rad and x[plant_module.LIFTED] == 1.0
+    assert events(ev, x) == [(plant_module.EV_LIFT_OFF, pytest.approx(t0 + h))]
+    assert x[plant_module.OUTCOME] == 0.0
+
+    tip = p.tip_over_rad
+    x = jit.state(plant_module.N_EVENTS + 1)
+    ev = jit.state(2 * plant_module.EVENT_ROOM)
+    x[plant_module.PITCH], x[plant_module.PITCH_RATE] = tip - 0.0005, 1.0
+    x[plant_module.LIFTED] = 1.0
+    _, acc = bike_module.pitched(p, 15.0, 1.2, tip - 0.0005, 1.0)
+    assert math.isfinite(acc)  # no divergence: the pitch alone passes the angle
+    body(x, b, 15.0, 1.2, h, t0, ld, lift_rad, ev)
+    assert x[plant_module.OUTCOME] == plant_module._TIPPED
+    assert x[plant_module.TIP_T] == pytest.approx(t0 + h)
+    assert x[plant_module.PITCH] == tip and x[plant_module.PITCH_MAX] == tip
+    assert events(ev, x) == [(plant_module.EV_TIP_OVER, pytest.approx(t0 + h))]
