@@ -44,7 +44,12 @@ case "${1:-}" in
     # whose function is unchanged (scripts/mutation_state.py)
     .venv/bin/python scripts/mutation_state.py restore
     status=0
-    .venv/bin/mutmut run --max-children "$(nproc)" || status=$?
+    # the survivors not listed as equivalent first: tests may have been written for them since
+    # (a mutant named is run again; the rest keep their verdicts)
+    open=$(.venv/bin/python scripts/mutation_report.py --open-names 2>/dev/null || true)
+    # shellcheck disable=SC2086
+    [ -z "$open" ] || .venv/bin/mutmut run --max-children "$(nproc)" $open || status=$?
+    [ "$status" -ne 0 ] || .venv/bin/mutmut run --max-children "$(nproc)" || status=$?
     .venv/bin/python scripts/mutation_state.py save
     [ "$status" -eq 0 ] || exit "$status" ;;
   *)

@@ -10,7 +10,7 @@ With ``--sample`` the score is that of the mutants in ``mutants/sample.txt``
 (scripts/mutation_sample.py), given with its 95 % Wilson interval.
 
 Usage: python scripts/mutation_report.py [--sample [--sample-file F]] [--out PAGE]
-(after bash scripts/mutation.sh)
+(after bash scripts/mutation.sh); with --open-names only the names of the open survivors.
 """
 
 from __future__ import annotations
@@ -111,6 +111,9 @@ def main() -> int:
                 open_survivors.append(name)
         else:  # not checked, skipped, suspicious, segfault: not scored
             counts[pkg][st] += 1
+    if "--open-names" in args:  # the survivors to run again (a test may have been written since)
+        print("\n".join(open_survivors))
+        return 0
     how = (
         f"a seeded random sample of {len(status)} mutants (`bash scripts/mutation.sh --sample`)"
         if sampled

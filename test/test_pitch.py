@@ -194,6 +194,21 @@ def test_guard_sees_a_lifted_rear_from_the_rear_wheel_and_clears_on_landing():
     assert not g.lifted
 
 
+def test_a_reset_guard_forgets_a_lift_and_its_rise():
+    """Reset (ABS has just become active): a lift seen before is forgotten, so a grounded rear
+    with hard braking leaves the law's command alone at once (no clearing samples), and the next
+    deceleration is no rise over the one before the reset."""
+    g = LiftGuard(_params(clear_samples=3, lead_s=0.02))
+    g.update(11.5, 15.5, 15.0, 0.01)
+    g.update(6.0, 15.5, 15.0, 0.01)  # still up, braking gently: the last deceleration 6 m/s^2
+    assert g.lifted
+    g.reset()
+    assert not g.lifted and not g.acted
+    g.update(10.0, 15.0, 15.0, 0.01)  # grounded, braking hard: not lifted, no rise from 6
+    assert not g.lifted and g.ahead_mps2 == 10.0
+    assert g.limit(0.7, 10.0) == 0.7 and not g.acted
+
+
 def test_guard_leads_a_rising_deceleration():
     g = LiftGuard(_params(lead_s=0.02))
     g.update(6.0, 15.0, 15.0, 0.01)
