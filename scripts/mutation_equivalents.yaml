@@ -221,3 +221,7 @@ motoabs_ros.model.plant.x_body__mutmut_89: >-
 motoabs_ros.model.plant.x_body__mutmut_100: >-
   'PITCH >= tip_over_rad' to '>': differs only with the pitch exactly at the tip-over angle
   after its integration (a sum of the state's floats); above it, the same tip-over.
+motoabs_ros.ecu.lift.xǁLiftGuardǁreset__mutmut_4: >-
+  '_down = 0' to '1' on reset: the count of grounded samples is read only while the guard
+  holds the rear lifted, and reset leaves it not lifted; the next update sets it to 0 before
+  any lift is seen again.
