@@ -294,8 +294,9 @@ def test_a_front_wheel_that_repeats_while_braking_is_frozen_on_its_tenth_reading
     rec = ecu.monitor.memory.get("FRONT_WHEEL_FROZEN")
     if repeats < 10:
         assert rec is None
-    else:
+    else:  # found and confirmed on that one reading
         assert (rec.signal, rec.detected_s) == ("front_wheel", pytest.approx(0.15))
+        assert rec.confirmed_s == rec.detected_s
 
 
 def test_the_first_sample_without_a_rear_reading_starts_the_estimate_from_the_front(ecu_cfg):
@@ -648,6 +649,18 @@ def test_a_front_wheel_repeating_gently_with_a_steady_caliper_is_not_frozen(ecu_
     for k in range(3 * p.frozen_samples):
         mon.screen(SensorSample(0.01 * k, 80.0, rear, -1.0 + 0.001 * k, 8e6, 5e6))
     assert "FRONT_WHEEL_FROZEN" not in mon.memory, mon.memory
+
+
+def test_a_front_wheel_repeating_at_exactly_the_deceleration_bound_is_not_frozen(ecu_cfg):
+    """The repeat count runs while the bike slows *harder* than frozen_min_decel_mps2 (3 m/s^2):
+    at exactly 3 m/s^2 with a steady caliper the repeating front is no fault (the accelerometer,
+    repeating too, is: ACCEL_FROZEN)."""
+    p = ecu_cfg.monitor
+    assert p.frozen_min_decel_mps2 == 3.0
+    mon = Monitor(p)
+    for k in range(3 * p.frozen_samples):
+        mon.screen(SensorSample(0.01 * k, 80.0, 80.0, -3.0, 8e6, 5e6))
+    assert "FRONT_WHEEL_FROZEN" not in mon.memory and "ACCEL_FROZEN" in mon.memory
 
 
 def test_a_grounded_rear_faster_than_the_estimate_blames_the_rear_wheel(ecu_cfg):
