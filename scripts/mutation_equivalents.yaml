@@ -225,3 +225,10 @@ motoabs_ros.ecu.lift.xǁLiftGuardǁreset__mutmut_4: >-
   '_down = 0' to '1' on reset: the count of grounded samples is read only while the guard
   holds the rear lifted, and reset leaves it not lifted; the next update sets it to 0 before
   any lift is seen again.
+motoabs_ros.ecu.ecu.xǁEcuǁstep__mutmut_18: >-
+  'use_rear=mon.rear_trusted' dropped (the estimator's default, True): the rear is untrusted only
+  once a rear-wheel fault is confirmed, and then the monitor's screened sample carries no rear
+  reading at all (a confirmed signal is handed on as None), so the estimator sees none either way.
+motoabs_ros.ecu.ecu.xǁEcuǁstep__mutmut_28: >-
+  'speed > 0.1' to '>=' on the slip's floor: differs only with the estimate at exactly 0.1 m/s
+  (a sum of the state's floats).

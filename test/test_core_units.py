@@ -1544,3 +1544,45 @@ def test_the_pitched_body_stamps_lift_off_and_tip_over_at_the_end_of_their_sub_s
     assert x[plant_module.TIP_T] == pytest.approx(t0 + h)
     assert x[plant_module.PITCH] == tip and x[plant_module.PITCH_MAX] == tip
     assert events(ev, x) == [(plant_module.EV_TIP_OVER, pytest.approx(t0 + h))]
+
+
+def _ecu_with(ecu_cfg, law):
+    from motoabs_ros.ecu.ecu import Ecu
+
+    return Ecu(ecu_cfg.params, law, ecu_cfg.monitor, ecu_cfg.lift)
+
+
+def test_a_sample_repeating_the_last_stamp_leaves_the_wheel_acceleration_as_it_was(ecu_cfg):
+    """A sample with no time since the one before (a repeated stamp) is answered without asking
+    the law and without a wheel-acceleration update (no division by a zero period): the law's
+    next input is the one it gets when the repeat never came."""
+    r = ecu_cfg.params.wheel_radius_m
+    samples = [
+        SensorSample(
+            0.01 * k, (10.7 - 0.3 * k) / r, (10.7 - 0.05 * k) / r, -5.0 - 0.01 * k, 5e6, 4e6
+        )
+        for k in range(4)
+    ]
+    plain, repeated = _Recording(), _Recording()
+    a, b = _ecu_with(ecu_cfg, plain), _ecu_with(ecu_cfg, repeated)
+    for s in samples:
+        a.step(s)
+    for s in [*samples[:2], samples[1], *samples[2:]]:
+        out = b.step(s)
+        assert math.isfinite(out.command) and math.isfinite(out.slip_est)
+    assert len(repeated.seen) == len(plain.seen) == 3  # the repeat asked nothing of the law
+    assert [x.wheel_accel_mps2 for x in repeated.seen] == [x.wheel_accel_mps2 for x in plain.seen]
+
+
+def test_the_slip_the_ecu_reports_is_the_estimate_s_down_to_a_crawl_and_zero_at_rest(ecu_cfg):
+    """Slip = (speed - wheel) / speed wherever the estimate exceeds 0.1 m/s: a locked front at
+    0.5 m/s (below the ABS speed) is slip 1; a bike at rest has slip 0, not 1."""
+    r = ecu_cfg.params.wheel_radius_m
+    crawl = ecu_cfg.make("off")
+    outs = [crawl.step(SensorSample(0.01 * k, 0.0, 0.5 / r, -0.5, 1e5, 1e5)) for k in range(3)]
+    assert all(o.speed_est_mps < 5.0 / 3.6 for o in outs)
+    assert [o.slip_est for o in outs] == [1.0, 1.0, 1.0]
+    rest = ecu_cfg.make("off")
+    outs = [rest.step(SensorSample(0.01 * k, 0.0, 0.0, 0.0, 1e5, 1e5)) for k in range(3)]
+    assert [o.speed_est_mps for o in outs] == [0.0, 0.0, 0.0]
+    assert [o.slip_est for o in outs] == [0.0, 0.0, 0.0]
