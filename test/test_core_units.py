@@ -1586,3 +1586,17 @@ def test_the_slip_the_ecu_reports_is_the_estimate_s_down_to_a_crawl_and_zero_at_
     outs = [rest.step(SensorSample(0.01 * k, 0.0, 0.0, 0.0, 1e5, 1e5)) for k in range(3)]
     assert [o.speed_est_mps for o in outs] == [0.0, 0.0, 0.0]
     assert [o.slip_est for o in outs] == [0.0, 0.0, 0.0]
+
+
+def test_a_wheel_acceleration_filter_of_zero_hands_the_law_the_raw_difference(ecu_cfg):
+    """accel_filter_s = 0 means no filter: the law reads R * d(omega) / dt of each period."""
+    params = dataclasses.replace(ecu_cfg.params, accel_filter_s=0.0)
+    law = _Recording()
+    from motoabs_ros.ecu.ecu import Ecu
+
+    ecu = Ecu(params, law, ecu_cfg.monitor, ecu_cfg.lift)
+    r = params.wheel_radius_m
+    fronts_mps = [10.7, 10.6, 10.4, 10.1]
+    for k, v in enumerate(fronts_mps):
+        ecu.step(SensorSample(0.01 * k, v / r, 10.7 / r, -5.0 - 0.01 * k, 5e6, 4e6))
+    assert [x.wheel_accel_mps2 for x in law.seen] == pytest.approx([-10.0, -20.0, -30.0])
