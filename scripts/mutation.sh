@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Mutation testing of the pure core (model/, ecu/, sim/metrics.py) against the pure tests, with
-# mutmut (configured in setup.cfg, [mutmut]). Not run by CI: about an hour on two cores.
+# mutmut (configured in setup.cfg, [mutmut]). Not run by CI: hours on two cores, more than one
+# sitting (--resume goes on from the verdicts kept in scripts/mutation_verdicts.json).
 #
 #   bash scripts/mutation.sh            # a fresh run, then the report
 #   bash scripts/mutation.sh --resume   # go on where an interrupted run stopped, then the report;
