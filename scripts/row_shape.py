@@ -15,12 +15,11 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import statistics
 import sys
 
 from motoabs_ros.ecu.ecu import EcuConfig, load_ecu_config
 from motoabs_ros.model.plant import PlantConfig, load_plant_config
-from motoabs_ros.sim.paper import DISTANCE_TOL, ROWS, TIME_TOL_S, PaperRow, row_stops
+from motoabs_ros.sim.paper import DISTANCE_TOL, ROWS, TIME_TOL_S, PaperRow, row_stops, stop_figures
 
 RAMPS_S = (0.03, 0.06, 0.1, 0.15, 0.2)
 PEAKS_PA = (None, 1.2e7)  # the row's own peak, the most a hand gives
@@ -35,7 +34,8 @@ def shapes(
     peaks_pa: tuple[float | None, ...] = PEAKS_PA,
 ) -> list[tuple[float, float, float | None, float | None]]:
     """(ramp s, peak Pa, distance m, time s) of the row's stop for each ramp and peak (a peak of
-    None: the row's own); distance and time None where no stop ends at rest."""
+    None: the row's own), as ``motoabs paper`` reports a row (:func:`stop_figures`: medians of
+    the stops that end at rest); distance and time None where none does."""
     base = plant.levers[row.programme]
     out: list[tuple[float, float, float | None, float | None]] = []
     for ramp in ramps_s:
@@ -44,13 +44,8 @@ def shapes(
             lever = dataclasses.replace(base, ramp_s=ramp, plateau_pa=p, hold_pa=p, ease_at_s=0.0)
             levers = {**plant.levers, row.programme: lever}
             runs = row_stops(row, dataclasses.replace(plant, levers=levers), ecu, seeds)
-            done = [r for r in runs if r.outcome == "stopped" and r.stop_time_s]
-            if not done:
-                out.append((ramp, p, None, None))
-                continue
-            d = statistics.median(r.distance_m for r in done)
-            t = statistics.median(r.stop_time_s or 0.0 for r in done)
-            out.append((ramp, p, d, t))
+            fig = stop_figures(runs)
+            out.append((ramp, p, fig.get("distance_m"), fig.get("time_s")))
     return out
 
 

@@ -51,9 +51,9 @@ def pytest_runtest_call(item: pytest.Item) -> Iterator[None]:
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
     """Under a mutant of a mutation run, the tests run cheapest first. mutmut passes a mutant's
     tests in no set order and stops at the first failure, so a killed mutant costs the tests
-    that ran before the one that failed; cheapest first, that is often a fraction of a second
-    instead of minutes of stops. The durations are those mutmut measured on the clean code
-    (``mutmut-stats.json`` in its work directory); a test it has not timed runs last."""
+    that ran before the one that failed, and cheapest first those are the cheap ones. The
+    durations are those mutmut measured on the clean code (``mutmut-stats.json`` in its work
+    directory); a test it has not timed runs last."""
     import os
 
     if "__mutmut_" not in os.environ.get("MUTANT_UNDER_TEST", ""):

@@ -850,13 +850,18 @@ class _Recording(Off):
         return 0.0
 
 
+def _ecu_with(ecu_cfg, law, params=None):
+    """An ECU of the shipped configuration (or ``params``) around the law ``law``."""
+    from motoabs_ros.ecu.ecu import Ecu
+
+    return Ecu(params or ecu_cfg.params, law, ecu_cfg.monitor, ecu_cfg.lift)
+
+
 def test_the_wheel_deceleration_the_law_reads_starts_at_zero(ecu_cfg):
     """A front wheel turning steadily: the filtered wheel acceleration handed to the law is 0 from
     the first sample on (the filter starts at rest, not at some value it then forgets)."""
-    from motoabs_ros.ecu.ecu import Ecu
-
     law = _Recording()
-    ecu = Ecu(ecu_cfg.params, law, ecu_cfg.monitor, ecu_cfg.lift)
+    ecu = _ecu_with(ecu_cfg, law)
     r = ecu_cfg.params.wheel_radius_m
     for k in range(5):
         accel = -0.5 + (0.01 if k % 2 else -0.01)
@@ -1047,10 +1052,8 @@ def test_the_state_left_at_a_tip_over_is_finite(plant_cfg):
 def test_the_law_is_first_asked_at_the_second_sample_with_one_period(ecu_cfg):
     """The first sample has no period before it: the estimate starts there and the law is first
     asked at the second sample, with dt one tick (10 ms), never with a made-up period."""
-    from motoabs_ros.ecu.ecu import Ecu
-
     law = _Recording()
-    ecu = Ecu(ecu_cfg.params, law, ecu_cfg.monitor, ecu_cfg.lift)
+    ecu = _ecu_with(ecu_cfg, law)
     r = ecu_cfg.params.wheel_radius_m
     for k in range(4):
         ecu.step(SensorSample(0.01 * k, 20.0 / r, 20.0 / r, -0.5 + 0.01 * (k % 2), 1e5, 1e5))
@@ -1546,12 +1549,6 @@ def test_the_pitched_body_stamps_lift_off_and_tip_over_at_the_end_of_their_sub_s
     assert events(ev, x) == [(plant_module.EV_TIP_OVER, pytest.approx(t0 + h))]
 
 
-def _ecu_with(ecu_cfg, law):
-    from motoabs_ros.ecu.ecu import Ecu
-
-    return Ecu(ecu_cfg.params, law, ecu_cfg.monitor, ecu_cfg.lift)
-
-
 def test_a_sample_repeating_the_last_stamp_leaves_the_wheel_acceleration_as_it_was(ecu_cfg):
     """A sample with no time since the one before (a repeated stamp) is answered without asking
     the law and without a wheel-acceleration update (no division by a zero period): the law's
@@ -1592,9 +1589,7 @@ def test_a_wheel_acceleration_filter_of_zero_hands_the_law_the_raw_difference(ec
     """accel_filter_s = 0 means no filter: the law reads R * d(omega) / dt of each period."""
     params = dataclasses.replace(ecu_cfg.params, accel_filter_s=0.0)
     law = _Recording()
-    from motoabs_ros.ecu.ecu import Ecu
-
-    ecu = Ecu(params, law, ecu_cfg.monitor, ecu_cfg.lift)
+    ecu = _ecu_with(ecu_cfg, law, params)
     r = params.wheel_radius_m
     fronts_mps = [10.7, 10.6, 10.4, 10.1]
     for k, v in enumerate(fronts_mps):
