@@ -10,6 +10,7 @@
 #                                       # model/ and ecu/, N/4 from sim/metrics.py (minutes, not hours)
 #   bash scripts/mutation.sh --sample-resume     # the sample's mutants not run yet, then its report
 #   bash scripts/mutation.sh --report [--sample]  # the report of the last run only
+#   bash scripts/mutation.sh --check-order  # the selection in a mutant's test order, unmutated
 #
 # The report (scripts/mutation_report.py) prints the score per package and every surviving
 # mutant that scripts/mutation_equivalents.yaml does not explain, and writes docs/mutation.md.
@@ -23,6 +24,17 @@ cd "$here"
 .venv/bin/python -c "import mutmut" 2>/dev/null || .venv/bin/pip install -q 'mutmut==3.8.1'
 case "${1:-}" in
   --report) .venv/bin/python scripts/mutation_report.py "${@:2}"; exit ;;
+  --check-order)
+    # the mutation selection in the order a mutant runs it (cheapest first, test/conftest.py), on
+    # the unmutated code (a mutant name that matches no function): an order that broke a test
+    # would count as a kill
+    [ -d mutants ] || { echo "mutation.sh: no mutants/ yet; run bash scripts/mutation.sh first" >&2; exit 2; }
+    # shellcheck disable=SC2046
+    cd mutants && MUTANT_UNDER_TEST=motoabs_ros.none.x_none__mutmut_1 ../.venv/bin/python -m pytest \
+      -x -q -p no:randomly -p no:cacheprovider --no-cov --rootdir=. \
+      $(../.venv/bin/python -c "import configparser; c = configparser.ConfigParser(); c.read('../setup.cfg'); print(c['mutmut']['pytest_add_cli_args_test_selection'])") \
+      "${@:2}"
+    exit ;;
   --sample)
     # a first run generates the mutants (a name that matches none: nothing else is run)
     [ -d mutants ] || .venv/bin/mutmut run --max-children "$(nproc)" "motoabs_ros.nothing*"
