@@ -205,8 +205,8 @@
         pulse_period_s: 0.0
         pulse_release_s: 0.0
       t4_slippery_45_p1r4_moderate:
-        plateau_pa: 7345664.153389336
-        ramp_s: 0.11129117618631597
+        plateau_pa: 4580120.26340946
+        ramp_s: 0.03
         ease_at_s: 0.0
         hold_pa: 6766000.0
         ease_s: 0.0

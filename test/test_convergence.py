@@ -21,8 +21,8 @@ ABS_ROWS = [r for r in ROWS if r.control != "off"]
 #: Medians over this many noise seeds (the spread across seeds is 3-6 % for P1R4).
 SEEDS = range(1, 12)
 #: Largest move of the median stop when the sub-step is halved or quartered, by law
-#: (measured: P1R4 +0.3 % / +1.2 % asphalt, +0.1 % / -0.3 % slippery; SMC-PWM +0.5 % / +0.4 %
-#: asphalt, +0.2 % / +0.3 % slippery).
+#: (measured: P1R4 +0.3 % / +1.2 % asphalt, +0.2 % / +0.7 % slippery; SMC-PWM +0.5 % / +0.4 %
+#: asphalt, +0.04 % / +0.06 % slippery; scripts/closed_loop_figures.py).
 STEP_BOUND = {"p1r4": 0.02, "smc_pwm": 0.0075}
 
 
@@ -89,7 +89,7 @@ def test_the_stop_grows_smoothly_with_the_start_speed(plant_cfg, ecu_cfg, row):
 def test_the_abs_stop_barely_moves_with_the_rider_s_squeeze(plant_cfg, ecu_cfg, row):
     # rider pressures x 0.90 .. 1.10 by 0.02: with the ABS on, the tyre, not the hand, sets the
     # stop. Bound: no step between neighbours above 5 % of the nominal stop and the whole range
-    # within 7 % (measured: largest step 4.1 %, P1R4 asphalt; range 5.2 %, P1R4 slippery;
+    # within 7 % (measured: largest step 4.1 %, P1R4 asphalt; range 6.2 %, P1R4 slippery;
     # scripts/closed_loop_figures.py).
     scales = list(1.0 + np.arange(-10, 11, 2) / 100.0)
     d = _neighbours(plant_cfg, ecu_cfg, row, rider_scale=scales)

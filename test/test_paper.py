@@ -45,10 +45,6 @@ KNOWN_MISSES: dict[tuple, str] = {
         "deceleration above the paper's; a slower ramp lengthens the time only with the "
         "distance: at most 2.02 s for +1.1 % (scripts/row_shape.py, README)"
     ),
-    (4, "slippery", "p1r4", "moderate", 45.0): (
-        "+1.5 %: P1R4 as stated, k1 above the vehicle's deceleration; median over 20 seeds "
-        "(spread 12.23-12.82 m) above the paper's 12.12 m (README)"
-    ),
 }
 
 
@@ -134,12 +130,6 @@ def test_the_reasons_of_the_known_misses_hold(results, plant_cfg, ecu_cfg):
     assert (
         round(t_long, 2) == 2.02 and round(100 * (d_long / slip_locked.distance_m - 1), 1) == 1.1
     )
-    # slippery, P1R4: the median of the 20 seeds and their spread as quoted, above the paper
-    p1r4 = _row(results, 4, "slippery", "p1r4", "moderate", 45.0)
-    assert DEFAULT_SEEDS == 20 and p1r4["ours"]["stops"] == 20
-    lo, hi = p1r4["ours"]["distance_spread_m"]
-    assert (round(lo, 2), round(hi, 2)) == (12.23, 12.82)
-    assert p1r4["ours"]["distance_m"] > p1r4["paper"]["distance_m"] == 12.12
     # asphalt, SMC-PWM beats P1R4 beats no ABS fails on the locked wheel's 14.27 m
     assert round(_row(results, 4, "asphalt", "off", "locked", 65.0)["ours"]["distance_m"], 2) == (
         14.27
