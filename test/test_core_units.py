@@ -986,6 +986,24 @@ def test_on_the_slow_path_the_front_wheel_may_spin_up_by_the_tyre_bound_and_its_
         assert ("FRONT_WHEEL_RATE" in mon.memory) is not taken
 
 
+def test_on_the_slow_path_the_rear_wheel_may_fall_by_its_touch_down_bound_and_its_margin(ecu_cfg):
+    """A lifted rear wheel lands on the road: its reading may fall by at most rear_drop_max x
+    the period + the margin (10000 x 0.01 + 1.5 = 101.5 rad/s), and rise by at most
+    rear_rise_max x the period + the margin (200 x 0.01 + 1.5 = 3.5): a fall of 101 and a rise
+    of 3 are taken, a fall of 102 and a rise of 4 are rate faults of the rear wheel (the master
+    reading missing: the one-signal-at-a-time path)."""
+    p = ecu_cfg.monitor
+    fall = p.rear_drop_max_radps2 * 0.01 + p.wheel_margin_radps
+    rise = p.rear_rise_max_radps2 * 0.01 + p.wheel_margin_radps
+    assert 101.0 < fall < 102.0 and 3.0 < rise < 4.0
+    for step, taken in ((-101.0, True), (-102.0, False), (3.0, True), (4.0, False)):
+        mon = Monitor(p)
+        mon.screen(SensorSample(0.0, 150.0, 150.0, -5.0, None, 1e6))
+        got = mon.screen(SensorSample(0.01, 150.0, 150.0 + step, -5.01, None, 1e6))
+        assert (got.rear_wheel_radps == 150.0 + step) is taken, step
+        assert ("REAR_WHEEL_RATE" in mon.memory) is not taken, step
+
+
 @pytest.mark.parametrize(("last", "reading"), [(-5.0, -5.9), (0.8, -0.5)])
 def test_at_rest_the_slow_screen_takes_an_accelerometer_step_within_the_rest_band(
     ecu_cfg, last, reading
