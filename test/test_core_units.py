@@ -857,6 +857,21 @@ def _ecu_with(ecu_cfg, law, params=None):
     return Ecu(params or ecu_cfg.params, law, ecu_cfg.monitor, ecu_cfg.lift)
 
 
+@pytest.mark.parametrize(("speed_kmh", "found"), [(36.0, True), (4.5, False)])
+def test_the_ecu_hands_its_monitor_the_abs_speed_in_metres_per_second(ecu_cfg, speed_kmh, found):
+    """The checks that need the bike moving act from the ABS speed (5 km/h, given in km/h, 1.39
+    m/s): a released front wheel at 30 % slip that does not spin up, rear wheel at 36 km/h, is
+    FRONT_WHEEL_NO_RECOVERY after recovery_samples; the same at 4.5 km/h (1.25 m/s) is no
+    fault (the bike is about to stop)."""
+    assert ecu_cfg.params.abs_min_speed_kmh == 5.0
+    ecu = ecu_cfg.make("smc_pwm")
+    r = ecu_cfg.params.wheel_radius_m
+    rear = speed_kmh / 3.6 / r
+    for k in range(3 * ecu_cfg.monitor.recovery_samples):
+        ecu.step(SensorSample(0.01 * k, 0.7 * rear, rear, -5.0 + 0.001 * k, 1e6, 1e5))
+    assert ("FRONT_WHEEL_NO_RECOVERY" in ecu.monitor.memory) is found, ecu.monitor.memory
+
+
 def test_the_wheel_deceleration_the_law_reads_starts_at_zero(ecu_cfg):
     """A front wheel turning steadily: the filtered wheel acceleration handed to the law is 0 from
     the first sample on (the filter starts at rest, not at some value it then forgets)."""
