@@ -229,6 +229,12 @@ motoabs_ros.ecu.ecu.xǁEcuǁstep__mutmut_18: >-
   'use_rear=mon.rear_trusted' dropped (the estimator's default, True): the rear is untrusted only
   once a rear-wheel fault is confirmed, and then the monitor's screened sample carries no rear
   reading at all (a confirmed signal is handed on as None), so the estimator sees none either way.
+motoabs_ros.ecu.ecu.xǁEcuǁstep__mutmut_89: >-
+  the lift guard handed the rear reading even when the rear is not trusted: a rear confirmed
+  faulty by the screen is handed on as None from that sample (so the guard sees none either
+  way, test_the_lift_guard_reads_the_rear_wheel_only_while_the_monitor_trusts_it); the one rear
+  fault the cross-check confirms, REAR_WHEEL_LOW, reads below the estimate for
+  mismatch_samples (3) first, which has cleared any lift (clear_samples, 2) before it confirms.
 motoabs_ros.ecu.ecu.xǁEcuǁstep__mutmut_28: >-
   'speed > 0.1' to '>=' on the slip's floor: differs only with the estimate at exactly 0.1 m/s
   (a sum of the state's floats).

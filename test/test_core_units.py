@@ -872,6 +872,53 @@ def test_the_ecu_hands_its_monitor_the_abs_speed_in_metres_per_second(ecu_cfg, s
     assert ("FRONT_WHEEL_NO_RECOVERY" in ecu.monitor.memory) is found, ecu.monitor.memory
 
 
+@pytest.mark.parametrize("rear_fault", [False, True])
+def test_the_lift_guard_reads_the_rear_wheel_only_while_the_monitor_trusts_it(ecu_cfg, rear_fault):
+    """Braking at 10 m/s^2 with the rear reading 2 m/s above the front: a trusted rear is a
+    lifted rear (the guard releases within a few samples); once a rear-wheel fault is confirmed
+    (the ECU carries on degraded, no fail-safe) the guard is handed no rear wheel and never
+    counts the rear as up."""
+    ecu = ecu_cfg.make("smc_pwm")
+    if rear_fault:
+        ecu.monitor.report("REAR_WHEEL_RATE", "rear_wheel", 0.0)
+    r = ecu_cfg.params.wheel_radius_m
+    outs = [
+        ecu.step(
+            SensorSample(0.01 * k, (15.0 - 0.1 * k) / r, 17.0 / r, -10.0 - 0.01 * k, 6e6, 6e6)
+        )
+        for k in range(8)
+    ]
+    assert ecu.monitor.rear_trusted is not rear_fault and not ecu.monitor.failsafe
+    assert any(o.lift_guard for o in outs) is not rear_fault, outs
+    assert ecu.lift.lifted is not rear_fault
+
+
+def test_the_lift_guard_judges_ahead_from_an_accelerometer_reading_of_zero(ecu_cfg):
+    """A reading of exactly 0 m/s^2 is a deceleration of 0, not a missing one: from it to 9.5
+    m/s^2 (above lift_decel, 9) in 10 ms the guard judges the deceleration lead_s (40 ms) ahead
+    along that rise: 9.5 + 0.04 x 9.5 / 0.01 = 47.5 m/s^2."""
+    lp = ecu_cfg.lift
+    assert (lp.lift_decel_mps2, lp.lead_s) == (9.0, 0.04)
+    ecu = ecu_cfg.make("smc_pwm")
+    r = ecu_cfg.params.wheel_radius_m
+    ecu.step(SensorSample(0.0, 15.0 / r, 15.0 / r, 0.0, 1e6, 1e6))
+    assert ecu.lift.ahead_mps2 == 0.0
+    ecu.step(SensorSample(0.01, 14.95 / r, 14.95 / r, -9.5, 6e6, 6e6))
+    assert ecu.lift.ahead_mps2 == pytest.approx(9.5 + 0.04 * 9.5 / 0.01)
+
+
+def test_the_abs_acts_from_its_minimum_speed_itself(ecu_cfg):
+    """The paper: ABS does not act *below* 5 km/h. Wheels that give the estimate exactly 5 / 3.6
+    m/s (5.0 km/h to the last bit) are answered with the ABS active; the next float below is
+    not."""
+    r = ecu_cfg.params.wheel_radius_m
+    at = (5.0 / 3.6) / r
+    for w, active in ((at, True), (math.nextafter(at, 0.0), False)):
+        out = ecu_cfg.make("smc_pwm").step(SensorSample(0.0, w, w, -2.0, 1e6, 1e6))
+        assert (out.speed_est_mps * 3.6 == 5.0) is active, out.speed_est_mps
+        assert out.abs_active is active
+
+
 def test_the_wheel_deceleration_the_law_reads_starts_at_zero(ecu_cfg):
     """A front wheel turning steadily: the filtered wheel acceleration handed to the law is 0 from
     the first sample on (the filter starts at rest, not at some value it then forgets)."""
