@@ -919,6 +919,42 @@ def test_the_abs_acts_from_its_minimum_speed_itself(ecu_cfg):
         assert out.abs_active is active
 
 
+def test_the_law_is_handed_the_slip_and_the_speed_the_ecu_reports(ecu_cfg):
+    """A law of one's own reads the ECU's estimates: each tick's inputs carry the slip and the
+    speed estimate the ECU's output reports for that tick (braking at 5 m/s^2 from 20 m/s, the
+    front wheel 10 % slow)."""
+    law = _Recording()
+    ecu = _ecu_with(ecu_cfg, law)
+    r = ecu_cfg.params.wheel_radius_m
+    outs = []
+    for k in range(6):
+        v = 20.0 - 0.05 * k
+        outs.append(
+            ecu.step(SensorSample(0.01 * k, 0.9 * v / r, v / r, -5.0 + 0.001 * k, 3e6, 3e6))
+        )
+    assert len(law.seen) == 5  # from the second tick (the first has no time step)
+    for x, out in zip(law.seen, outs[1:]):
+        assert x.speed_mps == out.speed_est_mps and 19.0 < x.speed_mps < 20.0
+        assert x.slip == out.slip_est and 0.05 < x.slip < 0.15
+        assert x.dt_s == pytest.approx(0.01)
+
+
+def test_the_sliding_variable_is_reported_while_the_abs_acts_and_nan_otherwise(ecu_cfg):
+    """SMC-PWM's sliding variable s travels in the output while the ABS acts (a number, the
+    law's own), and is NaN while it does not (below 5 km/h)."""
+    ecu = ecu_cfg.make("smc_pwm")
+    r = ecu_cfg.params.wheel_radius_m
+    for k in range(5):
+        v = 15.0 - 0.05 * k
+        out = ecu.step(SensorSample(0.01 * k, 0.8 * v / r, v / r, -5.0 + 0.001 * k, 3e6, 3e6))
+    assert out.abs_active and math.isfinite(out.sliding)
+    assert out.sliding == ecu.controller.sliding
+    slow = ecu_cfg.make("smc_pwm")
+    for k in range(5):
+        out = slow.step(SensorSample(0.01 * k, 0.8 / r, 1.0 / r, -5.0 + 0.001 * k, 3e6, 3e6))
+    assert not out.abs_active and math.isnan(out.sliding)
+
+
 def test_the_wheel_deceleration_the_law_reads_starts_at_zero(ecu_cfg):
     """A front wheel turning steadily: the filtered wheel acceleration handed to the law is 0 from
     the first sample on (the filter starts at rest, not at some value it then forgets)."""
