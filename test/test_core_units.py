@@ -309,6 +309,32 @@ def test_the_first_sample_without_a_rear_reading_starts_the_estimate_from_the_fr
     assert again.update(SensorSample(0.0, 40.0, 45.0, -2.0, 0.0, 0.0), 0.0) == 45.0 * r
 
 
+def test_an_estimate_with_no_wheel_reading_yet_is_zero_and_waits_for_one(ecu_cfg):
+    """No wheel reading in the first sample: the estimate reads 0 m/s and starts from the first
+    sample that has one (the rear's here)."""
+    from motoabs_ros.ecu.ecu import SpeedEstimator
+
+    est = SpeedEstimator(ecu_cfg.params)
+    r = ecu_cfg.params.wheel_radius_m
+    assert est.update(SensorSample(0.0, None, None, -2.0, 0.0, 0.0), 0.0) == 0.0
+    assert est.speed_mps is None
+    assert est.update(SensorSample(0.01, 40.0, 45.0, -2.0, 0.0, 0.0), 0.01) == 45.0 * r
+
+
+def test_without_the_accelerometer_the_estimate_is_the_rear_wheel_or_holds(ecu_cfg):
+    """The accelerometer's reading missing: a trusted rear wheel is the estimate (its reading
+    times the wheel radius); without it (or not trusted) the estimate holds."""
+    from motoabs_ros.ecu.ecu import SpeedEstimator
+
+    est = SpeedEstimator(ecu_cfg.params)
+    r = ecu_cfg.params.wheel_radius_m
+    est.update(SensorSample(0.0, 60.0, 60.0, -2.0, 0.0, 0.0), 0.0)
+    assert est.update(SensorSample(0.01, 58.0, 59.0, None, 0.0, 0.0), 0.01) == 59.0 * r
+    assert est.correction_mps is None
+    assert est.update(SensorSample(0.02, 57.0, None, None, 0.0, 0.0), 0.01) == 59.0 * r
+    assert est.update(SensorSample(0.03, 57.0, 58.0, None, 0.0, 0.0), 0.01, False) == 59.0 * r
+
+
 def test_an_ecu_parameter_error_names_its_file(ecu_cfg):
     from motoabs_ros.ecu.ecu import ecu_config_from_params
 
@@ -941,18 +967,21 @@ def test_the_law_is_handed_the_slip_and_the_speed_the_ecu_reports(ecu_cfg):
 
 def test_the_sliding_variable_is_reported_while_the_abs_acts_and_nan_otherwise(ecu_cfg):
     """SMC-PWM's sliding variable s travels in the output while the ABS acts (a number, the
-    law's own), and is NaN while it does not (below 5 km/h)."""
+    law's own), and is NaN once it stops acting (below 5 km/h), not the law's last value."""
     ecu = ecu_cfg.make("smc_pwm")
     r = ecu_cfg.params.wheel_radius_m
-    for k in range(5):
-        v = 15.0 - 0.05 * k
-        out = ecu.step(SensorSample(0.01 * k, 0.8 * v / r, v / r, -5.0 + 0.001 * k, 3e6, 3e6))
-    assert out.abs_active and math.isfinite(out.sliding)
-    assert out.sliding == ecu.controller.sliding
-    slow = ecu_cfg.make("smc_pwm")
-    for k in range(5):
-        out = slow.step(SensorSample(0.01 * k, 0.8 / r, 1.0 / r, -5.0 + 0.001 * k, 3e6, 3e6))
-    assert not out.abs_active and math.isnan(out.sliding)
+    outs = []
+    for k in range(146):  # 15 m/s at 10 m/s^2 down to 0.4 m/s
+        v = 15.0 - 0.1 * k
+        outs.append(
+            ecu.step(SensorSample(0.01 * k, 0.8 * v / r, v / r, -10.0 + 0.001 * k, 3e6, 3e6))
+        )
+    acting = [o for o in outs if o.abs_active]
+    # (the first tick has no time step: the law is not asked yet and has no s)
+    assert len(acting) > 100 and all(math.isfinite(o.sliding) for o in acting[1:])
+    assert acting[-1].sliding == ecu.controller.sliding  # the law's own, as it left it
+    assert not outs[-1].abs_active and outs[-1].speed_est_mps < 5.0 / 3.6
+    assert math.isnan(outs[-1].sliding) and not ecu.monitor.failsafe
 
 
 def test_the_wheel_deceleration_the_law_reads_starts_at_zero(ecu_cfg):
