@@ -235,6 +235,10 @@ motoabs_ros.ecu.ecu.xǁEcuǁstep__mutmut_89: >-
   way, test_the_lift_guard_reads_the_rear_wheel_only_while_the_monitor_trusts_it); the one rear
   fault the cross-check confirms, REAR_WHEEL_LOW, reads below the estimate for
   mismatch_samples (3) first, which has cleared any lift (clear_samples, 2) before it confirms.
+motoabs_ros.ecu.lift.xǁLiftGuardǁupdate__mutmut_29: >-
+  '_down = 0' to '1' where the guard is handed no rear (or is off): it leaves the guard not
+  lifted, and the count of grounded samples is read only while lifted; the next update that
+  sees a rear sets it to 0 before any lift is seen again (as for reset's).
 motoabs_ros.ecu.ecu.xǁEcuǁstep__mutmut_28: >-
   'speed > 0.1' to '>=' on the slip's floor: differs only with the estimate at exactly 0.1 m/s
   (a sum of the state's floats).
