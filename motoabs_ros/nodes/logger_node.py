@@ -31,12 +31,14 @@ from ..errors import ConfigError
 from . import topics as T
 from .common import CountingPublisher, StopFlag, main_for, make_executor
 from .params import NODE_OPTIONS, NodeParams
+from .stamps import AwakeClock
 
 LOGGER_NODE = "logger_node"
 #: A CDR header then builtin_interfaces/Time: the stamp of any message that starts with a Header.
 _STAMP = struct.Struct("<iI")
-#: On SIGINT/SIGTERM: keep taking queued messages until none came for this long (at most
-#: DRAIN_MAX_S).
+#: On SIGINT/SIGTERM or the stop's report: keep taking queued messages until none came for this
+#: long (at most DRAIN_MAX_S), both on the awake clock: a host that froze the whole graph during
+#: the drain must not end it before the other nodes, frozen too, sent their last messages.
 DRAIN_QUIET_S = 0.3
 DRAIN_MAX_S = 5.0
 
@@ -110,7 +112,8 @@ class LoggerNode(Node):
     def __init__(self, stop: StopFlag) -> None:
         super().__init__(LOGGER_NODE, **NODE_OPTIONS)
         self.stop = stop
-        self.last_rx = time.monotonic()
+        self.awake = AwakeClock()
+        self.last_rx = self.awake()
         self.published: Counter[str] = Counter()
         self.params = NodeParams(
             self, LOGGER_LAYOUT, logger_defaults(), lambda flat: build(LoggerParams, flat)
@@ -174,7 +177,7 @@ class LoggerNode(Node):
         self.bag.write(
             name, data, now
         )  # publish time = log time: raw callbacks get no message info
-        self.last_rx = time.monotonic()
+        self.last_rx = self.awake()
         if is_command:
             self.commands += 1
             if self.commands % self.every == 0:
@@ -232,8 +235,8 @@ class LoggerNode(Node):
         executor.add_node(self)
         while not self.stop.set:
             executor.spin_once(timeout_sec=0.1)
-        deadline = time.monotonic() + DRAIN_MAX_S
-        while time.monotonic() - self.last_rx < DRAIN_QUIET_S and time.monotonic() < deadline:
+        deadline = self.awake() + DRAIN_MAX_S
+        while self.awake() - self.last_rx < DRAIN_QUIET_S and self.awake() < deadline:
             executor.spin_once(timeout_sec=0.02)
 
     def close(self) -> None:
