@@ -58,7 +58,11 @@ def test_a_sensor_topic_that_stops_lights_the_lamp_within_two_ticks(
         topics = read_bag(bag)
         commands = [ns for _, ns, _, _ in topics[T.MOTOR_COMMAND.name]]
         samples = [ns for _, ns, _, _ in topics[T.WHEEL_SPEEDS.name]]
-        if len(commands) == len(samples):
+        # (an estimate answered from the ECU's own count carries a stamp no sample has)
+        answered = set(_tick_times(topics))
+        if len(commands) == len(samples) and all(
+            ns in answered for _, ns, _, _ in topics[T.ESTIMATE.name]
+        ):
             break
     out = json.loads(res.stdout.strip().splitlines()[-1])
     at = _tick_times(topics)
