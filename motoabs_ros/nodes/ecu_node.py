@@ -94,7 +94,13 @@ class EcuNode(Node):
         self.answered = 0
         self.incomplete = 0  # ticks answered by the timeout, with messages missing
         self.late = 0  # messages of ticks already answered
+        self.own_count_ticks = 0  # ticks answered from the ECU's own count, no message come
         self.last_answered: int | None = None  # stamp, ns
+        # the newest tick answered with a sample's stamp, ns: stamps strictly increase and all
+        # of a tick's messages share one, so any message stamped at or before it is late
+        self.last_sample: int | None = None
+        # ticks answered from the ECU's own count since that sample, whose sample has not come
+        self.unmatched: list[int] = []
         self.run_start: int | None = None  # stamp of the stop's first sample, ns
         self.run_ticks = 0  # ticks answered since
         self.last_answer_wall = self.wall()
@@ -148,6 +154,7 @@ class EcuNode(Node):
         self.plant_stopped = False
         self.last_output = None
         self.run_start = None
+        self.last_sample, self.unmatched = None, []
         for old in [k for k in self.pending if k < key]:
             self.pending.pop(old)
             self.first_seen.pop(old, None)
@@ -162,13 +169,21 @@ class EcuNode(Node):
 
     def _summarise_when_done(self, now: bool = False) -> None:
         """The ECU's account of the stop (``topics.summary_values``), once it has answered the
-        last sample (the tick before the report's), half a second after the report, or ``now``
-        (the next stop begins)."""
+        last sample, half a second after the report, or ``now`` (the next stop begins).
+
+        The last sample: in lockstep the tick before the report's; in realtime the report is
+        stamped when the plant ended, a tick or more after its last sample was taken (a late
+        timer makes it more), so there it is the last one come before the report: done once
+        no tick waits. (Waiting the half second there lost the summary: the logger closes
+        after 0.3 s without a message.)"""
         if self.summary_due is None:
             return
         stamp, since = self.summary_due
-        last = stamp_ns(stamp) - self.tick_ns
-        done = now or self.last_answered is not None and self.last_answered >= last
+        if self.lockstep:
+            last = stamp_ns(stamp) - self.tick_ns
+            done = now or self.last_answered is not None and self.last_answered >= last
+        else:
+            done = now or self.last_answered is not None and not self.pending
         if not done and self.wall() - since < 0.5:
             return
         self.summary_due = None
@@ -176,6 +191,7 @@ class EcuNode(Node):
             "answered": float(self.answered),
             "incomplete_ticks": float(self.incomplete),
             "late_messages": float(self.late),
+            "own_count_ticks": float(self.own_count_ticks),
         }
         publish_summary(ECU_NODE, self.pub_diag, self.published, figures, stamp, wait_s=0.0)
 
@@ -185,12 +201,27 @@ class EcuNode(Node):
         bad = self.ecu.monitor.bad_signals
         return [i for i, sig in enumerate(SLOT_SIGNALS) if not all(s in bad for s in sig)]
 
+    def _is_late(self, key: int) -> bool:
+        """Whether a message stamped ``key`` belongs to a tick already answered: one answered
+        with a sample's stamp at or after it, or the oldest tick the watch answered from its own
+        count since, whose stamp the true stamp of a realtime sample may pass by a little (then
+        that sample is the tick's, and the next one is answered as usual).
+
+        Not by the distance to the last answer alone: a realtime stamp is when the reading was
+        taken, so after a late timer two samples may lie less than half a tick apart."""
+        if self.last_sample is not None and key <= self.last_sample:
+            return True
+        if key not in self.pending and self.unmatched:
+            if key <= self.unmatched[0] + self.tick_ns // 2:
+                self.unmatched.pop(0)
+                self.last_sample = key
+                return True
+        return False
+
     def _on_part(self, slot: int, msg: Any) -> None:
         """Collect one sensor message; answer the tick once all expected ones are in."""
         key = stamp_ns(msg.header.stamp)
-        # a message of a tick already answered (also one the watch answered from its own count,
-        # which the true stamp of a realtime sample may pass by a little)
-        if self.last_answered is not None and key <= self.last_answered + self.tick_ns // 2:
+        if self._is_late(key):
             self.late += 1
             return
         if self.last_answered is not None and key - self.last_answered > T.STOP_GAP_NS:
@@ -256,8 +287,15 @@ class EcuNode(Node):
         self._answer_one(key)
 
     def _answer_one(self, key: int) -> None:
+        from_sample = key in self.pending
         parts = self.pending.pop(key, None) or [None] * 4
         self.first_seen.pop(key, None)
+        if from_sample:  # the ticks answered from the count before it have no sample to wait for
+            self.last_sample = key
+            self.unmatched = [k for k in self.unmatched if k > key]
+        else:
+            self.own_count_ticks += 1
+            self.unmatched.append(key)
         if any(parts[i] is None for i in self._expected()):
             self.incomplete += 1
         if self.run_start is None:
@@ -301,6 +339,7 @@ class EcuNode(Node):
             "answered": str(self.answered),
             "incomplete_ticks": str(self.incomplete),
             "late_messages": str(self.late),
+            "own_count_ticks": str(self.own_count_ticks),
             "warning_lamp": str(mon.lamp),
             "lamp_on_s": repr(mon.lamp_on_s),
             "failsafe_s": repr(mon.failsafe_s),
