@@ -114,3 +114,16 @@ def test_a_message_of_a_tick_answered_with_its_sample_is_late_whatever_its_slot(
     assert stamps == [T0] and node.incomplete == 1
     node._on_part(1, msgs[1])
     assert node.late == 1 and stamps == [T0]
+
+
+def test_no_tick_is_answered_from_the_count_before_the_stop_s_second_sample(ecu, samples):
+    # the plant holds sample 0 for its answer, then starts its clock: that wait is no tick
+    node, wall, stamps = ecu
+    send(node, samples[0], T0)
+    wall.s += 0.05
+    node._watch()
+    assert stamps == [T0] and node.own_count_ticks == 0
+    send(node, samples[1], T0 + 40 * MS)
+    wall.s += 0.016  # once the ticks run, silence is answered
+    node._watch()
+    assert stamps == [T0, T0 + 40 * MS, T0 + 50 * MS] and node.own_count_ticks == 1

@@ -82,13 +82,19 @@ def test_a_sensor_topic_that_stops_lights_the_lamp_within_two_ticks(
     last = {kv.key: kv.value for kv in ecu_status[-1].values}
     assert ecu_status[-1].level == 2 and "ACCEL_TIMEOUT" in last["active_codes"]  # ERROR: ABS off
     assert "fault.ACCEL_TIMEOUT" in last and last["warning_lamp"] == "True"
+    # realtime on a loaded host: a message after its 5 ms timeout is a true ACCEL_TIMEOUT, seen
+    # and healed, and the fault memory keeps that first detection (the row has none then)
+    early = [
+        d for d in out["detections"] if d["code"] == "ACCEL_TIMEOUT" and d["detected_s"] < 0.999
+    ]
+    assert not early or clock == "realtime"
     assert out["faults"] == [
         {
             "sensor": "accel",
             "kind": "dropout",
             "arg": None,
             "injected_s": pytest.approx(1.0),
-            "detected_s": pytest.approx(1.0, abs=ahead_s),
+            "detected_s": None if early else pytest.approx(1.0, abs=ahead_s),
             "confirmed_s": pytest.approx(1.01, abs=ahead_s),
             "code": "ACCEL_TIMEOUT",
         }

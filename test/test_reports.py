@@ -326,6 +326,27 @@ def test_a_fault_is_credited_to_the_checks_that_implicate_its_sensor():
     assert (row["sensor"], row["kind"], row["injected_s"]) == ("caliper_pressure", "zero", 0.3)
 
 
+def test_a_code_seen_before_the_fault_and_confirmed_after_it_is_credited_with_the_confirmation():
+    """A realtime ECU on a loaded host saw ACCEL_TIMEOUT once at 0.3 s (a late message), then the
+    accelerometer dropped out at 1.0 s and the same code confirmed at 1.01 s: the memory keeps
+    the first detection, so the row has the confirmation and its code, and no detection time;
+    a code confirmed before the fault is not credited."""
+    from motoabs_ros.ecu.monitor import FaultRecord
+    from motoabs_ros.model.faults import parse_fault
+    from motoabs_ros.model.plant import Event
+    from motoabs_ros.sim.closedloop import Run
+    from motoabs_ros.sim.metrics import fault_rows
+
+    spec = parse_fault("accel:dropout@1.0")
+    run = Run(faults=(spec,), events=[Event(1.0, f"fault {spec.label()}")])
+    run.detections = [
+        FaultRecord("ACCEL_BIAS", "accel", 0.2, 0.5, 5),  # confirmed before the fault
+        FaultRecord("ACCEL_TIMEOUT", "accel", 0.3, 1.01, 71),
+    ]
+    (row,) = fault_rows(run)
+    assert (row["code"], row["detected_s"], row["confirmed_s"]) == ("ACCEL_TIMEOUT", None, 1.01)
+
+
 def test_the_first_confirmation_counts_even_at_time_zero():
     """Two checks confirmed for one fault, one at 0.0 s: that one is the row's confirmation."""
     from motoabs_ros.ecu.monitor import FaultRecord

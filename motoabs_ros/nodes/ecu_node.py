@@ -272,6 +272,11 @@ class EcuNode(Node):
         )
         if self.pending or self.last_answered is None or not moving or self.plant_stopped:
             return  # nothing has come at all: answer the tick that is due, while the bike moves
+        if self.last_sample == self.run_start:
+            # and once the ticks run: after the stop's first sample (held for its answer in the
+            # start-up handshake) the plant starts its clock, a wait that is no tick (on a
+            # loaded host it passed the timeout and a tick: every signal timed out at 0.01 s)
+            return
         if self.lockstep:
             due = self.get_clock().now().nanoseconds
             if due > self.last_answered and now - self.last_answer_wall > timeout:

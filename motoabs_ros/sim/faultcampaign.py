@@ -82,8 +82,9 @@ def run_campaign(
         for spec in specs if specs is not None else campaign_specs():
             s = summarise(run_stop(base.with_scenario(faults=spec.label()), ecu.make(controller)))
             f = s.faults[0]
-            detected = f["detected_s"] is not None
-            latency = f["detected_s"] - f["injected_s"] if detected else None
+            # (confirmed with no detection time: the code was first seen before the fault)
+            detected = f["detected_s"] is not None or f["confirmed_s"] is not None
+            latency = f["detected_s"] - f["injected_s"] if f["detected_s"] is not None else None
             confirmed = (
                 f["confirmed_s"] - f["injected_s"] if f["confirmed_s"] is not None else None
             )

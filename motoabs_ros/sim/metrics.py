@@ -56,25 +56,27 @@ def fault_rows(run: Run) -> list[dict[str, Any]]:
     the first confirmation of one, and the code that confirmed (else the first detected).
 
     A detection points to a fault when its code names the fault's sensor (or, for a check that
-    compares several signals, when that sensor is one it implicates) and it came no earlier."""
+    compares several signals, when that sensor is one it implicates) and it came no earlier. A
+    code first seen before the fault (a transient: in realtime a message that came after the
+    sample timeout on a loaded host) and confirmed after it was confirmed by the fault: its
+    confirmation counts; its detection does not, the memory keeping only the first."""
     injected = {
         e.name[len("fault ") :]: e.stamp_s for e in run.events if e.name.startswith("fault ")
     }
     rows = []
     for spec in run.faults:
         at = injected.get(spec.label())
-        hits = sorted(
-            (
-                d
-                for d in run.detections
-                if at is not None
-                and d.detected_s >= at - 1e-6
-                and (d.signal == spec.target or spec.target in IMPLICATED.get(d.code, ()))
-            ),
-            key=lambda d: d.detected_s,
-        )
+        pointing = [
+            d
+            for d in run.detections
+            if at is not None
+            and (d.signal == spec.target or spec.target in IMPLICATED.get(d.code, ()))
+        ]
+        since = (at or 0.0) - 1e-6  # (nothing points to a fault that never acted)
+        hits = sorted((d for d in pointing if d.detected_s >= since), key=lambda d: d.detected_s)
         confirmed = sorted(
-            (d for d in hits if d.confirmed_s is not None), key=lambda d: d.confirmed_s or 0.0
+            (d for d in pointing if d.confirmed_s is not None and d.confirmed_s >= since),
+            key=lambda d: d.confirmed_s or 0.0,
         )
         named = (
             confirmed[0] if confirmed else hits[0] if hits else None
@@ -199,6 +201,11 @@ def summary_lines(s: dict[str, Any], misses: int | None = None) -> list[str]:
         what = f"{f['sensor']}:{f['kind']}{arg}"
         if f["injected_s"] is None:
             lines.append(f"  fault {what}: never acted (the stop ended first)")
+        elif f["detected_s"] is None and f["confirmed_s"] is not None:  # seen before it too
+            lines.append(
+                f"  fault {what} from {f['injected_s']:.2f} s: confirmed at "
+                f"{f['confirmed_s']:.2f} s ({f['code']}, first seen before the fault)"
+            )
         elif f["detected_s"] is None:
             lines.append(f"  fault {what} from {f['injected_s']:.2f} s: not detected")
         else:
