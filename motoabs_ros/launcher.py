@@ -29,6 +29,7 @@ from typing import IO, Any
 
 from .config import config_dir
 from .errors import ConfigError, MotoabsError
+from .nodes.stamps import AwakeClock
 
 #: How long a node may take to end after SIGINT before SIGTERM, then SIGKILL.
 END_GRACE_S = 10.0
@@ -278,7 +279,10 @@ def _conduct(
         start = node.create_client(Trigger, T.START_SERVICE)
 
         def wait(done: Callable[[], bool], what: str, last: bool = False) -> None:
-            deadline = time.monotonic() + timeout_s
+            # on the awake clock: a host that froze the whole graph, the launcher too, does
+            # not use up the grace of a report still in flight
+            clock = AwakeClock()
+            deadline = clock() + timeout_s
             while not done():
                 for p in graph.procs:
                     code = p.popen.poll()
@@ -290,8 +294,8 @@ def _conduct(
                         )
                 plant_ended = last and plant.popen.poll() == 0
                 if plant_ended:  # its last report may still be in flight
-                    deadline = min(deadline, time.monotonic() + REPORT_GRACE_S)
-                if time.monotonic() > deadline:
+                    deadline = min(deadline, clock() + REPORT_GRACE_S)
+                if clock() > deadline:
                     if plant_ended:
                         raise LaunchError(
                             f"plant_node ended, but its stop report never reached the launcher "

@@ -50,10 +50,22 @@ class CountingPublisher:
         self._counts[self.topic] += 1
 
     def wait_for_all_acked(self, timeout_s: float) -> bool:
-        """Until every reliable subscriber has what was published (True), or the timeout."""
+        """Until every reliable subscriber has what was published (True), or the timeout: wall
+        seconds this process was awake (``AwakeClock``), so a host frozen whole during the
+        wait does not end it before the subscribers, frozen too, had their chance."""
         from rclpy.duration import Duration
 
-        return bool(self._pub.wait_for_all_acked(Duration(nanoseconds=int(timeout_s * 1e9))))
+        from .stamps import AwakeClock
+
+        clock = AwakeClock()
+        deadline = clock() + timeout_s
+        while True:
+            left = deadline - clock()
+            step = Duration(nanoseconds=int(max(0.0, min(left, 0.05)) * 1e9))
+            if self._pub.wait_for_all_acked(step):
+                return True
+            if left <= 0.0:
+                return False
 
     def get_subscription_count(self) -> int:
         """Matched subscriptions."""

@@ -346,13 +346,17 @@ class PlantNode(Node):
             self.brake()
         # at rest: stay up until every subscriber has the stop report: the logger says so, else
         # exit_linger_s
-        linger = time.monotonic() + self.run_params.exit_linger_s
+        # (on the awake clock: a host that froze the whole graph here must not end the linger
+        # before the others, frozen too, took the report: seen once as a launcher that never
+        # got it)
+        awake = AwakeClock()
+        linger = awake() + self.run_params.exit_linger_s
         logger = self.run_params.wait_for_logger
-        while time.monotonic() < linger and not (logger and self.logger_closing):
+        while awake() < linger and not (logger and self.logger_closing):
             self.spin_for(0.05)
         self.wait_until(lambda: False, 0.2)  # what is still in flight to the logger
         # and the report itself, to every subscriber (the launcher follows the run on it)
-        self.pub_state.wait_for_all_acked(max(0.0, linger - time.monotonic()))
+        self.pub_state.wait_for_all_acked(max(0.0, linger - awake()))
 
     def brake(self) -> None:
         """One stop on the configured clock, to its report."""
