@@ -1740,3 +1740,40 @@ def test_a_wheel_acceleration_filter_of_zero_hands_the_law_the_raw_difference(ec
     for k, v in enumerate(fronts_mps):
         ecu.step(SensorSample(0.01 * k, v / r, 10.7 / r, -5.0 - 0.01 * k, 5e6, 4e6))
     assert [x.wheel_accel_mps2 for x in law.seen] == pytest.approx([-10.0, -20.0, -30.0])
+
+
+def _release_with_gaps(ecu_cfg, gone: set[int]) -> Monitor:
+    """The release of test_a_commanded_release_must_take_the_pressure_off with a caliper still at
+    5 MPa, screened first as the ECU does, both pressure readings missing at the ticks ``gone``."""
+    p = ecu_cfg.monitor
+    r = ecu_cfg.params.wheel_radius_m
+    mon = Monitor(p)
+    for k in range(40):
+        pm, pc = (None, None) if k in gone else (8e6, 5e6)
+        s = mon.screen(SensorSample(0.01 * k, 80.0, 80.0, -5.0 - 0.001 * k, pm, pc))
+        assert (s.master_pressure_pa, s.caliper_pressure_pa) == (8e6, 5e6)  # held when missing
+        mon.cross_check(s, 20.0, 0.0, r, 5.0 / 3.6, -1.0 if k else 0.0, 0.01)
+    return mon
+
+
+def test_pressures_held_for_readings_that_did_not_come_are_no_evidence_either_way(ecu_cfg):
+    """The cam model opens a whole travel at tick 14 and the caliper stays at 5 MPa: read every
+    tick, MODULATOR_NO_RESPONSE is detected at 14 and confirmed at 16 (three in a row). With the
+    pressure readings missing at 14, 17 and 19 (realtime ticks answered without their
+    messages) the held pressures are judged neither way: the verdicts fall at 15, 16 and 18,
+    the streak holding over 17, and confirm at 18; a missing single tick never confirms a
+    timeout (two in a row do)."""
+    p = ecu_cfg.monitor
+    ticks = math.ceil(p.modulator_travel_rad / (p.cam_speed_radps * 0.01))
+    assert ticks == 14 and p.modulator_samples == 3 and p.confirm_samples == 2
+    read = _release_with_gaps(ecu_cfg, set()).memory["MODULATOR_NO_RESPONSE"]
+    assert (read.detected_s, read.confirmed_s) == (pytest.approx(0.14), pytest.approx(0.16))
+    gaps = _release_with_gaps(ecu_cfg, {14, 17, 19})
+    rec = gaps.memory["MODULATOR_NO_RESPONSE"]
+    # judged at 15, 16, 18 only (the open window counts judged samples), the streak held over 17
+    assert (rec.detected_s, rec.confirmed_s, rec.count) == (
+        pytest.approx(0.15),
+        pytest.approx(0.18),
+        3,
+    )
+    assert gaps.memory["MASTER_PRESSURE_TIMEOUT"].confirmed_s is None

@@ -56,9 +56,21 @@ def _lamp_stamps(topics: dict[str, list]) -> list[float]:
 def test_a_sensor_topic_that_stops_lights_the_lamp_within_two_ticks(
     tmp_path: Path, domain_id: int, clock: str, plant_cfg, ecu_cfg
 ):
-    bag = tmp_path / "bag"
-    res = launch(bag, domain_id, "--clock", clock, "--fault", "accel:dropout@1.0")
-    assert res.returncode == DEGRADED, res.stderr + res.stdout
+    # realtime on a loaded host: a sensor message that comes after its 5 ms timeout twice running
+    # is a true *_TIMEOUT, confirmed, and lights the lamp before the fault (a clean-clone CI
+    # run: at 0.43 s); such an attempt, and only such, is run again, twice at most, and the
+    # checks judge the attempt kept
+    for attempt in range(1 if clock == "lockstep" else 3):
+        bag = tmp_path / f"bag{attempt}"
+        res = launch(bag, domain_id, "--clock", clock, "--fault", "accel:dropout@1.0")
+        assert res.returncode == DEGRADED, res.stderr + res.stdout
+        before = [
+            d["code"]
+            for d in json.loads(res.stdout.strip().splitlines()[-1])["detections"]
+            if d["code"].endswith("_TIMEOUT") and (d["confirmed_s"] or 1.0) < 0.999
+        ]
+        if not before:
+            break
     topics = read_bag(bag)
     # every tick answered once (realtime: some perhaps from the ECU's own count, a late plant
     # timer on a loaded host); the ECU's clock counts its answers, so each such tick not

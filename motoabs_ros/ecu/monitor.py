@@ -53,6 +53,9 @@ IMPLICATED = {
     "MODULATOR_NO_RESPONSE": ("modulator", "caliper_pressure"),
     "ECU_OVERRUN": ("ecu",),
 }
+#: The checks that compare the two pressures with each other or with the ECU's cam model: they
+#: judge only a sample whose pressures were both read and accepted (not held).
+_PRESSURE_VERDICTS = ("CALIPER_ABOVE_MASTER", "MODULATOR_NO_RESPONSE")
 
 
 @dataclass(frozen=True)
@@ -258,6 +261,7 @@ class Monitor:
         "_home",
         "_open_checks",
         "_last_pressures",
+        "_fresh_pressures",
         "_last_stamp",
         "_p",
         "_limits",
@@ -291,6 +295,10 @@ class Monitor:
         self._home = 0  # samples the cam model has been home
         self._open_checks = 0  # samples judged since the cam model opened enough
         self._last_pressures: tuple[float, float] | None = None
+        # both pressures of the last screened sample were read and accepted then (not held):
+        # the checks that compare them with each other and with the cam judge only such samples
+        # (a cross-check of a sample the screen did not see takes its pressures as read)
+        self._fresh_pressures = True
         self._last_stamp: float | None = None
         self.p = p
 
@@ -501,6 +509,7 @@ class Monitor:
                     self._frozen[1] = 0
                 self._raw_front, self._raw_accel = f, a
                 self._last_pressures = (pm, pc)
+                self._fresh_pressures = True
                 return s
         return self._screen_slow(s, t, gap)
 
@@ -535,6 +544,7 @@ class Monitor:
             (p.accel_jerk_max_mps3 * gap, p.accel_jerk_max_mps3 * gap),
         )
         at_rest = raw[FRONT] == 0.0 and not bad[FRONT]
+        fresh = 0  # the signals read and accepted in this sample, as bits
         for i in range(5):
             v = raw[i]
             lo, hi = lim[i]
@@ -549,6 +559,7 @@ class Monitor:
                     and min(h, 0.0) - p.accel_rest_mps2 <= v <= max(h, 0.0) + p.accel_rest_mps2
                 ):
                     held[i] = v
+                    fresh |= 1 << i
                     if bad[i]:
                         raw[i] = None
                     continue
@@ -560,6 +571,8 @@ class Monitor:
         self._frozen_checks(s.front_wheel_radps, s.accel_x_mps2, s.caliper_pressure_pa, t)
         pm_ok, pc_ok = raw[MASTER], raw[CALIPER]
         self._last_pressures = None if pm_ok is None or pc_ok is None else (pm_ok, pc_ok)
+        both = 1 << MASTER | 1 << CALIPER
+        self._fresh_pressures = fresh & both == both
         return SensorSample(t, *raw)
 
     def _frozen_checks(
@@ -720,7 +733,14 @@ class Monitor:
             else:
                 self._bias = 0.0
         if pm is not None and pc is not None:
-            if pc > pm + over:
+            # (a pressure held from an earlier sample, missing or rejected now, is no new
+            # evidence: in realtime a tick whose messages came late, answered without them)
+            fresh = self._fresh_pressures
+            if not fresh:  # no verdict either way: the streaks of these checks hold
+                for code in _PRESSURE_VERDICTS:
+                    if code in self._streak:
+                        self._failed_now.add(code)
+            elif pc > pm + over:
                 self._fail("CALIPER_ABOVE_MASTER", "caliper_pressure", t, p.caliper_over_samples)
             # The modulator, against the ECU's own model of its cam (see _modulator_check;
             # unrolled: this runs every sample)
@@ -743,7 +763,9 @@ class Monitor:
             # a whole travel, or to full lift from part-way (a cam caught mid-travel by a fault
             # cannot open a whole travel any more); judged on the first modulator_samples
             # samples only: the orifice refills a caliper held at full lift
-            if (
+            if not fresh:
+                pass
+            elif (
                 opened > mod_travel or cam >= travel and opened > 0.5 * mod_travel
             ) and self._open_checks < p.modulator_samples:
                 self._open_checks += 1
