@@ -70,6 +70,13 @@ def test_the_stop_summary_says_what_became_of_each_fault(faulty):
     # a detection not yet confirmed says so
     s["faults"] = [{**wheel, "confirmed_s": None}]
     assert "not confirmed)" in summary_lines(s)[-1]
+    # a code first seen before the fault and confirmed by it: the confirmation, and why no
+    # detection time
+    s["faults"] = [{**wheel, "detected_s": None, "confirmed_s": 0.32}]
+    assert summary_lines(s)[-1] == (
+        f"  fault front_wheel:zero from 0.30 s: confirmed at 0.32 s ({wheel['code']}, "
+        "first seen before the fault)"
+    )
 
 
 def test_a_fault_the_ecu_cannot_see_is_reported_undetected(plant_cfg, ecu_cfg):
