@@ -51,7 +51,7 @@ motoabs_ros.ecu.monitor.xǁMonitorǁ_modulator_check__mutmut_10: >-
 motoabs_ros.ecu.monitor.xǁMonitorǁ_modulator_check__mutmut_11: >-
   'pc > p0 (1 - share)' to '>=': differs only with the caliper exactly at that fraction of its
   starting pressure.
-motoabs_ros.ecu.monitor.xǁMonitorǁ_screen_slow__mutmut_87: >-
+motoabs_ros.ecu.monitor.xǁMonitorǁ_screen_slow__mutmut_89: >-
   '<=' to '<' at the upper end of the band a reading toward rest may take: differs only with
   the reading exactly at the last accepted one (or 0) plus 1 m/s^2.
 motoabs_ros.ecu.monitor.xǁMonitorǁ_front_repeats__mutmut_11: >-
@@ -137,7 +137,7 @@ motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_11: >-
 motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_106: >-
   the front wheel's rise of a sample without a previous front reading is "" instead of None: it
   is kept as the previous rise, which is only read as '(prev_rise or 0.0)'.
-motoabs_ros.ecu.monitor.xǁMonitorǁ_screen_slow__mutmut_86: >-
+motoabs_ros.ecu.monitor.xǁMonitorǁ_screen_slow__mutmut_88: >-
   '<=' to '<' at the lower end of the accelerometer's rest band: differs only with the reading
   exactly at the band's edge.
 motoabs_ros.model.jit.x_kernel__mutmut_2: >-
@@ -163,14 +163,14 @@ motoabs_ros.model.tyre.x_adhesion__mutmut_10: >-
 motoabs_ros.ecu.monitor.xǁMonitorǁ_screen_slow__mutmut_25: >-
   '< top' to '<= top' on the pressures before the front-wheel bound: differs only with a
   reading exactly at 99 % of full scale; the transmitters clip at full scale itself.
-motoabs_ros.ecu.monitor.xǁMonitorǁ_screen_slow__mutmut_65: >-
+motoabs_ros.ecu.monitor.xǁMonitorǁ_screen_slow__mutmut_67: >-
   'v <= hi' to 'v < hi' on a reading's range: differs only with a reading exactly at the top
   of its range (500 rad/s, 40 m/s^2, 1.001 x the pressures' full scale); the transmitters clip
   at full scale, below that top, and nothing else clips.
-motoabs_ros.ecu.monitor.xǁMonitorǁ_screen_slow__mutmut_73: >-
+motoabs_ros.ecu.monitor.xǁMonitorǁ_screen_slow__mutmut_75: >-
   '<=' to '<' at the lower end of a rate bound: differs only with a reading's change exactly
   equal to a bound computed from the pressures and the period.
-motoabs_ros.ecu.monitor.xǁMonitorǁ_screen_slow__mutmut_75: >-
+motoabs_ros.ecu.monitor.xǁMonitorǁ_screen_slow__mutmut_77: >-
   '<=' to '<' at the upper end of a rate bound: as above.
 motoabs_ros.model.faults.xǁFaultInjectorǁapply_sample__mutmut_3: >-
   '<' to '<=' against the fault time less 1e-9 s: the samples come on the 10 ms tick grid,
@@ -178,7 +178,7 @@ motoabs_ros.model.faults.xǁFaultInjectorǁapply_sample__mutmut_3: >-
 motoabs_ros.sim.metrics.x_summarise__mutmut_40: >-
   '>= 5 km/h' to '>' for the samples that count toward a lock: differs only with the true
   speed exactly at 5/3.6 m/s on a sample, which a decelerating bike passes between samples.
-motoabs_ros.sim.metrics.x_fault_rows__mutmut_16: >-
+motoabs_ros.sim.metrics.x_fault_rows__mutmut_28: >-
   '>=' to '>' for a detection no earlier than the fault less 1 us: differs only with a detection
   stamped exactly 1 us before the fault acted; both come on the tick grid.
 motoabs_ros.sim.metrics.x_summarise__mutmut_144: >-
@@ -242,3 +242,27 @@ motoabs_ros.ecu.lift.xǁLiftGuardǁupdate__mutmut_29: >-
 motoabs_ros.ecu.ecu.xǁEcuǁstep__mutmut_28: >-
   'speed > 0.1' to '>=' on the slip's floor: differs only with the estimate at exactly 0.1 m/s
   (a sum of the state's floats).
+motoabs_ros.sim.metrics.x_fault_rows__mutmut_37: >-
+  '>=' to '>' for a confirmation no earlier than the fault less 1 us: differs only with a
+  confirmation stamped exactly 1 us before the fault acted; both come on the tick grid.
+motoabs_ros.ecu.monitor.xǁMonitorǁ_screen_slow__mutmut_58: >-
+  the bits of the signals accepted in a sample start at 1 instead of 0: bit 0 is the front
+  wheel's, and only the two pressures' bits (3 and 4) are ever read.
+motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_37: >-
+  'rear < est (1 - ratio) - margin' to '<=': differs only with the rear reading exactly at
+  that bound.
+motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_42: >-
+  'front <= est 1.05 + margin' to '<': differs only with the front reading exactly at that
+  bound.
+motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_69: &grounded_gentle >-
+  changes the conjunct '-(accel or 0.0) < lift' of the reference check, which grounded already
+  implies: grounded needs an accelerometer reading and no hard deceleration within lift_hold_s,
+  and a reading with -accel >= lift sets the hard deceleration to this very sample.
+motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_70: *grounded_gentle
+motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_71: *grounded_gentle
+motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_74: >-
+  'rear > estimate + margin' to '>=': differs only with the rear wheel's speed exactly at the
+  estimate plus 1 m/s.
+motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_89: >-
+  'rear < estimate - margin' to '<=': differs only with the rear wheel's speed exactly at the
+  estimate less 1 m/s.

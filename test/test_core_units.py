@@ -1742,25 +1742,30 @@ def test_a_wheel_acceleration_filter_of_zero_hands_the_law_the_raw_difference(ec
     assert [x.wheel_accel_mps2 for x in law.seen] == pytest.approx([-10.0, -20.0, -30.0])
 
 
-def _release_with_gaps(ecu_cfg, gone: set[int]) -> Monitor:
+def _release_with_gaps(ecu_cfg, gone: set[int], missing: str = "both") -> Monitor:
     """The release of test_a_commanded_release_must_take_the_pressure_off with a caliper still at
-    5 MPa, screened first as the ECU does, both pressure readings missing at the ticks ``gone``."""
+    5 MPa, screened first as the ECU does, the ``missing`` pressure reading(s) (master, caliper,
+    both) missing at the ticks ``gone``."""
     p = ecu_cfg.monitor
     r = ecu_cfg.params.wheel_radius_m
     mon = Monitor(p)
     for k in range(40):
-        pm, pc = (None, None) if k in gone else (8e6, 5e6)
+        pm = None if k in gone and missing in ("master", "both") else 8e6
+        pc = None if k in gone and missing in ("caliper", "both") else 5e6
         s = mon.screen(SensorSample(0.01 * k, 80.0, 80.0, -5.0 - 0.001 * k, pm, pc))
         assert (s.master_pressure_pa, s.caliper_pressure_pa) == (8e6, 5e6)  # held when missing
         mon.cross_check(s, 20.0, 0.0, r, 5.0 / 3.6, -1.0 if k else 0.0, 0.01)
     return mon
 
 
-def test_pressures_held_for_readings_that_did_not_come_are_no_evidence_either_way(ecu_cfg):
+@pytest.mark.parametrize("missing", ["both", "master", "caliper"])
+def test_pressures_held_for_readings_that_did_not_come_are_no_evidence_either_way(
+    ecu_cfg, missing
+):
     """The cam model opens a whole travel at tick 14 and the caliper stays at 5 MPa: read every
-    tick, MODULATOR_NO_RESPONSE is detected at 14 and confirmed at 16 (three in a row). With the
-    pressure readings missing at 14, 17 and 19 (realtime ticks answered without their
-    messages) the held pressures are judged neither way: the verdicts fall at 15, 16 and 18,
+    tick, MODULATOR_NO_RESPONSE is detected at 14 and confirmed at 16 (three in a row). With a
+    pressure reading (either, or both) missing at 14, 17 and 19 (realtime ticks answered without
+    their messages) the held pressures are judged neither way: the verdicts fall at 15, 16 and 18,
     the streak holding over 17, and confirm at 18; a missing single tick never confirms a
     timeout (two in a row do)."""
     p = ecu_cfg.monitor
@@ -1768,7 +1773,7 @@ def test_pressures_held_for_readings_that_did_not_come_are_no_evidence_either_wa
     assert ticks == 14 and p.modulator_samples == 3 and p.confirm_samples == 2
     read = _release_with_gaps(ecu_cfg, set()).memory["MODULATOR_NO_RESPONSE"]
     assert (read.detected_s, read.confirmed_s) == (pytest.approx(0.14), pytest.approx(0.16))
-    gaps = _release_with_gaps(ecu_cfg, {14, 17, 19})
+    gaps = _release_with_gaps(ecu_cfg, {14, 17, 19}, missing)  # either reading held is enough
     rec = gaps.memory["MODULATOR_NO_RESPONSE"]
     # judged at 15, 16, 18 only (the open window counts judged samples), the streak held over 17
     assert (rec.detected_s, rec.confirmed_s, rec.count) == (
@@ -1776,4 +1781,70 @@ def test_pressures_held_for_readings_that_did_not_come_are_no_evidence_either_wa
         pytest.approx(0.18),
         3,
     )
-    assert gaps.memory["MASTER_PRESSURE_TIMEOUT"].confirmed_s is None
+    for name in ("master", "caliper"):
+        timeout = gaps.memory.get(f"{name.upper()}_PRESSURE_TIMEOUT")
+        assert (timeout is not None) is (missing in (name, "both"))
+        assert timeout is None or timeout.confirmed_s is None
+
+
+@pytest.mark.parametrize(("over", "code"), [(1.05, "REAR_WHEEL_LOW"), (1.5, "FRONT_WHEEL_HIGH")])
+def test_a_rear_below_the_estimate_is_blamed_while_the_front_agrees_within_5_percent_and_a_margin(
+    ecu_cfg, over, code
+):
+    """The rear 10 % below the estimate and the front faster than it: the rear is blamed
+    (REAR_WHEEL_LOW) while the front is within 5 % of the estimate plus the wheel margin (here
+    half the margin above 5 %); a front 50 % above the estimate is the wrong one itself."""
+    p = ecu_cfg.monitor
+    est = 20.0 / ecu_cfg.params.wheel_radius_m
+    front = est * over + (0.5 * p.wheel_margin_radps if over == 1.05 else 0.0)
+    rear = est * 0.9
+    assert front > rear * (1.0 + p.mismatch_ratio) + p.wheel_margin_radps  # a mismatch
+    mon = Monitor(p)
+    for k in range(p.mismatch_samples):
+        _wheels(mon, ecu_cfg, k, front, rear, -2.0 + 0.001 * k)
+    other = {"REAR_WHEEL_LOW", "FRONT_WHEEL_HIGH"} - {code}
+    assert mon.memory[code].confirmed_s is not None and not other & mon.memory.keys()
+
+
+def test_a_grounded_rear_as_slow_as_the_front_and_both_below_the_estimate_say_it_runs_high(
+    ecu_cfg,
+):
+    """Braking gently, both wheels read exactly the same, 10 % (2 m/s, past the 1 m/s margin)
+    below the estimate: the estimate runs high (SPEED_ESTIMATE_HIGH, on the accelerometer),
+    also when the front is not slower than the rear but equal to it."""
+    p = ecu_cfg.monitor
+    wheel = 0.9 * 20.0 / ecu_cfg.params.wheel_radius_m
+    mon = Monitor(p)
+    for k in range(p.reference_samples):
+        _wheels(mon, ecu_cfg, k, wheel, wheel, -2.0 + 0.001 * k)
+    rec = mon.memory["SPEED_ESTIMATE_HIGH"]
+    assert rec.signal == "accel" and rec.confirmed_s == pytest.approx(
+        0.01 * (p.reference_samples - 1)
+    )
+
+
+def test_the_rear_is_judged_grounded_only_more_than_lift_hold_after_the_last_hard_braking(ecu_cfg):
+    """A hard deceleration at 0.4 s, then gentle samples with the rear wheel 2 m/s faster than
+    the estimate (a grounded rear would be REAR_WHEEL_HIGH): at exactly 0.4 + lift_hold_s (1.0 s)
+    the rear may still be up and is not judged; the sample after it is."""
+    p = ecu_cfg.monitor
+    assert p.lift_hold_s == 0.6 and 0.01 * 100 - 0.01 * 40 == p.lift_hold_s  # exact in floats
+    est = 20.0 / ecu_cfg.params.wheel_radius_m
+    rear = est + 2.0 / ecu_cfg.params.wheel_radius_m
+    mon = Monitor(p)
+    _wheels(mon, ecu_cfg, 40, rear, rear, -(p.lift_decel_mps2 + 1.0))
+    _wheels(mon, ecu_cfg, 100, rear, rear, -2.0)
+    assert "REAR_WHEEL_HIGH" not in mon.memory
+    _wheels(mon, ecu_cfg, 101, rear, rear, -2.001)
+    assert mon.memory["REAR_WHEEL_HIGH"].detected_s == pytest.approx(1.01)
+
+
+def test_an_estimate_of_zero_is_no_estimate_the_front_wheel_could_be_above(ecu_cfg):
+    """The estimator gives 0 before its first wheel reading: a front wheel at 10 m/s then is no
+    SPEED_ESTIMATE_LOW; against an estimate of 1 m/s it is."""
+    p = ecu_cfg.monitor
+    front = 10.0 / ecu_cfg.params.wheel_radius_m
+    for speed, found in ((0.0, False), (1.0, True)):
+        mon = Monitor(p)
+        _wheels(mon, ecu_cfg, 0, front, None, -2.0, speed=speed)
+        assert ("SPEED_ESTIMATE_LOW" in mon.memory) is found
