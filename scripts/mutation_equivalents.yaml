@@ -266,3 +266,13 @@ motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_74: >-
 motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_89: >-
   'rear < estimate - margin' to '<=': differs only with the rear wheel's speed exactly at the
   estimate less 1 m/s.
+motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_112: >-
+  'front > estimate 1.03 + margin' to '>=': differs only with the front wheel's speed exactly
+  at that bound.
+motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_135: >-
+  'slip > recovery_slip' to '>=': differs only with the slip exactly 0.12.
+motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_137: >-
+  'caliper < recovery_pressure' to '<=': differs only with the caliper reading exactly 0.2 MPa.
+motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_145: >-
+  'accel < 0.0' to 'accel <= 0.0' after 'accel and': a reading of 0.0 is falsy and never
+  reaches the comparison.

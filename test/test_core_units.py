@@ -1848,3 +1848,20 @@ def test_an_estimate_of_zero_is_no_estimate_the_front_wheel_could_be_above(ecu_c
         mon = Monitor(p)
         _wheels(mon, ecu_cfg, 0, front, None, -2.0, speed=speed)
         assert ("SPEED_ESTIMATE_LOW" in mon.memory) is found
+
+
+@pytest.mark.parametrize(("rise_radps", "found"), [(0.45, True), (0.55, False)])
+def test_a_released_wheel_with_the_accelerometer_reading_a_gain_must_still_rise_by_the_minimum(
+    ecu_cfg, rise_radps, found
+):
+    """A released front wheel (caliper 0.1 MPa, slip 0.2) while the accelerometer reads +0.5
+    m/s^2 (a gain, not a deceleration): it must spin up by the minimum rise alone (0.5 rad/s a
+    sample); no deceleration lowers that bound. 0.45 is too little, 0.55 enough."""
+    p = ecu_cfg.monitor
+    assert p.recovery_rise_min_radps == 0.5 and p.recovery_pressure_pa > 1e5
+    est = 20.0 / ecu_cfg.params.wheel_radius_m
+    front = 0.8 * est
+    mon = Monitor(p)
+    for k in range(2):
+        _wheels(mon, ecu_cfg, k, front + k * rise_radps, est, 0.5, pc=1e5, slip=0.2)
+    assert ("FRONT_WHEEL_NO_RECOVERY" in mon.memory) is found
