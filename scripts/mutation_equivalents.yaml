@@ -276,3 +276,11 @@ motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_137: >-
 motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_145: >-
   'accel < 0.0' to 'accel <= 0.0' after 'accel and': a reading of 0.0 is falsy and never
   reaches the comparison.
+motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_148: >-
+  'rise < need' to '<=': differs only with the wheel's rise exactly at the rise it owes.
+motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_151: >-
+  'need < recovery_rise' to '<=' in choosing the smaller of the two: where they are equal
+  either branch gives the same value.
+motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_170: >-
+  'accel - previous > drop' to '>=': differs only with the deceleration falling by exactly
+  5 m/s^2 in one sample.

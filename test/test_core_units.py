@@ -1865,3 +1865,32 @@ def test_a_released_wheel_with_the_accelerometer_reading_a_gain_must_still_rise_
     for k in range(2):
         _wheels(mon, ecu_cfg, k, front + k * rise_radps, est, 0.5, pc=1e5, slip=0.2)
     assert ("FRONT_WHEEL_NO_RECOVERY" in mon.memory) is found
+
+
+def test_a_deceleration_that_falls_after_a_wheel_that_did_not_move_needs_the_whole_spin_up_at_once(
+    ecu_cfg,
+):
+    """The deceleration falls by 6 m/s^2 in one sample after a tick in which the front wheel did
+    not change at all (its rise 0): the spin-up over the two ticks is this tick's alone, 2.5
+    rad/s, short of accel_spinup (3): ACCEL_IMPLAUSIBLE."""
+    p = ecu_cfg.monitor
+    assert 2.5 < p.accel_spinup_radps < 3.5
+    mon = Monitor(p)
+    for k, (front, accel) in enumerate(((80.0, -8.0), (80.0, -8.001), (82.5, -2.0))):
+        _wheels(mon, ecu_cfg, k, front, front, accel)
+    assert "ACCEL_IMPLAUSIBLE" in mon.memory
+
+
+@pytest.mark.parametrize(("rise_radps", "found"), [(1.9, True), (2.2, False)])
+def test_the_rise_a_released_wheel_owes_is_capped_at_the_recovery_rise(ecu_cfg, rise_radps, found):
+    """Released (caliper 0.1 MPa, slip 0.2) at 10 m/s^2 of deceleration: 0.5 + 0.2 x 10 = 2.5
+    rad/s, capped at recovery_rise (2.0): a rise of 2.2 is enough, 1.9 is not."""
+    p = ecu_cfg.monitor
+    assert p.recovery_rise_radps == 2.0
+    assert p.recovery_rise_min_radps + 10.0 * p.recovery_rise_per_decel_radps > 2.2
+    est = 20.0 / ecu_cfg.params.wheel_radius_m
+    front = 0.8 * est
+    mon = Monitor(p)
+    for k in range(2):
+        _wheels(mon, ecu_cfg, k, front + k * rise_radps, est, -10.0 - 0.001 * k, pc=1e5, slip=0.2)
+    assert ("FRONT_WHEEL_NO_RECOVERY" in mon.memory) is found
