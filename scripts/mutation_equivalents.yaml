@@ -284,3 +284,5 @@ motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_151: >-
 motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_170: >-
   'accel - previous > drop' to '>=': differs only with the deceleration falling by exactly
   5 m/s^2 in one sample.
+motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_174: >-
+  'rise over two ticks < accel_spinup' to '<=': differs only with the rise exactly 3 rad/s.

@@ -1876,9 +1876,12 @@ def test_a_deceleration_that_falls_after_a_wheel_that_did_not_move_needs_the_who
     p = ecu_cfg.monitor
     assert 2.5 < p.accel_spinup_radps < 3.5
     mon = Monitor(p)
-    for k, (front, accel) in enumerate(((80.0, -8.0), (80.0, -8.001), (82.5, -2.0))):
+    for k, (front, accel) in enumerate(((80.0, -8.0), (80.0, -8.001), (82.5, -2.0), (85.0, -2.0))):
         _wheels(mon, ecu_cfg, k, front, front, accel)
-    assert "ACCEL_IMPLAUSIBLE" in mon.memory
+    rec = mon.memory["ACCEL_IMPLAUSIBLE"]
+    assert rec.signal == "accel" and rec.detected_s == pytest.approx(0.02)
+    # (the next sample falls no more: the check does not fail again, nothing confirmed)
+    assert rec.confirmed_s is None
 
 
 @pytest.mark.parametrize(("rise_radps", "found"), [(1.9, True), (2.2, False)])
@@ -1894,3 +1897,33 @@ def test_the_rise_a_released_wheel_owes_is_capped_at_the_recovery_rise(ecu_cfg, 
     for k in range(2):
         _wheels(mon, ecu_cfg, k, front + k * rise_radps, est, -10.0 - 0.001 * k, pc=1e5, slip=0.2)
     assert ("FRONT_WHEEL_NO_RECOVERY" in mon.memory) is found
+
+
+def test_an_implausible_deceleration_confirmed_is_the_accelerometer_s_fault(ecu_cfg):
+    """Two samples in a row whose deceleration falls by 6 m/s^2 with a front wheel that barely
+    moves: ACCEL_IMPLAUSIBLE confirmed on the accelerometer, which is then no longer used."""
+    p = ecu_cfg.monitor
+    assert p.confirm_samples == 2
+    mon = Monitor(p)
+    readings = ((80.0, -14.0), (80.0, -14.001), (80.5, -8.0), (81.0, -2.0))
+    for k, (front, accel) in enumerate(readings):
+        _wheels(mon, ecu_cfg, k, front, front, accel)
+    rec = mon.memory["ACCEL_IMPLAUSIBLE"]
+    assert rec.signal == "accel" and rec.confirmed_s == pytest.approx(0.03)
+    assert "accel" in mon.bad_signals and mon.failsafe
+
+
+def test_a_sample_with_no_time_since_the_last_takes_no_part_in_the_accelerometer_s_bias(ecu_cfg):
+    """The rear wheel's pull on the estimate is a rate only over time: a sample whose period is
+    zero (a repeated stamp) restarts the settle count instead of dividing by it."""
+    p = ecu_cfg.monitor
+    r = ecu_cfg.params.wheel_radius_m
+    wheel = 20.0 / r
+    mon = Monitor(p)
+    for k in range(p.accel_bias_settle_samples + 3):
+        s = SensorSample(0.01 * k, wheel, wheel, -2.0 + 0.001 * k, 5e6, 5e6)
+        mon.cross_check(s, 20.0, 0.0, r, 5.0 / 3.6, 0.0, 0.01, 0.0)
+    assert mon._taken > p.accel_bias_settle_samples
+    again = SensorSample(0.01 * (k + 1), wheel, wheel, -2.0 + 0.001 * (k + 1), 5e6, 5e6)
+    mon.cross_check(again, 20.0, 0.0, r, 5.0 / 3.6, 0.0, 0.0, 0.01)
+    assert mon._taken == 0 and not mon.memory
