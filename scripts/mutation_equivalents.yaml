@@ -286,3 +286,6 @@ motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_170: >-
   5 m/s^2 in one sample.
 motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_174: >-
   'rise over two ticks < accel_spinup' to '<=': differs only with the rise exactly 3 rad/s.
+motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_212: >-
+  'k < 1.0' to 'k <= 1.0' in capping the bias filter's weight at 1: where k is 1 either branch
+  gives 1.

@@ -1927,3 +1927,30 @@ def test_a_sample_with_no_time_since_the_last_takes_no_part_in_the_accelerometer
     again = SensorSample(0.01 * (k + 1), wheel, wheel, -2.0 + 0.001 * (k + 1), 5e6, 5e6)
     mon.cross_check(again, 20.0, 0.0, r, 5.0 / 3.6, 0.0, 0.0, 0.01)
     assert mon._taken == 0 and not mon.memory
+
+
+@pytest.mark.parametrize("periods", [1.5, 2.5])
+def test_a_long_period_moves_the_accelerometer_s_bias_at_most_to_what_it_measured(
+    ecu_cfg, periods
+):
+    """The bias is a low-pass of the rear wheel's pull (correction / period) with weight
+    period / window, at most 1: after a period longer than the window it is what that period
+    measured, 0.8 of the limit here, not past it (no ACCEL_BIAS)."""
+    p = ecu_cfg.monitor
+    r = ecu_cfg.params.wheel_radius_m
+    wheel = 20.0 / r
+    mon = Monitor(p)
+    t = 0.0
+    for _ in range(p.accel_bias_settle_samples + 1):
+        t += 0.01
+        mon.cross_check(
+            SensorSample(t, wheel, wheel, -2.0 + t, 5e6, 5e6), 20.0, 0.0, r, 1.4, 0.0, 0.01, 0.0
+        )
+    dt = periods * p.accel_bias_window_s
+    t += dt
+    pull = -0.8 * p.accel_bias_max_mps2 * dt  # the estimate pulled down: the accelerometer high
+    mon.cross_check(
+        SensorSample(t, wheel, wheel, -2.0 + t, 5e6, 5e6), 20.0, 0.0, r, 1.4, 0.0, dt, pull
+    )
+    assert mon._bias == pytest.approx(0.8 * p.accel_bias_max_mps2)
+    assert "ACCEL_BIAS" not in mon.memory
