@@ -5,13 +5,13 @@ Real processes on real DDS, each test on its own ROS_DOMAIN_ID; bags read back w
 
 from __future__ import annotations
 
-import bisect
 import json
 import os
 import signal
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -19,6 +19,7 @@ from test_graph import REPO, launch, read_bag, realtime_books, start_run
 
 from motoabs_ros.launcher import node_pids
 from motoabs_ros.nodes import topics as T
+from motoabs_ros.nodes.stamps import TickStamps
 from motoabs_ros.sim.closedloop import run_stop
 from motoabs_ros.sim.faultcampaign import NO_ABS_BOUND
 from motoabs_ros.sim.metrics import summarise
@@ -26,29 +27,25 @@ from motoabs_ros.sim.metrics import summarise
 DEGRADED = 3
 
 
-def _tick_times(topics: dict[str, list]) -> dict[int, float]:
-    """Simulated time (s) of each stamp, by tick: the ground truth has one message a tick (a
-    realtime stamp is the node clock when the sample was taken, not t0 + k ticks)."""
-    tick_s = 0.01
-    return {ns: k * tick_s for k, (_, ns, _, _) in enumerate(topics[T.GROUND_TRUTH.name])}
-
-
-def _time_of(stamps: list[int], ns: int) -> float:
-    """Simulated time (s) of a stamp: its tick's, or for a tick the ECU answered from its own
-    count (a stamp no sample has) the nearest tick's."""
-    i = bisect.bisect_left(stamps, ns)
-    best = min((j for j in (i - 1, i) if 0 <= j < len(stamps)), key=lambda j: abs(stamps[j] - ns))
-    return best * 0.01
+def _tick_time(topics: dict[str, list]) -> Callable[[int], float]:
+    """Simulated time (s) of a stamp, mapped to its tick as the plant maps an answer's stamp
+    (``TickStamps``): the ground truth has one message a tick, and a stamp no sample has (a tick
+    the ECU answered from its own count) maps to the nearest tick. (A realtime stamp is the
+    node clock when the sample was taken, not t0 + k ticks.)"""
+    stamps = [ns for _, ns, _, _ in topics[T.GROUND_TRUTH.name]]
+    ticks = TickStamps(stamps[0], 10_000_000, clock=iter(stamps).__next__)
+    ticks.stamp(len(stamps) - 1)  # every tick's stamp, as sent
+    return lambda ns: ticks.tick(ns) * 0.01
 
 
 def _lamp_stamps(topics: dict[str, list]) -> list[float]:
     """Simulated times of the ECU estimates that show the lamp lit."""
-    stamps = [ns for _, ns, _, _ in topics[T.GROUND_TRUTH.name]]
+    at = _tick_time(topics)
     out = []
     for _, ns, msg, _ in topics[T.ESTIMATE.name]:
         values = dict(zip(msg.name, msg.position))
         if values["warning_lamp"] > 0.5:
-            out.append(_time_of(stamps, ns))
+            out.append(at(ns))
     return out
 
 
@@ -57,19 +54,19 @@ def test_a_sensor_topic_that_stops_lights_the_lamp_within_two_ticks(
     tmp_path: Path, domain_id: int, clock: str, plant_cfg, ecu_cfg
 ):
     # realtime on a loaded host: a sensor message that comes after its 5 ms timeout twice running
-    # is a true *_TIMEOUT, confirmed, and lights the lamp before the fault (a clean-clone CI
-    # run: at 0.43 s); such an attempt, and only such, is run again, twice at most, and the
-    # checks judge the attempt kept
+    # is a true *_TIMEOUT, confirmed, and would light the lamp before the fault (not seen so far:
+    # the lamp a clean-clone CI run lit at 0.43 s was the monitor judging held pressures, fixed);
+    # such an attempt, and only such, is run again, twice at most, and the checks judge the
+    # attempt kept
     for attempt in range(1 if clock == "lockstep" else 3):
         bag = tmp_path / f"bag{attempt}"
         res = launch(bag, domain_id, "--clock", clock, "--fault", "accel:dropout@1.0")
         assert res.returncode == DEGRADED, res.stderr + res.stdout
-        before = [
-            d["code"]
-            for d in json.loads(res.stdout.strip().splitlines()[-1])["detections"]
-            if d["code"].endswith("_TIMEOUT") and (d["confirmed_s"] or 1.0) < 0.999
-        ]
-        if not before:
+        out = json.loads(res.stdout.strip().splitlines()[-1])
+        if not any(
+            d["code"].endswith("_TIMEOUT") and (d["confirmed_s"] or 1.0) < 0.999
+            for d in out["detections"]
+        ):
             break
     topics = read_bag(bag)
     # every tick answered once (realtime: some perhaps from the ECU's own count, a late plant
@@ -79,10 +76,9 @@ def test_a_sensor_topic_that_stops_lights_the_lamp_within_two_ticks(
     if clock == "lockstep":
         assert own == 0
     ahead_s = 1e-6 + 0.01 * (own - matched)
-    out = json.loads(res.stdout.strip().splitlines()[-1])
-    at = _tick_times(topics)
-    imu = [at[ns] for _, ns, _, _ in topics[T.IMU.name]]
-    wheels = [at[ns] for _, ns, _, _ in topics[T.WHEEL_SPEEDS.name]]
+    at = _tick_time(topics)
+    imu = [at(ns) for _, ns, _, _ in topics[T.IMU.name]]
+    wheels = [at(ns) for _, ns, _, _ in topics[T.WHEEL_SPEEDS.name]]
     assert max(imu) < 1.0 - 1e-6 < max(wheels)  # the topic stopped; the others did not
     lamp = _lamp_stamps(topics)
     assert lamp and 1.0 - 1e-6 <= lamp[0] <= 1.02 + 1e-6 + 0.01 * own

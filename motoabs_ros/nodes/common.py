@@ -17,6 +17,7 @@ from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedE
 from rclpy.node import Node
 
 from ..errors import ConfigError, MotoabsError
+from .stamps import AwakeClock
 from .topics import qos, summary_name, summary_values
 
 
@@ -54,8 +55,6 @@ class CountingPublisher:
         seconds this process was awake (``AwakeClock``), so a host frozen whole during the
         wait does not end it before the subscribers, frozen too, had their chance."""
         from rclpy.duration import Duration
-
-        from .stamps import AwakeClock
 
         clock = AwakeClock()
         deadline = clock() + timeout_s

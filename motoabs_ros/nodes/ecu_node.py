@@ -211,11 +211,14 @@ class EcuNode(Node):
         taken, so after a late timer two samples may lie less than half a tick apart."""
         if self.last_sample is not None and key <= self.last_sample:
             return True
-        if key not in self.pending and self.unmatched:
-            if key <= self.unmatched[0] + self.tick_ns // 2:
-                self.unmatched.pop(0)
-                self.last_sample = key
-                return True
+        if (
+            self.unmatched
+            and key not in self.pending
+            and key <= self.unmatched[0] + self.tick_ns // 2
+        ):
+            self.unmatched.pop(0)
+            self.last_sample = key
+            return True
         return False
 
     def _on_part(self, slot: int, msg: Any) -> None:

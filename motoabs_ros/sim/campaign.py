@@ -34,7 +34,7 @@ from ..ecu.ecu import EcuConfig
 from ..errors import ConfigError
 from ..model.plant import PlantConfig
 from .closedloop import run_stop
-from .metrics import StopSummary, summarise
+from .metrics import StopSummary, fault_detected, summarise
 from .scenario import (
     GAIN,
     RIDER_FIELD,
@@ -371,9 +371,7 @@ def result_columns(s: StopSummary) -> dict[str, Any]:
     codes = sorted({f["code"] for f in d["faults"] if f["code"]})
     row = {k: d[k] for k in RESULT_COLUMNS if k in d}
     row["faults_injected"] = sum(f["injected_s"] is not None for f in d["faults"])
-    row["faults_detected"] = sum(
-        f["detected_s"] is not None or f["confirmed_s"] is not None for f in d["faults"]
-    )
+    row["faults_detected"] = sum(fault_detected(f) for f in d["faults"])
     row["fault_codes"] = " ".join(codes)
     row["error"] = ""
     return row

@@ -15,7 +15,7 @@ from ..ecu.ecu import EcuConfig
 from ..model.faults import MODULATOR, MODULATOR_KINDS, SENSOR_KINDS, SENSORS, FaultSpec
 from ..model.plant import Plant, PlantConfig
 from .closedloop import MAX_DURATION_S, Run, run_stop
-from .metrics import StopSummary, summarise
+from .metrics import StopSummary, fault_detected, summarise
 
 #: The two stops of the campaign: surface -> start speed, km/h (the paper's ABS rows).
 STOPS = {"asphalt": 65.0, "slippery": 45.0}
@@ -82,8 +82,7 @@ def run_campaign(
         for spec in specs if specs is not None else campaign_specs():
             s = summarise(run_stop(base.with_scenario(faults=spec.label()), ecu.make(controller)))
             f = s.faults[0]
-            # (confirmed with no detection time: the code was first seen before the fault)
-            detected = f["detected_s"] is not None or f["confirmed_s"] is not None
+            detected = fault_detected(f)
             latency = f["detected_s"] - f["injected_s"] if f["detected_s"] is not None else None
             confirmed = (
                 f["confirmed_s"] - f["injected_s"] if f["confirmed_s"] is not None else None

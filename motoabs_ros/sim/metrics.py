@@ -95,6 +95,12 @@ def fault_rows(run: Run) -> list[dict[str, Any]]:
     return rows
 
 
+def fault_detected(row: dict[str, Any]) -> bool:
+    """Whether the ECU found the fault of a ``fault_rows`` row: detected, or confirmed by a code
+    first seen before it (then the row has no detection time)."""
+    return row["detected_s"] is not None or row["confirmed_s"] is not None
+
+
 def summarise(run: Run) -> StopSummary:
     """Braking time, distance, mean deceleration, slip statistics of the ABS phase, lift-offs."""
     stopped = run.stop_time_s is not None
