@@ -289,3 +289,31 @@ motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_174: >-
 motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_212: >-
   'k < 1.0' to 'k <= 1.0' in capping the bias filter's weight at 1: where k is 1 either branch
   gives 1.
+motoabs_ros.ecu.lift.xǁLiftGuardǁupdate__mutmut_32: >-
+  'rear - estimate > margin' to '>=': differs only with the rear wheel exactly 0.3 m/s above the
+  estimate, a difference of a quantised encoder speed and an integrated estimate does not land on.
+motoabs_ros.ecu.lift.xǁLiftGuardǁupdate__mutmut_36: >-
+  'decel > lift_decel' to '>=' in seeing the lift: differs only with the measured deceleration
+  exactly at the threshold (as update__mutmut_22).
+motoabs_ros.ecu.monitor.xǁMonitorǁ_modulator_check__mutmut_4: >-
+  'cam - cam0 > half a travel' to 'cam + cam0': the cam model is clipped to [0, travel], so
+  cam0 >= 0 and the sum is no less than the difference, which the open check's caller already
+  asks to exceed half a travel; the home check's caller sees the cam at 0 with its reference
+  reset to 0 every sample at home, so both sides are 0 there.
+motoabs_ros.ecu.monitor.xǁMonitorǁ_modulator_check__mutmut_5: >-
+  'cam - cam0 > half a travel' to '>=': the open check's caller asks for strictly more than half
+  a travel; at home both sides are 0 against a travel of at least 0.01 rad.
+motoabs_ros.ecu.monitor.xǁMonitorǁ_modulator_check__mutmut_17: >-
+  'master - caliper > d' to '>=' at home: differs only with the gap exactly 1 MPa.
+motoabs_ros.ecu.monitor.xǁMonitorǁ_modulator_check__mutmut_25: >-
+  'max(...) < saturated' to '<=': differs only with a reading exactly at 99 % of full scale.
+motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_217: >-
+  'bias < -bias_max' to '<=': differs only with the filtered bias exactly at minus its bound.
+motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_240: >-
+  'caliper > master + over' to '>=': differs only with the caliper exactly 0.3 MPa above the
+  master.
+motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_263: >-
+  clipping the cam model with 'cam <= 0' instead of 'cam < 0': at exactly 0 both give 0.
+motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_267: >-
+  clipping the cam model with 'cam >= travel' instead of 'cam > travel': at exactly the travel
+  both give the travel.

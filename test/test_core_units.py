@@ -536,6 +536,89 @@ def test_a_commanded_release_must_take_the_pressure_off(ecu_cfg, caliper_end_pa,
         assert mon.modulator_fault and mon.command(1.0) == 0.0
 
 
+def _release(mon, ecu_cfg, ticks, pm, pc):
+    """Full release commanded from the second tick on; ``pm``/``pc``: the readings per tick."""
+    for k in range(ticks):
+        _wheels(
+            mon,
+            ecu_cfg,
+            k,
+            80.0,
+            80.0,
+            -5.0 - 0.001 * k,
+            pm=pm(k),
+            pc=pc(k),
+            cmd=-1.0 if k else 0.0,
+        )
+
+
+def test_a_release_resumed_after_a_hold_is_judged_from_where_the_hold_left_the_caliper(ecu_cfg):
+    """Released for six ticks (the cam model at 1.35 rad, the caliper down from 5 to 3 MPa), held
+    three, then released again with the motor dead (the caliper stays at 3 MPa): the cam model
+    reaches full lift 1.79 rad past the hold (more than half a travel), and the caliper is judged
+    against the 3 MPa where the hold ended, so it is confirmed. Judged from where the first release
+    began (5 MPa), the 3 MPa would pass as a response."""
+    p = ecu_cfg.monitor
+    mon = Monitor(p)
+    commands = [0.0] + [-1.0] * 6 + [0.0] * 3 + [-1.0] * 12
+    for k, cmd in enumerate(commands):
+        pc = 5.0e6 - 2.0e6 * min(k, 6) / 6
+        _wheels(mon, ecu_cfg, k, 80.0, 80.0, -5.0 - 0.001 * k, pm=5.0e6, pc=pc, cmd=cmd)
+    rec = mon.memory.get("MODULATOR_NO_RESPONSE")
+    assert rec is not None and rec.detected_s == pytest.approx(0.17), mon.memory
+    assert rec.confirmed_s == pytest.approx(0.19)
+
+
+def test_a_short_modulator_travel_is_judged_as_an_opening_not_as_home(ecu_cfg):
+    """A modulator_travel_rad of 0.5 rad (the ECU's cam model opens 0.225 rad a tick at full
+    release): the check from the third tick of the release on asks the caliper to have lost
+    pressure; a caliper still at the master (the spool never opened) is confirmed three samples
+    on. Judged as home instead, a caliper at the master would pass."""
+    p = dataclasses.replace(ecu_cfg.monitor, modulator_travel_rad=0.5)
+    assert 2 * p.cam_speed_radps * 0.01 < p.modulator_travel_rad < 3 * p.cam_speed_radps * 0.01
+    mon = Monitor(p)
+    _release(mon, ecu_cfg, 10, lambda k: 5.0e6, lambda k: 5.0e6)
+    rec = mon.memory.get("MODULATOR_NO_RESPONSE")
+    assert rec is not None and rec.detected_s == pytest.approx(0.03)
+    assert rec.confirmed_s == pytest.approx(0.05)
+
+
+@pytest.mark.parametrize("pinned", ["at_start", "now"])
+def test_a_caliper_reading_at_full_scale_is_no_evidence_against_the_modulator(ecu_cfg, pinned):
+    """The release check needs the caliper's drop measured: a caliper reading at the transmitters'
+    full scale where the release began (the true pressure may have been higher), or now, shows no
+    change, so a caliper that kept 90 % (or reads pinned) is not a dead motor. The same release
+    from just below full scale is one (the check's control)."""
+    p = ecu_cfg.monitor
+    full = p.pressure_max_pa
+    if pinned == "at_start":  # the master too at full scale then (no caliper above the master)
+        pm = lambda k: full if k == 0 else 0.98 * full  # noqa: E731
+        pc = lambda k: full if k == 0 else 0.95 * full  # noqa: E731
+    else:
+        pm = lambda k: 0.98 * full  # noqa: E731
+        pc = lambda k: 0.95 * full if k < 14 else full  # noqa: E731
+    mon = Monitor(p)
+    _release(mon, ecu_cfg, 20, pm, pc)
+    assert "MODULATOR_NO_RESPONSE" not in mon.memory, mon.memory
+    control = Monitor(p)
+    _release(control, ecu_cfg, 20, lambda k: 0.98 * full, lambda k: 0.95 * full)
+    assert control.memory["MODULATOR_NO_RESPONSE"].confirmed_s is not None
+
+
+def test_a_saturated_master_reading_home_is_no_evidence_against_the_modulator(ecu_cfg):
+    """Home (the cam model at idle for more than modulator_samples), the caliper 3 MPa under the
+    master: a fault when both read within range, none when the master reads at full scale (its
+    true pressure unknown, the gap may be the transmitter's)."""
+    p = ecu_cfg.monitor
+    full = p.pressure_max_pa
+    n = p.modulator_samples + 4
+    for master, fault in ((0.9 * full, True), (full, False)):
+        mon = Monitor(p)
+        for k in range(n):
+            _wheels(mon, ecu_cfg, k, 80.0, 80.0, -5.0 - 0.001 * k, pm=master, pc=master - 3.0e6)
+        assert ("MODULATOR_NO_RESPONSE" in mon.memory) is fault, (master, mon.memory)
+
+
 def test_an_accelerometer_that_repeats_once_then_moves_starts_its_count_again(ecu_cfg):
     """Two equal readings, a new one, and two equal again: never three in a row, no fault (the
     count of repeats starts again when the reading moves)."""

@@ -194,6 +194,19 @@ def test_guard_sees_a_lifted_rear_from_the_rear_wheel_and_clears_on_landing():
     assert not g.lifted
 
 
+def test_a_rear_that_reads_high_again_starts_the_landing_count_again():
+    """Lifted, one sample at the estimate, then high again (a bounce): the count of samples at the
+    estimate starts from nothing, so the guard clears only after clear_samples (2) more."""
+    g = LiftGuard(_params())
+    g.update(11.5, 15.5, 15.0, 0.01)
+    g.update(8.0, 15.0, 15.0, 0.01)  # one sample down
+    g.update(11.5, 15.5, 15.0, 0.01)  # up again
+    g.update(8.0, 15.0, 15.0, 0.01)  # one sample down after the bounce: still lifted
+    assert g.lifted
+    g.update(8.0, 15.0, 15.0, 0.01)
+    assert not g.lifted
+
+
 def test_a_reset_guard_forgets_a_lift_and_its_rise():
     """Reset (ABS has just become active): a lift seen before is forgotten, so a grounded rear
     with hard braking leaves the law's command alone at once (no clearing samples), and the next
