@@ -317,3 +317,9 @@ motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_263: >-
 motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_267: >-
   clipping the cam model with 'cam >= travel' instead of 'cam > travel': at exactly the travel
   both give the travel.
+motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_295: >-
+  'opened > modulator travel' to '>=': differs only with the cam model exactly 3 rad past its
+  reference, a sum of float steps that does not land on it.
+motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_298: >-
+  'opened > half the modulator travel' to '>=' at full lift: differs only with the reference
+  exactly 1.5 rad below full lift.

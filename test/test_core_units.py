@@ -569,6 +569,45 @@ def test_a_release_resumed_after_a_hold_is_judged_from_where_the_hold_left_the_c
     assert rec.confirmed_s == pytest.approx(0.19)
 
 
+def test_a_release_at_half_duty_is_judged_once_a_whole_travel_is_opened_before_full_lift(ecu_cfg):
+    """Released at half duty (0.113 rad a tick in the cam model), the caliper never moving: the
+    model passes the whole travel (3 rad) at the 27th tick, still short of full lift (3.14 rad),
+    and the check begins there, confirmed three samples on."""
+    p = ecu_cfg.monitor
+    step = 0.5 * p.cam_speed_radps * 0.01
+    assert 26 * step < p.modulator_travel_rad < 27 * step < p.cam_travel_rad
+    mon = Monitor(p)
+    for k in range(35):
+        _wheels(
+            mon, ecu_cfg, k, 80.0, 80.0, -5.0 - 0.001 * k, pm=5e6, pc=5e6, cmd=-0.5 if k else 0.0
+        )
+    rec = mon.memory.get("MODULATOR_NO_RESPONSE")
+    assert rec is not None and rec.detected_s == pytest.approx(0.27), mon.memory
+    assert rec.confirmed_s == pytest.approx(0.29)
+
+
+@pytest.mark.parametrize(("low_samples", "fault"), [(5, False), (6, True)])
+def test_home_the_caliper_has_modulator_samples_and_three_more_to_reach_the_master(
+    ecu_cfg, low_samples, fault
+):
+    """A short release and back: from the sample the cam model is home again, the at-home check
+    waits modulator_samples (3) samples, then needs three in a row with the caliper more than
+    1 MPa under the master. A caliper 2 MPa under it for five samples at home is healthy (two
+    checks); for six it is confirmed."""
+    p = ecu_cfg.monitor
+    assert p.modulator_samples == 3
+    mon = Monitor(p)
+    commands = [0.0, -1.0, -1.0, -1.0, 1.0, 1.0, 1.0] + [0.0] * 10
+    home = 6  # the cam model back at 0 at this sample (three ticks out, three back)
+    for k, cmd in enumerate(commands):
+        low = home <= k < home + low_samples
+        pc = 3e6 if low else 5e6
+        _wheels(mon, ecu_cfg, k, 80.0, 80.0, -5.0 - 0.001 * k, pm=5e6, pc=pc, cmd=cmd)
+    rec = mon.memory.get("MODULATOR_NO_RESPONSE")
+    assert rec is not None and rec.detected_s == pytest.approx(0.01 * (home + 3)), mon.memory
+    assert (rec.confirmed_s is not None) is fault
+
+
 def test_a_short_modulator_travel_is_judged_as_an_opening_not_as_home(ecu_cfg):
     """A modulator_travel_rad of 0.5 rad (the ECU's cam model opens 0.225 rad a tick at full
     release): the check from the third tick of the release on asks the caliper to have lost
