@@ -323,3 +323,13 @@ motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_295: >-
 motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_298: >-
   'opened > half the modulator travel' to '>=' at full lift: differs only with the reference
   exactly 1.5 rad below full lift.
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_8: >-
+  the period before the first sample 0 to 1 s: with no sample before, every held reading and the
+  last pressures are None, so the period enters no bound that is read (each bound is taken only
+  against a held reading).
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_30: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_31: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_32: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_33: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_34: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_35: *fastpath
