@@ -466,3 +466,15 @@ def test_a_motor_that_opens_with_the_cam_lifted_is_found_once_the_cam_should_be_
     assert cams and cams[0] > 0.6  # the cam was well off home when the motor opened
     found = [d.detected_s for d in run.detections if d.code == "MODULATOR_NO_RESPONSE"]
     assert found and found[0] - at_s < 0.25
+
+
+def test_each_fault_is_one_event_at_the_time_it_first_acts(plant_cfg, ecu_cfg):
+    """A sensor fault (noted where the sensors are read) and a motor fault (where the drive is
+    given): one event each, at its time, however many ticks it acts on after."""
+    cfg = plant_cfg.with_scenario(faults="front_wheel:zero@0.05;modulator:motor_open@0.1")
+    run = run_stop(cfg, ecu_cfg.make("none"), max_duration_s=0.5)
+    faults = [(e.stamp_s, e.name) for e in run.events if e.name.startswith("fault ")]
+    assert faults == [
+        (pytest.approx(0.05), "fault front_wheel:zero@0.05"),
+        (pytest.approx(0.1), "fault modulator:motor_open@0.1"),
+    ]

@@ -348,3 +348,18 @@ def test_a_full_event_buffer_hands_back_and_the_stop_goes_on_unchanged(
         small = [stop(c) for c in cases]
     assert all(len(events) >= 2 for events, _ in usual)
     assert small == usual
+
+
+def test_events_the_kernel_left_in_one_hand_back_reach_the_plant_in_order(plant_cfg):
+    """Two events waiting in the kernel's buffer at once (a lift-off and a touch-down within
+    one tick's sub-steps): both become plant events, in the order they came, and the buffer is
+    emptied."""
+    plant = Plant(plant_cfg)
+    plant_module._push(plant._x, plant._ev, 1.0, 0.123)
+    plant_module._push(plant._x, plant._ev, 2.0, 0.125)
+    plant._take_events()
+    assert [(e.stamp_s, e.name) for e in plant.events] == [
+        (0.123, "rear_lift_off"),
+        (0.125, "rear_touch_down"),
+    ]
+    assert plant._x[plant_module.N_EVENTS] == 0.0
