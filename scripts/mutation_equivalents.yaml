@@ -333,3 +333,9 @@ motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_32: *fastpath
 motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_33: *fastpath
 motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_34: *fastpath
 motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_35: *fastpath
+motoabs_ros.model.sensors.xǁSensorSuiteǁread__mutmut_10: >-
+  the master transmitter's noise subtracted instead of added, z standard normal: the same
+  distribution, independent of the other draws (as faults' _corrupt__mutmut_37); no test may
+  pin a seeded draw's value.
+motoabs_ros.model.sensors.xǁSensorSuiteǁread__mutmut_13: >-
+  the caliper transmitter's noise subtracted instead of added: as read__mutmut_10.

@@ -363,3 +363,18 @@ def test_events_the_kernel_left_in_one_hand_back_reach_the_plant_in_order(plant_
         (0.125, "rear_touch_down"),
     ]
     assert plant._x[plant_module.N_EVENTS] == 0.0
+
+
+def test_noisy_transmitters_at_no_pressure_read_zero_or_above_clipped_at_the_floor(plant_cfg):
+    """At zero pressure the transmitters' noise (5 kPa) would read below zero half the time: the
+    reading is clipped at the range's floor, 0 Pa exactly; at full scale at the ceiling."""
+    from motoabs_ros.model.sensors import SensorSuite
+
+    p = plant_cfg.params.sensors
+    suite = SensorSuite(p, seed=3, noise=True)
+    low = np.array([suite.read(0.0, 0.0, 0.01, 0.0, 0.0, 0.0)[3:] for _ in range(400)])
+    assert low.min() == 0.0 and low.max() > 0.0
+    assert 0.4 < np.mean(low == 0.0) < 0.6  # both transmitters, about half the draws each
+    top = p.pressure_range_pa
+    high = np.array([suite.read(0.0, 0.0, 0.01, 0.0, top, top)[3:] for _ in range(400)])
+    assert high.max() == top and 0.4 < np.mean(high == top) < 0.6
