@@ -339,3 +339,6 @@ motoabs_ros.model.sensors.xǁSensorSuiteǁread__mutmut_10: >-
   pin a seeded draw's value.
 motoabs_ros.model.sensors.xǁSensorSuiteǁread__mutmut_13: >-
   the caliper transmitter's noise subtracted instead of added: as read__mutmut_10.
+motoabs_ros.model.plant.x_step_motion__mutmut_6: >-
+  'floor if floor > v' to 'floor >= v' for the slip's speed floor: at v exactly the floor both
+  give the floor.

@@ -2076,3 +2076,16 @@ def test_a_long_period_moves_the_accelerometer_s_bias_at_most_to_what_it_measure
     )
     assert mon._bias == pytest.approx(0.8 * p.accel_bias_max_mps2)
     assert "ACCEL_BIAS" not in mon.memory
+
+
+def test_a_compiled_state_vector_reads_back_as_python_floats():
+    """The kernel's state is a numpy array when compiled: its entries read back as Python floats
+    (what the nodes put in messages and the summaries in JSON), not numpy scalars; an
+    interpreted state (a list) as they are."""
+    import numpy as np
+
+    from motoabs_ros.model.jit import values
+
+    got = values(np.array([1.5, -2.0, 0.0]))
+    assert got == [1.5, -2.0, 0.0] and [type(v) for v in got] == [float] * 3
+    assert values([0.25, 3.0]) == [0.25, 3.0]
