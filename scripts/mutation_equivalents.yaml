@@ -342,3 +342,11 @@ motoabs_ros.model.sensors.xǁSensorSuiteǁread__mutmut_13: >-
 motoabs_ros.model.plant.x_step_motion__mutmut_6: >-
   'floor if floor > v' to 'floor >= v' for the slip's speed floor: at v exactly the floor both
   give the floor.
+motoabs_ros.model.plant.x_step_motion__mutmut_60: >-
+  'return False' to 'True' after the body's step ends the stop (a tip-over): substeps then hands
+  back at once saying the next segment was reached; the plant enters a segment only while the
+  distance has passed it (not the case: the distance was short of it before this sub-step and a
+  tip-over adds none) and calls substeps again for the rest of the tick, which steps the
+  modulator alone, as the sub-steps it skipped would have.
+motoabs_ros.model.plant.x_step_motion__mutmut_71: >-
+  'floor if floor > v_new' to 'floor >= v_new': at v_new exactly the floor both give the floor.
