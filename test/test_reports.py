@@ -354,6 +354,27 @@ def test_a_code_seen_before_the_fault_and_confirmed_after_it_is_credited_with_th
     assert (row["code"], row["detected_s"], row["confirmed_s"]) == ("ACCEL_TIMEOUT", None, 1.01)
 
 
+@pytest.mark.parametrize(
+    ("detected_s", "confirmed_s", "found"),
+    [
+        (None, None, False),
+        (0.0, None, True),
+        (0.31, 0.4, True),
+        (None, 1.01, True),
+        (None, 0.0, True),
+    ],
+)
+def test_a_fault_counts_as_found_when_detected_or_confirmed_even_at_time_zero(
+    detected_s, confirmed_s, found
+):
+    """The one rule both campaigns count by: a row with a detection time, or only a confirmation
+    (by a code first seen before the fault), is a fault found; a time of 0.0 s is a time."""
+    from motoabs_ros.sim.metrics import fault_detected
+
+    row = {"detected_s": detected_s, "confirmed_s": confirmed_s}
+    assert fault_detected(row) is found
+
+
 def test_the_first_confirmation_counts_even_at_time_zero():
     """Two checks confirmed for one fault, one at 0.0 s: that one is the row's confirmation."""
     from motoabs_ros.ecu.monitor import FaultRecord
