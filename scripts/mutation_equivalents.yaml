@@ -350,3 +350,5 @@ motoabs_ros.model.plant.x_step_motion__mutmut_60: >-
   modulator alone, as the sub-steps it skipped would have.
 motoabs_ros.model.plant.x_step_motion__mutmut_71: >-
   'floor if floor > v_new' to 'floor >= v_new': at v_new exactly the floor both give the floor.
+motoabs_ros.model.plant.x_step_motion__mutmut_100: >-
+  'jac if jac < 0 else 0' to 'jac <= 0': a Jacobian of exactly 0 gives 0 either way.
