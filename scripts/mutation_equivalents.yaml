@@ -352,3 +352,27 @@ motoabs_ros.model.plant.x_step_motion__mutmut_71: >-
   'floor if floor > v_new' to 'floor >= v_new': at v_new exactly the floor both give the floor.
 motoabs_ros.model.plant.x_step_motion__mutmut_100: >-
   'jac if jac < 0 else 0' to 'jac <= 0': a Jacobian of exactly 0 gives 0 either way.
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_36: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_37: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_38: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_39: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_40: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_41: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_42: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_43: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_44: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_49: >-
+  'f - held <= spin bound' to 'f + held' on the healthy path: wheel readings are >= 0 there, so
+  the sum is no less than the difference; the path only narrows, and what it no longer takes
+  the slow path judges the same (as the *fastpath entries).
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_50: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_58: >-
+  'slowing' at 'f - held < -margin' to '<=': with the drop exactly the margin, the pressure
+  bound it then applies, drop >= -(k P gap + margin), holds for any pressure, so ok is unchanged.
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_59: >-
+  'slowing' at 'f - held < -margin' to '< +margin': the change within the margin also takes the
+  pressure bound, drop >= -(k P gap + margin), which any change of at least -margin meets, so
+  ok is unchanged.
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_70: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_71: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_72: *fastpath
