@@ -626,7 +626,7 @@ def test_a_short_modulator_travel_is_judged_as_an_opening_not_as_home(ecu_cfg):
 def test_a_caliper_reading_at_full_scale_is_no_evidence_against_the_modulator(ecu_cfg, pinned):
     """The release check needs the caliper's drop measured: a caliper reading at the transmitters'
     full scale where the release began (the true pressure may have been higher), or now, shows no
-    change, so a caliper that kept 90 % (or reads pinned) is not a dead motor. The same release
+    change, so a caliper that kept 95 % (or reads pinned) is not a dead motor. The same release
     from just below full scale is one (the check's control)."""
     p = ecu_cfg.monitor
     full = p.pressure_max_pa
