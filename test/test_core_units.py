@@ -878,6 +878,43 @@ def test_the_stop_falls_inside_its_last_sub_step_where_the_speed_reaches_zero(pl
     assert plant.distance_m - d_last == pytest.approx(0.5 * v_last * cut_s, rel=1e-12)
 
 
+def test_below_the_slip_floor_the_tyre_pulls_the_wheel_by_the_rim_speed_difference(plant_cfg):
+    """Near rest the front wheel's slip at the step's end is taken against the floor speed
+    (0.1 m/s), not against the vanishing speed: with no brake, a wheel whose rim runs 2 mm/s
+    behind the bike is spun up by the same amount at 0.06 and at 0.03 m/s (the tyre's force
+    follows the rim-speed difference). Against the speed itself the slip, and so the spin-up,
+    would double as the speed halves."""
+    from motoabs_ros.model import bike as bike_module
+    from motoabs_ros.model import jit
+    from motoabs_ros.model.tyre import TyreK
+
+    cfg = plant_cfg.with_scenario(
+        surface="asphalt", v0_kmh=1.0, lever="low", noise=False, faults=""
+    )
+    plant = Plant(cfg)
+    floor = plant_cfg.params.integration.slip_speed_floor_mps
+    assert floor == pytest.approx(0.1)
+    b = bike_module.BikeK(*plant._bike_t)
+    tyre = TyreK(*plant._tyre_t)
+    r = b.wheel_radius_m
+    step = jit.python_of(plant_module.step_motion)
+    # a sub-step short enough that the implicit step is nearly explicit (at 1 ms the wheel's
+    # equation is stiff there and the step lands on the rolling wheel whatever the slip's scale)
+    h = 1e-6
+    spin_up = []
+    for v in (0.06, 0.03):
+        x = jit.state(plant_module.N_EVENTS + 1)
+        ev = jit.state(2 * plant_module.EVENT_ROOM)
+        x[plant_module.SPEED] = v
+        x[plant_module.FRONT] = (v - 0.002) / r
+        w = x[plant_module.FRONT]
+        step(x, b, tyre, 1.0, 0.0, h, 0.0, floor, 0.0, math.inf, ev)
+        assert x[plant_module.OUTCOME] == 0.0 and 0.0 < x[plant_module.SPEED] < floor
+        spin_up.append(x[plant_module.FRONT] - w)
+    assert spin_up[0] > 0.0
+    assert spin_up[1] == pytest.approx(spin_up[0], rel=0.02)
+
+
 class _SlowOnly(Monitor):
     """The monitor with every sample through the one-signal-at-a-time checks (the reference the
     unrolled healthy path of :meth:`Monitor.screen` must equal)."""
