@@ -524,10 +524,12 @@ def test_a_commanded_release_must_take_the_pressure_off(ecu_cfg, caliper_end_pa,
     ticks = math.ceil(p.modulator_travel_rad / (p.cam_speed_radps * 0.01))
     assert ticks == 14
     mon = Monitor(p)
-    front = 80.0
-    for k in range(20):
-        pc = 5.0e6 + (caliper_end_pa - 5.0e6) * min(1.0, k / ticks)
-        _wheels(mon, ecu_cfg, k, front, front, -5.0 - 0.001 * k, pc=pc, cmd=-1.0 if k else 0.0)
+    _modulator_ticks(
+        mon,
+        ecu_cfg,
+        _released(20),
+        pc=lambda k: 5.0e6 + (caliper_end_pa - 5.0e6) * min(1.0, k / ticks),
+    )
     rec = mon.memory.get("MODULATOR_NO_RESPONSE")
     assert (rec is not None) is fault
     if fault:
@@ -536,20 +538,19 @@ def test_a_commanded_release_must_take_the_pressure_off(ecu_cfg, caliper_end_pa,
         assert mon.modulator_fault and mon.command(1.0) == 0.0
 
 
-def _release(mon, ecu_cfg, ticks, pm, pc):
-    """Full release commanded from the second tick on; ``pm``/``pc``: the readings per tick."""
-    for k in range(ticks):
-        _wheels(
-            mon,
-            ecu_cfg,
-            k,
-            80.0,
-            80.0,
-            -5.0 - 0.001 * k,
-            pm=pm(k),
-            pc=pc(k),
-            cmd=-1.0 if k else 0.0,
-        )
+def _modulator_ticks(mon, ecu_cfg, commands, pm=8e6, pc=5e6):
+    """One cross-check per command (``commands[k]`` at tick ``k``), both wheels at 80 rad/s and
+    the bike slowing at about 5 m/s^2; ``pm``/``pc``: the master and caliper readings in Pa, one
+    for every tick or a function of the tick."""
+    for k, cmd in enumerate(commands):
+        master = pm(k) if callable(pm) else pm
+        caliper = pc(k) if callable(pc) else pc
+        _wheels(mon, ecu_cfg, k, 80.0, 80.0, -5.0 - 0.001 * k, pm=master, pc=caliper, cmd=cmd)
+
+
+def _released(ticks, duty=1.0):
+    """The commands of a release at ``duty`` from the second of ``ticks`` ticks on."""
+    return [0.0] + [-duty] * (ticks - 1)
 
 
 def test_a_release_resumed_after_a_hold_is_judged_from_where_the_hold_left_the_caliper(ecu_cfg):
@@ -560,10 +561,8 @@ def test_a_release_resumed_after_a_hold_is_judged_from_where_the_hold_left_the_c
     began (5 MPa), the 3 MPa would pass as a response."""
     p = ecu_cfg.monitor
     mon = Monitor(p)
-    commands = [0.0] + [-1.0] * 6 + [0.0] * 3 + [-1.0] * 12
-    for k, cmd in enumerate(commands):
-        pc = 5.0e6 - 2.0e6 * min(k, 6) / 6
-        _wheels(mon, ecu_cfg, k, 80.0, 80.0, -5.0 - 0.001 * k, pm=5.0e6, pc=pc, cmd=cmd)
+    commands = _released(7) + [0.0] * 3 + [-1.0] * 12
+    _modulator_ticks(mon, ecu_cfg, commands, pm=5.0e6, pc=lambda k: 5.0e6 - 2.0e6 * min(k, 6) / 6)
     rec = mon.memory.get("MODULATOR_NO_RESPONSE")
     assert rec is not None and rec.detected_s == pytest.approx(0.17), mon.memory
     assert rec.confirmed_s == pytest.approx(0.19)
@@ -577,10 +576,7 @@ def test_a_release_at_half_duty_is_judged_once_a_whole_travel_is_opened_before_f
     step = 0.5 * p.cam_speed_radps * 0.01
     assert 26 * step < p.modulator_travel_rad < 27 * step < p.cam_travel_rad
     mon = Monitor(p)
-    for k in range(35):
-        _wheels(
-            mon, ecu_cfg, k, 80.0, 80.0, -5.0 - 0.001 * k, pm=5e6, pc=5e6, cmd=-0.5 if k else 0.0
-        )
+    _modulator_ticks(mon, ecu_cfg, _released(35, duty=0.5), pm=5e6, pc=5e6)
     rec = mon.memory.get("MODULATOR_NO_RESPONSE")
     assert rec is not None and rec.detected_s == pytest.approx(0.27), mon.memory
     assert rec.confirmed_s == pytest.approx(0.29)
@@ -599,10 +595,8 @@ def test_home_the_caliper_has_modulator_samples_and_three_more_to_reach_the_mast
     mon = Monitor(p)
     commands = [0.0, -1.0, -1.0, -1.0, 1.0, 1.0, 1.0] + [0.0] * 10
     home = 6  # the cam model back at 0 at this sample (three ticks out, three back)
-    for k, cmd in enumerate(commands):
-        low = home <= k < home + low_samples
-        pc = 3e6 if low else 5e6
-        _wheels(mon, ecu_cfg, k, 80.0, 80.0, -5.0 - 0.001 * k, pm=5e6, pc=pc, cmd=cmd)
+    low = lambda k: home <= k < home + low_samples  # noqa: E731
+    _modulator_ticks(mon, ecu_cfg, commands, pm=5e6, pc=lambda k: 3e6 if low(k) else 5e6)
     rec = mon.memory.get("MODULATOR_NO_RESPONSE")
     assert rec is not None and rec.detected_s == pytest.approx(0.01 * (home + 3)), mon.memory
     assert (rec.confirmed_s is not None) is fault
@@ -616,7 +610,7 @@ def test_a_short_modulator_travel_is_judged_as_an_opening_not_as_home(ecu_cfg):
     p = dataclasses.replace(ecu_cfg.monitor, modulator_travel_rad=0.5)
     assert 2 * p.cam_speed_radps * 0.01 < p.modulator_travel_rad < 3 * p.cam_speed_radps * 0.01
     mon = Monitor(p)
-    _release(mon, ecu_cfg, 10, lambda k: 5.0e6, lambda k: 5.0e6)
+    _modulator_ticks(mon, ecu_cfg, _released(10), pm=5.0e6, pc=5.0e6)
     rec = mon.memory.get("MODULATOR_NO_RESPONSE")
     assert rec is not None and rec.detected_s == pytest.approx(0.03)
     assert rec.confirmed_s == pytest.approx(0.05)
@@ -637,10 +631,10 @@ def test_a_caliper_reading_at_full_scale_is_no_evidence_against_the_modulator(ec
         pm = lambda k: 0.98 * full  # noqa: E731
         pc = lambda k: 0.95 * full if k < 14 else full  # noqa: E731
     mon = Monitor(p)
-    _release(mon, ecu_cfg, 20, pm, pc)
+    _modulator_ticks(mon, ecu_cfg, _released(20), pm, pc)
     assert "MODULATOR_NO_RESPONSE" not in mon.memory, mon.memory
     control = Monitor(p)
-    _release(control, ecu_cfg, 20, lambda k: 0.98 * full, lambda k: 0.95 * full)
+    _modulator_ticks(control, ecu_cfg, _released(20), pm=0.98 * full, pc=0.95 * full)
     assert control.memory["MODULATOR_NO_RESPONSE"].confirmed_s is not None
 
 
@@ -653,8 +647,7 @@ def test_a_saturated_master_reading_home_is_no_evidence_against_the_modulator(ec
     n = p.modulator_samples + 4
     for master, fault in ((0.9 * full, True), (full, False)):
         mon = Monitor(p)
-        for k in range(n):
-            _wheels(mon, ecu_cfg, k, 80.0, 80.0, -5.0 - 0.001 * k, pm=master, pc=master - 3.0e6)
+        _modulator_ticks(mon, ecu_cfg, [0.0] * n, pm=master, pc=master - 3.0e6)
         assert ("MODULATOR_NO_RESPONSE" in mon.memory) is fault, (master, mon.memory)
 
 
@@ -985,8 +978,7 @@ def test_a_caliper_above_the_master_is_a_caliper_fault(ecu_cfg):
     0.3 over): CALIPER_ABOVE_MASTER on the caliper's signal after caliper_over_samples (2)."""
     p = ecu_cfg.monitor
     mon = Monitor(p)
-    for k in range(p.caliper_over_samples):
-        _wheels(mon, ecu_cfg, k, 80.0, 80.0, -5.0 - 0.001 * k, pm=5e6, pc=5.5e6)
+    _modulator_ticks(mon, ecu_cfg, [0.0] * p.caliper_over_samples, pm=5e6, pc=5.5e6)
     rec = mon.memory.get("CALIPER_ABOVE_MASTER")
     assert rec is not None and rec.signal == "caliper_pressure" and rec.confirmed_s == 0.01
 
@@ -998,10 +990,12 @@ def test_a_caliper_that_refills_while_the_cam_is_held_at_full_lift_is_no_fault(e
     p = ecu_cfg.monitor
     ticks = math.ceil(p.modulator_travel_rad / (p.cam_speed_radps * 0.01))
     mon = Monitor(p)
-    for k in range(100):
-        pc = 5e6 - 4e6 * min(1.0, k / ticks) + (3e6 * 0.01 * (k - ticks) if k > ticks else 0.0)
-        _wheels(mon, ecu_cfg, k, 80.0, 80.0, -5.0 - 0.001 * k, pc=pc, cmd=-1.0 if k else 0.0)
-    assert pc > 0.7 * 5e6  # refilled past what a dead motor would show
+
+    def pc(k: int) -> float:
+        return 5e6 - 4e6 * min(1.0, k / ticks) + (3e6 * 0.01 * (k - ticks) if k > ticks else 0.0)
+
+    _modulator_ticks(mon, ecu_cfg, _released(100), pc=pc)
+    assert pc(99) > 0.7 * 5e6  # refilled past what a dead motor would show
     assert "MODULATOR_NO_RESPONSE" not in mon.memory
 
 
