@@ -376,3 +376,6 @@ motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_59: >-
 motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_70: *fastpath
 motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_71: *fastpath
 motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_72: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_74: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_75: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_78: *fastpath

@@ -1201,6 +1201,23 @@ def test_with_the_master_transmitter_at_full_scale_any_slowing_of_the_front_whee
     assert "FRONT_WHEEL_RATE" in short.memory
 
 
+def test_with_every_reading_present_the_front_wheel_may_slow_only_by_the_brake_bound(ecu_cfg):
+    """All five readings present and in range (the screen's unrolled healthy path), the
+    pressures at 10 MPa: the front wheel may slow in a sample by 2.667e-4 x 1e7 x 0.01 + 1.5 =
+    28.2 rad/s, so a drop of 15 is taken and one of 35 is a rate fault of the front wheel, its
+    last reading held (as on the one-signal-at-a-time path)."""
+    p = ecu_cfg.monitor
+    bound = p.wheel_decel_per_pa_radps2 * 1e7 * 0.01 + p.wheel_margin_radps
+    assert 15.0 < bound < 35.0 and 1e7 < p.pressure_max_pa
+    for drop, taken in ((15.0, True), (35.0, False)):
+        mon = Monitor(p)
+        mon.screen(SensorSample(0.0, 100.0, 100.0, -5.0, 1e7, 1e7))
+        got = mon.screen(SensorSample(0.01, 100.0 - drop, 100.0, -5.01, 1e7, 1e7))
+        assert got.front_wheel_radps == (100.0 - drop if taken else 100.0)
+        assert (got.rear_wheel_radps, got.accel_x_mps2) == (100.0, -5.01)
+        assert ("FRONT_WHEEL_RATE" in mon.memory) is not taken
+
+
 def _slow(mon: Monitor, t: float, front: float, accel: float, pm: float, pc: float):
     """One sample through the monitor's screen with the rear reading missing (the slow path)."""
     return mon.screen(SensorSample(t, front, None, accel, pm, pc))
