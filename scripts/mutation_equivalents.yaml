@@ -379,3 +379,14 @@ motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_72: *fastpath
 motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_74: *fastpath
 motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_75: *fastpath
 motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_78: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_81: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_86: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_89: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_90: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_97: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_99: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_100: >-
+  'r - hr' to 'r + hr' on the rear wheel's rate bound of the healthy path: it narrows that path
+  (a sample it no longer takes falls to _screen_slow, as the *fastpath entries): where r + hr
+  stays under the rise bound, r - hr does too (hr >= 0), and r - hr >= -hr >= -(rise bound) >=
+  -(drop bound) because rear_drop_max (10000 rad/s^2) is above rear_rise_max (200).
