@@ -390,3 +390,12 @@ motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_100: >-
   (a sample it no longer takes falls to _screen_slow, as the *fastpath entries): where r + hr
   stays under the rise bound, r - hr does too (hr >= 0), and r - hr >= -hr >= -(rise bound) >=
   -(drop bound) because rear_drop_max (10000 rad/s^2) is above rear_rise_max (200).
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_101: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_102: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_108: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_109: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_116: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_118: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_119: >-
+  'ha < 0.0' to 'ha <= 0.0' in the rest band's lower end: the two differ only at ha == 0, where
+  both give 0 (the reading itself or the constant), so the band is the same.

@@ -1322,6 +1322,23 @@ def test_at_rest_the_slow_screen_takes_an_accelerometer_step_within_the_rest_ban
         assert ("ACCEL_RATE" in mon.memory) is not taken
 
 
+@pytest.mark.parametrize("master", [1e6, None], ids=["every_reading", "slow_path"])
+def test_the_accelerometer_s_rest_band_is_for_a_front_wheel_at_rest_only(ecu_cfg, master):
+    """The deceleration may end at once only with the front wheel at 0: -5 to -4.5 m/s^2 in
+    0.2 ms (more than the 0.3 the jerk bound allows then, inside the rest band) is taken with
+    the front reading 0, and is a rate fault with it reading 1 rad/s (a wheel still turning),
+    on either path of the screen (every reading present, or the master's missing)."""
+    p = ecu_cfg.monitor
+    gap = 0.0002
+    assert p.accel_jerk_max_mps3 * gap < 0.5 < p.accel_rest_mps2
+    for front, taken in ((0.0, True), (1.0, False)):
+        mon = Monitor(p)
+        mon.screen(SensorSample(0.0, front, 5.2, -5.0, master, 1e6))
+        got = mon.screen(SensorSample(gap, front, 5.2, -4.5, master, 1e6))
+        assert got.accel_x_mps2 == (-4.5 if taken else -5.0)
+        assert ("ACCEL_RATE" in mon.memory) is not taken
+
+
 def test_on_the_slow_path_a_confirmed_missing_reading_is_passed_on_as_missing(ecu_cfg):
     """The rear reading missing once is bridged with the last one taken; missing twice in a row
     (confirm_samples) it is a confirmed fault and the screened sample says it is missing."""
