@@ -399,3 +399,12 @@ motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_118: *fastpath
 motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_119: >-
   'ha < 0.0' to 'ha <= 0.0' in the rest band's lower end: the two differ only at ha == 0, where
   both give 0 (the reading itself or the constant), so the band is the same.
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_120: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_121: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_122: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_123: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_124: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_128: *fastpath
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_127: >-
+  'ha > 0.0' to 'ha >= 0.0' in the rest band's upper end: the two differ only at ha == 0, where
+  both give 0, so the band is the same (as screen__mutmut_119 at the lower end).

@@ -781,6 +781,24 @@ def test_a_front_wheel_frozen_is_found_on_the_slow_path_too(ecu_cfg, swing):
     assert rec is not None and rec.confirmed_s is not None, mon.memory
 
 
+def test_a_front_wheel_repeating_while_its_caliper_swings_is_frozen_with_every_reading_there(
+    ecu_cfg,
+):
+    """Every reading present (the screen's unrolled healthy path), braking gently (1 m/s^2, below
+    frozen_min_decel) with the caliper swinging 0.5 MPa a tick: a wheel whose brake pressure
+    swings that much must move, so a front reading that repeats is FRONT_WHEEL_FROZEN on its
+    tenth repeat, as on the slow path; with the caliper steady it is none (the control)."""
+    p = ecu_cfg.monitor
+    assert p.frozen_pressure_step_pa < 5e5 and 1.0 < p.frozen_min_decel_mps2
+    for swing in (True, False):
+        mon = Monitor(p)
+        for k in range(p.frozen_samples + 1):
+            caliper = 5e6 + (5e5 if swing and k % 2 else 0.0)
+            mon.screen(SensorSample(0.01 * k, 80.0, 80.0, -1.0 + 0.001 * k, 8e6, caliper))
+        rec = mon.memory.get("FRONT_WHEEL_FROZEN")
+        assert (rec is not None and rec.confirmed_s is not None) is swing, mon.memory
+
+
 @pytest.mark.parametrize("rear", [None, 80.0])
 def test_a_front_wheel_repeating_gently_with_a_steady_caliper_is_not_frozen(ecu_cfg, rear):
     """Braking at 1 m/s^2 a wheel changes by under half a pulse a tick and may repeat: with the
