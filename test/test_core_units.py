@@ -1370,19 +1370,31 @@ def test_on_the_slow_path_a_confirmed_missing_reading_is_passed_on_as_missing(ec
     assert mon.memory["REAR_WHEEL_TIMEOUT"].confirmed_s == 0.02
 
 
-def test_on_the_slow_path_a_front_reading_that_changes_restarts_its_repeat_count(ecu_cfg):
+def _repeat_change_repeat(ecu_cfg, rear: float | None) -> None:
     """Braking at 5 m/s^2 (above frozen_min_decel) the front reading repeats twice, changes,
     then repeats: FRONT_WHEEL_FROZEN comes on the ninth repeat after the change
-    (frozen_samples 10 identical readings), not one sooner."""
+    (frozen_samples 10 identical readings), not one sooner (``rear`` None: the slow path)."""
     p = ecu_cfg.monitor
     assert p.frozen_samples == 10
     mon = Monitor(p)
     fronts = [100.0, 100.0, 100.0, 99.0] + [99.0] * 9
     for k, f in enumerate(fronts):
-        _slow(mon, 0.01 * k, f, -5.0 - 0.001 * k, 1e6, 1e6)
+        mon.screen(SensorSample(0.01 * k, f, rear, -5.0 - 0.001 * k, 1e6, 1e6))
         if k < len(fronts) - 1:
             assert "FRONT_WHEEL_FROZEN" not in mon.memory, k
     assert mon.memory["FRONT_WHEEL_FROZEN"].detected_s == pytest.approx(0.01 * (len(fronts) - 1))
+
+
+def test_on_the_slow_path_a_front_reading_that_changes_restarts_its_repeat_count(ecu_cfg):
+    """The rear reading missing: the count of repeats starts again from 0 at the change."""
+    _repeat_change_repeat(ecu_cfg, None)
+
+
+def test_with_every_reading_present_a_front_reading_that_changes_restarts_its_repeat_count(
+    ecu_cfg,
+):
+    """The same on the screen's unrolled healthy path (the rear reading present and steady)."""
+    _repeat_change_repeat(ecu_cfg, 100.0)
 
 
 def test_the_state_left_at_a_tip_over_is_finite(plant_cfg):
