@@ -48,16 +48,35 @@ def pytest_runtest_call(item: pytest.Item) -> Iterator[None]:
         controller.resume()
 
 
+#: Left out of a mutant's run (from the mutation run's sixth sitting, 2026-12-20): sweeps of
+#: many closed-loop stops, 10-34 s each under mutmut's trampolines, 117 s of the 136 s a
+#: surviving mutant of the sub-step re-ran. They guard statistics of many stops (convergence
+#: over every paper row, no false alarm at the robustness grid's corners, the step across a
+#: road's jump, a campaign table per worker count), not single lines; a mutant only they would
+#: kill survives the smaller run and is answered like any other survivor.
+LEFT_OUT_UNDER_A_MUTANT = (
+    "test/test_paper.py::test_halving_the_step_moves_every_row_by_under_half_a_percent",
+    "test/test_faults.py::test_no_false_alarm_at_the_corners_of_the_robustness_grid[",
+    "test/test_road.py::test_the_integration_step_still_converges_across_a_jump[",
+    "test/test_campaign.py::test_the_command_writes_the_same_table_whatever_the_workers",
+)
+
+
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
-    """Under a mutant of a mutation run, the tests run cheapest first. mutmut passes a mutant's
-    tests in no set order and stops at the first failure, so a killed mutant costs the tests
-    that ran before the one that failed, and cheapest first those are the cheap ones. The
-    durations are those mutmut measured on the clean code (``mutmut-stats.json`` in its work
-    directory); a test it has not timed runs last."""
+    """Under a mutant of a mutation run, the tests run cheapest first, without the sweeps of
+    :data:`LEFT_OUT_UNDER_A_MUTANT`. mutmut passes a mutant's tests in no set order and stops
+    at the first failure, so a killed mutant costs the tests that ran before the one that
+    failed, and cheapest first those are the cheap ones. The durations are those mutmut
+    measured on the clean code (``mutmut-stats.json`` in its work directory); a test it has not
+    timed runs last."""
     import os
 
     if "__mutmut_" not in os.environ.get("MUTANT_UNDER_TEST", ""):
         return
+    left_out = [item for item in items if item.nodeid.startswith(LEFT_OUT_UNDER_A_MUTANT)]
+    if left_out:
+        config.hook.pytest_deselected(items=left_out)
+        items[:] = [item for item in items if item not in left_out]
     durations = _mutmut_durations(str(config.rootpath / "mutmut-stats.json"))
     items.sort(key=lambda item: durations.get(item.nodeid, float("inf")))
 
