@@ -408,3 +408,6 @@ motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_128: *fastpath
 motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_127: >-
   'ha > 0.0' to 'ha >= 0.0' in the rest band's upper end: the two differ only at ha == 0, where
   both give 0, so the band is the same (as screen__mutmut_119 at the lower end).
+motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_77: *fastpath
+motoabs_ros.model.plant.x_substeps__mutmut_15: >-
+  'duty > 1.0' to '>=' in the sub-step's drive: at a duty of exactly 1 both branches give 1.
