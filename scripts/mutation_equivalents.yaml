@@ -411,3 +411,10 @@ motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_127: >-
 motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_77: *fastpath
 motoabs_ros.model.plant.x_substeps__mutmut_15: >-
   'duty > 1.0' to '>=' in the sub-step's drive: at a duty of exactly 1 both branches give 1.
+motoabs_ros.model.plant.x_substeps__mutmut_19: >-
+  'duty > 0.0' to '>=' in the sub-step's drive: at a duty of exactly 0 both branches give 0.
+motoabs_ros.model.plant.x_substeps__mutmut_81: &reached >-
+  the hand-back says the road's next segment was reached when it was not: the caller
+  (Plant.advance) enters segments only while the distance is at or past the next one, so a
+  wrong True changes nothing.
+motoabs_ros.model.plant.x_substeps__mutmut_82: *reached

@@ -350,6 +350,46 @@ def test_a_full_event_buffer_hands_back_and_the_stop_goes_on_unchanged(
     assert small == usual
 
 
+@pytest.mark.parametrize(("waiting", "hand_back_after"), [(60, None), (61, 1)])
+def test_the_kernel_hands_the_tick_back_once_more_than_room_less_four_events_wait(
+    plant_cfg, waiting, hand_back_after
+):
+    """A sub-step pushes at most three events (lift-off or touch-down, tip-over, the stop), so
+    the kernel goes on while EVENT_ROOM - 4 (60) events wait and, with one more waiting, hands
+    the tick back after the sub-step it is in (for the plant to take them and call again). A
+    quiet tick at the start of a stop: with 60 waiting all ten sub-steps run in one call; with
+    61 the call returns after the first."""
+    from motoabs_ros.model import jit
+
+    assert plant_module.EVENT_ROOM - 4 == 60
+    plant = Plant(plant_cfg.with_scenario(noise=False, faults=""))
+    h = plant.step_s
+    gain, decay = plant.modulator.factors(h)
+    plant._x[plant_module.N_EVENTS] = float(waiting)
+    substeps = jit.python_of(plant_module.substeps)
+    args = (plant._bike_t, plant._mod_t, plant._lever_t, plant._tyre_t, plant.mu_scale)
+    got = substeps(
+        plant._x,
+        plant.modulator.x,
+        plant._ev,
+        *args,
+        plant._next_segment_m,
+        0,
+        plant.n_steps,
+        h,
+        plant.time_s,
+        0.0,
+        -1.0,
+        plant._floor_mps,
+        plant._lift_rad,
+        gain,
+        decay,
+    )
+    assert plant.n_steps == 10
+    assert got == ((plant.n_steps if hand_back_after is None else hand_back_after), False)
+    assert plant._x[plant_module.N_EVENTS] == waiting  # nothing happened in it
+
+
 def test_events_the_kernel_left_in_one_hand_back_reach_the_plant_in_order(plant_cfg):
     """Two events waiting in the kernel's buffer at once (a lift-off and a touch-down within
     one tick's sub-steps): both become plant events, in the order they came, and the buffer is

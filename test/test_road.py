@@ -141,6 +141,25 @@ def test_a_one_segment_road_is_the_surface_itself(plant_cfg, ecu_cfg):
     assert not [e for e in road.events if e.name.startswith("road ")]
 
 
+def test_a_road_split_where_nothing_changes_stops_exactly_as_the_surface_itself(
+    plant_cfg, ecu_cfg
+):
+    """The same surface in two segments (6 m, then the rest): the kernel hands back the tick at
+    the sub-step that crosses 6 m, the plant enters the segment (the same tyre) and the tick goes
+    on from the next sub-step, each run once; so the stop is the one-segment stop to the bit,
+    with the one road event stamped at the end of the sub-step that crossed 6 m."""
+    plain = run_stop(plant_cfg.with_scenario(surface="slippery"), ecu_cfg.make("p1r4"))
+    split = run_stop(plant_cfg.with_scenario(road="slippery:6,slippery"), ecu_cfg.make("p1r4"))
+    assert split.distance_m == plain.distance_m and split.stop_time_s == plain.stop_time_s
+    assert [o.command for o in split.outputs] == [o.command for o in plain.outputs]
+    road = [e for e in split.events if e.name.startswith("road ")]
+    assert len(road) == 1
+    step = plant_cfg.params.integration.step_s
+    crossed = [t for t in plain.truths if t.distance_m >= 6.0][0]  # the first tick past 6 m
+    assert crossed.stamp_s - plant_cfg.params.integration.tick_s < road[0].stamp_s
+    assert road[0].stamp_s <= crossed.stamp_s + step
+
+
 def test_a_stop_from_low_to_high_grip_ends_sooner_than_on_low_grip_alone(plant_cfg, ecu_cfg):
     low = run_stop(plant_cfg.with_scenario(road="slippery", v0_kmh=65.0), ecu_cfg.make("smc_pwm"))
     jump = run_stop(
