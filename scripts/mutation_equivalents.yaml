@@ -418,3 +418,6 @@ motoabs_ros.model.plant.x_substeps__mutmut_81: &reached >-
   (Plant.advance) enters segments only while the distance is at or past the next one, so a
   wrong True changes nothing.
 motoabs_ros.model.plant.x_substeps__mutmut_82: *reached
+motoabs_ros.model.plant.xǁPlantǁadvance__mutmut_67: >-
+  'distance >= next segment' to '>' in entering the road's segments: differs only with the
+  integrated distance landing exactly on a segment's start (a sum of the sub-steps' floats).

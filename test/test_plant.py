@@ -390,6 +390,23 @@ def test_the_kernel_hands_the_tick_back_once_more_than_room_less_four_events_wai
     assert plant._x[plant_module.N_EVENTS] == waiting  # nothing happened in it
 
 
+def test_every_event_reaches_the_plant_in_the_tick_it_happened(plant_cfg):
+    """A stop that lifts the rear and lands it twice, then stops (without the pitch model, each
+    event alone in its tick): after every tick no event waits in the kernel's buffer, and the last
+    the plant holds is the stop at its time."""
+    bike = dataclasses.replace(plant_cfg.params.bike, pitch_dof=False)
+    cfg = dataclasses.replace(
+        plant_cfg, params=dataclasses.replace(plant_cfg.params, bike=bike)
+    ).with_scenario(lever="locked", v0_kmh=90.0, noise=False, faults="")
+    plant = Plant(cfg)
+    while not plant.ended:
+        plant.advance(0.0)
+        assert plant._x[plant_module.N_EVENTS] == 0.0, plant.time_s
+    names = [e.name for e in plant.events]
+    assert "rear_lift_off" in names and names[-1] == "stopped"
+    assert plant.events[-1].stamp_s == plant.stop_time_s
+
+
 def test_events_the_kernel_left_in_one_hand_back_reach_the_plant_in_order(plant_cfg):
     """Two events waiting in the kernel's buffer at once (a lift-off and a touch-down within
     one tick's sub-steps): both become plant events, in the order they came, and the buffer is

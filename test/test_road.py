@@ -160,6 +160,40 @@ def test_a_road_split_where_nothing_changes_stops_exactly_as_the_surface_itself(
     assert road[0].stamp_s <= crossed.stamp_s + step
 
 
+def test_the_road_event_is_stamped_at_the_end_of_the_sub_step_that_crossed_into_the_segment(
+    plant_cfg,
+):
+    """Watched sub-step by sub-step (the kernel as Python): exactly one sub-step takes the front
+    wheel from short of 5 m to 5 m or past, and the road event is stamped at its end (its start
+    plus the sub-step)."""
+    from motoabs_ros.model import plant as plant_module
+    from motoabs_ros.model.jit import interpreted
+
+    cfg = plant_cfg.with_scenario(road="asphalt:5,slippery*0.7", lever="low", noise=False)
+    plant = Plant(cfg)
+    seen: list[tuple[float, float, float, float]] = []  # (start, step, distance before, after)
+    with interpreted():
+        step = plant_module.step_motion
+
+        def watched(x, b, tyre, k, caliper_pa, h, t_s, *rest):  # type: ignore[no-untyped-def]
+            before = plant.distance_m
+            reached = step(x, b, tyre, k, caliper_pa, h, t_s, *rest)
+            seen.append((t_s, h, before, plant.distance_m))
+            return reached
+
+        plant_module.step_motion = watched
+        try:
+            while plant.distance_m < 6.0 and not plant.ended:
+                plant.advance(0.0)
+        finally:
+            plant_module.step_motion = step
+    crossing = [(t_s, h) for t_s, h, d0, d1 in seen if d0 < 5.0 <= d1]
+    assert len(crossing) == 1
+    t_s, h = crossing[0]
+    road = [e.stamp_s for e in plant.events if e.name.startswith("road ")]
+    assert road == [pytest.approx(t_s + h, abs=1e-12)]
+
+
 def test_a_stop_from_low_to_high_grip_ends_sooner_than_on_low_grip_alone(plant_cfg, ecu_cfg):
     low = run_stop(plant_cfg.with_scenario(road="slippery", v0_kmh=65.0), ecu_cfg.make("smc_pwm"))
     jump = run_stop(
