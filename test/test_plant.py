@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 import pytest
@@ -405,6 +406,21 @@ def test_every_event_reaches_the_plant_in_the_tick_it_happened(plant_cfg):
     names = [e.name for e in plant.events]
     assert "rear_lift_off" in names and names[-1] == "stopped"
     assert plant.events[-1].stamp_s == plant.stop_time_s
+
+
+@pytest.mark.parametrize("command", [1.5, -1.5, math.nan, 1.0 + 1e-12])
+def test_the_plant_refuses_a_motor_command_outside_its_range_and_keeps_the_last(
+    plant_cfg, command
+):
+    """A command beyond [-1, 1] (or NaN) is a ValueError naming the command and the range, and
+    the plant holds the last command it took; the range's ends are taken."""
+    plant = Plant(plant_cfg.with_scenario(noise=False, faults=""))
+    plant.advance(-1.0)
+    with pytest.raises(ValueError, match=r"^motor command .* is outside \[-1, 1\]$") as err:
+        plant.drive(command)
+    assert repr(command) in str(err.value)
+    assert plant.last_command == -1.0 and plant.stale_ticks == 0
+    assert plant.drive(1.0) == 1.0
 
 
 def test_events_the_kernel_left_in_one_hand_back_reach_the_plant_in_order(plant_cfg):
