@@ -421,3 +421,6 @@ motoabs_ros.model.plant.x_substeps__mutmut_82: *reached
 motoabs_ros.model.plant.xǁPlantǁadvance__mutmut_67: >-
   'distance >= next segment' to '>' in entering the road's segments: differs only with the
   integrated distance landing exactly on a segment's start (a sum of the sub-steps' floats).
+motoabs_ros.model.plant.xǁPlantǁdrive__mutmut_40: >-
+  '< watchdog_home_s - 1e-9' to '<=': the time since the trip is a whole number of ticks, and the
+  1e-9 keeps it off the bound, so it is never exactly equal.

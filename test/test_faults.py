@@ -195,6 +195,20 @@ def test_the_drivers_watchdog_holds_two_ticks_then_turns_the_cam_home_and_switch
     assert plant.watchdog_trips == 2  # a second outage is a second trip
 
 
+def test_the_watchdog_trip_is_stamped_at_the_tick_it_trips(plant_cfg):
+    """Commands for five ticks, then none: the command is held for watchdog_ticks (2) ticks and
+    the watchdog trips on the third tick without one, at 0.07 s (its start), the one event."""
+    plant = Plant(plant_cfg.with_scenario(noise=False, faults=""))
+    d = plant_cfg.params.driver
+    assert d.watchdog_ticks == 2
+    for _ in range(5):
+        plant.advance(-0.5)
+    for _ in range(d.watchdog_ticks + 2):
+        plant.advance(None)
+    trips = [e for e in plant.events if e.name == "watchdog_trip"]
+    assert [e.stamp_s for e in trips] == [pytest.approx(plant.tick_s * (5 + d.watchdog_ticks))]
+
+
 def test_the_watchdog_restores_conventional_braking_after_the_ecu_falls_silent(plant_cfg, ecu_cfg):
     """The ECU answers until 0.3 s, then never again: the driver's watchdog must not leave the
     caliper released; the stop is then no worse than the no-ABS stop from the same start (within
