@@ -424,3 +424,10 @@ motoabs_ros.model.plant.xǁPlantǁadvance__mutmut_67: >-
 motoabs_ros.model.plant.xǁPlantǁdrive__mutmut_40: >-
   '< watchdog_home_s - 1e-9' to '<=': the time since the trip is a whole number of ticks, and the
   1e-9 keeps it off the bound, so it is never exactly equal.
+motoabs_ros.model.plant.x_step_motion__mutmut_113: >-
+  'w_new > 0.0' to '>=' in the front wheel's floor at 0: the two differ only for a wheel speed of
+  exactly zero, kept as it is (0.0, or -0.0, which every later sum and product treats alike).
+motoabs_ros.model.plant.x_step_motion__mutmut_116: >-
+  'v_new <= 0.0' to '<' in ending the stop: differs only with the speed landing exactly on 0 at
+  a sub-step's end, and then the next sub-step ends the stop at the same time and distance
+  (its fraction 0 of a sub-step from a speed of 0).
