@@ -889,6 +889,36 @@ def test_the_stop_falls_inside_its_last_sub_step_where_the_speed_reaches_zero(pl
     assert plant.distance_m - d_last == pytest.approx(0.5 * v_last * cut_s, rel=1e-12)
 
 
+def test_a_coasting_stop_turns_the_front_wheel_by_half_its_speed_times_the_last_cut(plant_cfg):
+    """No brake from 0.3 km/h: rolling resistance stops the bike in about 1.8 s with the front
+    wheel still turning (a braked wheel locks just before rest, at 0 rad/s). In the last
+    sub-step, cut where the speed reaches 0, the wheel's angle grows by w / 2 times the cut (the
+    wheel brought to rest with the bike, as the distance grows by v / 2 times it)."""
+    coast = LeverProgramme(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    cfg = dataclasses.replace(plant_cfg, levers={**plant_cfg.levers, "coast": coast})
+    plant = Plant(cfg.with_scenario(v0_kmh=0.3, lever="coast", noise=False, faults=""))
+    starts: list[tuple[float, float, float]] = []  # (time, wheel speed, its angle) of each
+    with interpreted():
+        step = plant_module.step_motion
+
+        def watched(x, b, tyre, k, caliper_pa, h, t_s, *rest):  # type: ignore[no-untyped-def]
+            starts.append((t_s, x[plant_module.FRONT], plant.front_angle_rad))
+            return step(x, b, tyre, k, caliper_pa, h, t_s, *rest)
+
+        plant_module.step_motion = watched
+        try:
+            while not plant.ended and plant.time_s < 5.0:
+                plant.advance(0.0)
+        finally:
+            plant_module.step_motion = step
+    assert plant.outcome == "stopped" and 1.0 < plant.stop_time_s < 3.0
+    t_last, w_last, angle_last = starts[-1]
+    assert w_last > 0.0
+    cut_s = plant.stop_time_s - t_last
+    assert 0.0 < cut_s <= plant.step_s
+    assert plant.front_angle_rad - angle_last == pytest.approx(0.5 * w_last * cut_s, rel=1e-12)
+
+
 def test_below_the_slip_floor_the_tyre_pulls_the_wheel_by_the_rim_speed_difference(plant_cfg):
     """Near rest the front wheel's slip at the step's end is taken against the floor speed
     (0.1 m/s), not against the vanishing speed: with no brake, a wheel whose rim runs 2 mm/s

@@ -194,6 +194,41 @@ def test_the_road_event_is_stamped_at_the_end_of_the_sub_step_that_crossed_into_
     assert road == [pytest.approx(t_s + h, abs=1e-12)]
 
 
+def test_no_road_event_follows_the_stop_even_where_the_last_cut_crosses_a_segment(plant_cfg):
+    """The stop is the last thing that happens: a road whose next segment begins inside the
+    sub-step that ends the stop (found from the same stop on the surface alone) gives the same
+    stop, its last event the stop, and no road event (the bike is at rest on entering it)."""
+    from motoabs_ros.model import plant as plant_module
+    from motoabs_ros.model.jit import interpreted
+
+    def stop(cfg):  # type: ignore[no-untyped-def]
+        plant = Plant(cfg)
+        starts: list[float] = []
+        with interpreted():
+            step = plant_module.step_motion
+
+            def watched(x, *rest):  # type: ignore[no-untyped-def]
+                starts.append(plant.distance_m)
+                return step(x, *rest)
+
+            plant_module.step_motion = watched
+            try:
+                while not plant.ended:
+                    plant.advance(0.0)
+            finally:
+                plant_module.step_motion = step
+        return plant, starts[-1]
+
+    scenario = {"lever": "locked", "v0_kmh": 20.0, "noise": False, "faults": ""}
+    plain, last_start_m = stop(plant_cfg.with_scenario(surface="asphalt", **scenario))
+    at_m = 0.5 * (last_start_m + plain.distance_m)
+    assert last_start_m < at_m < plain.distance_m
+    split, _ = stop(plant_cfg.with_scenario(road=f"asphalt:{at_m!r},slippery", **scenario))
+    assert split.distance_m == plain.distance_m and split.stop_time_s == plain.stop_time_s
+    assert [e.name for e in split.events] == [e.name for e in plain.events]
+    assert split.events[-1].name == "stopped"
+
+
 def test_a_stop_from_low_to_high_grip_ends_sooner_than_on_low_grip_alone(plant_cfg, ecu_cfg):
     low = run_stop(plant_cfg.with_scenario(road="slippery", v0_kmh=65.0), ecu_cfg.make("smc_pwm"))
     jump = run_stop(
