@@ -408,6 +408,28 @@ def test_every_event_reaches_the_plant_in_the_tick_it_happened(plant_cfg):
     assert plant.events[-1].stamp_s == plant.stop_time_s
 
 
+def test_the_lifted_rear_wheel_slows_only_by_its_spin_down(plant_cfg):
+    """With the rear in the air (pitched over a whole tick) its wheel is driven by nothing and
+    slows only by bearing and air drag: rear_spin_down_radps2 (5 rad/s^2), 0.05 rad/s a tick,
+    while the bike slows at about 1 rad/s a tick at the rear wheel's radius; on the road it
+    turns with the bike again."""
+    plant = Plant(plant_cfg.with_scenario(lever="t3_asphalt_65_off_high", noise=False, faults=""))
+    spin_down = plant_cfg.params.bike.rear_spin_down_radps2
+    assert spin_down == 5.0
+    ticks: list[tuple[float, float, float]] = []  # (pitch, rear wheel, speed) at each tick
+    while not plant.ended:
+        x = plant._x
+        ticks.append((x[plant_module.PITCH], x[plant_module.REAR], x[plant_module.SPEED]))
+        plant.advance(0.0)
+    up = [(a[1], b[1]) for a, b in zip(ticks, ticks[1:]) if a[0] > 0.0 and b[0] > 0.0]
+    assert len(up) >= 20
+    for before, after in up:
+        assert after - before == pytest.approx(-spin_down * plant.tick_s, abs=1e-9)
+    r = plant_cfg.params.bike.wheel_radius_m
+    grounded = [t for t in ticks if t[0] == 0.0 and t[2] > 0.0]
+    assert grounded and all(t[1] == pytest.approx(t[2] / r, rel=1e-12) for t in grounded)
+
+
 @pytest.mark.parametrize("command", [1.5, -1.5, math.nan, 1.0 + 1e-12])
 def test_the_plant_refuses_a_motor_command_outside_its_range_and_keeps_the_last(
     plant_cfg, command
