@@ -431,3 +431,12 @@ motoabs_ros.model.plant.x_step_motion__mutmut_116: >-
   'v_new <= 0.0' to '<' in ending the stop: differs only with the speed landing exactly on 0 at
   a sub-step's end, and then the next sub-step ends the stop at the same time and distance
   (its fraction 0 of a sub-step from a speed of 0).
+motoabs_ros.model.hydraulics.x_lever_pressure__mutmut_11: >-
+  't_s < ramp_s' to '<=': at the ramp's end the ramp gives plateau x ramp / ramp, the peak the
+  next branch gives (test_a_lever_s_instants_belong_to_what_follows_the_release_and_to_the_peak_the_ease
+  reads it there).
+motoabs_ros.model.plant.x_step_motion__mutmut_167: >-
+  'rear > 0.0' to '>=' in the lifted rear's floor: at exactly 0 both keep 0.
+motoabs_ros.model.plant.x_step_motion__mutmut_175: >-
+  'distance >= next segment' to '>' in reaching the road's next segment: differs only with the
+  integrated distance landing exactly on a segment's start (as Plant.advance__mutmut_67).

@@ -889,6 +889,33 @@ def test_the_stop_falls_inside_its_last_sub_step_where_the_speed_reaches_zero(pl
     assert plant.distance_m - d_last == pytest.approx(0.5 * v_last * cut_s, rel=1e-12)
 
 
+@pytest.mark.parametrize(("rear_radps", "expected_radps"), [(0.5, 0.495), (0.001, 0.0)])
+def test_a_lifted_rear_wheel_spins_down_to_rest_and_no_further(
+    plant_cfg, rear_radps, expected_radps
+):
+    """One 1 ms sub-step with the body pitched (the rear in the air): the rear wheel loses
+    rear_spin_down x h = 0.005 rad/s, and one turning slower than that stops at 0 (drag does
+    not turn it backwards)."""
+    from motoabs_ros.model import bike as bike_module
+    from motoabs_ros.model import jit
+    from motoabs_ros.model.tyre import TyreK
+
+    plant = Plant(plant_cfg.with_scenario(noise=False, faults=""))
+    b = bike_module.BikeK(*plant._bike_t)
+    assert b.rear_spin_down_radps2 == 5.0 and b.pitch_dof
+    x = jit.state(plant_module.N_EVENTS + 1)
+    ev = jit.state(2 * plant_module.EVENT_ROOM)
+    x[plant_module.SPEED] = 10.0
+    x[plant_module.FRONT] = 0.9 * 10.0 / b.wheel_radius_m
+    x[plant_module.PITCH], x[plant_module.LIFTED] = 0.05, 1.0
+    x[plant_module.REAR] = rear_radps
+    step = jit.python_of(plant_module.step_motion)
+    floor = plant_cfg.params.integration.slip_speed_floor_mps
+    step(x, b, TyreK(*plant._tyre_t), 1.0, 3e6, 0.001, 0.0, floor, 0.0, math.inf, ev)
+    assert x[plant_module.OUTCOME] == 0.0 and x[plant_module.PITCH] > 0.0
+    assert x[plant_module.REAR] == pytest.approx(expected_radps, abs=1e-12)
+
+
 def test_a_coasting_stop_turns_the_front_wheel_by_half_its_speed_times_the_last_cut(plant_cfg):
     """No brake from 0.3 km/h: rolling resistance stops the bike in about 1.8 s with the front
     wheel still turning (a braked wheel locks just before rest, at 0 rad/s). In the last
@@ -1488,6 +1515,22 @@ def test_a_step_lever_is_untouched_at_the_instant_the_rider_starts(plant_cfg):
     step = LeverProgramme(8e6, 0.0, 0.0, 8e6, 0.0, 0.0, 0.0)
     assert step.pressure_pa(0.0) == 0.0 and step.pressure_pa(-1.0) == 0.0
     assert step.pressure_pa(1e-9) == 8e6
+
+
+def test_a_lever_s_instants_belong_to_what_follows_the_release_and_to_the_peak_the_ease(
+    plant_cfg,
+):
+    """The programme's boundaries, at exactly representable times: a pulsed squeeze (period
+    0.5 s, the last 0.125 s let go) reads 0 from the instant the release begins; a rider who eases
+    off at once (ease_s 0) at 0.25 s still holds the peak at that instant and the hold level just
+    after; at the end of a 0.0625 s ramp the peak itself."""
+    pulsed = LeverProgramme(8e6, 0.0625, 0.0, 8e6, 0.0, 0.5, 0.125)
+    assert pulsed.pressure_pa(0.375 - 1e-9) == 8e6
+    assert pulsed.pressure_pa(0.375) == 0.0 and pulsed.pressure_pa(0.875) == 0.0
+    assert pulsed.pressure_pa(0.0625) == 8e6
+    eased = LeverProgramme(8e6, 0.0625, 0.25, 3e6, 0.0, 0.0, 0.0)
+    assert eased.pressure_pa(0.25) == 8e6
+    assert eased.pressure_pa(0.25 + 1e-9) == 3e6
 
 
 def test_the_accelerometer_bias_is_estimated_only_after_the_settle_window(ecu_cfg):
