@@ -9,8 +9,9 @@ other test. (pytest-cov's own ``no_cover`` mark fails under ``--no-cov``, as mut
 from __future__ import annotations
 
 import functools
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from types import ModuleType
+from typing import Any
 
 import pytest
 
@@ -91,6 +92,30 @@ def _mutmut_durations(path: str) -> dict[str, float]:
             return dict(json.load(f)["duration_by_test"])
     except (OSError, ValueError, KeyError):
         return {}
+
+
+def advance_watching_substeps(
+    plant: Any, at_start: Callable[[Any, float, float], None], until: Callable[[], bool]
+) -> None:
+    """Advance ``plant`` tick by tick (no motor command) until ``until()``, the kernel as Python,
+    calling ``at_start(x, t_s, h)`` with the plant's state as each sub-step begins (its start
+    time and length): the tests that watch the sub-step's own arithmetic."""
+    from motoabs_ros.model import plant as plant_module
+    from motoabs_ros.model.jit import interpreted
+
+    with interpreted():
+        step = plant_module.step_motion
+
+        def watched(x, b, tyre, k, caliper_pa, h, t_s, *rest):  # type: ignore[no-untyped-def]
+            at_start(x, t_s, h)
+            return step(x, b, tyre, k, caliper_pa, h, t_s, *rest)
+
+        plant_module.step_motion = watched
+        try:
+            while not until():
+                plant.advance(0.0)
+        finally:
+            plant_module.step_motion = step
 
 
 def load_script(name: str) -> ModuleType:

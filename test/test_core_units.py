@@ -8,6 +8,7 @@ import dataclasses
 import math
 
 import pytest
+from conftest import advance_watching_substeps
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -18,7 +19,6 @@ from motoabs_ros.errors import ConfigError
 from motoabs_ros.model import plant as plant_module
 from motoabs_ros.model.faults import parse_schedule, schedule_text
 from motoabs_ros.model.hydraulics import LeverProgramme, Modulator
-from motoabs_ros.model.jit import interpreted
 from motoabs_ros.model.plant import Plant, load_plant_config
 from motoabs_ros.signals import SensorSample
 
@@ -865,19 +865,11 @@ def test_the_stop_falls_inside_its_last_sub_step_where_the_speed_reaches_zero(pl
     )
     plant = Plant(cfg)
     seen: list[tuple[float, float, float]] = []  # (start time, speed, distance) of each sub-step
-    with interpreted():  # the kernel as Python, so that its sub-step can be watched
-        step = plant_module.step_motion
-
-        def watched(x, b, tyre, k, caliper_pa, h, t_s, *rest):  # type: ignore[no-untyped-def]
-            seen.append((t_s, plant.speed_mps, plant.distance_m))
-            return step(x, b, tyre, k, caliper_pa, h, t_s, *rest)
-
-        plant_module.step_motion = watched
-        try:
-            while not plant.ended:
-                plant.advance(0.0)
-        finally:
-            plant_module.step_motion = step
+    advance_watching_substeps(
+        plant,
+        lambda x, t_s, h: seen.append((t_s, plant.speed_mps, plant.distance_m)),
+        lambda: plant.ended,
+    )
     assert plant.outcome == "stopped" and len(seen) >= 3
     h = plant.step_s
     t_last, v_last, d_last = seen[-1]
@@ -925,19 +917,11 @@ def test_a_coasting_stop_turns_the_front_wheel_by_half_its_speed_times_the_last_
     cfg = dataclasses.replace(plant_cfg, levers={**plant_cfg.levers, "coast": coast})
     plant = Plant(cfg.with_scenario(v0_kmh=0.3, lever="coast", noise=False, faults=""))
     starts: list[tuple[float, float, float]] = []  # (time, wheel speed, its angle) of each
-    with interpreted():
-        step = plant_module.step_motion
-
-        def watched(x, b, tyre, k, caliper_pa, h, t_s, *rest):  # type: ignore[no-untyped-def]
-            starts.append((t_s, x[plant_module.FRONT], plant.front_angle_rad))
-            return step(x, b, tyre, k, caliper_pa, h, t_s, *rest)
-
-        plant_module.step_motion = watched
-        try:
-            while not plant.ended and plant.time_s < 5.0:
-                plant.advance(0.0)
-        finally:
-            plant_module.step_motion = step
+    advance_watching_substeps(
+        plant,
+        lambda x, t_s, h: starts.append((t_s, x[plant_module.FRONT], plant.front_angle_rad)),
+        lambda: plant.ended or plant.time_s >= 5.0,
+    )
     assert plant.outcome == "stopped" and 1.0 < plant.stop_time_s < 3.0
     t_last, w_last, angle_last = starts[-1]
     assert w_last > 0.0

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from conftest import advance_watching_substeps
 
 from motoabs_ros.errors import ConfigError
 from motoabs_ros.model.plant import Plant
@@ -166,28 +167,16 @@ def test_the_road_event_is_stamped_at_the_end_of_the_sub_step_that_crossed_into_
     """Watched sub-step by sub-step (the kernel as Python): exactly one sub-step takes the front
     wheel from short of 5 m to 5 m or past, and the road event is stamped at its end (its start
     plus the sub-step)."""
-    from motoabs_ros.model import plant as plant_module
-    from motoabs_ros.model.jit import interpreted
-
     cfg = plant_cfg.with_scenario(road="asphalt:5,slippery*0.7", lever="low", noise=False)
     plant = Plant(cfg)
-    seen: list[tuple[float, float, float, float]] = []  # (start, step, distance before, after)
-    with interpreted():
-        step = plant_module.step_motion
-
-        def watched(x, b, tyre, k, caliper_pa, h, t_s, *rest):  # type: ignore[no-untyped-def]
-            before = plant.distance_m
-            reached = step(x, b, tyre, k, caliper_pa, h, t_s, *rest)
-            seen.append((t_s, h, before, plant.distance_m))
-            return reached
-
-        plant_module.step_motion = watched
-        try:
-            while plant.distance_m < 6.0 and not plant.ended:
-                plant.advance(0.0)
-        finally:
-            plant_module.step_motion = step
-    crossing = [(t_s, h) for t_s, h, d0, d1 in seen if d0 < 5.0 <= d1]
+    starts: list[tuple[float, float, float]] = []  # (start, step, distance) of each sub-step
+    advance_watching_substeps(
+        plant,
+        lambda x, t_s, h: starts.append((t_s, h, plant.distance_m)),
+        lambda: plant.distance_m >= 6.0 or plant.ended,
+    )
+    # a sub-step ends where the next begins
+    crossing = [(t_s, h) for (t_s, h, d0), (_, _, d1) in zip(starts, starts[1:]) if d0 < 5.0 <= d1]
     assert len(crossing) == 1
     t_s, h = crossing[0]
     road = [e.stamp_s for e in plant.events if e.name.startswith("road ")]
@@ -198,25 +187,13 @@ def test_no_road_event_follows_the_stop_even_where_the_last_cut_crosses_a_segmen
     """The stop is the last thing that happens: a road whose next segment begins inside the
     sub-step that ends the stop (found from the same stop on the surface alone) gives the same
     stop, its last event the stop, and no road event (the bike is at rest on entering it)."""
-    from motoabs_ros.model import plant as plant_module
-    from motoabs_ros.model.jit import interpreted
 
     def stop(cfg):  # type: ignore[no-untyped-def]
         plant = Plant(cfg)
         starts: list[float] = []
-        with interpreted():
-            step = plant_module.step_motion
-
-            def watched(x, *rest):  # type: ignore[no-untyped-def]
-                starts.append(plant.distance_m)
-                return step(x, *rest)
-
-            plant_module.step_motion = watched
-            try:
-                while not plant.ended:
-                    plant.advance(0.0)
-            finally:
-                plant_module.step_motion = step
+        advance_watching_substeps(
+            plant, lambda x, t_s, h: starts.append(plant.distance_m), lambda: plant.ended
+        )
         return plant, starts[-1]
 
     scenario = {"lever": "locked", "v0_kmh": 20.0, "noise": False, "faults": ""}
