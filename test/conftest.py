@@ -50,7 +50,7 @@ def pytest_runtest_call(item: pytest.Item) -> Iterator[None]:
 
 
 #: Left out of a mutant's run (from the mutation run's sixth sitting, 2026-12-20): sweeps of
-#: many closed-loop stops, 10-34 s each under mutmut's trampolines, 117 s of the 136 s a
+#: many closed-loop stops, up to 34 s each under mutmut's trampolines, 107 s of the 137 s a
 #: surviving mutant of the sub-step re-ran. They guard statistics of many stops (convergence
 #: over every paper row, no false alarm at the robustness grid's corners, the step across a
 #: road's jump, a campaign table per worker count), not single lines; a mutant only they would
