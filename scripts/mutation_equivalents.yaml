@@ -132,6 +132,11 @@ motoabs_ros.model.hydraulics.x_modulator_step__mutmut_67: >-
   '>= cam_travel_rad' to '>' at full lift: differs only with the cam landing exactly on full
   travel; once past it the clamp acts the same (cam at travel, its speed no longer positive), and
   a cam held there by a lifting motor overshoots again on the next step and is clamped again.
+motoabs_ros.model.hydraulics.x_modulator_step__mutmut_18: >-
+  the at-rest fast path taken for 'drive == 1.0' instead of 'drive == 0.0' (cam at home and
+  still): with the drive at +1 the motor turns the cam toward home, the step's clamp puts it back
+  at 0 with its speed 0 and the lift is 0, as the fast path leaves it; with the drive at 0 the
+  motor part leaves both exactly 0 as well.
 motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_11: >-
   the any-bad flag starts as None instead of False: it is only read as 'not self._any_bad'.
 motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_106: >-

@@ -55,6 +55,76 @@ def test_the_modulator_names_its_state_through_a_release_and_back(plant_cfg):
     assert m.cam_rad == 0.0 and m.state_name() == "idle"
 
 
+def _cam_slope_m_per_rad(p, cam_rad: float) -> float:
+    """dh/dtheta from the cam laws as docs/model.md states them: linear h = H theta / Theta;
+    harmonic h = H/2 (1 - cos(pi theta / Theta))."""
+    if p.cam_law == "linear":
+        return p.cam_lift_m / p.cam_travel_rad
+    k = math.pi / p.cam_travel_rad
+    return 0.5 * p.cam_lift_m * k * math.sin(k * cam_rad)
+
+
+@pytest.mark.parametrize("law", ["linear", "harmonic"])
+@pytest.mark.parametrize("cam_radps", [8.0, 0.0, -8.0])
+def test_the_cam_torque_is_the_member_force_times_the_cam_slope(plant_cfg, law, cam_radps):
+    """Eq. 1-3 without the inertia term: T = (mc g + cc h' w + Ps Ah) h' at the cam angle the
+    step starts from; the member's damping adds to the load while the cam lifts and takes from
+    it while the cam returns."""
+    p = dataclasses.replace(plant_cfg.params.modulator, cam_law=law)
+    assert p.member_damping_ns_per_m > 0.0
+    cam_rad, caliper_pa = 1.1, 4e6
+    m = Modulator(p)
+    m.cam_rad, m.cam_radps, m.caliper_pa = cam_rad, cam_radps, caliper_pa
+    m.fluid_m3 = p.spool_area_m2 * m.lift_m() + caliper_pa * p.caliper_compliance_m3_per_pa
+    m.step(0.0, MASTER_PA, 0.001)
+    slope = _cam_slope_m_per_rad(p, cam_rad)
+    held_n = p.member_mass_kg * 9.81 + caliper_pa * p.spool_area_m2
+    damping_n = p.member_damping_ns_per_m * slope * cam_radps
+    assert m.cam_torque_nm == pytest.approx((held_n + damping_n) * slope, rel=1e-12)
+    if cam_radps:
+        assert abs(m.cam_torque_nm - held_n * slope) > 1e-4 * held_n * slope
+
+
+@pytest.mark.parametrize("cam_rad", [0.5, 1.0, 2.0, "full"])
+def test_a_still_unpowered_cam_holds_its_lift_and_only_the_check_valve_refills(plant_cfg, cam_rad):
+    """The gearbox holds an idle cam wherever it stopped (at any angle, full travel too): the
+    spool keeps the caliper shut off from the master, so only the check valve's orifice refills
+    it, q = k sqrt(Pm - Ps)."""
+    p = plant_cfg.params.modulator
+    cam_rad = p.cam_travel_rad if cam_rad == "full" else cam_rad
+    caliper_pa, dt_s = 3e6, 0.001
+    m = Modulator(p)
+    m.cam_rad, m.cam_radps, m.caliper_pa = cam_rad, 0.0, caliper_pa
+    lift_m = p.cam_lift_m * cam_rad / p.cam_travel_rad  # the shipped cam is linear
+    assert p.cam_law == "linear" and lift_m > p.valve_open_lift_m
+    m.fluid_m3 = p.spool_area_m2 * lift_m + caliper_pa * p.caliper_compliance_m3_per_pa
+    pa = m.step(0.0, MASTER_PA, dt_s)
+    assert (m.cam_rad, m.cam_radps) == (cam_rad, 0.0)
+    refill_pa = (
+        p.orifice_coeff_m3_per_s_sqrt_pa
+        * math.sqrt(MASTER_PA - caliper_pa)
+        * dt_s
+        / p.caliper_compliance_m3_per_pa
+    )
+    assert refill_pa > 1e3
+    assert pa == pytest.approx(caliper_pa + refill_pa, rel=1e-9)
+
+
+@pytest.mark.parametrize("cam_radps", [0.5, 1.0, 3.0])
+def test_a_cam_still_turning_at_home_coasts_on_when_the_drive_is_cut(plant_cfg, cam_radps):
+    """The motor's speed lags (time constant tau): a cam leaving home when the drive is cut
+    slows by the factor exp(-dt/tau) over the step and turns by that speed times dt."""
+    p = plant_cfg.params.modulator
+    dt_s = 0.001
+    m = Modulator(p)
+    m.cam_radps = cam_radps
+    assert m.cam_rad == 0.0
+    m.step(0.0, MASTER_PA, dt_s)
+    speed = cam_radps * math.exp(-dt_s / p.motor_time_const_s)
+    assert m.cam_radps == pytest.approx(speed, rel=1e-12)
+    assert m.cam_rad == pytest.approx(speed * dt_s, rel=1e-12)
+
+
 def test_an_outside_report_confirms_at_once_and_latches_the_fail_safe(ecu_cfg):
     mon = Monitor(ecu_cfg.monitor)
     assert mon.active_codes() == [] and mon.lamp_on_s is None

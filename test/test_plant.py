@@ -351,44 +351,34 @@ def test_a_full_event_buffer_hands_back_and_the_stop_goes_on_unchanged(
     assert small == usual
 
 
-@pytest.mark.parametrize(("waiting", "hand_back_after"), [(60, None), (61, 1)])
+@pytest.mark.parametrize(("waiting", "calls"), [(60, [(0, 10)]), (61, [(0, 1), (1, 10)])])
 def test_the_kernel_hands_the_tick_back_once_more_than_room_less_four_events_wait(
-    plant_cfg, waiting, hand_back_after
+    plant_cfg, monkeypatch, waiting, calls
 ):
     """A sub-step pushes at most three events (lift-off or touch-down, tip-over, the stop), so
     the kernel goes on while EVENT_ROOM - 4 (60) events wait and, with one more waiting, hands
-    the tick back after the sub-step it is in (for the plant to take them and call again). A
-    quiet tick at the start of a stop: with 60 waiting all ten sub-steps run in one call; with
-    61 the call returns after the first."""
-    from motoabs_ros.model import jit
-
+    the tick back after the sub-step it is in; the plant takes the events and calls again from
+    there. A quiet tick at the start of a stop with that many events waiting: 60 run all ten
+    sub-steps in one call; 61 return after the first, and the second call runs the other nine."""
     assert plant_module.EVENT_ROOM - 4 == 60
     plant = Plant(plant_cfg.with_scenario(noise=False, faults=""))
-    h = plant.step_s
-    gain, decay = plant.modulator.factors(h)
-    plant._x[plant_module.N_EVENTS] = float(waiting)
-    substeps = jit.python_of(plant_module.substeps)
-    args = (plant._bike_t, plant._mod_t, plant._lever_t, plant._tyre_t, plant.mu_scale)
-    got = substeps(
-        plant._x,
-        plant.modulator.x,
-        plant._ev,
-        *args,
-        plant._next_segment_m,
-        0,
-        plant.n_steps,
-        h,
-        plant.time_s,
-        0.0,
-        -1.0,
-        plant._floor_mps,
-        plant._lift_rad,
-        gain,
-        decay,
-    )
     assert plant.n_steps == 10
-    assert got == ((plant.n_steps if hand_back_after is None else hand_back_after), False)
-    assert plant._x[plant_module.N_EVENTS] == waiting  # nothing happened in it
+    plant._ev[: 2 * waiting] = [1.0, 0.0] * waiting  # rear lift-offs at 0 s, as if they waited
+    plant._x[plant_module.N_EVENTS] = float(waiting)
+    kernel, seen = plant_module.substeps, []
+
+    def watched(*args):
+        first = args[9]  # the sub-step the call starts from
+        done, reached = kernel(*args)
+        seen.append((first, done, reached))
+        return done, reached
+
+    monkeypatch.setattr(plant_module, "substeps", watched)
+    plant.advance(0.0)
+    assert [(first, done) for first, done, _ in seen] == calls
+    assert not any(reached for *_, reached in seen)
+    assert len(plant.events) == waiting  # taken after the call that handed back (or the last)
+    assert plant._x[plant_module.N_EVENTS] == 0.0 and plant.tick == 1
 
 
 def test_every_event_reaches_the_plant_in_the_tick_it_happened(plant_cfg):
