@@ -137,6 +137,11 @@ motoabs_ros.model.hydraulics.x_modulator_step__mutmut_18: >-
   still): with the drive at +1 the motor turns the cam toward home, the step's clamp puts it back
   at 0 with its speed 0 and the lift is 0, as the fast path leaves it; with the drive at 0 the
   motor part leaves both exactly 0 as well.
+motoabs_ros.model.hydraulics.x_modulator_step__mutmut_35: >-
+  '-load if direction > 0' to '>=': differs only with the drive at 0, where the motor's target
+  speed is direction times the no-load speed times that factor, 0 whichever way the load counts.
+motoabs_ros.model.hydraulics.x_modulator_step__mutmut_41: >-
+  the motor's upper speed clip 'speed > 1.5' to '>=': at exactly 1.5 both branches give 1.5.
 motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_11: >-
   the any-bad flag starts as None instead of False: it is only read as 'not self._any_bad'.
 motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_106: >-

@@ -125,6 +125,41 @@ def test_a_cam_still_turning_at_home_coasts_on_when_the_drive_is_cut(plant_cfg, 
     assert m.cam_rad == pytest.approx(speed * dt_s, rel=1e-12)
 
 
+@pytest.mark.parametrize(
+    ("law", "drive", "caliper_pa", "clip"),
+    [
+        ("linear", 1.0, 4e6, None),
+        ("linear", 1.0, 14e6, "fast"),
+        ("harmonic", 1.0, 10e6, "fast"),
+        ("harmonic", -1.0, 4e6, None),
+        ("harmonic", -1.0, 20e6, "stall"),
+        ("linear", -1.0, 30e6, "stall"),
+    ],
+)
+def test_the_cam_torque_slows_lifting_and_speeds_returning_within_the_motor_limits(
+    plant_cfg, law, drive, caliper_pa, clip
+):
+    """The DC motor's speed from a standstill at half travel: lifting (drive -1) the load
+    T / T_stall takes from the no-load speed, returning (drive +1) it adds to it; the speed stays
+    within 0 (a motor loaded past stall stands, the gearbox is not back-drivable) and 1.5 times
+    the no-load speed. Over one step the speed relaxes toward that by 1 - exp(-dt/tau)."""
+    p = dataclasses.replace(plant_cfg.params.modulator, cam_law=law)
+    cam_rad, dt_s = 0.5 * p.cam_travel_rad, 0.001
+    m = Modulator(p)
+    m.cam_rad, m.caliper_pa = cam_rad, caliper_pa
+    m.fluid_m3 = p.spool_area_m2 * m.lift_m() + caliper_pa * p.caliper_compliance_m3_per_pa
+    m.step(drive, caliper_pa, dt_s)
+    slope = _cam_slope_m_per_rad(p, cam_rad)
+    load = (p.member_mass_kg * 9.81 + caliper_pa * p.spool_area_m2) * slope / p.cam_stall_torque_nm
+    free = 1.0 + load if drive > 0.0 else 1.0 - load
+    assert (clip == "fast") == (free > 1.5) and (clip == "stall") == (free < 0.0)
+    factor = min(max(free, 0.0), 1.5)
+    target_radps = -drive * p.cam_no_load_speed_radps * factor
+    speed = target_radps * (1.0 - math.exp(-dt_s / p.motor_time_const_s))
+    assert m.cam_radps == pytest.approx(speed, rel=1e-12, abs=1e-300)
+    assert m.cam_rad == pytest.approx(cam_rad + speed * dt_s, rel=1e-12)
+
+
 def test_an_outside_report_confirms_at_once_and_latches_the_fail_safe(ecu_cfg):
     mon = Monitor(ecu_cfg.monitor)
     assert mon.active_codes() == [] and mon.lamp_on_s is None
