@@ -142,6 +142,14 @@ motoabs_ros.model.hydraulics.x_modulator_step__mutmut_35: >-
   speed is direction times the no-load speed times that factor, 0 whichever way the load counts.
 motoabs_ros.model.hydraulics.x_modulator_step__mutmut_41: >-
   the motor's upper speed clip 'speed > 1.5' to '>=': at exactly 1.5 both branches give 1.5.
+motoabs_ros.model.hydraulics.x_modulator_step__mutmut_45: >-
+  the motor's lower speed clip 'speed > 0.0' to '>=': at exactly 0 both branches give 0.
+motoabs_ros.model.hydraulics.x_modulator_step__mutmut_58: >-
+  '<= 0' to '< 0' at home: differs only with the cam landing exactly on 0 (its step exactly
+  cancelling its angle); once past it the clamp acts the same, as at full travel (_67).
+motoabs_ros.model.hydraulics.x_modulator_step__mutmut_85: >-
+  the check valve's 'gap > 0' to '>= 0': at a gap of exactly 0 the orifice's flow k sqrt(0) dt
+  is 0.
 motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_11: >-
   the any-bad flag starts as None instead of False: it is only read as 'not self._any_bad'.
 motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_106: >-

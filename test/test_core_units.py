@@ -160,6 +160,47 @@ def test_the_cam_torque_slows_lifting_and_speeds_returning_within_the_motor_limi
     assert m.cam_rad == pytest.approx(cam_rad + speed * dt_s, rel=1e-12)
 
 
+def test_a_cam_driven_past_full_travel_rests_there_and_starts_back_from_a_standstill(plant_cfg):
+    """Full travel is a stop: a lifting motor holds the cam there with its speed 0 (the state
+    reads hold, not decompress), and a return from there starts from rest, the speed relaxing
+    toward the returning target by 1 - exp(-dt/tau) in the first step."""
+    p = plant_cfg.params.modulator
+    dt_s = 0.001
+    m = Modulator(p)
+    m.cam_rad = p.cam_travel_rad - 1e-3
+    for _ in range(5):
+        m.step(-1.0, MASTER_PA, dt_s)
+        assert (m.cam_rad, m.cam_radps) == (p.cam_travel_rad, 0.0)
+    assert m.state_name() == "hold"
+    m.caliper_pa = 0.0  # released: no load on the way back
+    m.step(1.0, MASTER_PA, dt_s)
+    slope = _cam_slope_m_per_rad(p, p.cam_travel_rad)
+    load = p.member_mass_kg * 9.81 * slope / p.cam_stall_torque_nm
+    target_radps = -p.cam_no_load_speed_radps * (1.0 + load)
+    speed = target_radps * (1.0 - math.exp(-dt_s / p.motor_time_const_s))
+    assert m.cam_radps == pytest.approx(speed, rel=1e-12)
+    assert m.cam_rad == pytest.approx(p.cam_travel_rad + speed * dt_s, rel=1e-12)
+
+
+@pytest.mark.parametrize("gap_pa", [0.25, 0.5, 1.0])
+def test_the_check_valve_refills_a_caliper_its_last_pascal_below_the_master(plant_cfg, gap_pa):
+    """With the spool shut the orifice's flow over a millisecond (k sqrt(gap) dt / C, about
+    1.25 Pa at a 1 Pa gap) covers a gap of a pascal or less; the spool's relief bounds the caliper
+    at the master pressure, so it reaches the master exactly."""
+    p = plant_cfg.params.modulator
+    m = Modulator(p)
+    m.cam_rad, m.caliper_pa = 1.0, MASTER_PA - gap_pa
+    m.fluid_m3 = p.spool_area_m2 * m.lift_m() + m.caliper_pa * p.caliper_compliance_m3_per_pa
+    refill_pa = (
+        p.orifice_coeff_m3_per_s_sqrt_pa
+        * math.sqrt(gap_pa)
+        * 0.001
+        / p.caliper_compliance_m3_per_pa
+    )
+    assert refill_pa > gap_pa and m.lift_m() > p.valve_open_lift_m
+    assert m.step(0.0, MASTER_PA, 0.001) == pytest.approx(MASTER_PA, rel=1e-12)
+
+
 def test_an_outside_report_confirms_at_once_and_latches_the_fail_safe(ecu_cfg):
     mon = Monitor(ecu_cfg.monitor)
     assert mon.active_codes() == [] and mon.lamp_on_s is None
