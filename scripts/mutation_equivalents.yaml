@@ -150,6 +150,9 @@ motoabs_ros.model.hydraulics.x_modulator_step__mutmut_58: >-
 motoabs_ros.model.hydraulics.x_modulator_step__mutmut_85: >-
   the check valve's 'gap > 0' to '>= 0': at a gap of exactly 0 the orifice's flow k sqrt(0) dt
   is 0.
+motoabs_ros.model.hydraulics.x_modulator_step__mutmut_103: >-
+  the spool's relief 'relieved < fluid' to '<=': where the two are equal both branches give the
+  same volume.
 motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_11: >-
   the any-bad flag starts as None instead of False: it is only read as 'not self._any_bad'.
 motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_106: >-

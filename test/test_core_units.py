@@ -201,6 +201,24 @@ def test_the_check_valve_refills_a_caliper_its_last_pascal_below_the_master(plan
     assert m.step(0.0, MASTER_PA, 0.001) == pytest.approx(MASTER_PA, rel=1e-12)
 
 
+@pytest.mark.parametrize("open_lift_m", [0.0, 3e-4])
+def test_at_home_the_spool_connects_the_caliper_to_the_master_even_with_no_opening_lift(
+    plant_cfg, open_lift_m
+):
+    """valve_open_lift_m may be 0 (the spool connects at home only): a caliper at 0 behind a
+    master at 8 MPa then fills as with the shipped opening lift, toward the master by
+    1 - exp(-dt/tau_valve) in a step, on top of what the check valve let through."""
+    p = dataclasses.replace(plant_cfg.params.modulator, valve_open_lift_m=open_lift_m)
+    c, dt_s = p.caliper_compliance_m3_per_pa, 0.001
+    m = Modulator(p)
+    pa = m.step(0.0, MASTER_PA, dt_s)
+    through_valve_m3 = p.orifice_coeff_m3_per_s_sqrt_pa * math.sqrt(MASTER_PA) * dt_s
+    decay = math.exp(-dt_s / p.valve_time_const_s)
+    fluid_m3 = MASTER_PA * c + (through_valve_m3 - MASTER_PA * c) * decay
+    assert pa == pytest.approx(fluid_m3 / c, rel=1e-12)
+    assert 0.2 * MASTER_PA < pa < 0.5 * MASTER_PA
+
+
 def test_an_outside_report_confirms_at_once_and_latches_the_fail_safe(ecu_cfg):
     mon = Monitor(ecu_cfg.monitor)
     assert mon.active_codes() == [] and mon.lamp_on_s is None
