@@ -153,6 +153,12 @@ motoabs_ros.model.hydraulics.x_modulator_step__mutmut_85: >-
 motoabs_ros.model.hydraulics.x_modulator_step__mutmut_103: >-
   the spool's relief 'relieved < fluid' to '<=': where the two are equal both branches give the
   same volume.
+motoabs_ros.model.hydraulics.x_modulator_step__mutmut_111: >-
+  the caliper's floor 'pa > 0' to '>= 0': at exactly 0 both give 0 (a -0.0 kept by the mutant
+  compares equal to 0 and adds as 0).
+motoabs_ros.model.hydraulics.xǁModulatorǁfactors__mutmut_3: >-
+  the step the cached factors are for kept as None: the cache never matches and the factors are
+  computed again on every call, the same values (a cost, not a result).
 motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_11: >-
   the any-bad flag starts as None instead of False: it is only read as 'not self._any_bad'.
 motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_106: >-

@@ -219,6 +219,21 @@ def test_at_home_the_spool_connects_the_caliper_to_the_master_even_with_no_openi
     assert 0.2 * MASTER_PA < pa < 0.5 * MASTER_PA
 
 
+@pytest.mark.parametrize("master_pa", [0.0, 0.25, 0.5, 1.5])
+def test_the_caliper_follows_the_master_to_a_fraction_of_a_pascal_and_never_below_zero(
+    plant_cfg, master_pa
+):
+    """No dead band at the bottom: a caliper at home behind a master of a pascal or less
+    ends the step at the master's pressure (the check valve's flow alone would overshoot it; the
+    spool's relief bounds it there), and with no lever at all it stays at exactly 0. A cam that
+    lifts from there would draw the caliper below 0: it reads 0."""
+    m = Modulator(plant_cfg.params.modulator)
+    assert m.step(0.0, master_pa, 0.001) == pytest.approx(master_pa, rel=1e-9, abs=0.0)
+    if master_pa == 0.0:
+        for _ in range(3):
+            assert m.step(-1.0, 0.0, 0.001) == 0.0 and m.cam_rad > 0.0
+
+
 def test_an_outside_report_confirms_at_once_and_latches_the_fail_safe(ecu_cfg):
     mon = Monitor(ecu_cfg.monitor)
     assert mon.active_codes() == [] and mon.lamp_on_s is None
