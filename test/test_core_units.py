@@ -223,7 +223,7 @@ def test_at_home_the_spool_connects_the_caliper_to_the_master_even_with_no_openi
 def test_the_caliper_follows_the_master_to_a_fraction_of_a_pascal_and_never_below_zero(
     plant_cfg, master_pa
 ):
-    """No dead band at the bottom: a caliper at home behind a master of a pascal or less
+    """No dead band at the bottom: a caliper at home behind a master of about a pascal
     ends the step at the master's pressure (the check valve's flow alone would overshoot it; the
     spool's relief bounds it there), and with no lever at all it stays at exactly 0. A cam that
     lifts from there would draw the caliper below 0: it reads 0."""
