@@ -159,6 +159,23 @@ motoabs_ros.model.hydraulics.x_modulator_step__mutmut_111: >-
 motoabs_ros.model.hydraulics.xǁModulatorǁfactors__mutmut_3: >-
   the step the cached factors are for kept as None: the cache never matches and the factors are
   computed again on every call, the same values (a cost, not a result).
+motoabs_ros.model.plant.xǁPlantǁ__post_init____mutmut_6: >-
+  the plant's state array one slot longer: the kernel reads and writes the slots by their names
+  (up to N_EVENTS); the spare one is never touched.
+motoabs_ros.model.plant.xǁPlantǁ__post_init____mutmut_11: >-
+  the event buffer 3 x EVENT_ROOM long instead of 2 x: the kernel hands the tick back by the
+  count of waiting events against EVENT_ROOM, so the rows past 2 x EVENT_ROOM are never written.
+motoabs_ros.model.plant.xǁPlantǁ__post_init____mutmut_16: &first_segment >-
+  the first segment's tyre, grip scale, packed tyre and the next segment's start are set before
+  '_enter_segment(0.0)' only to declare them; that call sets all four from the road's first
+  segment at once, so another starting value is never read.
+motoabs_ros.model.plant.xǁPlantǁ__post_init____mutmut_17: *first_segment
+motoabs_ros.model.plant.xǁPlantǁ__post_init____mutmut_20: *first_segment
+motoabs_ros.model.plant.xǁPlantǁ__post_init____mutmut_21: *first_segment
+motoabs_ros.model.plant.xǁPlantǁ__post_init____mutmut_22: &no_event >-
+  the time handed to '_enter_segment' for the first segment (None or 1.0 instead of 0.0): it is
+  read only for the event of a later segment (index above 0); the first gives none.
+motoabs_ros.model.plant.xǁPlantǁ__post_init____mutmut_23: *no_event
 motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_11: >-
   the any-bad flag starts as None instead of False: it is only read as 'not self._any_bad'.
 motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_106: >-
