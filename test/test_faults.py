@@ -209,6 +209,24 @@ def test_the_watchdog_trip_is_stamped_at_the_tick_it_trips(plant_cfg):
     assert [e.stamp_s for e in trips] == [pytest.approx(plant.tick_s * (5 + d.watchdog_ticks))]
 
 
+def test_with_no_command_from_the_start_the_motor_is_off_until_the_watchdog_trips(plant_cfg):
+    """An ECU that never speaks: the plant starts with the motor off and no stale ticks, so the
+    first watchdog_ticks (2) ticks hold that (drive 0), and the third trips the watchdog (at
+    0.02 s, its start) and turns the cam home."""
+    plant = Plant(plant_cfg.with_scenario(noise=False, faults=""))
+    d = plant_cfg.params.driver
+    assert d.watchdog_ticks == 2 and plant.stale_ticks == 0
+    held = []
+    for _ in range(d.watchdog_ticks + 2):
+        plant.advance(None)
+        held.append(plant.last_command)
+    assert held == [0.0] * d.watchdog_ticks + [1.0, 1.0]
+    assert plant.watchdog_trips == 1
+    assert [(e.name, e.stamp_s) for e in plant.events] == [
+        ("watchdog_trip", pytest.approx(d.watchdog_ticks * plant.tick_s))
+    ]
+
+
 def test_the_watchdog_restores_conventional_braking_after_the_ecu_falls_silent(plant_cfg, ecu_cfg):
     """The ECU answers until 0.3 s, then never again: the driver's watchdog must not leave the
     caliper released; the stop is then no worse than the no-ABS stop from the same start (within
