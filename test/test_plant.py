@@ -169,6 +169,23 @@ def test_slip_has_no_numerical_oscillation_below_5_kmh(plant_cfg, ecu_cfg, surfa
     assert np.all((slips >= -0.05) & (slips <= 1.0))
 
 
+def test_before_its_first_tick_the_plant_reports_a_bike_rolling_against_the_wind(plant_cfg):
+    """At 0 s no tick has run: the truth's deceleration (the tick's speed change) is 0 and the
+    accelerometer reads 0 (noise off); the loads are those of a bike rolling unbraked, the wind
+    alone slowing it: M a = Fw, and Nf L = M g Lb + M a HG - Fw Hw."""
+    plant = Plant(plant_cfg.with_scenario(noise=False, faults="", v0_kmh=72.0))
+    b = plant_cfg.params.bike
+    truth, sample = plant.truth(), plant.sample()
+    assert truth.stamp_s == 0.0 and truth.decel_mps2 == 0.0 and sample.accel_x_mps2 == 0.0
+    fw_n = b.wind_coeff_n_per_m2s2 * 20.0**2
+    weight_n = b.mass_kg * GRAVITY_MPS2
+    front_n = (weight_n * b.cg_to_rear_m + fw_n * b.cg_height_m - fw_n * b.wind_height_m) / (
+        b.wheelbase_m
+    )
+    assert truth.front_load_n == pytest.approx(front_n, rel=1e-12)
+    assert truth.rear_load_n == pytest.approx(weight_n - front_n, rel=1e-12)
+
+
 def test_off_passes_the_lever_through(plant_cfg):
     cfg = plant_cfg.with_scenario(lever="moderate", surface="asphalt")
     plant = Plant(cfg)
