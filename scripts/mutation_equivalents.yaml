@@ -188,6 +188,27 @@ motoabs_ros.model.plant.x__keep_loads__mutmut_6: *lifted_slot
 motoabs_ros.model.plant.xǁPlantǁ__post_init____mutmut_104: >-
   'min(1.0, 2 mm / L)' to 'min(2.0, ...)' in the rear's lift-off angle: the clip guards asin only
   for a wheelbase under 2 mm, and the wheelbase's range starts at 0.2 m.
+motoabs_ros.model.hydraulics.xǁModulatorǁ__init____mutmut_6: >-
+  the modulator's state array one slot longer: the kernel reads and writes its five slots by
+  name (CAM..TORQUE); the spare one is never touched.
+motoabs_ros.model.hydraulics.xǁModulatorǁ__init____mutmut_7: &no_factors_yet >-
+  the cached factors and the step they are for start as None instead of NaN: 'factors' computes
+  them on its first call (dt_s differs from None as from NaN), and nothing reads them before.
+motoabs_ros.model.hydraulics.xǁModulatorǁ__init____mutmut_8: *no_factors_yet
+motoabs_ros.model.jit.x_state__mutmut_1: &compiled_branch >-
+  the state vector's compiled branch (an array when the kernel is compiled): mutmut runs the
+  kernel interpreted (MOTOABS_JIT=0, so that a mutant of it acts), where ENABLED is False and
+  this branch is not taken; the compiled kernel on arrays is what the suite's ordinary run
+  (CI) takes, every stop of it through this line. Mutant 1 turns the branch off (the list the
+  interpreted run gets anyway).
+motoabs_ros.model.jit.x_state__mutmut_2: >-
+  the state vector an array even when interpreted: the interpreted kernel then steps numpy
+  doubles instead of Python floats, the same IEEE arithmetic (slower, the reason for the list);
+  every value leaves through jit.values as a float.
+motoabs_ros.model.jit.x_state__mutmut_3: *compiled_branch
+motoabs_ros.model.sensors.xǁEncoderǁ__init____mutmut_1: >-
+  the encoder's default phase 1.0 instead of 0.0: the one caller (SensorSuite) always passes the
+  phase; and a whole pulse of phase shifts the count and its starting value alike.
 motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_11: >-
   the any-bad flag starts as None instead of False: it is only read as 'not self._any_bad'.
 motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_106: >-
