@@ -209,6 +209,18 @@ motoabs_ros.model.jit.x_state__mutmut_3: *compiled_branch
 motoabs_ros.model.sensors.xǁEncoderǁ__init____mutmut_1: >-
   the encoder's default phase 1.0 instead of 0.0: the one caller (SensorSuite) always passes the
   phase; and a whole pulse of phase shifts the count and its starting value alike.
+motoabs_ros.model.bike.x_loads_k__mutmut_21: >-
+  'den > 0' to 'den > 1' (kg) in eq. 4's closed form: with den in (0, 1] the solved deceleration
+  is over (M - 1) n0 / M per unit of den, hundreds of g, so the front load it gives is above the
+  weight and the code falls through to the lift-off loads, as the mutant goes there directly.
+motoabs_ros.model.bike.x_loads_k__mutmut_36: >-
+  the rear-down loads' lifted flag None instead of False: every reader takes it as a truth value
+  ('if ld.lifted', 'ld.lifted or ...', '1.0 if ld.lifted else 0.0').
+motoabs_ros.model.sensors.xǁSensorSuiteǁ__init____mutmut_10: &whole_pulse >-
+  an encoder's phase without noise 1.0 instead of 0.0 (a whole pulse): the count and its
+  starting value shift by the same one pulse, so every window's pulses are the same (to the
+  last bit of the float sum angle / pulse + 1).
+motoabs_ros.model.sensors.xǁSensorSuiteǁ__init____mutmut_11: *whole_pulse
 motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_11: >-
   the any-bad flag starts as None instead of False: it is only read as 'not self._any_bad'.
 motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_106: >-

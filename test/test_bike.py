@@ -131,3 +131,20 @@ def test_a_divergent_pitch_keeps_the_body_on_the_front_contact(plant_cfg):
     fw = p.wind_coeff_n_per_m2s2 * v * v
     assert ld.front_n == pytest.approx(nf) and ld.rear_n == 0.0 and ld.lifted
     assert ld.decel_mps2 == pytest.approx((mu * nf + fw) / p.mass_kg)
+
+
+@pytest.mark.parametrize("mu_rear", [0.0, 0.01])
+def test_at_a_grip_difference_of_wheelbase_over_cg_height_the_rear_is_up(plant_cfg, mu_rear):
+    """Eq. 4 solved for the deceleration divides by M - (mu_f - mu_r) M HG / L: at
+    mu_f - mu_r = L / HG exactly (2.07 here) it vanishes and no load transfer keeps the rear
+    down; the loads are the lift-off ones (the whole weight on the front, a = (Fw + mu_f W) / M),
+    not a division by zero."""
+    b = plant_cfg.params.bike
+    mu_front = b.wheelbase_m / b.cg_height_m + mu_rear
+    k = b.mass_kg * b.cg_height_m / b.wheelbase_m
+    assert b.mass_kg - (mu_front - mu_rear) * k == 0.0  # the ratio lands on the singular point
+    ld = loads(b, 20.0, mu_front, mu_rear)
+    weight = b.mass_kg * GRAVITY_MPS2
+    assert ld.lifted and (ld.front_n, ld.rear_n) == (weight, 0.0)
+    fw = b.wind_coeff_n_per_m2s2 * 400.0
+    assert ld.decel_mps2 == pytest.approx((fw + mu_front * weight) / b.mass_kg, rel=1e-12)
