@@ -221,6 +221,19 @@ motoabs_ros.model.sensors.xǁSensorSuiteǁ__init____mutmut_10: &whole_pulse >-
   starting value shift by the same one pulse, so every window's pulses are the same (to the
   last bit of the float sum angle / pulse + 1).
 motoabs_ros.model.sensors.xǁSensorSuiteǁ__init____mutmut_11: *whole_pulse
+motoabs_ros.model.faults.xǁFaultInjectorǁ__init____mutmut_19: >-
+  the fault stream's second seed word 0xFA17 + 1: another fixed constant, so the stream is as
+  repeatable and as apart from the sensor noise's (seed alone); no result depends on which.
+motoabs_ros.ecu.ecu.xǁEcuǁ__init____mutmut_10: >-
+  the previous wheel speed starts as "" instead of None: it is read only when the step since the
+  last sample is positive, and the first sample's is 0 (no previous stamp), which sets it.
+motoabs_ros.ecu.ecu.xǁEcuǁ__init____mutmut_13: >-
+  the active flag starts as None instead of False: it is read only as 'not self._active'.
+motoabs_ros.ecu.ecu.xǁEcuǁ__init____mutmut_14: >-
+  the active flag starts True: the law and the lift guard are then not reset at the first active
+  sample; the one caller (EcuConfig.make) passes a law just made and the ECU builds its lift
+  guard, both in their reset state already, so the reset would change nothing (select() resets a
+  law swapped in later).
 motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_11: >-
   the any-bad flag starts as None instead of False: it is only read as 'not self._any_bad'.
 motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_106: >-

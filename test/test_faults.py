@@ -176,6 +176,23 @@ def test_the_motor_faults(kind):
     )  # stuck keeps the duty it had
 
 
+@pytest.mark.parametrize("sensor", SENSORS)
+def test_a_noise_fault_repeats_with_its_seed_and_differs_with_another(sensor):
+    """The fault's noise comes from its own stream seeded by the run's seed: the same seed gives
+    the same corrupted readings to the bit (a run repeats), another seed other ones."""
+    from motoabs_ros.model.faults import SENSOR_FIELDS
+
+    def readings(seed: int) -> list[float]:
+        inj = FaultInjector([FaultSpec(sensor, "noise", 0.0, 2.0)], seed, pressure_range_pa=1e7)
+        return [
+            getattr(inj.apply_sample(_sample(0.1 * k)), SENSOR_FIELDS[sensor]) for k in range(8)
+        ]
+
+    first = readings(7)
+    assert readings(7) == first
+    assert all(a != b for a, b in zip(readings(8), first))
+
+
 def test_the_drivers_watchdog_holds_two_ticks_then_turns_the_cam_home_and_switches_the_motor_off(
     plant_cfg,
 ):
