@@ -234,6 +234,25 @@ motoabs_ros.ecu.ecu.xǁEcuǁ__init____mutmut_14: >-
   sample; the one caller (EcuConfig.make) passes a law just made and the ECU builds its lift
   guard, both in their reset state already, so the reset would change nothing (select() resets a
   law swapped in later).
+motoabs_ros.ecu.ecu.xǁEcuǁ__init____mutmut_16: >-
+  the last command starts as 1.0 instead of 0.0: the monitor reads it only to advance its model
+  of the cam by last command x cam speed x dt, and the first sample's dt is 0 (no previous
+  stamp); every step then sets it to the command it gave.
+motoabs_ros.ecu.ecu.xǁSpeedEstimatorǁ__init____mutmut_3: >-
+  the rear wheel's correction starts as "" instead of None: update() sets it to None before
+  anything else, and it is read only after an update.
+motoabs_ros.ecu.lift.xǁLiftGuardǁ__init____mutmut_2: >-
+  the lift flag starts as None instead of False: it is read only as a truth value.
+motoabs_ros.ecu.lift.xǁLiftGuardǁ__init____mutmut_4: &acted_reset >-
+  the guard's acted flag starts as None or True: the ECU sets it to False after every update and
+  limit() sets it before it is read (the ECU's output of the same step); nothing reads it
+  before the first step.
+motoabs_ros.ecu.lift.xǁLiftGuardǁ__init____mutmut_5: *acted_reset
+motoabs_ros.ecu.lift.xǁLiftGuardǁ__init____mutmut_6: &down_count >-
+  the count of samples with the rear down starts as None or 1 instead of 0: update() sets it to
+  0 whenever the rear is not (yet) judged lifted, and it is counted only once it is, so its
+  starting value is never read.
+motoabs_ros.ecu.lift.xǁLiftGuardǁ__init____mutmut_7: *down_count
 motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_11: >-
   the any-bad flag starts as None instead of False: it is only read as 'not self._any_bad'.
 motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_106: >-
