@@ -253,6 +253,16 @@ motoabs_ros.ecu.lift.xǁLiftGuardǁ__init____mutmut_6: &down_count >-
   0 whenever the rear is not (yet) judged lifted, and it is counted only once it is, so its
   starting value is never read.
 motoabs_ros.ecu.lift.xǁLiftGuardǁ__init____mutmut_7: *down_count
+motoabs_ros.ecu.lift.xǁLiftGuardǁ__init____mutmut_9: &ahead_set >-
+  the deceleration judged ahead starts as None or 1.0 instead of 0.0: update() sets it on every
+  sample before limit() reads it, and nothing else reads it.
+motoabs_ros.ecu.lift.xǁLiftGuardǁ__init____mutmut_10: *ahead_set
+motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_5: >-
+  the modulator-fault flag starts as None instead of False: it is read only as a truth value
+  ('or self.modulator_fault' in the fail-safe command; 'not' in tests).
+motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_10: >-
+  the per-signal bad flags one longer: they are set and read by the index of one of the five
+  signal names, and listed by zip with those five names, so the sixth is never touched.
 motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_11: >-
   the any-bad flag starts as None instead of False: it is only read as 'not self._any_bad'.
 motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_106: >-
