@@ -263,6 +263,18 @@ motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_5: >-
 motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_10: >-
   the per-signal bad flags one longer: they are set and read by the index of one of the five
   signal names, and listed by zip with those five names, so the sixth is never touched.
+motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_12: >-
+  the any-bad flag starts True: the screen's healthy fast path is then never taken and every
+  sample goes to the slow path, which judges it the same (a property test holds the two paths
+  equal).
+motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_19: &first_repeat >-
+  a repeat count (front wheel or accelerometer) starts at 1 instead of 0: the first sample has
+  no previous raw reading to equal, so both paths of the screen set the count to 0 before any
+  repeat is counted.
+motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_20: *first_repeat
+motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_21: >-
+  the previous raw front reading starts as "" instead of None: a float reading equals neither,
+  and the first sample replaces it.
 motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_11: >-
   the any-bad flag starts as None instead of False: it is only read as 'not self._any_bad'.
 motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_106: >-
