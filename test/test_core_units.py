@@ -17,6 +17,7 @@ from motoabs_ros.ecu.controllers import ControlInputs, Off, OffGains, SmcGains, 
 from motoabs_ros.ecu.monitor import ACCEL, Monitor
 from motoabs_ros.errors import ConfigError
 from motoabs_ros.model import plant as plant_module
+from motoabs_ros.model.bike import GRAVITY_MPS2
 from motoabs_ros.model.faults import parse_schedule, schedule_text
 from motoabs_ros.model.hydraulics import LeverProgramme, Modulator
 from motoabs_ros.model.plant import Plant, load_plant_config
@@ -64,6 +65,15 @@ def _cam_slope_m_per_rad(p, cam_rad: float) -> float:
     return 0.5 * p.cam_lift_m * k * math.sin(k * cam_rad)
 
 
+def _modulator_at(p, cam_rad: float, caliper_pa: float, cam_radps: float = 0.0) -> Modulator:
+    """A modulator of ``p`` with its cam at ``cam_rad`` (turning at ``cam_radps``) and the fluid
+    that puts its caliper at ``caliper_pa``."""
+    m = Modulator(p)
+    m.cam_rad, m.cam_radps, m.caliper_pa = cam_rad, cam_radps, caliper_pa
+    m.fluid_m3 = p.spool_area_m2 * m.lift_m() + caliper_pa * p.caliper_compliance_m3_per_pa
+    return m
+
+
 @pytest.mark.parametrize("law", ["linear", "harmonic"])
 @pytest.mark.parametrize("cam_radps", [8.0, 0.0, -8.0])
 def test_the_cam_torque_is_the_member_force_times_the_cam_slope(plant_cfg, law, cam_radps):
@@ -73,12 +83,10 @@ def test_the_cam_torque_is_the_member_force_times_the_cam_slope(plant_cfg, law, 
     p = dataclasses.replace(plant_cfg.params.modulator, cam_law=law)
     assert p.member_damping_ns_per_m > 0.0
     cam_rad, caliper_pa = 1.1, 4e6
-    m = Modulator(p)
-    m.cam_rad, m.cam_radps, m.caliper_pa = cam_rad, cam_radps, caliper_pa
-    m.fluid_m3 = p.spool_area_m2 * m.lift_m() + caliper_pa * p.caliper_compliance_m3_per_pa
+    m = _modulator_at(p, cam_rad, caliper_pa, cam_radps)
     m.step(0.0, MASTER_PA, 0.001)
     slope = _cam_slope_m_per_rad(p, cam_rad)
-    held_n = p.member_mass_kg * 9.81 + caliper_pa * p.spool_area_m2
+    held_n = p.member_mass_kg * GRAVITY_MPS2 + caliper_pa * p.spool_area_m2
     damping_n = p.member_damping_ns_per_m * slope * cam_radps
     assert m.cam_torque_nm == pytest.approx((held_n + damping_n) * slope, rel=1e-12)
     if cam_radps:
@@ -145,12 +153,14 @@ def test_the_cam_torque_slows_lifting_and_speeds_returning_within_the_motor_limi
     the no-load speed. Over one step the speed relaxes toward that by 1 - exp(-dt/tau)."""
     p = dataclasses.replace(plant_cfg.params.modulator, cam_law=law)
     cam_rad, dt_s = 0.5 * p.cam_travel_rad, 0.001
-    m = Modulator(p)
-    m.cam_rad, m.caliper_pa = cam_rad, caliper_pa
-    m.fluid_m3 = p.spool_area_m2 * m.lift_m() + caliper_pa * p.caliper_compliance_m3_per_pa
+    m = _modulator_at(p, cam_rad, caliper_pa)
     m.step(drive, caliper_pa, dt_s)
     slope = _cam_slope_m_per_rad(p, cam_rad)
-    load = (p.member_mass_kg * 9.81 + caliper_pa * p.spool_area_m2) * slope / p.cam_stall_torque_nm
+    load = (
+        (p.member_mass_kg * GRAVITY_MPS2 + caliper_pa * p.spool_area_m2)
+        * slope
+        / p.cam_stall_torque_nm
+    )
     free = 1.0 + load if drive > 0.0 else 1.0 - load
     assert (clip == "fast") == (free > 1.5) and (clip == "stall") == (free < 0.0)
     factor = min(max(free, 0.0), 1.5)
@@ -175,7 +185,7 @@ def test_a_cam_driven_past_full_travel_rests_there_and_starts_back_from_a_stands
     m.caliper_pa = 0.0  # released: no load on the way back
     m.step(1.0, MASTER_PA, dt_s)
     slope = _cam_slope_m_per_rad(p, p.cam_travel_rad)
-    load = p.member_mass_kg * 9.81 * slope / p.cam_stall_torque_nm
+    load = p.member_mass_kg * GRAVITY_MPS2 * slope / p.cam_stall_torque_nm
     target_radps = -p.cam_no_load_speed_radps * (1.0 + load)
     speed = target_radps * (1.0 - math.exp(-dt_s / p.motor_time_const_s))
     assert m.cam_radps == pytest.approx(speed, rel=1e-12)
@@ -188,9 +198,7 @@ def test_the_check_valve_refills_a_caliper_its_last_pascal_below_the_master(plan
     1.25 Pa at a 1 Pa gap) covers a gap of a pascal or less; the spool's relief bounds the caliper
     at the master pressure, so it reaches the master exactly."""
     p = plant_cfg.params.modulator
-    m = Modulator(p)
-    m.cam_rad, m.caliper_pa = 1.0, MASTER_PA - gap_pa
-    m.fluid_m3 = p.spool_area_m2 * m.lift_m() + m.caliper_pa * p.caliper_compliance_m3_per_pa
+    m = _modulator_at(p, 1.0, MASTER_PA - gap_pa)
     refill_pa = (
         p.orifice_coeff_m3_per_s_sqrt_pa
         * math.sqrt(gap_pa)
