@@ -176,15 +176,9 @@ motoabs_ros.model.plant.xǁPlantǁ__post_init____mutmut_22: &no_event >-
   the time handed to '_enter_segment' for the first segment (None or 1.0 instead of 0.0): it is
   read only for the event of a later segment (index above 0); the first gives none.
 motoabs_ros.model.plant.xǁPlantǁ__post_init____mutmut_23: *no_event
-motoabs_ros.model.plant.x__keep_loads__mutmut_2: &lifted_slot >-
-  the kept lift-off flag of the loads written as None: the slot is read only by the plant's
-  '_loads' view, and nothing reads that view (the truth takes the lift state from LIFTED, the
-  reported one with hysteresis; the kernel passes the loads themselves). A dead slot, kept here
-  rather than changing the kernel's state layout in the middle of the mutation run.
-motoabs_ros.model.plant.x__keep_loads__mutmut_3: *lifted_slot
-motoabs_ros.model.plant.x__keep_loads__mutmut_4: *lifted_slot
-motoabs_ros.model.plant.x__keep_loads__mutmut_5: *lifted_slot
-motoabs_ros.model.plant.x__keep_loads__mutmut_6: *lifted_slot
+motoabs_ros.model.plant.x__keep_loads__mutmut_5: >-
+  the kept lift-off flag written as 2.0 instead of 1.0: the slot is only read as a truth value
+  (bool() in the plant's '_loads' view), and 2.0 is as true as 1.0.
 motoabs_ros.model.plant.xǁPlantǁ__post_init____mutmut_104: >-
   'min(1.0, 2 mm / L)' to 'min(2.0, ...)' in the rear's lift-off angle: the clip guards asin only
   for a wheelbase under 2 mm, and the wheelbase's range starts at 0.2 m.
@@ -275,6 +269,13 @@ motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_20: *first_repeat
 motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_21: >-
   the previous raw front reading starts as "" instead of None: a float reading equals neither,
   and the first sample replaces it.
+motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_22: >-
+  the previous raw accelerometer reading starts as "" instead of None: a float reading equals
+  neither (a missing one is tested for None first), and the first sample replaces it.
+motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_37: >-
+  the count of modulator samples judged starts at 1 instead of 0: the first sample with both
+  pressures finds no reference (its caliper NaN) and sets the count to 0 before it is compared
+  (as for _36).
 motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_11: >-
   the any-bad flag starts as None instead of False: it is only read as 'not self._any_bad'.
 motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_106: >-

@@ -1068,6 +1068,24 @@ def test_the_stop_falls_inside_its_last_sub_step_where_the_speed_reaches_zero(pl
     assert plant.distance_m - d_last == pytest.approx(0.5 * v_last * cut_s, rel=1e-12)
 
 
+def test_the_loads_kept_each_sub_step_say_lifted_exactly_when_the_rear_carries_nothing(plant_cfg):
+    """A locked stop on asphalt pitches the bike onto its front wheel and back: the plant keeps
+    each sub-step's loads (eq. 4), and their lift-off flag is set on the sub-steps where the rear
+    load is zero and on no other."""
+    cfg = plant_cfg.with_scenario(surface="asphalt", lever="locked", noise=False, faults="")
+    plant = Plant(cfg)
+    kept: list[tuple[bool, float]] = []
+    advance_watching_substeps(
+        plant,
+        lambda x, t_s, h: kept.append((plant._loads.lifted, plant._loads.rear_n)),
+        lambda: plant.ended,
+    )
+    lifted = [rear_n for up, rear_n in kept if up]
+    grounded = [rear_n for up, rear_n in kept if not up]
+    assert len(lifted) > 10 and len(grounded) > 10, (len(lifted), len(grounded))
+    assert all(n == 0.0 for n in lifted) and all(n > 0.0 for n in grounded)
+
+
 @pytest.mark.parametrize(("rear_radps", "expected_radps"), [(0.5, 0.495), (0.001, 0.0)])
 def test_a_lifted_rear_wheel_spins_down_to_rest_and_no_further(
     plant_cfg, rear_radps, expected_radps
@@ -1740,6 +1758,38 @@ def test_the_bias_settle_window_restarts_in_full_after_the_rear_is_not_taken(ecu
     assert rec.detected_s == pytest.approx(0.01 * (gap.stop + first + n - 1))
 
 
+def test_with_no_settle_window_the_bias_is_estimated_from_the_first_sample_taken(ecu_cfg):
+    """accel_bias_settle_samples 0 (its range allows it): the same pull of 3 m/s^2 is filtered
+    from sample 0, starting from no error, so the detection comes at the filter's n-th sample,
+    computed here from its closed form, and the estimate it reports is that closed form."""
+    p = dataclasses.replace(ecu_cfg.monitor, accel_bias_settle_samples=0)
+    mon = Monitor(p)
+    pull = 3.0
+    k = 0.01 / p.accel_bias_window_s
+    n = next(i for i in range(1, 1000) if pull * (1.0 - (1.0 - k) ** i) > p.accel_bias_max_mps2)
+    for s in range(n + 10):
+        _cross(mon, ecu_cfg, s, 20.0, 20.0, -2.0 + 0.001 * s, corr=-0.01 * pull)
+    assert mon.memory["ACCEL_BIAS"].detected_s == pytest.approx(0.01 * (n - 1))
+    assert mon._bias == pytest.approx(pull * (1.0 - (1.0 - k) ** (n + 10)))
+
+
+def test_a_monitor_that_starts_during_a_release_judges_it_from_its_first_sample(ecu_cfg):
+    """The first sample the monitor sees already follows a full release command (a monitor
+    started while the ECU releases): its cam model is at one tick's travel there, which is where
+    the reference is taken; the model reaches full lift more than half a travel further on, and a
+    caliper still at 5 MPa is found then (MODULATOR_NO_RESPONSE)."""
+    p = ecu_cfg.monitor
+    step = p.cam_speed_radps * 0.01  # the cam model's travel per tick at full duty
+    full = math.ceil(p.cam_travel_rad / step) - 1  # the tick at which the model is at full lift
+    # from that reference the model never opens a whole travel: it is judged at full lift
+    assert 0.5 * p.modulator_travel_rad < p.cam_travel_rad - step < p.modulator_travel_rad
+    mon = Monitor(p)
+    _modulator_ticks(mon, ecu_cfg, [-1.0] * 20)
+    rec = mon.memory.get("MODULATOR_NO_RESPONSE")
+    assert rec is not None, mon.memory
+    assert rec.detected_s == pytest.approx(0.01 * full)
+
+
 def test_a_bad_gain_names_the_file_it_came_from(ecu_cfg):
     from motoabs_ros.ecu.controllers import make_controller
 
@@ -1748,6 +1798,20 @@ def test_a_bad_gain_names_the_file_it_came_from(ecu_cfg):
     with pytest.raises(ConfigError) as err:
         make_controller("smc_pwm", flat, "my_ecu.yaml: ")
     assert str(err.value).startswith("my_ecu.yaml: smc_pwm.lambda_s: -1.0")
+
+
+def test_a_bad_gain_given_with_no_file_names_only_the_parameter(ecu_cfg):
+    """Gains that come from no file (a node's parameters, a dict in a script): the message starts
+    with the parameter itself, whether the controller is built alone or with its configuration."""
+    from motoabs_ros.ecu.controllers import make_controller
+    from motoabs_ros.ecu.ecu import ecu_config_from_params
+
+    flat = dict(ecu_cfg.flat)
+    flat["smc_pwm.lambda_s"] = -1.0
+    for build in (lambda: make_controller("smc_pwm", flat), lambda: ecu_config_from_params(flat)):
+        with pytest.raises(ConfigError) as err:
+            build()
+        assert str(err.value).startswith("smc_pwm.lambda_s: -1.0"), err.value
 
 
 def test_a_pulsing_lever_without_room_to_squeeze_says_the_rule_it_breaks():
@@ -1779,6 +1843,9 @@ def test_a_plant_config_from_several_files_names_them_all_and_takes_the_last_val
     cfg = load_plant_config([base, over])
     assert cfg.source == f"{base} + {over}"
     assert cfg.scenario.v0_kmh == 50.0
+    # a scenario changed on top (a command line's options) keeps where the rest came from
+    moved = cfg.with_scenario(v0_kmh=40.0)
+    assert moved.source == cfg.source and moved.scenario.v0_kmh == 40.0
 
 
 def test_the_summary_carries_the_ecu_s_detections_in_the_order_they_came(plant_cfg, ecu_cfg):

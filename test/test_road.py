@@ -26,28 +26,95 @@ def test_a_road_is_read_into_segments_and_written_back_the_same():
     assert parse_road("slippery", SURFACES, mu_scale=0.5).segments[0].mu_scale == 0.5
 
 
+_FORM = "SURFACE[*SCALE][:LENGTH_M]"
+
+
 @pytest.mark.parametrize(
     ("text", "scale", "message"),
     [
-        ("ice", 1.0, "unknown surface 'ice'; accepted: asphalt, slippery"),
-        ("asphalt:0,slippery", 1.0, "has length 0 m; give a positive length"),
-        ("asphalt:-3,slippery", 1.0, "has length -3 m; give a positive length"),
-        ("asphalt:8", 1.0, "runs to the end of the road, drop ':LENGTH'"),
-        ("asphalt,slippery", 1.0, "has no length; give it one in metres"),
-        ("asphalt:8,,slippery", 1.0, "an empty segment"),
-        ("", 1.0, "an empty segment"),
-        ("asphalt*wet:3,slippery", 1.0, "scale 'wet' is not a number"),
-        ("asphalt:nan,slippery", 1.0, "is not finite"),
-        ("asphalt*0.01", 1.0, "grip scale 0.01 of 'asphalt*0.01' is out of range"),
-        ("asphalt", 0.0, "mu_scale: 0.0 is out of range"),
-        ("asphalt*2:3,slippery", 2.0, "grip scale 4 of 'asphalt*2:3' is out of range"),
+        ("ice", 1.0, "road 'ice': unknown surface 'ice'; accepted: asphalt, slippery"),
+        (
+            "asphalt:0,slippery",
+            1.0,
+            "road 'asphalt:0,slippery': segment 'asphalt:0' has length 0 m; give a positive "
+            "length",
+        ),
+        (
+            "asphalt:-3,slippery",
+            1.0,
+            "road 'asphalt:-3,slippery': segment 'asphalt:-3' has length -3 m; give a positive "
+            "length",
+        ),
+        (
+            "asphalt:8",
+            1.0,
+            "road 'asphalt:8': the last segment 'asphalt:8' has a length; it runs to the end of "
+            "the road, drop ':LENGTH'",
+        ),
+        (
+            "asphalt,slippery",
+            1.0,
+            "road 'asphalt,slippery': segment 'asphalt' has no length; give it one in metres "
+            "(asphalt:8) or make it the last",
+        ),
+        (
+            "asphalt:8,,slippery",
+            1.0,
+            f"road 'asphalt:8,,slippery': an empty segment; write {_FORM} separated by ',' "
+            "(e.g. asphalt:8,slippery)",
+        ),
+        (
+            "",
+            1.0,
+            f"road '': an empty segment; write {_FORM} separated by ',' (e.g. asphalt:8,slippery)",
+        ),
+        (
+            "asphalt;3",
+            1.0,
+            f"road 'asphalt;3': cannot read segment 'asphalt;3'; write {_FORM} (e.g. "
+            "asphalt*0.8:8)",
+        ),
+        (
+            "asphalt*wet:3,slippery",
+            1.0,
+            "road 'asphalt*wet:3,slippery': scale 'wet' is not a number; write e.g. asphalt*0.8:8",
+        ),
+        (
+            "asphalt:nan,slippery",
+            1.0,
+            "road 'asphalt:nan,slippery': length 'nan' is not finite; give a number",
+        ),
+        (
+            "asphalt*0.01",
+            1.0,
+            "road 'asphalt*0.01': grip scale 0.01 of 'asphalt*0.01' is out of range; accepted "
+            "0.05 to 3.0",
+        ),
+        ("asphalt", 0.0, "mu_scale: 0.0 is out of range; accepted 0.05 to 3.0"),
+        (
+            "asphalt*2:3,slippery",
+            2.0,
+            "road 'asphalt*2:3,slippery': grip scale 4 of 'asphalt*2:3' is out of range; "
+            "accepted 0.05 to 3.0",
+        ),
     ],
 )
 def test_a_bad_road_is_one_line_naming_the_part_and_the_fix(text, scale, message):
+    """The whole message: the road as given, the part that is wrong, the rule or an example
+    that fixes it (no prefix of its own: the caller names where the road came from)."""
     with pytest.raises(ConfigError) as err:
         parse_road(text, SURFACES, scale)
-    assert message in str(err.value)
-    assert "\n" not in str(err.value)
+    assert str(err.value) == message
+
+
+def test_a_scenario_s_bad_road_names_the_scenario_parameter(plant_cfg):
+    """A road given to a scenario (a file's scenario.road, a command line's --road) is named by
+    its parameter, scenario.road, ahead of the parser's message."""
+    with pytest.raises(ConfigError) as err:
+        plant_cfg.with_scenario(road="ice")
+    assert str(err.value) == (
+        "scenario.road 'ice': unknown surface 'ice'; accepted: " + ", ".join(plant_cfg.surfaces)
+    )
 
 
 def ticks_until(plant: Plant, distance_m: float) -> list[tuple[float, object, float]]:
