@@ -276,6 +276,12 @@ motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_37: >-
   the count of modulator samples judged starts at 1 instead of 0: the first sample with both
   pressures finds no reference (its caliper NaN) and sets the count to 0 before it is compared
   (as for _36).
+motoabs_ros.model.tyre.x_coefficients_k__mutmut_10: >-
+  a float speed's asin argument clipped by numpy's minimum instead of min: the same value bit
+  for bit (as a numpy float64, a float), and math.asin turns it back into a float on the next
+  line, so every coefficient is the same float as before (test_tyre.py checks them exactly at
+  12002 speeds, and their type; mutants 2, 23, 28, 55 and 66, which send later steps down the
+  array branch, fail it).
 motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_11: >-
   the any-bad flag starts as None instead of False: it is only read as 'not self._any_bad'.
 motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_106: >-
@@ -284,9 +290,10 @@ motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_106: >-
 motoabs_ros.ecu.monitor.xǁMonitorǁ_screen_slow__mutmut_88: >-
   '<=' to '<' at the lower end of the accelerometer's rest band: differs only with the reading
   exactly at the band's edge.
-motoabs_ros.model.jit.x_kernel__mutmut_2: >-
+motoabs_ros.model.jit.x_kernel__mutmut_2: &cast_type >-
   'cast(F, ...)' to 'cast(None, ...)': typing.cast returns its second argument unchanged; the
   first is read by the type checker only.
+motoabs_ros.model.jit.x_python_of__mutmut_1: *cast_type
 motoabs_ros.model.plant.x_load_kernel__mutmut_1: >-
   the throwaway plant's one tick given no command (None) instead of 0.0: the same compiled
   sub-steps run (the driver's watchdog hands them a float as a command does), and the plant is

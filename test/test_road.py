@@ -24,6 +24,8 @@ def test_a_road_is_read_into_segments_and_written_back_the_same():
     assert [s.mu_scale for s in road.segments] == [0.8, 1.0, 1.0]
     assert road.text() == "asphalt*0.8:8.5,slippery:3,asphalt"
     assert parse_road("slippery", SURFACES, mu_scale=0.5).segments[0].mu_scale == 0.5
+    # any positive length is a segment, however short (a painted line, a manhole cover)
+    assert parse_road("asphalt:1,slippery:0.25,asphalt", SURFACES).starts_m == (0.0, 1.0, 1.25)
 
 
 _FORM = "SURFACE[*SCALE][:LENGTH_M]"

@@ -69,3 +69,18 @@ def test_peak_adhesion_falls_with_speed(plant_cfg):
     slip = np.linspace(0.0, 1.0, 2001)
     peaks = [adhesion(p, slip, v).max() for v in (1.0, 10.0, 20.0, 30.0)]
     assert all(a > b for a, b in zip(peaks, peaks[1:]))
+
+
+@pytest.mark.parametrize("surface", ["asphalt", "slippery"])
+def test_a_float_speed_gets_the_array_branch_s_coefficients_bit_for_bit(plant_cfg, surface):
+    """The kernel's float branch (math's functions, which numba compiles) and the array branch
+    (numpy's, for figures and identification) are one formula: at 12002 speeds from 0 to 60 m/s,
+    all five coefficients agree exactly. A float in gives floats out (not numpy scalars, whose
+    repr would leak into messages and reports)."""
+    p = plant_cfg.surfaces[surface]
+    speeds = np.linspace(0.0, 60.0, 12002)
+    vector = coefficients(p, speeds)
+    for i in range(0, speeds.size):
+        scalar = coefficients(p, float(speeds[i]))
+        assert all(type(c) is float for c in scalar)
+        assert [float(c[i]) for c in vector] == list(scalar), speeds[i]
