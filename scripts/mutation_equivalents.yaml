@@ -23,8 +23,6 @@ motoabs_ros.model.plant.xǁPlantǁ_body__mutmut_3: >-
   'ld = loads(...)' to 'ld = None' when no loads were passed: that happens only with the body
   already pitched (pitch model on), where the next lines replace ld by the pitched loads before
   any use; without the pitch model the caller always passes them.
-motoabs_ros.ecu.ecu.xǁSpeedEstimatorǁupdate__mutmut_1: >-
-  the default of use_rear True to False: the one caller (Ecu.step) always passes it.
 motoabs_ros.ecu.controllers.xǁP1R4ǁcommand__mutmut_9: >-
   '-accel > k1' to '>=': differs only with the filtered wheel deceleration exactly at k1, a
   value a filtered float signal does not land on.
@@ -92,9 +90,6 @@ motoabs_ros.ecu.lift.xǁLiftGuardǁ__init____mutmut_6: >-
   (the guard starts not lifted, and the not-lifted branch resets it).
 motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_28: >-
   'front > rear (1 + ratio) + margin' to '>=': differs only with the front reading exactly there.
-motoabs_ros.model.plant.xǁPlantǁ__post_init____mutmut_7: >-
-  the next segment's start at None instead of 0.0 before the first segment is entered:
-  _enter_segment(0.0) sets it on the next line, before anything reads it.
 motoabs_ros.model.plant.xǁPlantǁadvance__mutmut_11: >-
   the drive's sign for a zero command taken as + instead of -: a zero command has no duty, so
   the drive is +0.0 or -0.0, which the modulator treats alike (0.0 == -0.0, and neither is > 0).
@@ -318,11 +313,9 @@ motoabs_ros.ecu.monitor.xǁMonitorǁ_screen_slow__mutmut_67: >-
   'v <= hi' to 'v < hi' on a reading's range: differs only with a reading exactly at the top
   of its range (500 rad/s, 40 m/s^2, 1.001 x the pressures' full scale); the transmitters clip
   at full scale, below that top, and nothing else clips.
-motoabs_ros.ecu.monitor.xǁMonitorǁ_screen_slow__mutmut_75: >-
-  '<=' to '<' at the lower end of a rate bound: differs only with a reading's change exactly
-  equal to a bound computed from the pressures and the period.
 motoabs_ros.ecu.monitor.xǁMonitorǁ_screen_slow__mutmut_77: >-
-  '<=' to '<' at the upper end of a rate bound: as above.
+  '<=' to '<' at the upper end of a rate bound: differs only with a reading's change exactly
+  equal to a bound computed from the pressures and the period.
 motoabs_ros.model.faults.xǁFaultInjectorǁapply_sample__mutmut_3: >-
   '<' to '<=' against the fault time less 1e-9 s: the samples come on the 10 ms tick grid,
   never exactly 1 ns before a fault time.

@@ -98,14 +98,19 @@ def main() -> int:
     )
     counts: dict[str, Counter[str]] = defaultdict(Counter)
     open_survivors: list[str] = []
+    counted: dict[str, str] = {}  # the listed equivalents that survived in this selection
+    stale: list[str] = []  # listed as equivalent, yet a test kills them: the entry is wrong
     for name, st in sorted(status.items()):
         pkg = package(name)
         if st in KILLED:
             counts[pkg]["killed"] += 1
             counts[pkg]["timeout"] += st == "timeout"
+            if name in equivalent:
+                stale.append(name)
         elif st in ("survived", "no tests"):
             if name in equivalent:
                 counts[pkg]["equivalent"] += 1
+                counted[name] = equivalent[name]
             else:
                 counts[pkg]["survived"] += 1
                 open_survivors.append(name)
@@ -160,9 +165,12 @@ def main() -> int:
         lines.append(f"- `{place}` ({len(names)})")
         for name in names:
             lines.append(f"  - `{name.rsplit('__', 1)[-1]}`: `{diff(name)}`")
-    if equivalent:
-        lines += ["", "## Equivalent mutants", ""]
-        for name, why in sorted(equivalent.items()):
+    if stale:
+        lines += ["", f"## Listed as equivalent, but killed ({len(stale)}): remove the entry", ""]
+        lines += [f"- `{name}`" for name in stale]
+    if counted:
+        lines += ["", f"## Equivalent mutants ({len(counted)})", ""]
+        for name, why in sorted(counted.items()):
             lines.append(f"- `{name}`: {why}")
     out.write_text("\n".join(lines) + "\n")
     for pkg, score in sorted(scores.items()):
@@ -174,6 +182,8 @@ def main() -> int:
             f"{c['equivalent']} equivalent, {c['not checked']} not checked)"
         )
     print(f"{len(open_survivors)} surviving mutants listed in {out}")
+    if stale:
+        print(f"{len(stale)} listed as equivalent but killed (remove their entries): {out}")
     return 0
 
 

@@ -1843,9 +1843,17 @@ def test_a_plant_config_from_several_files_names_them_all_and_takes_the_last_val
     cfg = load_plant_config([base, over])
     assert cfg.source == f"{base} + {over}"
     assert cfg.scenario.v0_kmh == 50.0
-    # a scenario changed on top (a command line's options) keeps where the rest came from
+
+
+def test_a_scenario_changed_on_top_keeps_where_the_configuration_came_from(tmp_path):
+    """A command line's options change the scenario of a loaded configuration: the copy still
+    names the files the rest of it came from."""
+    over = tmp_path / "faster.yaml"
+    over.write_text("plant_node:\n  ros__parameters:\n    scenario:\n      v0_kmh: 50.0\n")
+    cfg = load_plant_config([config_dir() / "plant.yaml", over])
     moved = cfg.with_scenario(v0_kmh=40.0)
-    assert moved.source == cfg.source and moved.scenario.v0_kmh == 40.0
+    assert moved.source == cfg.source == f"{config_dir() / 'plant.yaml'} + {over}"
+    assert moved.scenario.v0_kmh == 40.0
 
 
 def test_the_summary_carries_the_ecu_s_detections_in_the_order_they_came(plant_cfg, ecu_cfg):
