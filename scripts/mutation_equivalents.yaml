@@ -19,10 +19,6 @@ motoabs_ros.model.faults.xǁFaultInjectorǁ_corrupt__mutmut_33: >-
 motoabs_ros.model.faults.xǁFaultInjectorǁ_corrupt__mutmut_37: >-
   noise added as 'value - sigma z' instead of 'value + sigma z' with z standard normal: the same
   distribution; the draws come from the fault's own stream, so nothing else sees the sign.
-motoabs_ros.model.plant.xǁPlantǁ_body__mutmut_3: >-
-  'ld = loads(...)' to 'ld = None' when no loads were passed: that happens only with the body
-  already pitched (pitch model on), where the next lines replace ld by the pitched loads before
-  any use; without the pitch model the caller always passes them.
 motoabs_ros.ecu.controllers.xǁP1R4ǁcommand__mutmut_9: >-
   '-accel > k1' to '>=': differs only with the filtered wheel deceleration exactly at k1, a
   value a filtered float signal does not land on.
@@ -36,11 +32,6 @@ motoabs_ros.ecu.lift.xǁLiftGuardǁlimit__mutmut_13: >-
   '> hold_decel' to '>=': as above.
 motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_15: >-
   '-accel >= lift' to '>': the accelerometer exactly at the lift threshold only.
-motoabs_ros.model.plant.xǁPlantǁ_step_motion__mutmut_28: >-
-  'pitch <= 0' to '< 0' before eq. 4: with the pitch exactly 0 the body step is taken without
-  loads, computes eq. 4's itself and takes the same branch (pitch is never below 0).
-motoabs_ros.model.plant.xǁPlantǁ_step_motion__mutmut_102: >-
-  'jac if jac < 0 else 0' to 'jac <= 0': a Jacobian of exactly 0 gives 0 either way.
 motoabs_ros.ecu.lift.xǁLiftGuardǁupdate__mutmut_22: >-
   '> lift_decel' to '>=' before adding the look-ahead: differs only with the measured
   deceleration exactly at the threshold, a value a noisy accelerometer's reading does not land on.
@@ -71,20 +62,6 @@ motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_96: *fastpath
 motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_104: *fastpath
 motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_126: *fastpath
 motoabs_ros.ecu.monitor.xǁMonitorǁscreen__mutmut_69: *fastpath
-motoabs_ros.model.bike.x_loads__mutmut_32: >-
-  'nf < weight' to '<=': differs only with the front load exactly at the bike's weight.
-motoabs_ros.model.bike.x_loads__mutmut_36: >-
-  the lifted flag False to None: the flag is only read as a truth value.
-motoabs_ros.model.hydraulics.xǁModulatorǁstep__mutmut_21: >-
-  the short cut for a cam at rest at home, unpowered, is no longer taken: the full motor step
-  then leaves cam angle, speed and lift exactly 0 too (target 0, relaxation of 0, clamp at
-  home), so the state is the same; only slower.
-motoabs_ros.model.hydraulics.xǁModulatorǁstep__mutmut_34: >-
-  'direction > 0' to '>=': at direction 0 (no drive) the target speed is 0 times either factor.
-motoabs_ros.model.hydraulics.xǁModulatorǁstep__mutmut_44: >-
-  'speed > 0' to '>=': at exactly 0 both give 0.
-motoabs_ros.model.hydraulics.xǁModulatorǁstep__mutmut_98: >-
-  'relieved < fluid' to '<=': with the two equal either is taken.
 motoabs_ros.ecu.lift.xǁLiftGuardǁ__init____mutmut_6: >-
   the release count starts at None instead of 0: every path sets it to 0 before it is counted up
   (the guard starts not lifted, and the not-lifted branch resets it).
@@ -93,9 +70,6 @@ motoabs_ros.ecu.monitor.xǁMonitorǁcross_check__mutmut_28: >-
 motoabs_ros.model.plant.xǁPlantǁadvance__mutmut_11: >-
   the drive's sign for a zero command taken as + instead of -: a zero command has no duty, so
   the drive is +0.0 or -0.0, which the modulator treats alike (0.0 == -0.0, and neither is > 0).
-motoabs_ros.model.plant.xǁPlantǁ_step_motion__mutmut_175: >-
-  '>=' to '>' at a segment's start: differs only with the distance travelled exactly equal to
-  the start (a float sum of sub-step lengths), and then by one sub-step.
 motoabs_ros.ecu.monitor.xǁMonitorǁ__init____mutmut_33: >-
   the first modulator reference's cam 0.0 to 1.0: its caliper is NaN, which never equals itself,
   so the first sample with both pressures replaces the reference before its cam is read.

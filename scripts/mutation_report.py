@@ -90,6 +90,7 @@ def main() -> int:
         out = Path(args[args.index("--out") + 1])
     if "--sample-file" in args:  # another sample than the last one drawn
         sample_file = Path(args[args.index("--sample-file") + 1])
+    mutants = set(status)  # every mutant of the code as it is, before a sample narrows them
     if sampled:
         names = set(sample_file.read_text().split())
         status = {k: v for k, v in status.items() if k in names}
@@ -99,7 +100,8 @@ def main() -> int:
     counts: dict[str, Counter[str]] = defaultdict(Counter)
     open_survivors: list[str] = []
     counted: dict[str, str] = {}  # the listed equivalents that survived in this selection
-    stale: list[str] = []  # listed as equivalent, yet a test kills them: the entry is wrong
+    # listed as equivalent, yet a test kills them or no such mutant exists: the entry is wrong
+    stale = [name for name in equivalent if name not in mutants]
     for name, st in sorted(status.items()):
         pkg = package(name)
         if st in KILLED:
@@ -166,8 +168,8 @@ def main() -> int:
         for name in names:
             lines.append(f"  - `{name.rsplit('__', 1)[-1]}`: `{diff(name)}`")
     if stale:
-        lines += ["", f"## Listed as equivalent, but killed ({len(stale)}): remove the entry", ""]
-        lines += [f"- `{name}`" for name in stale]
+        lines += ["", f"## Listed as equivalent, but killed or gone ({len(stale)})", ""]
+        lines += [f"- `{name}`: remove the entry" for name in sorted(stale)]
     if counted:
         lines += ["", f"## Equivalent mutants ({len(counted)})", ""]
         for name, why in sorted(counted.items()):
@@ -183,7 +185,7 @@ def main() -> int:
         )
     print(f"{len(open_survivors)} surviving mutants listed in {out}")
     if stale:
-        print(f"{len(stale)} listed as equivalent but killed (remove their entries): {out}")
+        print(f"{len(stale)} listed as equivalent but killed or gone (remove them): {out}")
     return 0
 
 

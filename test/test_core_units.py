@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from pathlib import Path
 
 import pytest
 from conftest import advance_watching_substeps
@@ -1836,9 +1837,15 @@ def test_the_sliding_mode_law_takes_no_error_rate_on_its_first_tick():
     assert law.command(y) == pytest.approx((-0.01 + 0.05 * (-0.01 / 0.01)) / 0.5)
 
 
-def test_a_plant_config_from_several_files_names_them_all_and_takes_the_last_value(tmp_path):
+def _faster_overlay(tmp_path) -> Path:
+    """A plant file laid over the shipped one that changes only the start speed (50 km/h)."""
     over = tmp_path / "faster.yaml"
     over.write_text("plant_node:\n  ros__parameters:\n    scenario:\n      v0_kmh: 50.0\n")
+    return over
+
+
+def test_a_plant_config_from_several_files_names_them_all_and_takes_the_last_value(tmp_path):
+    over = _faster_overlay(tmp_path)
     base = config_dir() / "plant.yaml"
     cfg = load_plant_config([base, over])
     assert cfg.source == f"{base} + {over}"
@@ -1848,8 +1855,7 @@ def test_a_plant_config_from_several_files_names_them_all_and_takes_the_last_val
 def test_a_scenario_changed_on_top_keeps_where_the_configuration_came_from(tmp_path):
     """A command line's options change the scenario of a loaded configuration: the copy still
     names the files the rest of it came from."""
-    over = tmp_path / "faster.yaml"
-    over.write_text("plant_node:\n  ros__parameters:\n    scenario:\n      v0_kmh: 50.0\n")
+    over = _faster_overlay(tmp_path)
     cfg = load_plant_config([config_dir() / "plant.yaml", over])
     moved = cfg.with_scenario(v0_kmh=40.0)
     assert moved.source == cfg.source == f"{config_dir() / 'plant.yaml'} + {over}"

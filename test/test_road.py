@@ -10,7 +10,7 @@ from conftest import advance_watching_substeps
 
 from motoabs_ros.errors import ConfigError
 from motoabs_ros.model.plant import Plant
-from motoabs_ros.model.road import parse_road
+from motoabs_ros.model.road import MU_SCALE_RANGE, parse_road
 from motoabs_ros.model.tyre import adhesion
 from motoabs_ros.sim.closedloop import run_stop
 
@@ -29,6 +29,7 @@ def test_a_road_is_read_into_segments_and_written_back_the_same():
 
 
 _FORM = "SURFACE[*SCALE][:LENGTH_M]"
+_ACCEPTED = "accepted {} to {}".format(*MU_SCALE_RANGE)
 
 
 @pytest.mark.parametrize(
@@ -89,15 +90,14 @@ _FORM = "SURFACE[*SCALE][:LENGTH_M]"
         (
             "asphalt*0.01",
             1.0,
-            "road 'asphalt*0.01': grip scale 0.01 of 'asphalt*0.01' is out of range; accepted "
-            "0.05 to 3.0",
+            f"road 'asphalt*0.01': grip scale 0.01 of 'asphalt*0.01' is out of range; {_ACCEPTED}",
         ),
-        ("asphalt", 0.0, "mu_scale: 0.0 is out of range; accepted 0.05 to 3.0"),
+        ("asphalt", 0.0, f"mu_scale: 0.0 is out of range; {_ACCEPTED}"),
         (
             "asphalt*2:3,slippery",
             2.0,
             "road 'asphalt*2:3,slippery': grip scale 4 of 'asphalt*2:3' is out of range; "
-            "accepted 0.05 to 3.0",
+            f"{_ACCEPTED}",
         ),
     ],
 )

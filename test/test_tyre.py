@@ -80,7 +80,7 @@ def test_a_float_speed_gets_the_array_branch_s_coefficients_bit_for_bit(plant_cf
     p = plant_cfg.surfaces[surface]
     speeds = np.linspace(0.0, 60.0, 12002)
     vector = coefficients(p, speeds)
-    for i in range(0, speeds.size):
+    for i in range(speeds.size):
         scalar = coefficients(p, float(speeds[i]))
         assert all(type(c) is float for c in scalar)
         assert [float(c[i]) for c in vector] == list(scalar), speeds[i]
