@@ -3,8 +3,10 @@
 Three stages, as the paper's own procedure suggests (a tyre per surface, a rider input per test):
 
 0. ``tyre``: the tyre of a surface whose ABS rows lie beyond the tip-over limit (asphalt), with
-   the rider input of its locked-wheel row, to that row alone: its ABS rows are shaped by the
-   guard that keeps the rear down, not by the tyre.
+   the rider inputs of its locked-wheel row and its SMC-PWM row, to the locked-wheel row's
+   figures and the SMC-PWM row's bounds (slip band, first cycle, pitch, step): the ABS rows'
+   distances are shaped by the guard that keeps the rear down, not by the tyre, but the slip
+   they brake at is the tyre's.
 1. ``shared``: the tyre of each other surface (mu_max, mu_s, Sm, cs), the cam speed and the ECU
    gains (SMC-PWM lambda and boundary, P1R4 k1 and duties, the wheel-acceleration filter), together
    with the rider inputs of the rows that decide them (the locked-wheel rows and the ABS rows),
@@ -19,9 +21,9 @@ others); a stop that tips over, 1000, and a tyre whose locked-wheel adhesion exc
 at some speed a steep penalty (the cliff of a tip-over gives the search no slope). ABS rows: the
 same squeeze without ABS locks the wheel (slip above 0.9; else the law would idle). SMC-PWM rows:
 slip in 0.08-0.30 for at least 87 % of the ABS phase, no slip above 0.88 and no caliper below
-0.3 MPa in the first cycle. P1R4 rows: at least three release/apply cycles, and the median
-moving by under 0.3 % when the integration step is halved (a threshold law can hang on it;
-the bound is 0.5 %). Every row: the
+0.3 MPa in the first cycle. P1R4 rows: at least three release/apply cycles. Every row: the
+median moving by under 0.3 % when the integration step is halved (a threshold law can hang on
+the tick it switches, a stoppie on the edge of a tip-over; the bound is 0.5 %), and the
 bike pitches at most 3 degrees (a road test keeps the rear on the road, lifting it briefly at
 most; a held stoppie sits on the edge of a tip-over, where halving the step tipped one over).
 On each surface SMC-PWM < P1R4, and where the ABS rows lie within the tip-over limit P1R4 <
@@ -220,16 +222,17 @@ class Fit:
         return row_stops(row, pc, ec, self.seeds)
 
     def row_score(
-        self, x: dict[str, float], row: PaperRow, verbose: bool = False
+        self, x: dict[str, float], row: PaperRow, verbose: bool = False, figures: bool = True
     ) -> tuple[float, float | None]:
-        """(score, median distance) of one row."""
+        """(score, median distance) of one row; ``figures`` False scores its bounds only (slip
+        band, first cycle, pitch, step...), not its distance and time."""
         pc, ec = self.configs(x)
         runs = self.runs(pc, ec, row)
         weight = (
             0.2
             if row.mean_decel_mps2() > sustained_limit_mps2(pc.params.bike, row.v0_kmh)
             else 1.0
-        )
+        ) * figures
         tipped = sum(r.outcome != "stopped" for r in runs)
         done = [r for r in runs if r.outcome == "stopped"]
         # a road test keeps the rear on the road, lifting it at most briefly: a held stoppie sits
@@ -244,6 +247,8 @@ class Fit:
         t = statistics.median(r.stop_time_s or 0.0 for r in done)
         # a row beyond the tip-over limit cannot be met: plain squares, a fifth of the weight
         score = hinge if weight == 1.0 else (lambda z: z * z)
+        # a row scored on its bounds only (a surface's ABS rows when its tyre is fitted to the
+        # locked wheel): no pull from its distance and time
         err = weight * score((d / row.distance_m - 1.0) / DISTANCE_TOL) + TIPPED * tipped
         if row.time_s is not None:
             err += weight * score((t - row.time_s) / TIME_TOL_S)
@@ -272,12 +277,13 @@ class Fit:
                 u = r.array("outputs", "command")[r.array("outputs", "abs_active").astype(bool)]
                 cycles.append(int(np.sum((u[1:] < 0) & (u[:-1] > 0))))
             err += STEEP * max(0, MIN_CYCLES - min(cycles))
-            # a threshold law must not hang on the integration step: its median with the step
-            # halved within STEP_TOL
-            fine = [r.distance_m for r in self.runs(pc, ec, row, 0.5) if r.outcome == "stopped"]
-            moved = statistics.median(fine) / d - 1.0 if fine else 1.0
-            err += STEEP * max(0.0, (abs(moved) - 0.6 * STEP_TOL) / (0.1 * STEP_TOL)) ** 2
-            extra += f" cycles {min(cycles)} step-halved {100 * moved:+.2f} %"
+            extra += f" cycles {min(cycles)}"
+        # no row may hang on the integration step (a threshold law's switching tick, a stoppie on
+        # the edge of a tip-over): its median with the step halved within STEP_TOL
+        fine = [r.distance_m for r in self.runs(pc, ec, row, 0.5) if r.outcome == "stopped"]
+        moved = statistics.median(fine) / d - 1.0 if len(fine) == len(runs) else 1.0
+        err += STEEP * max(0.0, (abs(moved) - 0.6 * STEP_TOL) / (0.1 * STEP_TOL)) ** 2
+        extra += f" step-halved {100 * moved:+.2f} %"
         if row.lever == "locked":
             slip = done[0].array("truths", "slip")[:-1]
             locked = np.nonzero(slip > 0.9)[0]
@@ -384,25 +390,43 @@ def locked_row(surface: str) -> PaperRow:
     return next(r for r in ROWS if r.surface == surface and r.lever == "locked")
 
 
-def fit_tyres(fit: Fit, iterations: int, seed: int, out: Path | None = None) -> dict[str, float]:
-    """Stage 0: each surface outside ``fit.reachable``, its tyre to its locked-wheel row."""
+def fit_tyres(
+    fit: Fit,
+    iterations: int,
+    seed: int,
+    start: dict[str, float] | None = None,
+    out: Path | None = None,
+) -> dict[str, float]:
+    """Stage 0: each surface outside ``fit.reachable``, its tyre to its locked-wheel row, with
+    the rider inputs of that row and of the surface's SMC-PWM row, which is scored on its bounds
+    only (slip band, first cycle, pitch, step): its figures lie beyond the tip-over limit, but
+    the slip it brakes at under the lift guard is the tyre's (a tyre that gives the guard's
+    deceleration at a slip below 0.08 leaves the band)."""
     x: dict[str, float] = {}
     for surface in sorted({r.surface for r in ROWS} - fit.reachable):
         row = locked_row(surface)
+        smc = next(r for r in ROWS if r.surface == surface and r.control == "smc_pwm")
         space = {
             k: (lo, hi) for k, (lo, hi, _) in SHARED.items() if k.startswith(f"tyre.{surface}.")
         }
         space.update(rider_space(row))
+        space.update(rider_space(smc))
         y = current(fit, list(space))
+        y.update({k: v for k, v in (start or {}).items() if k in space})
 
-        def score(z: dict[str, float], row: PaperRow = row) -> float:
+        def score(z: dict[str, float], row: PaperRow = row, smc: PaperRow = smc) -> float:
             try:
-                return fit.tip_margin(z) + fit.row_score(z, row)[0]
+                return (
+                    fit.tip_margin(z)
+                    + fit.row_score(z, row)[0]
+                    + fit.row_score(z, smc, figures=False)[0]
+                )
             except ConfigError:
                 return float("inf")
 
         y = search(score, y, space, iterations, seed, 0.05, out)
         fit.row_score(y, row, verbose=True)
+        fit.row_score(y, smc, verbose=True, figures=False)
         x.update(y)
     return x
 
@@ -520,7 +544,9 @@ def main() -> None:
     ap.add_argument("--iterations", type=int, default=600)
     ap.add_argument("--seeds", type=int, default=5, help="noise seeds an ABS row is the median of")
     ap.add_argument("--step", type=float, default=0.08, help="perturbation, share of each range")
-    ap.add_argument("--start", help="JSON object of values to start the shared stage from")
+    ap.add_argument(
+        "--start", help="JSON object of values to start the tyre and shared stages from"
+    )
     ap.add_argument("--write", action="store_true", help="write the result into config/*.yaml")
     ap.add_argument("--out", type=Path, help="keep the best shared values so far in this file")
     ap.add_argument(
@@ -532,13 +558,14 @@ def main() -> None:
     args = ap.parse_args()
     fit = Fit(args.seeds)
     x: dict[str, float] = {}
+    given = json.loads(Path(args.start).read_text()) if args.start else {}
     if args.stage in ("all", "tyre"):
-        x = fit.settled(fit_tyres(fit, args.iterations, args.seed))
+        x = fit.settled(fit_tyres(fit, args.iterations, args.seed, given))
         fit.take(x)
         if args.write:
             write(x)
     if args.stage in ("all", "shared"):
-        start = {**x, **(json.loads(Path(args.start).read_text()) if args.start else {})}
+        start = {**x, **given}
         x = {**x, **fit_shared(fit, args.iterations, args.seed, args.step, start, args.out)}
         x = fit.settled(x)
         fit.take(x)
