@@ -38,12 +38,14 @@ def _row(results, *key):
 KNOWN_MISSES: dict[tuple, str] = {
     (4, "asphalt", "off", "locked", 65.0): (
         "+1.6 %, +0.09 s: the paper's 11.61 m/s^2 needs a locked tyre at mu ~1.2 = La / HG; "
-        "Table 2's speed terms peak mu at full slip mid-stop, so it lifts the rear (README)"
+        "the shipped tyre's mu at full slip peaks mid-stop and falls at low speed (the refit in "
+        "scripts/refits/ meets the row: test_refit.py, README)"
     ),
     (4, "slippery", "off", "locked", 45.0): (
         "+0.9 %, -0.04 s: the slippery tyre, shared with the ABS rows, locks at a mean "
         "deceleration above the paper's; a slower ramp lengthens the time only with the "
-        "distance: at most 2.02 s for +1.1 % (scripts/row_shape.py, README)"
+        "distance: at most 2.02 s for +1.1 % (scripts/row_shape.py; the refit in "
+        "scripts/refits/ meets the row: test_refit.py, README)"
     ),
 }
 
