@@ -28,7 +28,7 @@ bike pitches at most 3 degrees (a road test keeps the rear on the road, lifting 
 most; a held stoppie sits on the edge of a tip-over, where halving the step tipped one over).
 On each surface SMC-PWM < P1R4, and where the ABS rows lie within the tip-over limit P1R4 <
 Table 4's locked-wheel stop (on asphalt the locked wheel brakes at the limit itself, which an
-ABS that keeps the rear down cannot beat: README).
+ABS whose guard keeps the rear down does not beat: README).
 
 Bounds on a rider input (a human hand on this bike): ramp at least 30 ms; peak at most 12 MPa
 (an 11 mm master cylinder, lever ratio 5, a 200 N squeeze gives 10.5 MPa); easing off only on

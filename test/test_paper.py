@@ -184,8 +184,8 @@ def test_no_paper_row_tips_the_bike_over(results):
             65.0,
             marks=pytest.mark.xfail(
                 strict=True,
-                reason="the locked wheel brakes at the lift limit itself (14.27 m); an ABS that "
-                "keeps the rear down from a lever ramp cannot beat it (README)",
+                reason="the locked wheel brakes at the lift limit itself (14.27 m); this ABS, "
+                "whose guard keeps the rear down below the limit, does not beat it (README)",
             ),
         ),
         ("slippery", 45.0),
