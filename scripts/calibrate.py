@@ -232,7 +232,11 @@ class Fit:
             0.2
             if row.mean_decel_mps2() > sustained_limit_mps2(pc.params.bike, row.v0_kmh)
             else 1.0
-        ) * figures
+        )
+        if not figures:
+            # scored on its bounds only (a surface's SMC-PWM row when its tyre is fitted to the
+            # locked wheel): no pull from its distance and time
+            weight = 0.0
         tipped = sum(r.outcome != "stopped" for r in runs)
         done = [r for r in runs if r.outcome == "stopped"]
         # a road test keeps the rear on the road, lifting it at most briefly: a held stoppie sits
@@ -247,8 +251,6 @@ class Fit:
         t = statistics.median(r.stop_time_s or 0.0 for r in done)
         # a row beyond the tip-over limit cannot be met: plain squares, a fifth of the weight
         score = hinge if weight == 1.0 else (lambda z: z * z)
-        # a row scored on its bounds only (a surface's ABS rows when its tyre is fitted to the
-        # locked wheel): no pull from its distance and time
         err = weight * score((d / row.distance_m - 1.0) / DISTANCE_TOL) + TIPPED * tipped
         if row.time_s is not None:
             err += weight * score((t - row.time_s) / TIME_TOL_S)
