@@ -9,6 +9,11 @@ and peak pressure (seed 1, or the median over seeds for an ABS row).
 
     python scripts/row_shape.py t4_slippery_45_off_locked
     python scripts/row_shape.py t4_slippery_45_smc_pwm_moderate --seeds 20
+    python scripts/row_shape.py t4_asphalt_65_off_locked \
+        --plant-config config/plant.yaml --plant-config scripts/refits/plant.yaml
+
+It also prints the row's tyre at full slip over the stop's speeds, which a locked wheel brakes
+with.
 """
 
 from __future__ import annotations
@@ -17,11 +22,16 @@ import argparse
 import dataclasses
 import sys
 
+import numpy as np
+
 from motoabs_ros.ecu.ecu import EcuConfig, load_ecu_config
 from motoabs_ros.model.plant import PlantConfig, load_plant_config
+from motoabs_ros.model.tyre import adhesion
 from motoabs_ros.sim.paper import DISTANCE_TOL, ROWS, TIME_TOL_S, PaperRow, row_stops, stop_figures
 
 RAMPS_S = (0.03, 0.06, 0.1, 0.15, 0.2)
+#: the lowest speed the locked-wheel grip is read at (the stop's end, above standstill)
+NEAR_REST_MPS = 0.3
 PEAKS_PA = (None, 1.2e7)  # the row's own peak, the most a hand gives
 
 
@@ -49,10 +59,25 @@ def shapes(
     return out
 
 
+def locked_grip(row: PaperRow, plant: PlantConfig) -> tuple[float, float, float, float]:
+    """The row's tyre at full slip over the stop's speeds (eq. 7 at S = 1): (at v0, lowest,
+    highest, near rest). A locked wheel brakes with it; where it rises as the bike slows the stop
+    decelerates harder at its end (shape above 1), where it falls the stop loses its end."""
+    v0 = row.v0_kmh / 3.6
+    mu = adhesion(plant.surfaces[row.surface], 1.0, np.linspace(NEAR_REST_MPS, v0, 200))
+    return float(mu[-1]), float(mu.min()), float(mu.max()), float(mu[0])
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("programme", help="a paper row's rider input, e.g. t4_slippery_45_off_locked")
     ap.add_argument("--seeds", type=int, default=1, help="an ABS row's median over these seeds")
+    ap.add_argument(
+        "--plant-config",
+        action="append",
+        help="plant file (default config/plant.yaml); repeat it to lay further files over it",
+    )
+    ap.add_argument("--ecu-config", help="ECU file (default config/ecu.yaml)")
     args = ap.parse_args()
     row = next((r for r in ROWS if r.programme == args.programme), None)
     if row is None or row.time_s is None:
@@ -62,7 +87,7 @@ def main() -> int:
             file=sys.stderr,
         )
         return 2
-    plant, ecu = load_plant_config(), load_ecu_config()
+    plant, ecu = load_plant_config(args.plant_config), load_ecu_config(args.ecu_config)
     v0 = row.v0_kmh / 3.6
     base = plant.levers[row.programme]
     # the shapes within the bounds: d in d_p (1 +- 1 %), t in t_p +- 0.03 s
@@ -73,6 +98,11 @@ def main() -> int:
         f"{row.distance_m / (v0 * row.time_s / 2):.4f}; within the bounds {lo:.4f}-{hi:.4f}"
     )
     print(f"fitted: peak {base.plateau_pa / 1e6:.2f} MPa, ramp {base.ramp_s:.3f} s")
+    at_v0, low, high, rest = locked_grip(row, plant)
+    print(
+        f"{row.surface} tyre at full slip: {at_v0:.3f} at {row.v0_kmh:.0f} km/h, {rest:.3f} at "
+        f"{NEAR_REST_MPS} m/s, {low:.3f}-{high:.3f} over the stop"
+    )
     for ramp, p, d, t in shapes(row, plant, ecu, args.seeds):
         if d is None or t is None:
             print(f"ramp {ramp:.3f} s, peak {p / 1e6:5.2f} MPa: no stop at rest")

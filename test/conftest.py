@@ -135,6 +135,78 @@ def load_script(name: str) -> ModuleType:
     return module
 
 
+@functools.cache
+def script(name: str) -> ModuleType:
+    """``scripts/<name>.py`` loaded once (:func:`load_script`), for helpers that share its code."""
+    return load_script(name)
+
+
+def table4_abs_scenario(plant_cfg: PlantConfig, surface: str, controller: str, seed: int = 1):
+    """The paper's Table 4 stop of ``controller`` on ``surface``, with its rider input."""
+    v0 = 65.0 if surface == "asphalt" else 45.0
+    lever = f"t4_{surface}_{v0:.0f}_{controller}_moderate"
+    return plant_cfg.with_scenario(surface=surface, v0_kmh=v0, lever=lever, seed=seed)
+
+
+def check_smc_pwm_table4_stops(
+    plant_cfg: PlantConfig, ecu_cfg: EcuConfig, surface: str, min_caliper_pa: float = 2e5
+) -> list[Any]:
+    """Table 4's SMC-PWM stop on ``surface`` over seeds 1-5 holds the slip band (median at least
+    85 %), never locks the wheel while ABS acts, leaves the caliper above ``min_caliper_pa`` in
+    its first cycle (calibrate.py's window), and really controls (the same rider without ABS locks
+    the wheel or goes over the front wheel). Returns the five stops."""
+    import numpy as np
+
+    from motoabs_ros.sim.closedloop import run_stop
+    from motoabs_ros.sim.metrics import summarise
+
+    runs, bands = [], []
+    for seed in range(1, 6):
+        run = run_stop(
+            table4_abs_scenario(plant_cfg, surface, "smc_pwm", seed), ecu_cfg.make("smc_pwm")
+        )
+        s = summarise(run)
+        assert s.abs_active_share > 0.8
+        bands.append(s.slip_in_band_share)
+        # the first cycle: no lock (slip above 0.9), and the caliper is not dumped to zero
+        peak, low = script("calibrate").first_cycle(run)
+        assert peak < 0.9 and low > min_caliper_pa, (seed, peak, low)
+        active = run.array("outputs", "abs_active").astype(bool)
+        assert not (run.array("truths", "slip")[: active.size][active] > 0.9).any()
+        runs.append(run)
+    assert np.median(bands) >= 0.85, bands
+    off = run_stop(table4_abs_scenario(plant_cfg, surface, "smc_pwm"), ecu_cfg.make("off"))
+    assert off.outcome == "tipped over" or np.mean(off.array("truths", "slip") > 0.9) > 0.5
+    return runs
+
+
+def check_paper_row_within_bounds(r: dict[str, Any]) -> None:
+    """One row of ``compare``: at rest, distance within 1 %, time (where the paper gives one)
+    within 0.03 s, and not beyond the tip-over limit."""
+    from motoabs_ros.sim.paper import DISTANCE_TOL, TIME_TOL_S
+
+    assert not r["beyond_tip_over"]
+    assert r["ours"]["tipped_over"] == 0, r
+    assert abs(r["ours"]["distance_m"] / r["paper"]["distance_m"] - 1.0) <= DISTANCE_TOL, r
+    if "time_s" in r["paper"]:
+        assert abs(r["ours"]["time_s"] - r["paper"]["time_s"]) <= TIME_TOL_S, r
+
+
+def check_step_halving_moves_every_row_under_half_a_percent(
+    plant_cfg: PlantConfig, ecu_cfg: EcuConfig
+) -> None:
+    """Every row of ``compare`` (ABS rows as medians over 5 seeds) moves by under 0.5 % when the
+    integration step is halved."""
+    from motoabs_ros.sim.paper import compare
+
+    fine = plant_cfg.with_step(plant_cfg.params.integration.step_s / 2)
+    coarse_rows = compare(plant_cfg, ecu_cfg, seeds=5)
+    fine_rows = compare(fine, ecu_cfg, seeds=5)
+    for a, b in zip(coarse_rows, fine_rows):
+        key = (a["table"], a["surface"], a["control"], a["lever"], a["v0_kmh"])
+        assert abs(b["ours"]["distance_m"] / a["ours"]["distance_m"] - 1.0) < 0.005, key
+
+
 _DOMAINS = iter(range(1000))
 
 

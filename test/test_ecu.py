@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import check_smc_pwm_table4_stops, table4_abs_scenario
 
 from motoabs_ros.ecu.controllers import CONTROLLERS
 from motoabs_ros.errors import ConfigError
@@ -12,45 +13,14 @@ from motoabs_ros.sim.closedloop import run_stop
 from motoabs_ros.sim.metrics import summarise
 
 
-def _abs_row(plant_cfg, surface, controller, seed=1):
-    """The paper's Table 4 stop of ``controller`` on ``surface``, with its rider input."""
-    v0 = 65.0 if surface == "asphalt" else 45.0
-    lever = f"t4_{surface}_{v0:.0f}_{controller}_moderate"
-    return plant_cfg.with_scenario(surface=surface, v0_kmh=v0, lever=lever, seed=seed)
-
-
-def _first_cycle(run):
-    """Highest slip and lowest caliper pressure in the 0.5 s after the caliper passed 1 MPa."""
-    t = run.array("truths", "stamp_s")
-    slip, pc = run.array("truths", "slip"), run.array("truths", "caliper_pressure_pa")
-    start = t[np.argmax(pc > 1e6)]
-    window = (t >= start) & (t <= start + 0.5)
-    return slip[window].max(), pc[window].min()
-
-
 @pytest.mark.parametrize("surface", ["asphalt", "slippery"])
 def test_smc_pwm_holds_the_slip_band_and_never_locks_the_first_cycle(plant_cfg, ecu_cfg, surface):
-    bands = []
-    for seed in range(1, 6):
-        run = run_stop(_abs_row(plant_cfg, surface, "smc_pwm", seed), ecu_cfg.make("smc_pwm"))
-        s = summarise(run)
-        assert s.abs_active_share > 0.8
-        bands.append(s.slip_in_band_share)
-        # the first cycle: no lock (slip above 0.9), and the caliper is not dumped to zero
-        peak, low = _first_cycle(run)
-        assert peak < 0.9 and low > 2e5, (seed, peak, low)
-        active = run.array("outputs", "abs_active").astype(bool)
-        assert not (run.array("truths", "slip")[: active.size][active] > 0.9).any()
-    assert np.median(bands) >= 0.85, bands
-    # and it is really controlling: the same rider without ABS locks the wheel (slippery) or
-    # goes over the front wheel (asphalt)
-    off = run_stop(_abs_row(plant_cfg, surface, "smc_pwm"), ecu_cfg.make("off"))
-    assert off.outcome == "tipped over" or np.mean(off.array("truths", "slip") > 0.9) > 0.5
+    check_smc_pwm_table4_stops(plant_cfg, ecu_cfg, surface)
 
 
 @pytest.mark.parametrize("surface", ["asphalt", "slippery"])
 def test_p1r4_cycles_between_release_and_apply(plant_cfg, ecu_cfg, surface):
-    run = run_stop(_abs_row(plant_cfg, surface, "p1r4"), ecu_cfg.make("p1r4"))
+    run = run_stop(table4_abs_scenario(plant_cfg, surface, "p1r4"), ecu_cfg.make("p1r4"))
     u = run.array("outputs", "command")[run.array("outputs", "abs_active").astype(bool)]
     releases = int(np.sum((u[1:] < 0) & (u[:-1] > 0)))
     assert releases >= 3

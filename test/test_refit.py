@@ -6,14 +6,19 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
 import pytest
+from conftest import (
+    check_paper_row_within_bounds,
+    check_smc_pwm_table4_stops,
+    check_step_halving_moves_every_row_under_half_a_percent,
+    script,
+)
 
 from motoabs_ros.config import config_dir
 from motoabs_ros.ecu.ecu import EcuConfig, load_ecu_config
 from motoabs_ros.model.plant import PlantConfig, load_plant_config
 from motoabs_ros.sim.metrics import summarise
-from motoabs_ros.sim.paper import DISTANCE_TOL, ROWS, TIME_TOL_S, compare, row_stops
+from motoabs_ros.sim.paper import ROWS, compare
 
 REFITS = Path(__file__).resolve().parent.parent / "scripts" / "refits"
 
@@ -27,10 +32,6 @@ def refit() -> tuple[PlantConfig, EcuConfig]:
 @pytest.fixture(scope="module")
 def rows(refit):
     return compare(*refit)
-
-
-def _reachable(r: dict) -> bool:
-    return not r["beyond_tip_over"]
 
 
 def test_the_refit_changes_only_fitted_values(refit, plant_cfg, ecu_cfg):
@@ -53,15 +54,26 @@ def test_the_refit_changes_only_fitted_values(refit, plant_cfg, ecu_cfg):
 
 
 def test_every_reachable_row_is_within_the_bounds_the_locked_wheel_rows_too(rows):
-    reachable = [r for r in rows if _reachable(r)]
+    reachable = [r for r in rows if not r["beyond_tip_over"]]
     assert len(reachable) == 10
     assert {r["lever"] for r in reachable} >= {"locked"}
     for r in reachable:
-        o = r["ours"]
-        assert o["tipped_over"] == 0, r
-        assert abs(o["distance_m"] / r["paper"]["distance_m"] - 1.0) <= DISTANCE_TOL, r
-        if "time_s" in r["paper"]:
-            assert abs(o["time_s"] - r["paper"]["time_s"]) <= TIME_TOL_S, r
+        check_paper_row_within_bounds(r)
+
+
+def test_the_refit_s_locked_wheel_grip_is_flatter_over_the_stop(refit, plant_cfg):
+    # what meets the locked rows: the grip at full slip no longer falls (asphalt) or rises
+    # (slippery) toward the stop's end as the shipped tyres' do (scripts/row_shape.py prints it)
+    plant, _ = refit
+    for row in (r for r in ROWS if r.lever == "locked"):
+        _, lo, hi, _ = script("row_shape").locked_grip(row, plant)
+        _, lo0, hi0, _ = script("row_shape").locked_grip(row, plant_cfg)
+        assert hi - lo < 0.6 * (hi0 - lo0), row.surface
+    asphalt = next(r for r in ROWS if r.lever == "locked" and r.surface == "asphalt")
+    # on asphalt the shipped grip falls toward rest, the refit's does not
+    at_v0, _, _, rest = script("row_shape").locked_grip(asphalt, plant)
+    at_v0_0, _, _, rest_0 = script("row_shape").locked_grip(asphalt, plant_cfg)
+    assert rest >= at_v0 and rest_0 < at_v0_0
 
 
 def test_the_refit_keeps_the_slip_band_and_the_ordering(rows):
@@ -86,25 +98,12 @@ def test_the_refit_keeps_the_slip_band_and_the_ordering(rows):
     )
 
 
-def test_the_refit_s_smc_pwm_never_locks_the_wheel_and_keeps_the_caliper_up(refit):
-    plant, ecu = refit
-    for row in (r for r in ROWS if r.control == "smc_pwm"):
-        for run in row_stops(row, plant, ecu, 5):
-            active = run.array("outputs", "abs_active").astype(bool)
-            slip = run.array("truths", "slip")[: active.size]
-            assert slip[active].max() < 0.9, row.surface
-            pc = run.array("truths", "caliper_pressure_pa")
-            t = run.array("truths", "stamp_s")
-            up = t[np.nonzero(pc > 1e6)[0][0]]
-            first = (t >= up) & (t <= up + 0.5)
-            assert pc[first].min() > 3e5, row.surface
-            assert summarise(run).slip_in_band_share > 0.8, row.surface
+@pytest.mark.parametrize("surface", ["asphalt", "slippery"])
+def test_the_refit_s_smc_pwm_never_locks_the_wheel_and_keeps_the_caliper_up(refit, surface):
+    for run in check_smc_pwm_table4_stops(*refit, surface, min_caliper_pa=3e5):
+        assert summarise(run).slip_in_band_share > 0.8, surface
 
 
 @pytest.mark.sweep  # untraced: conftest
 def test_halving_the_step_moves_every_refit_row_by_under_half_a_percent(refit):
-    plant, ecu = refit
-    coarse = compare(plant, ecu, seeds=5)
-    fine = compare(plant.with_step(plant.params.integration.step_s / 2), ecu, seeds=5)
-    for a, b in zip(coarse, fine):
-        assert abs(b["ours"]["distance_m"] / a["ours"]["distance_m"] - 1.0) < 0.005, a["lever"]
+    check_step_halving_moves_every_row_under_half_a_percent(*refit)
