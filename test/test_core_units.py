@@ -685,13 +685,16 @@ def test_without_a_front_reading_a_crawling_rear_still_blames_the_estimate(ecu_c
     assert rec is not None and rec.confirmed_s == 0.01 * (p.reference_samples - 1)
 
 
-@pytest.mark.parametrize(("rise_radps", "fault"), [(2.0, False), (1.0, True)])
-def test_a_deceleration_that_falls_needs_the_front_wheel_to_spin_up_over_two_ticks(
+@pytest.mark.parametrize(
+    ("rise_radps", "fault"), [(2.0, False), (1.0, True), (-1.0, True), (-2.0, False)]
+)
+def test_a_deceleration_that_falls_needs_the_front_wheel_to_spin_up_or_lock_over_two_ticks(
     ecu_cfg, rise_radps, fault
 ):
     """The deceleration falls by 6 m/s^2 in one sample (more than accel_drop_max 5): only a front
-    tyre letting go does that, and then the wheel spins up. Up by 2 rad/s in each of two ticks
-    (4 in all, above accel_spinup 3): plausible; by 1 and 1 (2 in all): ACCEL_IMPLAUSIBLE."""
+    tyre whose force falls does that, released (the wheel spins up) or braked past its peak (the
+    wheel runs into lock). Up or down by 2 rad/s in each of two ticks (4 in all, beyond
+    accel_spinup 3): plausible; by 1 and 1 either way (2 in all): ACCEL_IMPLAUSIBLE."""
     p = ecu_cfg.monitor
     assert p.accel_drop_max_mps2 < 6.0 and 2 * 1.0 < p.accel_spinup_radps < 2 * 2.0
     mon = Monitor(p)
@@ -899,13 +902,14 @@ def test_the_deceleration_may_end_at_once_when_the_front_wheel_stops(
     ecu_cfg, front_radps, fault, slow_path
 ):
     """The last ticks of a stop on a road of mu x1.1 from 120 km/h: the deceleration falls from
-    27 to 0 m/s^2 in three ticks (15.1 and 20 m/s^2 in one, above the 15 the accelerometer may
-    change by). With the front wheel at 0 the bike is at rest (or the wheel locked) and a
-    reading between the last one and 0 is taken; with the wheel still turning the same jumps
-    are a fault (ACCEL_RATE). The same whether the sample takes the screen's healthy path or,
-    with the master reading missing, the one-signal-at-a-time checks."""
+    27 to 0 m/s^2 in two ticks (26.2 m/s^2 in one, above the 25 the accelerometer may change
+    by). With the front wheel at 0 the bike is at rest (or the wheel locked) and a reading
+    between the last one and 0 is taken; with the wheel still turning the same jumps are a
+    fault (ACCEL_RATE). The same whether the sample takes the screen's healthy path or, with
+    the master reading missing, the one-signal-at-a-time checks."""
+    assert 1.0 < 0.01 * ecu_cfg.monitor.accel_jerk_max_mps3 < 26.2
     mon = Monitor(ecu_cfg.monitor)
-    for k, accel in enumerate((-23.6, -27.2, -12.1, -6.9, 0.01, -0.02)):
+    for k, accel in enumerate((-23.6, -27.2, -1.0, -0.5, 0.01, -0.02)):
         front = (3.0 if k < 2 else front_radps) + 0.01 * k
         front = 0.0 if front_radps == 0.0 and k >= 2 else front
         master = None if slow_path else 8e6
@@ -1572,7 +1576,7 @@ def test_at_rest_the_slow_screen_takes_an_accelerometer_step_within_the_rest_ban
 ):
     """With the front wheel at 0 the deceleration may end at once: a reading between the last
     one and 0, widened by accel_rest (1 m/s^2) at both ends, is taken even when it steps
-    further than the jerk bound allows in the period (here 0.2 ms apart: 0.3 m/s^2). Below a
+    further than the jerk bound allows in the period (here 0.2 ms apart: 0.5 m/s^2). Below a
     braking reading (-5 -> -5.9) and below 0 after a positive one (0.8 -> -0.5) are inside
     the band; 1.2 m/s^2 beyond it is a rate fault."""
     p = ecu_cfg.monitor
@@ -1590,11 +1594,11 @@ def test_at_rest_the_slow_screen_takes_an_accelerometer_step_within_the_rest_ban
 @pytest.mark.parametrize("master", [1e6, None], ids=["every_reading", "slow_path"])
 def test_the_accelerometer_s_rest_band_is_for_a_front_wheel_at_rest_only(ecu_cfg, master):
     """The deceleration may end at once only with the front wheel at 0: -5 to -4.5 m/s^2 in
-    0.2 ms (more than the 0.3 the jerk bound allows then, inside the rest band) is taken with
+    0.1 ms (more than the 0.25 the jerk bound allows then, inside the rest band) is taken with
     the front reading 0, and is a rate fault with it reading 1 rad/s (a wheel still turning),
     on either path of the screen (every reading present, or the master's missing)."""
     p = ecu_cfg.monitor
-    gap = 0.0002
+    gap = 0.0001
     assert p.accel_jerk_max_mps3 * gap < 0.5 < p.accel_rest_mps2
     for front, taken in ((0.0, True), (1.0, False)):
         mon = Monitor(p)

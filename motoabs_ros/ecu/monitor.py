@@ -118,12 +118,15 @@ class MonitorParams:
         10.0,
     )
     accel_drop_max_mps2: float = param(
-        "largest fall of the deceleration in one sample without the front wheel spinning up",
+        "largest fall of the deceleration in one sample with the front wheel neither spinning up "
+        "nor running into lock",
         0.1,
         1000.0,
     )
     accel_spinup_radps: float = param(
-        "front wheel rise in one sample that lets the deceleration fall", 0.0, 100.0
+        "front wheel change over two samples, up or down, that lets the deceleration fall",
+        0.0,
+        100.0,
     )
     recovery_slip: float = param("slip above which a released wheel must be spinning up", 0.0, 1.0)
     recovery_pressure_pa: float = param(
@@ -704,14 +707,16 @@ class Monitor:
                             self._fail(
                                 "FRONT_WHEEL_NO_RECOVERY", "front_wheel", t, p.recovery_samples
                             )
-                    # the deceleration falls only when the front tyre lets go, and then the wheel
-                    # spins up (the deceleration, a tick's average, trails the wheel by up to a
-                    # tick)
+                    # the deceleration falls only when the front tyre's force falls: released,
+                    # the wheel spins up; braked past the tyre's peak, it runs into lock, slowing
+                    # far faster than the bike (the deceleration, a tick's average, trails the
+                    # wheel by up to a tick)
+                    moved = rise + (self._prev_rise or 0.0)
                     if (
                         accel is not None
                         and prev.accel_x_mps2 is not None
                         and accel - prev.accel_x_mps2 > drop
-                        and rise + (self._prev_rise or 0.0) < spin
+                        and -spin < moved < spin
                     ):
                         self._fail("ACCEL_IMPLAUSIBLE", "accel", t, p.confirm_samples)
         self._prev_rise = rise
@@ -758,6 +763,10 @@ class Monitor:
             ):  # not opening, or no reference (NaN)
                 self._ref_open = (cam, pc)
                 self._open_checks = 0
+            elif fresh and pc > self._ref_open[1]:
+                # opening, the caliper may still rise at first (a hard squeeze outpacing the
+                # release): the pressure the cam must bring down is the highest it reached
+                self._ref_open = (self._ref_open[0], pc)
             self._home = self._home + 1 if cam == 0.0 else 0
             opened = cam - self._ref_open[0]
             # a whole travel, or to full lift from part-way (a cam caught mid-travel by a fault
