@@ -15,7 +15,7 @@
       accel_filter_s: 0.009389758643695557  # fitted with P1R4: smooths the encoder-difference wheel acceleration
     lift:                     # rear lift-off mitigation (ecu/lift.py; README "Pitch and the rear lift")
       enabled: true
-      hold_decel_mps2: 11.673394130633367  # the rear unloads at g La / HG = 11.84 m/s^2 (Table 1): above this the pressure is not raised
+      hold_decel_mps2: 11.543003775710106  # the rear unloads at g La / HG = 11.84 m/s^2 (Table 1): above this the pressure is not raised
       lift_decel_mps2: 9.0    # a rear faster than the estimate only counts while braking this hard; lifted, released above it, held below
       rear_margin_mps: 0.3    # a lifted rear spins down at 5 rad/s^2 while the bike slows at ~12 m/s^2: 0.3 m/s in ~30 ms
       lead_s: 0.04            # above lift_decel the deceleration is judged 40 ms ahead along its rise: the caliper answers within a tick, the pitch builds over a few
@@ -25,11 +25,11 @@
     smc_pwm:
       target_slip: 0.2        # paper: S* = 0.2
       lambda_s: 0.033099800232654804  # fitted with the ABS rows and the slip band: weight of dE/dt on the sliding surface
-      boundary: 0.24698453205454166  # fitted with the ABS rows and the slip band: boundary-layer width of the PWM decision
+      boundary: 0.22339739652720855  # fitted with the ABS rows and the slip band: boundary-layer width of the PWM decision
     p1r4:
-      k1_mps2: 23.65378719184273  # above the vehicle's deceleration on either surface (at most 12 m/s^2 on asphalt): a wheel slowing faster than the bike is heading for lock
+      k1_mps2: 34.76378072183751  # above the vehicle's deceleration on either surface (at most 12 m/s^2 on asphalt): a wheel slowing faster than the bike is heading for lock
       release_duty: 0.22537425028780145  # fitted: PWM duty while decreasing pressure
-      apply_duty: 0.82732821790902  # fitted: PWM duty while increasing pressure
+      apply_duty: 0.805701213626439  # fitted: PWM duty while increasing pressure
     monitor:                  # README "Faults and the fail-safe": what each check catches, measured margins
       enabled: true
       confirm_samples: 2      # a missing, NaN, out-of-range or too-fast reading twice in a row confirms (20 ms); once is a rejected glitch
@@ -47,9 +47,9 @@
       frozen_pressure_step_pa: 3.0e5  # ... unless its brake pressure swings 0.3 MPa in a tick (8 rad/s of wheel speed per tick)
       mismatch_samples: 3     # front faster than rear three times: healthy worst front - rear is 0.92 rad/s
       mismatch_ratio: 0.02
-      accel_jerk_max_mps3: 1500.0  # 15 m/s^2 in one tick; healthy worst 10.9 (the locked lever's step)
+      accel_jerk_max_mps3: 2500.0  # 25 m/s^2 in one tick: the front tyre's whole force can come or go in a tick; healthy worst 19.7 while moving (a 30 ms grab of 10.4 MPa on asphalt, the released wheel's force collapsing through the peak)
       accel_rest_mps2: 1.0         # but the deceleration ends at once at rest: up to 24 m/s^2 in one tick at mu x1.15 (robustness grid); with the front wheel at 0 a reading between the last and 0 (+-1 m/s^2) is taken
-      accel_drop_max_mps2: 5.0     # the deceleration falls only when the front tyre lets go, and then the wheel spins up
+      accel_drop_max_mps2: 5.0     # the deceleration falls only when the front tyre's force falls: released, the wheel spins up; braked past the peak, it runs into lock
       accel_spinup_radps: 3.0
       recovery_slip: 0.12     # a released wheel (caliper < 0.2 MPa) above 12 % slip must be spinning up
       recovery_pressure_pa: 2.0e5

@@ -54,10 +54,10 @@
       slip_speed_floor_mps: 0.1     # slip uses max(Vv, this) near standstill
     tyre:
       asphalt:
-        mu_max: 1.2685640793841513  # fitted (README, scripts/calibrate.py): peak adhesion
-        mu_s: 0.7144782969740507  # fitted: large-slip adhesion (the locked-wheel row)
-        slip_peak: 0.3496614815054045  # fitted: Sm
-        slip_stiffness: 8.760387331887252  # fitted: cs
+        mu_max: 1.3549147295605035  # fitted (README, scripts/calibrate.py): peak adhesion
+        mu_s: 1.0995996097066734  # fitted: large-slip adhesion (the locked-wheel row)
+        slip_peak: 0.3496821561480832  # fitted: Sm
+        slip_stiffness: 6.504358639918912  # fitted: cs
         c1: 0.008476          # Table 2
         c2: 0.00071
         c3: -0.001736
@@ -66,10 +66,10 @@
         c6: 0.453304
         c7: -0.0075
       slippery:
-        mu_max: 0.9768232968851989  # fitted (README, scripts/calibrate.py): peak adhesion
-        mu_s: 0.9020046348987275  # fitted: large-slip adhesion (the locked-wheel row)
-        slip_peak: 0.2753071444945345  # fitted: Sm
-        slip_stiffness: 8.904061005033405  # fitted: cs
+        mu_max: 0.9861191214639955  # fitted (README, scripts/calibrate.py): peak adhesion
+        mu_s: 0.7648794677491053  # fitted: large-slip adhesion (the locked-wheel row)
+        slip_peak: 0.31041000552418185  # fitted: Sm
+        slip_stiffness: 9.006831751735211  # fitted: cs
         c1: 0.007385          # Table 2
         c2: 0.00038
         c3: -0.002
@@ -117,7 +117,7 @@
       # the bounds it states: ramp >= 30 ms, peak <= 12 MPa, easing off only after the wheel locked
       # (README, "Reproducing the paper").
       t3_asphalt_65_off_moderate:
-        plateau_pa: 5312272.590154883
+        plateau_pa: 5313610.36116927
         ramp_s: 0.03
         ease_at_s: 0.0
         hold_pa: 6766000.0
@@ -125,15 +125,15 @@
         pulse_period_s: 0.0
         pulse_release_s: 0.0
       t3_asphalt_65_off_high:
-        plateau_pa: 6224105.236259312
-        ramp_s: 0.04363738596189696
-        ease_at_s: 0.7117875181007924
-        hold_pa: 4507468.416842878
+        plateau_pa: 11997083.053296654
+        ramp_s: 0.031689689116840704
+        ease_at_s: 0.4597928933096004
+        hold_pa: 4438486.119940331
         ease_s: 0.0
         pulse_period_s: 0.0
         pulse_release_s: 0.0
       t3_asphalt_70_off_moderate:
-        plateau_pa: 5312273.508529967
+        plateau_pa: 5313607.902639378
         ramp_s: 0.03
         ease_at_s: 0.0
         hold_pa: 6766000.0
@@ -141,55 +141,55 @@
         pulse_period_s: 0.0
         pulse_release_s: 0.0
       t3_slippery_45_off_moderate:
-        plateau_pa: 5911842.058359573
-        ramp_s: 0.15981034493761148
+        plateau_pa: 8663343.736035127
+        ramp_s: 0.19176786939364782
         ease_at_s: 0.0
         hold_pa: 6766000.0
         ease_s: 0.0
         pulse_period_s: 0.0
         pulse_release_s: 0.0
       t3_slippery_45_off_high:
-        plateau_pa: 11968457.815530442
-        ramp_s: 0.5983261936297555
-        ease_at_s: 0.5983261936297555
-        hold_pa: 1871288.6507907587
+        plateau_pa: 11878542.798536617
+        ramp_s: 0.5943136957880745
+        ease_at_s: 0.5943136957880745
+        hold_pa: 1858489.318996915
         ease_s: 0.0
         pulse_period_s: 0.0
         pulse_release_s: 0.0
       t3_slippery_50_off_moderate:
-        plateau_pa: 3394023.9634622997
-        ramp_s: 0.03899425549251948
+        plateau_pa: 3476185.2736428212
+        ramp_s: 0.039200385234084346
         ease_at_s: 0.0
         hold_pa: 6766000.0
         ease_s: 0.0
         pulse_period_s: 0.0
         pulse_release_s: 0.0
       t4_asphalt_65_off_locked:
-        plateau_pa: 6056124.51739321
-        ramp_s: 0.033142338705051996
+        plateau_pa: 11894281.776838865
+        ramp_s: 0.03319444092729929
         ease_at_s: 0.0
         hold_pa: 10223338.315017145
         ease_s: 0.0
         pulse_period_s: 0.0
         pulse_release_s: 0.0
       t4_slippery_45_off_locked:
-        plateau_pa: 6895216.105300094
-        ramp_s: 0.18286491587025683
+        plateau_pa: 7812060.009429237
+        ramp_s: 0.10407366755267898
         ease_at_s: 0.0
         hold_pa: 12000000.0
         ease_s: 0.0
         pulse_period_s: 0.0
         pulse_release_s: 0.0
       t4_asphalt_65_off_low:
-        plateau_pa: 4669008.761048736
-        ramp_s: 0.03
+        plateau_pa: 4671165.691336766
+        ramp_s: 0.030033907241821287
         ease_at_s: 0.0
         hold_pa: 4688000.0
         ease_s: 0.0
         pulse_period_s: 0.0
         pulse_release_s: 0.0
       t4_slippery_45_off_low:
-        plateau_pa: 2334424.197711531
+        plateau_pa: 2334065.911735416
         ramp_s: 0.03
         ease_at_s: 0.0
         hold_pa: 4688000.0
@@ -197,15 +197,15 @@
         pulse_period_s: 0.0
         pulse_release_s: 0.0
       t4_asphalt_65_p1r4_moderate:
-        plateau_pa: 8097227.034480317
-        ramp_s: 0.0717465037225268
+        plateau_pa: 8634792.379457504
+        ramp_s: 0.06651648577851055
         ease_at_s: 0.0
         hold_pa: 6766000.0
         ease_s: 0.0
         pulse_period_s: 0.0
         pulse_release_s: 0.0
       t4_slippery_45_p1r4_moderate:
-        plateau_pa: 4580120.26340946
+        plateau_pa: 4428453.408183548
         ramp_s: 0.03
         ease_at_s: 0.0
         hold_pa: 6766000.0
@@ -213,16 +213,16 @@
         pulse_period_s: 0.0
         pulse_release_s: 0.0
       t4_asphalt_65_smc_pwm_moderate:
-        plateau_pa: 10887427.05839691
-        ramp_s: 0.10353242934412776
+        plateau_pa: 10432122.521568684
+        ramp_s: 0.09431237510015049
         ease_at_s: 0.0
         hold_pa: 6766000.0
         ease_s: 0.0
         pulse_period_s: 0.0
         pulse_release_s: 0.0
       t4_slippery_45_smc_pwm_moderate:
-        plateau_pa: 4122272.304753084
-        ramp_s: 0.1431937367637247
+        plateau_pa: 3802242.0637098937
+        ramp_s: 0.1595867368183992
         ease_at_s: 0.0
         hold_pa: 6766000.0
         ease_s: 0.0

@@ -532,7 +532,8 @@ def cmd_faults(args: argparse.Namespace) -> int:
         if args.seeds > 0
         else []
     )
-    alarms = false_alarms(plant, ecu, stops)
+    tipped: list[dict[str, Any]] = []
+    alarms = false_alarms(plant, ecu, stops, tipped)
     lamps = [a for a in alarms if a["lamp_on_s"] is not None or a["failsafe_s"] is not None]
     if args.json:
         print(
@@ -542,6 +543,7 @@ def cmd_faults(args: argparse.Namespace) -> int:
                     "healthy_stops": len(stops),
                     "false_alarms": lamps,
                     "unconfirmed_detections": [a for a in alarms if a not in lamps],
+                    "tipped_over": tipped,
                 },
                 indent=1,
             )
@@ -554,6 +556,15 @@ def cmd_faults(args: argparse.Namespace) -> int:
             "paper's rows with every "
             f"law, 10-130 km/h with every lever and law): lamp or fail-safe in {len(lamps)}, "
             f"a single unconfirmed detection in {len(alarms) - len(lamps)}"
+        )
+        with_abs = [t for t in tipped if t["controller"] not in ("off", "none")]
+        print(
+            f"over the front wheel (not counted as healthy): {len(tipped)}, "
+            f"{len(tipped) - len(with_abs)} without ABS, {len(with_abs)} with"
+            + "".join(
+                f"; {t['surface']} {t['v0_kmh']:g} km/h {t['lever']} {t['controller']}"
+                for t in with_abs
+            )
         )
     return 0
 

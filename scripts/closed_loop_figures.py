@@ -59,14 +59,15 @@ def main() -> None:
     for surface in STOPS:
         for motor in (False, True):
             d = ecu_dies(plant, ecu, surface, motor)
-            end = (
-                f"{d.plant.distance_m:.2f} m"
-                if d.plant.outcome == "stopped"
-                else f"over the front wheel at {d.plant.tip_over_s:.2f} s"
+            end, no_abs = (
+                f"{s.distance_m:.2f} m"
+                if s.outcome == "stopped"
+                else f"over the front wheel at {s.tip_over_s:.2f} s"
+                for s in (d.plant, d.no_abs)
             )
             print(
                 f"  {surface:9s} {'motor dead too' if motor else 'watchdog home '}: {end} "
-                f"(no ABS {d.no_abs.distance_m:.2f} m), caliper refill "
+                f"(no ABS {no_abs}), caliper refill "
                 f"{d.refill_pa_per_s(d.died_s + 0.05, 0.45) / 1e6:.1f} MPa/s"
             )
 

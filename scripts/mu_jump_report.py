@@ -114,8 +114,13 @@ def main() -> None:
             assert j is not None
             cycle = release_period_s(run, to_s=j)
             cycle_text = "-" if cycle is None else f"{cycle * 1e3:.0f} ms"
+            end = (
+                f"{run.distance_m:6.2f} m"
+                if run.outcome == "stopped"
+                else f"over the front wheel at {run.tip_over_s:.2f} s ({run.distance_m:.2f} m)"
+            )
             print(
-                f"  {law:8s} {run.distance_m:6.2f} m; step at {j:.2f} s; longest lock in the "
+                f"  {law:8s} {end}; step at {j:.2f} s; longest lock in the "
                 f"{AFTER_S:.0f} s after it {longest_lock_s(run, j, j + AFTER_S):.2f} s; ABS cycle "
                 f"before it {cycle_text}; slip in band after "
                 f"it {100 * band_after(run, j):.0f} %"

@@ -42,7 +42,7 @@ HISTORIES: tuple[tuple[str, dict[str, Any], str, str], ...] = (
     ("no_noise", {"noise": False, "v0_kmh": 100.0}, "smc_pwm", ""),
     ("harmonic_cam", {}, "smc_pwm", "harmonic"),
     ("no_pitch", {"lever": "locked", "v0_kmh": 90.0}, "none", "no_pitch"),
-    ("tip_over", {"lever": "locked", "v0_kmh": 130.0, "mu_scale": 1.6}, "none", ""),
+    ("tip_over", {"lever": "locked", "v0_kmh": 130.0, "mu_scale": 1.3}, "none", ""),
     ("pulse", {"lever": "pulse"}, "none", "pulse"),
     ("ease", {"lever": "ease"}, "none", "ease"),
     ("watchdog", {}, "smc_pwm", "watchdog"),

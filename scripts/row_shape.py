@@ -10,7 +10,7 @@ and peak pressure (seed 1, or the median over seeds for an ABS row).
     python scripts/row_shape.py t4_slippery_45_off_locked
     python scripts/row_shape.py t4_slippery_45_smc_pwm_moderate --seeds 20
     python scripts/row_shape.py t4_asphalt_65_off_locked \
-        --plant-config config/plant.yaml --plant-config scripts/refits/plant.yaml
+        --plant-config config/plant.yaml --plant-config my_tyre.yaml   # a tyre laid over
 
 It also prints the row's tyre at full slip over the stop's speeds, which a locked wheel brakes
 with.

@@ -68,7 +68,16 @@ def test_a_grid_run_has_one_row_per_grid_point_with_its_values(tmp_path, plant_c
         ecu_cfg.make(r["controller"]),
     )
     assert r["distance_m"] == direct.distance_m
-    assert all(r["error"] == "" and r["outcome"] == "stopped" for r in rows)
+    assert all(r["error"] == "" for r in rows)
+    # without ABS this squeeze pitches the bike over on asphalt from 50 km/h (from 30 it stops
+    # first): a row with that outcome and no distance; every other stop ends at rest
+    over = {(r["road"], r["v0_kmh"], r["controller"]) for r in rows if r["outcome"] != "stopped"}
+    assert over == {("asphalt", 50.0, "off")}
+    assert all(
+        r["outcome"] == "tipped over" and r["distance_m"] is None
+        for r in rows
+        if (r["road"], r["v0_kmh"], r["controller"]) in over
+    )
 
 
 def test_random_draws_stay_in_their_bounds_and_repeat_with_the_campaign_seed(
@@ -196,10 +205,14 @@ def test_the_summary_is_the_table_s_statistics_per_group(tmp_path, plant_cfg, ec
             if r["road"] == g["group"]["road"] and r["controller"] == g["group"]["controller"]
         ]
         fig = g["figures"]["distance_m"]
-        assert fig["count"] == len(d) == 2
-        assert fig["mean"] == pytest.approx((d[0] + d[1]) / 2, rel=1e-12)
-        assert fig["sd"] == pytest.approx(abs(d[0] - d[1]) / math.sqrt(2), rel=1e-9)
+        d = [x for x in d if x is not None]  # a stop over the front wheel has no distance
+        # (asphalt without ABS: the stop from 50 km/h goes over the front wheel)
+        assert len(d) == (1 if g["group"] == {"road": "asphalt", "controller": "off"} else 2)
+        assert fig["count"] == len(d)
+        assert fig["mean"] == pytest.approx(sum(d) / len(d), rel=1e-12)
         assert fig["p50"] == pytest.approx(fig["mean"], rel=1e-12)
+        if len(d) == 2:
+            assert fig["sd"] == pytest.approx(abs(d[0] - d[1]) / math.sqrt(2), rel=1e-9)
 
 
 def test_a_two_variable_grid_draws_heatmaps_and_a_histogram(tmp_path):
@@ -223,7 +236,7 @@ def test_a_two_variable_grid_draws_heatmaps_and_a_histogram(tmp_path):
         assert (tmp_path / "o" / name).read_bytes()[:4] == b"\x89PNG"
 
 
-def test_a_stop_that_fails_is_a_row_with_its_error_and_the_campaign_goes_on(tmp_path):
+def test_a_stop_that_fails_is_a_row_with_its_error_and_the_campaign_goes_on(tmp_path, plant_cfg):
     """A rider who eases off before the peak is refused by the programme's own check: drawn at
     random, some stops have one; each is a row with that error, the others run."""
     text = f"""\
@@ -237,7 +250,7 @@ def test_a_stop_that_fails_is_a_row_with_its_error_and_the_campaign_goes_on(tmp_
     res = motoabs_here("campaign", str(write(tmp_path, text)), "--out", str(tmp_path / "o"))
     rows = list(csv.DictReader((tmp_path / "o/stops.csv").open()))
     failed = [r for r in rows if r["error"]]
-    ramp = 0.10353242934412776
+    ramp = plant_cfg.levers[RIDER].ramp_s
     expect = [r for r in rows if float(r["rider_programme.ease_at_s"]) < ramp]
     assert 0 < len(failed) == len(expect) < 8
     assert all("comes before the peak" in r["error"] and r["outcome"] == "failed" for r in failed)

@@ -87,11 +87,15 @@ def test_registry_names_the_accepted_controllers(ecu_cfg):
 
 @pytest.mark.parametrize("surface,v0", [("asphalt", 65.0), ("slippery", 45.0)])
 def test_smc_pwm_keeps_the_wheel_off_lock_and_slip_near_target(plant_cfg, ecu_cfg, surface, v0):
-    cfg = plant_cfg.with_scenario(surface=surface, v0_kmh=v0, lever="moderate")
+    # the rider of Table 4's locked-wheel row (on asphalt a squeeze that does not lock at once
+    # pitches the bike over without ABS: "Pitch and the rear lift")
+    lever = f"t4_{surface}_{v0:.0f}_off_locked"
+    cfg = plant_cfg.with_scenario(surface=surface, v0_kmh=v0, lever=lever)
     run = run_stop(cfg, ecu_cfg.make("smc_pwm"))
     off = run_stop(cfg, ecu_cfg.make("off"))
     # the same lever without ABS keeps the wheel locked for most of the stop; SMC-PWM for under
     # half as long
+    assert off.outcome == run.outcome == "stopped"
     locked_off = np.mean(off.array("truths", "slip") > 0.9)
     assert locked_off > 0.5
     assert np.mean(run.array("truths", "slip") > 0.9) < 0.5 * locked_off

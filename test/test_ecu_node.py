@@ -24,7 +24,7 @@ from motoabs_ros.sim.closedloop import run_stop
 REPO = Path(__file__).resolve().parent.parent
 SWAP_AT = 60  # sample index at which the controller is changed
 RETUNE_AT = 90  # sample index at which a gain of the active controller is changed
-NEW_RELEASE_DUTY = 0.5
+NEW_APPLY_DUTY = 0.5  # after the swap, P1R4 on the default stop applies (and holds no release)
 
 
 def string_param(name: str, value: str) -> ParameterMsg:
@@ -99,7 +99,7 @@ def test_controller_and_gains_change_while_running_and_bad_values_are_refused(
             ecu.select(ecu_cfg.make_controller("p1r4"))
         if i == RETUNE_AT:
             ecu.select(
-                make_controller("p1r4", {**ecu_cfg.flat, "p1r4.release_duty": NEW_RELEASE_DUTY})
+                make_controller("p1r4", {**ecu_cfg.flat, "p1r4.apply_duty": NEW_APPLY_DUTY})
             )
         expected.append(ecu.step(s).command)
     unretuned = ecu_cfg.make("smc_pwm")
@@ -186,7 +186,7 @@ def test_controller_and_gains_change_while_running_and_bad_values_are_refused(
                 node,
                 set_client,
                 SetParameters.Request(
-                    parameters=[double_param("p1r4.release_duty", NEW_RELEASE_DUTY)]
+                    parameters=[double_param("p1r4.apply_duty", NEW_APPLY_DUTY)]
                 ),
             )
             assert res.results[0].successful, res.results[0].reason

@@ -7,21 +7,16 @@ import pytest
 from conftest import (
     check_paper_row_within_bounds,
     check_step_halving_moves_every_row_under_half_a_percent,
-    load_script,
 )
 
 from motoabs_ros.model.bike import GRAVITY_MPS2, loads
 from motoabs_ros.model.plant import load_plant_config
 from motoabs_ros.sim.paper import (
     DEFAULT_SEEDS,
-    DISTANCE_TOL,
     ROWS,
-    TIME_TOL_S,
     compare,
     sustained_limit_mps2,
 )
-
-row_shape = load_script("row_shape")
 
 
 @pytest.fixture(scope="module")
@@ -37,34 +32,12 @@ def _row(results, *key):
     return next(r for r in results if _key(r) == key)
 
 
-#: Rows the calibration misses although the paper's figures are within the tip-over limit; open
-#: work with the measured reason, reported by pytest as xfail (strict: a fix shows as XPASS).
-KNOWN_MISSES: dict[tuple, str] = {
-    (4, "asphalt", "off", "locked", 65.0): (
-        "+1.6 %, +0.09 s: the paper's 11.61 m/s^2 needs a locked tyre at mu ~1.2 = La / HG; "
-        "the shipped tyre's mu at full slip peaks mid-stop and falls at low speed (the refit in "
-        "scripts/refits/ meets the row: test_refit.py, README)"
-    ),
-    (4, "slippery", "off", "locked", 45.0): (
-        "+0.9 %, -0.04 s: the slippery tyre, shared with the ABS rows, locks at a mean "
-        "deceleration above the paper's; a slower ramp lengthens the time only with the "
-        "distance: at most 2.02 s for +1.1 % (scripts/row_shape.py; the refit in "
-        "scripts/refits/ meets the row: test_refit.py, README)"
-    ),
-}
-
-
 def _params(select):
     for row in ROWS:
         key = (row.table, row.surface, row.control, row.lever, row.v0_kmh)
         if not select(row):
             continue
-        marks = (
-            [pytest.mark.xfail(reason=KNOWN_MISSES[key], strict=True)]
-            if key in KNOWN_MISSES
-            else []
-        )
-        yield pytest.param(key, marks=marks, id="-".join(str(k) for k in key))
+        yield pytest.param(key, id="-".join(str(k) for k in key))
 
 
 def test_fourteen_rows_each_with_its_own_rider_input(results, plant_cfg):
@@ -84,57 +57,32 @@ def test_row_within_one_percent_and_30_ms(results, key):
     check_paper_row_within_bounds(_row(results, *key))
 
 
-def _figures(reason: str) -> tuple[float, float | None]:
-    """The distance error (%) and time error (s) a reason opens with: '+1.6 %, +0.09 s: ...'."""
-    import re
-
-    m = re.match(r"([+-][0-9.]+) %(?:, ([+-][0-9.]+) s)?:", reason)
-    assert m, reason
-    return float(m[1]), None if m[2] is None else float(m[2])
-
-
-@pytest.mark.parametrize("key", list(KNOWN_MISSES), ids=lambda k: "-".join(map(str, k)))
-def test_every_known_miss_says_what_the_row_measures(results, key):
-    # the figures a reason quotes are the row's, to the digit quoted
-    r = _row(results, *key)
-    rel_pct, dt_s = _figures(KNOWN_MISSES[key])
-    assert round(100 * r["distance_rel_err"], 1) == rel_pct, r["distance_rel_err"]
-    if dt_s is not None:
-        assert round(r["time_err_s"], 2) == dt_s, r["time_err_s"]
+def test_every_reachable_row_is_checked_the_locked_wheel_rows_too(results):
+    reachable = [r for r in results if not r["beyond_tip_over"]]
+    assert len(reachable) == 10
+    assert {(r["surface"], r["lever"]) for r in reachable} >= {
+        ("asphalt", "locked"),
+        ("slippery", "locked"),
+    }
 
 
-def test_the_reasons_of_the_known_misses_hold(results, plant_cfg, ecu_cfg):
-    b = plant_cfg.params.bike
-    # asphalt, locked: the paper's deceleration needs mu = a / g at the lift limit La / HG (La:
-    # the centre of gravity to the front contact)
+def test_on_asphalt_the_locked_wheel_brakes_above_the_lift_guard_s_hold_level(results, ecu_cfg):
+    """Why SMC-PWM does not beat the locked wheel on asphalt (the xfail below): the locked
+    wheel rides the lift limit (the paper's own row asks for mu = a / g at La / HG), above the
+    deceleration at which the guard stops raising the pressure, which holds the ABS stop below
+    it."""
+    b = load_plant_config().params.bike
     locked = next(row for row in ROWS if row.table == 4 and row.surface == "asphalt")
     assert locked.lever == "locked"
     front_arm_m = b.wheelbase_m - b.cg_to_rear_m
     assert abs(locked.decel_mps2 / GRAVITY_MPS2 - front_arm_m / b.cg_height_m) < 0.05
-    # slippery, locked: ours decelerates harder than the paper's, and no ramp of 30-200 ms at the
-    # row's peak or at 12 MPa gives both figures; the longest time is 2.02 s, then 1.1 % long
-    slip_locked = next(
-        row
-        for row in ROWS
-        if row.table == 4 and row.surface == "slippery" and row.lever == "locked"
-    )
-    r = _row(results, 4, "slippery", "off", "locked", 45.0)
-    assert r["ours"]["decel_mps2"] > r["paper"]["decel_mps2"]
-    swept = row_shape.shapes(slip_locked, plant_cfg, ecu_cfg)
-    assert len(swept) == 10 and all(d is not None for _, _, d, _ in swept)
-    assert not any(
-        abs(d / slip_locked.distance_m - 1.0) <= DISTANCE_TOL
-        and abs(t - slip_locked.time_s) <= TIME_TOL_S
-        for _, _, d, t in swept
-    )
-    _, _, d_long, t_long = max(swept, key=lambda x: x[3])
-    assert (
-        round(t_long, 2) == 2.02 and round(100 * (d_long / slip_locked.distance_m - 1), 1) == 1.1
-    )
-    # asphalt, SMC-PWM beats P1R4 beats no ABS fails on the locked wheel's 14.27 m
-    assert round(_row(results, 4, "asphalt", "off", "locked", 65.0)["ours"]["distance_m"], 2) == (
-        14.27
-    )
+
+    def decel(control, lever):
+        d = _row(results, 4, "asphalt", control, lever, 65.0)["ours"]["distance_m"]
+        return (65.0 / 3.6) ** 2 / (2.0 * d)
+
+    hold = ecu_cfg.flat["lift.hold_decel_mps2"]
+    assert decel("smc_pwm", "moderate") < hold < decel("off", "locked")
 
 
 def test_sustained_limit_is_where_the_rear_unloads(plant_cfg):
@@ -183,7 +131,7 @@ def test_no_paper_row_tips_the_bike_over(results):
             65.0,
             marks=pytest.mark.xfail(
                 strict=True,
-                reason="the locked wheel brakes at the lift limit itself (14.27 m); this ABS, "
+                reason="the locked wheel brakes at the lift limit itself (14.09 m); this ABS, "
                 "whose guard keeps the rear down below the limit, does not beat it (README)",
             ),
         ),

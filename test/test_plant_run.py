@@ -61,9 +61,11 @@ def test_the_report_reads_back_exactly_and_the_full_one_names_the_stop(plant_cfg
     assert full["road"] == "asphalt:5,slippery" and full["run_index"] == "3"
     assert float(full["t0_s"]) == 12.5 and full["clock"] == "realtime"
     assert "events" not in full  # each event is a status of its own (topics.EVENT_STATUS)
-    assert [e.name for e in plant.events] == ["road slippery x1 at 5 m"]
-    name, at = T.event_from_values(T.event_values(plant.events[0].name, plant.events[0].stamp_s))
-    assert (name, at) == (plant.events[0].name, plant.events[0].stamp_s)  # read back exactly
+    # (full compress on asphalt lifts the rear too: its events come beside the road's)
+    roads = [e for e in plant.events if e.name.startswith("road")]
+    assert [e.name for e in roads] == ["road slippery x1 at 5 m"]
+    name, at = T.event_from_values(T.event_values(roads[0].name, roads[0].stamp_s))
+    assert (name, at) == (roads[0].name, roads[0].stamp_s)  # read back exactly
 
 
 def test_a_next_stop_is_taken_only_between_stops_and_once():

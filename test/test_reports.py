@@ -28,13 +28,23 @@ def _stop(plant_cfg, ecu_cfg, **values):
 
 @pytest.fixture(scope="module")
 def faulty(plant_cfg, ecu_cfg):
-    """A stop with a wheel fault the ECU catches and a fault timed after the stop has ended."""
-    return _stop(plant_cfg, ecu_cfg, faults="front_wheel:zero@0.3 accel:offset:2.0@5.0")
+    """A stop with a wheel fault the ECU catches and a fault timed after the stop has ended (on
+    the slippery floor: on asphalt the fail-safe leaves the squeeze to the lever, which pitches
+    the bike over)."""
+    return _stop(
+        plant_cfg,
+        ecu_cfg,
+        road="slippery",
+        v0_kmh=45.0,
+        rider="t4_slippery_45_smc_pwm_moderate",
+        faults="front_wheel:zero@0.3 accel:offset:2.0@5.0",
+    )
 
 
 @pytest.fixture(scope="module")
 def tipped(plant_cfg, ecu_cfg):
-    """A locked front wheel at 100 km/h on grip x 1.2: over the front wheel."""
+    """A locked front wheel at 100 km/h on grip x 1.2: over the front wheel (as the body flips,
+    its accelerometer leaves its range first: the lamp lights)."""
     return _stop(
         plant_cfg,
         ecu_cfg,
@@ -80,11 +90,12 @@ def test_the_stop_summary_says_what_became_of_each_fault(faulty):
 
 
 def test_a_fault_the_ecu_cannot_see_is_reported_undetected(plant_cfg, ecu_cfg):
-    # the caliper sensor stuck at its reading while the ABS is idle: nothing disagrees with it
-    s = summarise(_stop(plant_cfg, ecu_cfg, faults="caliper_pressure:stuck@0.2")).as_dict()
+    # the master transmitter stuck at its reading: the law never reads it, and a master held
+    # at the squeeze's level disagrees with nothing
+    s = summarise(_stop(plant_cfg, ecu_cfg, faults="master_pressure:stuck@0.2")).as_dict()
     assert s["faults"][0]["detected_s"] is None and s["lamp_on_s"] is None
     lines = summary_lines(s)
-    assert lines[-1] == "  fault caliper_pressure:stuck from 0.20 s: not detected"
+    assert lines[-1] == "  fault master_pressure:stuck from 0.20 s: not detected"
     assert "  warning lamp            off" in lines
 
 
@@ -109,7 +120,12 @@ def test_the_figure_marks_each_fault_the_lamp_and_a_tip_over(faulty, tipped):
     assert faulty.failsafe_s == faulty.lamp_on_s
     faulty_later = type(faulty)(**{**vars(faulty), "failsafe_s": faulty.lamp_on_s + 0.5})
     assert ("ABS off (fail-safe)") in {m[3] for m in marks(faulty_later)}
-    assert [(t, label) for t, _, _, label in marks(tipped)] == [(tipped.tip_over_s, "tipped over")]
+    assert {d.code for d in tipped.detections} == {"ACCEL_RANGE"}
+    assert tipped.failsafe_s == tipped.lamp_on_s < tipped.tip_over_s
+    assert [(t, label) for t, _, _, label in marks(tipped)] == [
+        (tipped.lamp_on_s, "warning lamp"),
+        (tipped.tip_over_s, "tipped over"),
+    ]
 
 
 def _png_size(path) -> tuple[int, int]:

@@ -184,11 +184,12 @@ def test_a_grip_scale_scales_the_adhesion_the_plant_brakes_with(plant_cfg):
 def test_the_integration_step_still_converges_across_a_jump(plant_cfg, ecu_cfg, road, controller):
     """Halving and quartering the 1 ms sub-step: the stop across a grip step converges. Without
     ABS each halving moves it by under 0.5 %; with SMC-PWM (the median of 11 noise seeds: which
-    tick the law switches on spreads single stops by +-1 %) by under 1 %: from 65 km/h the
-    slippery floor's ABS stop carries a 0.6 % step error at 1 ms with or without a jump (README,
-    "Campaigns")."""
+    tick the law switches on spreads single stops by +-1 %) by under 1 % (measured at most
+    0.33 %, the slippery floor's ABS stop from 65 km/h without a jump; README, "Campaigns")."""
     seeds = (1,) if controller == "off" else tuple(range(1, 12))
-    lever = "t4_asphalt_65_smc_pwm_moderate"
+    # without ABS the locked-wheel row's rider (the ABS row's squeeze without ABS pitches the
+    # bike over on asphalt before the jump)
+    lever = "t4_asphalt_65_off_locked" if controller == "off" else "t4_asphalt_65_smc_pwm_moderate"
     by_step = {}
     for step in (1e-3, 5e-4, 2.5e-4):
         d = []
@@ -288,19 +289,21 @@ def test_a_stop_from_low_to_high_grip_ends_sooner_than_on_low_grip_alone(plant_c
 @pytest.mark.parametrize("at_m", [3.0, 6.0, 10.0])
 def test_smc_pwm_keeps_the_wheel_out_of_lock_after_a_high_to_low_step(plant_cfg, ecu_cfg, at_m):
     """In the second after the grip steps down, the front wheel is never locked longer than one
-    ABS cycle (the median time between SMC-PWM's releases before the step, about 50 ms)."""
+    ABS cycle (the median time between SMC-PWM's releases on asphalt with the same rider and no
+    step: about 50 ms; from 3 m the step comes before the law's third release)."""
     from motoabs_ros.sim.metrics import longest_lock_s, release_period_s
 
-    cfg = plant_cfg.with_scenario(
-        road=f"asphalt:{at_m},slippery", v0_kmh=65.0, lever="t4_asphalt_65_smc_pwm_moderate"
-    )
+    lever = "t4_asphalt_65_smc_pwm_moderate"
+    cfg = plant_cfg.with_scenario(road=f"asphalt:{at_m},slippery", v0_kmh=65.0, lever=lever)
     run = run_stop(cfg, ecu_cfg.make("smc_pwm"))
     jump = next(e.stamp_s for e in run.events if e.name.startswith("road "))
-    cycle = release_period_s(run, to_s=jump)
+    cycle = release_period_s(run_stop(cfg.with_scenario(road="asphalt"), ecu_cfg.make("smc_pwm")))
     assert cycle is not None and 0.02 < cycle < 0.2
     assert longest_lock_s(run, jump, jump + 1.0) <= cycle
-    # the same check catches a lock: without ABS the wheel stays locked through that second
-    off = run_stop(cfg, ecu_cfg.make("off"))
+    # the same check catches a lock: without ABS the locked-wheel row's rider keeps the wheel
+    # locked through that second (this squeeze without ABS pitches the bike over on asphalt)
+    off = run_stop(cfg.with_scenario(lever="t4_asphalt_65_off_locked"), ecu_cfg.make("off"))
+    assert off.outcome == "stopped"
     assert longest_lock_s(off, jump, jump + 1.0) > 0.9
 
 

@@ -2,7 +2,7 @@
 # floor, high to low) or up (low to high) under the front wheel part-way through the stop.
 # Three jump points (3, 6 and 10 m after the lever is gripped: in the first cycle, at about a
 # third, at about half of a 65 km/h stop) x three start speeds x every controller. The rider
-# squeezes as in the asphalt SMC-PWM row (10.9 MPa in 0.1 s: enough to lock either surface).
+# squeezes as in the asphalt SMC-PWM row (10.4 MPa in 94 ms: enough to lock either surface).
 # Run: motoabs campaign config/campaigns/mu_jump.yaml
 campaign:
   name: mu_jump

@@ -2,7 +2,7 @@
 # surfaces, for every controller. v0 20-130 km/h in 10 km/h steps x grip scale 0.5-1.2 in steps
 # of 0.05 (the whole curve of the surface times the scale: a wet or worn road below 1, a grippier
 # compound above) x 2 surfaces x 3 controllers = 1080 stops. The rider squeezes as in the asphalt
-# SMC-PWM row (10.9 MPa in 0.1 s), hard enough to lock every case without ABS; without ABS on
+# SMC-PWM row (10.4 MPa in 94 ms), hard enough to lock every case without ABS; without ABS on
 # high grip and at low speed that squeeze pitches the bike over its front wheel: the map marks it.
 # Run: motoabs campaign config/campaigns/robustness.yaml
 campaign:

@@ -191,9 +191,14 @@ def healthy_stops(
 
 
 def false_alarms(
-    plant: PlantConfig, ecu: EcuConfig, stops: list[dict[str, Any]]
+    plant: PlantConfig,
+    ecu: EcuConfig,
+    stops: list[dict[str, Any]],
+    tipped: list[dict[str, Any]] | None = None,
 ) -> list[dict[str, Any]]:
-    """Every healthy stop in which the monitor saw anything (a detection, the lamp, fail-safe)."""
+    """Every healthy stop in which the monitor saw anything (a detection, the lamp, fail-safe).
+    The stops that went over the front wheel are left out, and appended to ``tipped`` (with
+    their ``tip_over_s``) where it is given."""
     out = []
     for st in stops:
         cfg = plant.with_scenario(
@@ -206,7 +211,9 @@ def false_alarms(
         s = summarise(run_stop(cfg, ecu.make(st["controller"])))
         if s.outcome == "tipped over":
             # over the front wheel the body flips and the accelerometer leaves its range for
-            # real: an accident, not a healthy stop (counted by ``tipped_over_stops``)
+            # real: an accident, not a healthy stop
+            if tipped is not None:
+                tipped.append({**st, "tip_over_s": s.tip_over_s})
             continue
         if s.detections or s.lamp_on_s is not None or s.failsafe_s is not None:
             out.append(

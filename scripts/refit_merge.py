@@ -1,0 +1,64 @@
+"""Lay the two copies ``scripts/refit.sh`` calibrated together and compare them with config/.
+
+The values a copy's calibration moved (against the unchanged copy ``base``): asphalt's tyre and
+rider inputs from the asphalt copy; the slippery tyre, its rider inputs and every other value
+(the ECU gains) from the slippery copy, as the refit of 2026-12-22 was laid together. Prints
+each that differs from config/ with both figures; ``--write`` lays them into config/ (comments
+kept). Exit 1 when values differ and were not written.
+
+    python scripts/refit_merge.py WORK_DIR [--write]
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+import calibrate  # scripts/calibrate.py: its files are this checkout's config/
+
+from motoabs_ros.config import load_param_file
+from motoabs_ros.ecu.ecu import ECU_FILE_LAYOUT, ECU_NODE
+from motoabs_ros.model.plant import PLANT_FILE_LAYOUT, PLANT_NODE
+
+
+def flat(root: Path) -> dict[str, Any]:
+    """Every value of a tree's config/plant.yaml and config/ecu.yaml, by its flat name."""
+    return {
+        **load_param_file(root / "config" / "plant.yaml", PLANT_NODE, PLANT_FILE_LAYOUT),
+        **load_param_file(root / "config" / "ecu.yaml", ECU_NODE, ECU_FILE_LAYOUT),
+    }
+
+
+def merged(work: Path) -> dict[str, Any]:
+    """The values the calibration moved: asphalt's from the asphalt copy, all others from the
+    slippery copy."""
+    base, a, s = flat(work / "base"), flat(work / "asphalt"), flat(work / "slippery")
+    out = {}
+    for k, v in base.items():
+        fitted = (a if "asphalt" in k else s)[k]
+        if fitted != v:
+            out[k] = fitted
+    return out
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("work", type=Path, help="the folder scripts/refit.sh calibrated in")
+    ap.add_argument("--write", action="store_true", help="lay the merged values into config/")
+    args = ap.parse_args()
+    new, now = merged(args.work), flat(calibrate.ROOT)
+    differ = {k: v for k, v in new.items() if now.get(k) != v}
+    for k, v in sorted(differ.items()):
+        print(f"{k:52} config {now.get(k)!r:>22}  refit {v!r:>22}")
+    print(f"{len(differ)} of the {len(new)} values the calibration moved differ from config/")
+    if args.write and differ:
+        calibrate.write({k: v for k, v in differ.items() if isinstance(v, float)})
+        print("written into config/")
+        return 0
+    return 1 if differ else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
