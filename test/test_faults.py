@@ -525,6 +525,24 @@ def test_a_healthy_stop_over_the_front_wheel_is_left_out_and_listed(plant_cfg, e
     assert tipped[0]["tip_over_s"] == direct.tip_over_s
 
 
+def test_a_release_is_judged_against_the_highest_caliper_pressure_since_it_began(
+    plant_cfg, ecu_cfg
+):
+    """P1R4's first release on the Table 3 asphalt high-lever row: the 12 MPa squeeze still
+    raises the caliper for a tick after the cam begins to open (10.4 to 11.8 MPa), which then
+    falls to 4.8 MPa by the time the ECU's model of the cam has opened a whole travel: 59 % of
+    the highest pressure, a healthy modulator. Judged against the pressure at the release's
+    first tick (6.7 MPa) it had lost only 27 %, which MODULATOR_NO_RESPONSE flagged."""
+    cfg = plant_cfg.with_scenario(surface="asphalt", lever="t3_asphalt_65_off_high", faults="")
+    run = run_stop(cfg, ecu_cfg.make("p1r4"))
+    pc = run.array("truths", "caliper_pressure_pa")
+    t = run.array("truths", "stamp_s")
+    first = (t > 0.015) & (t < 0.05)
+    assert pc[first].max() > 1.5 * pc[first][0]  # the caliper still rose as the cam opened
+    assert run.outcome == "stopped"
+    assert [d.code for d in run.detections] == []
+
+
 @pytest.mark.parametrize(("surface", "at_s"), [("asphalt", 0.16), ("slippery", 0.17)])
 def test_a_motor_that_opens_with_the_cam_lifted_is_found_once_the_cam_should_be_home(
     plant_cfg, ecu_cfg, surface, at_s

@@ -763,9 +763,10 @@ class Monitor:
             ):  # not opening, or no reference (NaN)
                 self._ref_open = (cam, pc)
                 self._open_checks = 0
-            elif fresh and pc > self._ref_open[1]:
+            elif pc > self._ref_open[1]:
                 # opening, the caliper may still rise at first (a hard squeeze outpacing the
-                # release): the pressure the cam must bring down is the highest it reached
+                # release): the pressure the cam must bring down is the highest it reached (a
+                # reading held from an earlier sample is never above it)
                 self._ref_open = (self._ref_open[0], pc)
             self._home = self._home + 1 if cam == 0.0 else 0
             opened = cam - self._ref_open[0]
