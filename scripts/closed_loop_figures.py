@@ -11,7 +11,7 @@ import statistics
 
 from motoabs_ros.ecu.ecu import load_ecu_config
 from motoabs_ros.model.plant import load_plant_config
-from motoabs_ros.sim.closedloop import run_stop
+from motoabs_ros.sim.closedloop import ending, run_stop
 from motoabs_ros.sim.faultcampaign import STOPS, ecu_dies
 from motoabs_ros.sim.paper import ROWS, PaperRow, row_scenario
 from motoabs_ros.sim.scenario import configure
@@ -60,10 +60,7 @@ def main() -> None:
         for motor in (False, True):
             d = ecu_dies(plant, ecu, surface, motor)
             end, no_abs = (
-                f"{s.distance_m:.2f} m"
-                if s.outcome == "stopped"
-                else f"over the front wheel at {s.tip_over_s:.2f} s"
-                for s in (d.plant, d.no_abs)
+                ending(s.outcome, s.distance_m, s.tip_over_s) for s in (d.plant, d.no_abs)
             )
             print(
                 f"  {surface:9s} {'motor dead too' if motor else 'watchdog home '}: {end} "

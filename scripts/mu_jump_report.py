@@ -19,7 +19,7 @@ from motoabs_ros.config import config_dir
 from motoabs_ros.ecu.ecu import load_ecu_config
 from motoabs_ros.model.plant import load_plant_config
 from motoabs_ros.sim.campaign import load_campaign
-from motoabs_ros.sim.closedloop import Run, run_stop
+from motoabs_ros.sim.closedloop import Run, ending, run_stop
 from motoabs_ros.sim.metrics import GOOD_SLIP_BAND, longest_lock_s, release_period_s
 from motoabs_ros.sim.scenario import apply
 
@@ -114,11 +114,7 @@ def main() -> None:
             assert j is not None
             cycle = release_period_s(run, to_s=j)
             cycle_text = "-" if cycle is None else f"{cycle * 1e3:.0f} ms"
-            end = (
-                f"{run.distance_m:6.2f} m"
-                if run.outcome == "stopped"
-                else f"over the front wheel at {run.tip_over_s:.2f} s ({run.distance_m:.2f} m)"
-            )
+            end = ending(run.outcome, run.distance_m, run.tip_over_s)
             print(
                 f"  {law:8s} {end}; step at {j:.2f} s; longest lock in the "
                 f"{AFTER_S:.0f} s after it {longest_lock_s(run, j, j + AFTER_S):.2f} s; ABS cycle "

@@ -12,7 +12,7 @@ import pytest
 
 from motoabs_ros.sim import campaign_report as report
 from motoabs_ros.sim.campaign import Campaign, execute, parse_campaign, run_chunk
-from motoabs_ros.sim.closedloop import run_stop
+from motoabs_ros.sim.closedloop import ending, run_stop
 from motoabs_ros.sim.metrics import summarise, summary_lines
 from motoabs_ros.sim.plots import marks, plot_run
 from motoabs_ros.sim.scenario import configure
@@ -109,6 +109,16 @@ def test_a_stop_over_the_front_wheel_is_reported_as_such(tipped):
     assert (s["outcome"], s["stopped"]) == ("tipped over", False)
     assert (s["time_s"], s["distance_m"], s["decel_mps2"]) == (None, None, None)
     assert s["tip_over_s"] == tipped.tip_over_s is not None
+
+
+def test_a_stop_s_ending_is_its_distance_or_its_tip_over(faulty, tipped):
+    assert ending(faulty.outcome, faulty.distance_m, faulty.tip_over_s) == (
+        f"{faulty.distance_m:.2f} m"
+    )
+    assert ending(tipped.outcome, tipped.distance_m, tipped.tip_over_s) == (
+        f"over the front wheel at {tipped.tip_over_s:.2f} s ({tipped.distance_m:.2f} m)"
+    )
+    assert ending(None, 98.765, None) == "cut off at 98.77 m"
 
 
 def test_the_figure_marks_each_fault_the_lamp_and_a_tip_over(faulty, tipped):

@@ -44,6 +44,16 @@ class Run:
         return np.array([getattr(x, name) for x in getattr(self, source)], dtype=float)
 
 
+def ending(outcome: str | None, distance_m: float, tip_over_s: float | None) -> str:
+    """How a stop ended, in a report's words: its distance, or when it went over the front wheel
+    (with the distance covered until then), or that it was cut off (a Run or a Plant's figures)."""
+    if outcome == "stopped":
+        return f"{distance_m:.2f} m"
+    if outcome == "tipped over":
+        return f"over the front wheel at {tip_over_s:.2f} s ({distance_m:.2f} m)"
+    return f"cut off at {distance_m:.2f} m"
+
+
 def run_stop(
     plant_cfg: PlantConfig, ecu: Ecu, max_duration_s: float = MAX_DURATION_S, record: bool = True
 ) -> Run:
