@@ -54,7 +54,7 @@ def main() -> int:
         print(f"{k:52} config {now.get(k)!r:>22}  refit {v!r:>22}")
     print(f"{len(differ)} of the {len(new)} values the calibration moved differ from config/")
     if args.write and differ:
-        calibrate.write({k: v for k, v in differ.items() if isinstance(v, float)})
+        calibrate.write(differ)
         print("written into config/")
         return 0
     return 1 if differ else 0
