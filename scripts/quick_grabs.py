@@ -16,8 +16,8 @@ import dataclasses
 import numpy as np
 
 from motoabs_ros.ecu.ecu import load_ecu_config
-from motoabs_ros.model.plant import load_plant_config
-from motoabs_ros.sim.closedloop import run_stop
+from motoabs_ros.model.plant import PlantConfig, load_plant_config
+from motoabs_ros.sim.closedloop import Run, run_stop
 
 RIDERS = (
     "t4_asphalt_65_smc_pwm_moderate",
@@ -31,6 +31,25 @@ RAMPS_S = (0.03, 0.04, 0.06)
 SPEEDS_KMH = (40.0, 65.0, 90.0, 120.0)
 LAWS = ("smc_pwm", "p1r4")
 MOVING_MPS = 1.0  # the change at the stop's very end (the deceleration ends at once) is left out
+LAST_S = 0.1  # a stop's last tenth of a second over the front wheel is the flip, not the brake
+
+
+def full_travel(run: Run, plant: PlantConfig) -> str:
+    """Since when the cam stood at full travel without a break until just before the stop's end
+    (the last LAST_S, the body flipping, left out), and the caliper then and at the end (a
+    modulator whose stroke has run out can take no more pressure away)."""
+    t = run.array("truths", "stamp_s")
+    before = t <= t[-1] - LAST_S
+    cam = run.array("truths", "cam_rad")[before]
+    pc = run.array("truths", "caliper_pressure_pa") / 1e6
+    below = np.nonzero(cam < plant.params.modulator.cam_travel_rad - 1e-9)[0]
+    i = int(below[-1]) + 1 if below.size else 0
+    if i >= cam.size:
+        return f"the cam short of full travel {LAST_S:.1f} s before the end"
+    return (
+        f"cam at full travel from {t[i]:.2f} s, the caliper {pc[i]:.1f} MPa then, "
+        f"{pc[-1]:.1f} MPa at the end ({run.tip_over_s:.2f} s)"
+    )
 
 
 def main() -> None:
@@ -60,7 +79,7 @@ def main() -> None:
                     if run.lamp_on_s is not None:
                         lamps.append(f"{what} (at {run.lamp_on_s:.2f} s)")
                     if run.outcome != "stopped":
-                        over.append(what)
+                        over.append(f"{what}: {full_travel(run, plant)}")
     print(f"{stops} stops: over the front wheel {len(over)}, lamp lit {len(lamps)}")
     for w in over:
         print(f"  over: {w}")

@@ -532,7 +532,7 @@ def test_a_release_is_judged_against_the_highest_caliper_pressure_since_it_began
     raises the caliper for a tick after the cam begins to open (10.4 to 11.8 MPa), which then
     falls to 4.8 MPa by the time the ECU's model of the cam has opened a whole travel: 59 % of
     the highest pressure, a healthy modulator. Judged against the pressure at the release's
-    first tick (6.7 MPa) it had lost only 27 %, which MODULATOR_NO_RESPONSE flagged."""
+    first tick (6.6 MPa read) it had lost only 27 %, which MODULATOR_NO_RESPONSE flagged."""
     cfg = plant_cfg.with_scenario(surface="asphalt", lever="t3_asphalt_65_off_high", faults="")
     run = run_stop(cfg, ecu_cfg.make("p1r4"))
     pc = run.array("truths", "caliper_pressure_pa")
@@ -541,6 +541,22 @@ def test_a_release_is_judged_against_the_highest_caliper_pressure_since_it_began
     assert pc[first].max() > 1.5 * pc[first][0]  # the caliper still rose as the cam opened
     assert run.outcome == "stopped"
     assert [d.code for d in run.detections] == []
+    # the figures above, from what the ECU read: the release's first command, then the ECU's
+    # model of the cam (no-load speed, from its commands) until it has opened a whole travel
+    m = ecu_cfg.monitor
+    u = run.array("outputs", "command")
+    read = run.array("samples", "caliper_pressure_pa")
+    k0 = int(np.argmax(u < 0.0))
+    cam, k = 0.0, k0
+    while cam <= m.modulator_travel_rad:
+        cam = min(m.cam_travel_rad, max(0.0, cam - u[k] * m.cam_speed_radps * 0.01))
+        k += 1
+    highest = read[k0 : k + 1].max()
+    lost_from_highest, lost_from_start = 1.0 - read[k] / highest, 1.0 - read[k] / read[k0]
+    assert lost_from_highest > m.modulator_response_share > lost_from_start, (
+        lost_from_highest,
+        lost_from_start,
+    )
 
 
 @pytest.mark.parametrize(("surface", "at_s"), [("asphalt", 0.16), ("slippery", 0.17)])
