@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import check_smc_pwm_table4_stops, table4_abs_scenario
+from conftest import load_script
 
 from motoabs_ros.ecu.controllers import CONTROLLERS
 from motoabs_ros.errors import ConfigError
@@ -12,10 +12,38 @@ from motoabs_ros.model.plant import Plant
 from motoabs_ros.sim.closedloop import run_stop
 from motoabs_ros.sim.metrics import summarise
 
+calibrate = load_script("calibrate")
+
+
+def table4_abs_scenario(plant_cfg, surface: str, controller: str, seed: int = 1):
+    """The paper's Table 4 stop of ``controller`` on ``surface``, with its rider input."""
+    v0 = 65.0 if surface == "asphalt" else 45.0
+    lever = f"t4_{surface}_{v0:.0f}_{controller}_moderate"
+    return plant_cfg.with_scenario(surface=surface, v0_kmh=v0, lever=lever, seed=seed)
+
 
 @pytest.mark.parametrize("surface", ["asphalt", "slippery"])
 def test_smc_pwm_holds_the_slip_band_and_never_locks_the_first_cycle(plant_cfg, ecu_cfg, surface):
-    check_smc_pwm_table4_stops(plant_cfg, ecu_cfg, surface)
+    """Table 4's SMC-PWM stop on ``surface`` over seeds 1-5 holds the slip band (median at least
+    85 %), never locks the wheel while ABS acts, leaves the caliper above 0.2 MPa in its first
+    cycle (calibrate.py's window), and really controls (the same rider without ABS locks the
+    wheel or goes over the front wheel)."""
+    bands = []
+    for seed in range(1, 6):
+        run = run_stop(
+            table4_abs_scenario(plant_cfg, surface, "smc_pwm", seed), ecu_cfg.make("smc_pwm")
+        )
+        s = summarise(run)
+        assert s.abs_active_share > 0.8
+        bands.append(s.slip_in_band_share)
+        # the first cycle: no lock (slip above 0.9), and the caliper is not dumped to zero
+        peak, low = calibrate.first_cycle(run)
+        assert peak < 0.9 and low > 2e5, (seed, peak, low)
+        active = run.array("outputs", "abs_active").astype(bool)
+        assert not (run.array("truths", "slip")[: active.size][active] > 0.9).any()
+    assert np.median(bands) >= 0.85, bands
+    off = run_stop(table4_abs_scenario(plant_cfg, surface, "smc_pwm"), ecu_cfg.make("off"))
+    assert off.outcome == "tipped over" or np.mean(off.array("truths", "slip") > 0.9) > 0.5
 
 
 @pytest.mark.parametrize("surface", ["asphalt", "slippery"])

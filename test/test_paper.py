@@ -4,16 +4,14 @@ over noise seeds, the rows beyond the tip-over limit marked from the paper's own
 from __future__ import annotations
 
 import pytest
-from conftest import (
-    check_paper_row_within_bounds,
-    check_step_halving_moves_every_row_under_half_a_percent,
-)
 
 from motoabs_ros.model.bike import GRAVITY_MPS2, loads
 from motoabs_ros.model.plant import load_plant_config
 from motoabs_ros.sim.paper import (
     DEFAULT_SEEDS,
+    DISTANCE_TOL,
     ROWS,
+    TIME_TOL_S,
     compare,
     sustained_limit_mps2,
 )
@@ -54,7 +52,14 @@ def _reachable(row):
 
 @pytest.mark.parametrize("key", list(_params(_reachable)))
 def test_row_within_one_percent_and_30_ms(results, key):
-    check_paper_row_within_bounds(_row(results, *key))
+    # at rest, distance within 1 %, time (where the paper gives one) within 0.03 s, and not
+    # beyond the tip-over limit
+    r = _row(results, *key)
+    assert not r["beyond_tip_over"]
+    assert r["ours"]["tipped_over"] == 0, r
+    assert abs(r["ours"]["distance_m"] / r["paper"]["distance_m"] - 1.0) <= DISTANCE_TOL, r
+    if "time_s" in r["paper"]:
+        assert abs(r["ours"]["time_s"] - r["paper"]["time_s"]) <= TIME_TOL_S, r
 
 
 def test_every_reachable_row_is_checked_the_locked_wheel_rows_too(results):
@@ -186,5 +191,10 @@ def test_json_rows_carry_the_documented_fields(results):
 
 @pytest.mark.sweep  # untraced: conftest
 def test_halving_the_step_moves_every_row_by_under_half_a_percent(plant_cfg, ecu_cfg):
-    # closed-loop rows included, as medians over the same seeds
-    check_step_halving_moves_every_row_under_half_a_percent(plant_cfg, ecu_cfg)
+    # closed-loop rows included, as medians over the same seeds (5)
+    fine = plant_cfg.with_step(plant_cfg.params.integration.step_s / 2)
+    coarse_rows = compare(plant_cfg, ecu_cfg, seeds=5)
+    fine_rows = compare(fine, ecu_cfg, seeds=5)
+    for a, b in zip(coarse_rows, fine_rows):
+        key = (a["table"], a["surface"], a["control"], a["lever"], a["v0_kmh"])
+        assert abs(b["ours"]["distance_m"] / a["ours"]["distance_m"] - 1.0) < 0.005, key
