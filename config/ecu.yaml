@@ -15,12 +15,16 @@
       accel_filter_s: 0.009389758643695557  # fitted with P1R4: smooths the encoder-difference wheel acceleration
     lift:                     # rear lift-off mitigation (ecu/lift.py; README "Pitch and the rear lift")
       enabled: true
-      hold_decel_mps2: 11.543003775710106  # the rear unloads at g La / HG = 11.84 m/s^2 (Table 1): above this the pressure is not raised
-      lift_decel_mps2: 9.0    # a rear faster than the estimate only counts while braking this hard; lifted, released above it, held below
+      hold_decel_mps2: 11.6   # the rear unloads at g La / HG = 11.84 m/s^2 at rest (Table 1): held 2 % below it, a margin for a rider who sits higher (HG); the shortest asphalt ABS stops come at 11.7 (SMC-PWM 14.40 m against 14.49, README "Pitch and the rear lift")
+      hold_rise_per_m: 0.001293  # the wind's moment raises the limit by k Hw / (M HG) = 0.15 x 0.8 / (160 x 0.58) per (m/s)^2
+      lift_decel_mps2: 9.0    # the guard engages above it, and a rear faster than the estimate only counts as lifted while braking this hard
       rear_margin_mps: 0.3    # a lifted rear spins down at 5 rad/s^2 while the bike slows at ~12 m/s^2: 0.3 m/s in ~30 ms
-      lead_s: 0.04            # above lift_decel the deceleration is judged 40 ms ahead along its rise: the caliper answers within a tick, the pitch builds over a few
-      excess_gain_per_mps2: 0.37927083333883  # released at this duty per m/s^2 beyond the hold level
-      release_duty: 1.0       # full release while the rear is up and the bike still brakes hard: a pitching bike only comes back with less grip
+      decel_per_pa: 2.33e-6   # brake gain 8e-5 N m/Pa over 160 kg x 0.215 m: the pressure of the held deceleration at steady slip
+      integral_gain_pa_per_mps2s: 1.0e7  # 0.1 MPa a second per m/s^2 of error: the target settles in ~40 ms (2.33 m/s^2 per MPa)
+      pressure_gain_per_pa: 1.2e-6  # full duty at 0.83 MPa from the target: the cam moves the caliper ~100 MPa/s at full duty
+      lead_s: 0.01            # the caliper judged a tick ahead along its rise: the cam's first travel does not yet close the valve
+      windup_pa: 5.0e5        # while the law asks for less, the target stays within 0.5 MPa of the caliper
+      lifted_drop_mps2: 2.0   # the rear up: held 2 m/s^2 lower, so the bike pitches back (0.5 and 1: more quick grabs tipped over)
       clear_samples: 2        # the landed rear reads the estimate again for 20 ms: the rear is down
     smc_pwm:
       target_slip: 0.2        # paper: S* = 0.2
@@ -75,4 +79,6 @@
       modulator_response_pa: 1.0e6    # room of at least 1 MPa for the caliper to move; home, it reads within 1 MPa of master
       modulator_response_share: 0.3   # and 30 % of it covered: a dead motor covers none; a healthy one at P1R4's slow release duty only 43 % when the model reaches full lift (the loaded cam is slower: robustness grid, asphalt 90 km/h x0.95)
       modulator_samples: 3    # and so for three samples in a row (a pressure glitch is not a dead motor)
+      caliper_frozen_samples: 3  # a noisy transmitter never repeats to the bit while the released cam moves a caliper held 1 MPa (modulator_response_pa) below the master
+      modulator_min_duty: 0.1  # a release under 10 % duty starts afresh: the lift guard holds the caliper against the orifice's refill by bleeding at 2-6 % (a whole travel of it at 120 km/h)
       failsafe_return_s: 0.5  # full travel home takes 0.14 s at no load, longer loaded

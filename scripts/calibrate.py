@@ -94,7 +94,6 @@ SHARED = {
     "p1r4.apply_duty": (0.1, 1.0, False),
     "ecu.accel_filter_s": (0.0, 0.05, False),
     "lift.hold_decel_mps2": (10.0, 11.8, False),
-    "lift.excess_gain_per_mps2": (0.1, 2.0, False),
 }
 RAMP = (0.03, 0.6)
 PEAK = (0.5e6, 1.2e7)

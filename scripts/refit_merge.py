@@ -4,7 +4,9 @@ The values a copy's calibration moved (against the unchanged copy ``base``): asp
 rider inputs from the asphalt copy; the slippery tyre, its rider inputs and every other value
 (the ECU gains) from the slippery copy, as the refit of 2026-12-22 was laid together. Prints
 each that differs from config/ with both figures; ``--write`` lays them into config/ (comments
-kept). Exit 1 when values differ and were not written.
+kept). Exit 1 when values differ and were not written. The rear-lift guard's two values are
+listed apart and never written: the guard became a pressure regulator after the refit
+(``REPLACED``), and its gains are set in config/ecu.yaml with their reasons.
 
     python scripts/refit_merge.py WORK_DIR [--write]
 """
@@ -21,6 +23,10 @@ import calibrate  # scripts/calibrate.py: its files are this checkout's config/
 from motoabs_ros.config import load_param_file
 from motoabs_ros.ecu.ecu import ECU_FILE_LAYOUT, ECU_NODE
 from motoabs_ros.model.plant import PLANT_FILE_LAYOUT, PLANT_NODE
+
+#: Values the refit fitted for a guard that has since been replaced (ecu/lift.py): the
+#: threshold guard's hold level and release gain. The regulator holds 2 % below the lift limit.
+REPLACED = frozenset({"lift.hold_decel_mps2", "lift.excess_gain_per_mps2"})
 
 
 def flat(root: Path) -> dict[str, Any]:
@@ -49,6 +55,8 @@ def main() -> int:
     ap.add_argument("--write", action="store_true", help="lay the merged values into config/")
     args = ap.parse_args()
     new, now = merged(args.work), flat(calibrate.ROOT)
+    for k in sorted(REPLACED & set(new)):
+        print(f"{k:52} refit {new.pop(k)!r:>22}  (the guard it was fitted for is replaced)")
     differ = {k: v for k, v in new.items() if now.get(k) != v}
     for k, v in sorted(differ.items()):
         print(f"{k:52} config {now.get(k)!r:>22}  refit {v!r:>22}")

@@ -744,6 +744,90 @@ def _released(ticks, duty=1.0):
     return [0.0] + [-duty] * (ticks - 1)
 
 
+@pytest.mark.parametrize(
+    ("case", "frozen"),
+    [
+        ("repeats", True),
+        ("moves", False),  # a bit of change each sample: live
+        ("at_master", False),  # within 1 MPa of the master: the spool may be open
+        ("applied", False),  # the cam turned to compress: it may have stalled on the load
+        ("low", False),  # under 1 MPa: a released caliper may read 0 for long
+    ],
+)
+def test_a_caliper_that_repeats_while_the_released_cam_moves_it_is_frozen(ecu_cfg, case, frozen):
+    """The lift guard regulates on the caliper transmitter, so a reading stuck at its last value
+    must be caught: released (any duty) with the caliper held 3 MPa under the master, the
+    same reading to the bit on the next sample is a detection, and caliper_frozen_samples (3)
+    in a row confirm it (30 ms). Each case changes one condition; none of them is a fault."""
+    p = ecu_cfg.monitor
+    assert p.caliper_frozen_samples == 3
+    duty = -0.3 if case == "applied" else 0.3
+    pm = 5.5e6 if case == "at_master" else 8e6
+    base = 0.8e6 if case == "low" else 5e6
+    pc = (lambda k: base + k) if case == "moves" else base
+    mon = Monitor(p)
+    _modulator_ticks(mon, ecu_cfg, _released(5, duty), pm=pm, pc=pc)
+    rec = mon.memory.get("CALIPER_PRESSURE_FROZEN")
+    assert (rec is not None) is frozen, mon.memory
+    if frozen:
+        assert rec.signal == "caliper_pressure"
+        assert (rec.detected_s, rec.confirmed_s) == (pytest.approx(0.01), pytest.approx(0.03))
+        assert mon.failsafe
+
+
+def test_a_caliper_repeating_with_the_cam_model_at_full_lift_is_not_frozen(ecu_cfg):
+    """At full lift the cam cannot move the caliper further (a whole travel out at full duty
+    takes 14 ticks of the model): a repeating reading there is no evidence; before, it is."""
+    p = ecu_cfg.monitor
+    ticks = math.ceil(p.cam_travel_rad / (p.cam_speed_radps * 0.01)) + 1
+    mon = Monitor(dataclasses.replace(p, caliper_frozen_samples=1000))
+    pcs = [5e6 + k for k in range(ticks)] + [5e6 + ticks] * 5
+    _modulator_ticks(mon, ecu_cfg, _released(ticks + 5), pm=8e6, pc=lambda k: pcs[k])
+    assert "CALIPER_PRESSURE_FROZEN" not in mon.memory, mon.memory
+    early = Monitor(dataclasses.replace(p, caliper_frozen_samples=1000))
+    _modulator_ticks(early, ecu_cfg, _released(4), pm=8e6, pc=5e6)
+    assert early.memory["CALIPER_PRESSURE_FROZEN"].count == 3
+
+
+def test_a_slow_bleed_is_no_test_of_the_motor(ecu_cfg):
+    """The lift guard holds the caliper against the orifice's refill by bleeding at a few per
+    cent: the ECU's cam model runs out a whole travel of it and more while the caliper does not
+    fall. Under modulator_min_duty (0.1) each sample starts the judged travel afresh, so that is
+    no MODULATOR_NO_RESPONSE; the same at 0.1 is (the check's control)."""
+    p = ecu_cfg.monitor
+    assert p.modulator_min_duty == 0.1
+    slow = p.modulator_min_duty * 0.99
+    ticks = math.ceil(p.modulator_travel_rad / (p.cam_speed_radps * 0.01 * slow)) + 10
+    pc = lambda k: 5e6 + (k % 2)  # noqa: E731  (live: a bit of change each sample)
+    mon = Monitor(p)
+    _modulator_ticks(mon, ecu_cfg, _released(ticks, slow), pm=8e6, pc=pc)
+    assert "MODULATOR_NO_RESPONSE" not in mon.memory, mon.memory
+    control = Monitor(p)
+    _modulator_ticks(control, ecu_cfg, _released(ticks, p.modulator_min_duty), pm=8e6, pc=pc)
+    assert control.memory["MODULATOR_NO_RESPONSE"].confirmed_s is not None
+
+
+def test_the_lift_guard_keeps_the_last_deceleration_over_an_implausible_one(ecu_cfg):
+    """A deceleration that falls by more than accel_drop_max_mps2 in a tick with the wheel
+    neither spinning up nor locking (ACCEL_IMPLAUSIBLE, a spike) is not what the guard's
+    integral takes: it keeps the one before (without it, 20 m/s^2 for one sample moves the
+    target by 2 MPa)."""
+    ecu = ecu_cfg.make("smc_pwm")
+    r = ecu_cfg.params.wheel_radius_m
+    v = 15.0
+    for k in range(4):
+        ecu.step(SensorSample(0.01 * k, v / r, v / r, -10.0 - 0.01 * k, 8e6, 6.5e6 + k))
+        v -= 0.1
+    before = ecu.lift.target_pa
+    out = ecu.step(SensorSample(0.04, v / r, v / r, -10.0 + 8.0, 8e6, 6.5e6 + 4))
+    assert out.lift_guard  # the caliper above the target: the guard caps the law
+    assert ecu.monitor.suspect("ACCEL_IMPLAUSIBLE")
+    lp = ecu_cfg.lift
+    hold = lp.hold_decel_mps2 + lp.hold_rise_per_m * ecu.estimator.speed_mps**2
+    step = lp.integral_gain_pa_per_mps2s * (hold - 10.03) * 0.01
+    assert ecu.lift.target_pa == pytest.approx(before + step)
+
+
 def test_a_release_resumed_after_a_hold_is_judged_from_where_the_hold_left_the_caliper(ecu_cfg):
     """Released for six ticks (the cam model at 1.35 rad, the caliper down from 5 to 3 MPa), held
     three, then released again with the motor dead (the caliper stays at 3 MPa): the cam model
@@ -1323,9 +1407,9 @@ def test_the_ecu_hands_its_monitor_the_abs_speed_in_metres_per_second(ecu_cfg, s
 @pytest.mark.parametrize("rear_fault", [False, True])
 def test_the_lift_guard_reads_the_rear_wheel_only_while_the_monitor_trusts_it(ecu_cfg, rear_fault):
     """Braking at 10 m/s^2 with the rear reading 2 m/s above the front: a trusted rear is a
-    lifted rear (the guard releases within a few samples); once a rear-wheel fault is confirmed
+    lifted rear (the guard holds lifted_drop_mps2 lower); once a rear-wheel fault is confirmed
     (the ECU carries on degraded, no fail-safe) the guard is handed no rear wheel and never
-    counts the rear as up."""
+    counts the rear as up (it still regulates the caliper, at the grounded hold)."""
     ecu = ecu_cfg.make("smc_pwm")
     if rear_fault:
         ecu.monitor.report("REAR_WHEEL_RATE", "rear_wheel", 0.0)
@@ -1337,22 +1421,33 @@ def test_the_lift_guard_reads_the_rear_wheel_only_while_the_monitor_trusts_it(ec
         for k in range(8)
     ]
     assert ecu.monitor.rear_trusted is not rear_fault and not ecu.monitor.failsafe
-    assert any(o.lift_guard for o in outs) is not rear_fault, outs
+    assert all(o.lift_guard for o in outs[1:]), outs  # 6 MPa: above the held pressure
     assert ecu.lift.lifted is not rear_fault
-
-
-def test_the_lift_guard_judges_ahead_from_an_accelerometer_reading_of_zero(ecu_cfg):
-    """A reading of exactly 0 m/s^2 is a deceleration of 0, not a missing one: from it to 9.5
-    m/s^2 (above lift_decel, 9) in 10 ms the guard judges the deceleration lead_s (40 ms) ahead
-    along that rise: 9.5 + 0.04 x 9.5 / 0.01 = 47.5 m/s^2."""
     lp = ecu_cfg.lift
-    assert (lp.lift_decel_mps2, lp.lead_s) == (9.0, 0.04)
+    hold = lp.hold_decel_mps2 + lp.hold_rise_per_m * ecu.estimator.speed_mps**2
+    drop = 0.0 if rear_fault else lp.lifted_drop_mps2
+    assert ecu.lift.hold_mps2 == pytest.approx(hold - drop)
+
+
+def test_the_ecu_hands_the_lift_guard_the_caliper_transmitter_s_reading(ecu_cfg):
+    """The guard regulates the caliper pressure its transmitter reads: braking at 9.5 m/s^2
+    (above lift_decel, 9) the SMC-PWM law's apply is capped at the pressure gain times the
+    target (the held deceleration's pressure and one sample of the integral) less the reading
+    judged lead_s ahead along its rise (5 to 6 MPa in 10 ms)."""
+    lp = ecu_cfg.lift
     ecu = ecu_cfg.make("smc_pwm")
     r = ecu_cfg.params.wheel_radius_m
-    ecu.step(SensorSample(0.0, 15.0 / r, 15.0 / r, 0.0, 1e6, 1e6))
-    assert ecu.lift.ahead_mps2 == 0.0
-    ecu.step(SensorSample(0.01, 14.95 / r, 14.95 / r, -9.5, 6e6, 6e6))
-    assert ecu.lift.ahead_mps2 == pytest.approx(9.5 + 0.04 * 9.5 / 0.01)
+    ecu.step(SensorSample(0.0, 15.0 / r, 15.0 / r, -5.0, 5e6, 5e6))
+    out = ecu.step(SensorSample(0.01, 14.95 / r, 14.95 / r, -9.5, 6e6, 6e6))
+    speed = ecu.estimator.speed_mps
+    hold = lp.hold_decel_mps2 + lp.hold_rise_per_m * speed**2
+    target = hold / lp.decel_per_pa + lp.integral_gain_pa_per_mps2s * (hold - 9.5) * 0.01
+    ahead = 6e6 + lp.lead_s * 1e6 / 0.01
+    assert ecu.lift.target_pa == pytest.approx(target)
+    assert out.lift_guard and out.command == pytest.approx(
+        max(-1.0, min(1.0, lp.pressure_gain_per_pa * (target - ahead)))
+    )
+    assert out.command < 1.0
 
 
 def test_the_abs_acts_from_its_minimum_speed_itself(ecu_cfg):
@@ -2290,16 +2385,18 @@ def test_a_wheel_acceleration_filter_of_zero_hands_the_law_the_raw_difference(ec
 
 def _release_with_gaps(ecu_cfg, gone: set[int], missing: str = "both") -> Monitor:
     """The release of test_a_commanded_release_must_take_the_pressure_off with a caliper still at
-    5 MPa, screened first as the ECU does, the ``missing`` pressure reading(s) (master, caliper,
-    both) missing at the ticks ``gone``."""
+    5 MPa (a live transmitter: its last bits change), screened first as the ECU does, the
+    ``missing`` pressure reading(s) (master, caliper, both) missing at the ticks ``gone``."""
     p = ecu_cfg.monitor
     r = ecu_cfg.params.wheel_radius_m
     mon = Monitor(p)
+    held = 5e6
     for k in range(40):
         pm = None if k in gone and missing in ("master", "both") else 8e6
-        pc = None if k in gone and missing in ("caliper", "both") else 5e6
+        pc = None if k in gone and missing in ("caliper", "both") else 5e6 + k % 2
+        held = held if pc is None else pc
         s = mon.screen(SensorSample(0.01 * k, 80.0, 80.0, -5.0 - 0.001 * k, pm, pc))
-        assert (s.master_pressure_pa, s.caliper_pressure_pa) == (8e6, 5e6)  # held when missing
+        assert (s.master_pressure_pa, s.caliper_pressure_pa) == (8e6, held)  # held when missing
         mon.cross_check(s, 20.0, 0.0, r, 5.0 / 3.6, -1.0 if k else 0.0, 0.01)
     return mon
 

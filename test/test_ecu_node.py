@@ -24,7 +24,7 @@ from motoabs_ros.sim.closedloop import run_stop
 REPO = Path(__file__).resolve().parent.parent
 SWAP_AT = 60  # sample index at which the controller is changed
 RETUNE_AT = 90  # sample index at which a gain of the active controller is changed
-NEW_APPLY_DUTY = 0.5  # after the swap, P1R4 on the default stop applies (and holds no release)
+NEW_APPLY_DUTY = 0.5  # after the swap, P1R4 applies (and holds no release)
 
 
 def string_param(name: str, value: str) -> ParameterMsg:
@@ -90,7 +90,12 @@ def test_controller_and_gains_change_while_running_and_bad_values_are_refused(
     ecu_graph, plant_cfg, ecu_cfg
 ):
     node, proc = ecu_graph
-    samples = run_stop(plant_cfg, ecu_cfg.make()).samples  # the samples a real stop produced
+    # the samples a real stop produced: on the slippery floor, where the tyre and not the lift
+    # limit sets the pressure (on asphalt the rear-lift guard caps every apply)
+    slippery = plant_cfg.with_scenario(
+        surface="slippery", v0_kmh=45.0, lever="t4_slippery_45_smc_pwm_moderate"
+    )
+    samples = run_stop(slippery, ecu_cfg.make()).samples
     # the same samples answered in-process, with the swap at the same sample
     ecu = ecu_cfg.make("smc_pwm")
     expected = []

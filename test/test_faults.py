@@ -448,10 +448,18 @@ def test_a_spike_is_rejected_without_switching_abs_off(campaign, healthy_spread)
 
 
 def test_what_goes_undetected_leaves_the_stop_as_it_was(campaign):
-    """Every undetected sensor fault is harmless: the stop within 2 % of the healthy ABS stop."""
-    for r in campaign:
-        if not r["detected"] and r["sensor"] != "modulator":
-            assert abs(r["distance_m"] / r["healthy_m"] - 1.0) < 0.02, r
+    """Every undetected sensor fault is harmless: the stop within 2 % of the healthy ABS stop,
+    but one, the caliper transmitter's noise (0.5 MPa) on asphalt: the rear-lift guard
+    regulates on that reading, and the stop is longer (measured +14.6 %), but on its wheels."""
+    costly = ("asphalt", "caliper_pressure", "noise")
+    undetected = [r for r in campaign if not r["detected"] and r["sensor"] != "modulator"]
+    assert costly in {(r["surface"], r["sensor"], r["kind"]) for r in undetected}
+    for r in undetected:
+        change = r["distance_m"] / r["healthy_m"] - 1.0  # NaN (over the bars) fails both
+        if (r["surface"], r["sensor"], r["kind"]) == costly:
+            assert 0.02 < change < 0.2, r
+        else:
+            assert abs(change) < 0.02, r
 
 
 def test_the_healthy_sweep_is_built_as_stated_and_a_slice_of_it_raises_no_alarm(

@@ -11,8 +11,10 @@ from motoabs_ros.sim.paper import (
     DEFAULT_SEEDS,
     DISTANCE_TOL,
     ROWS,
+    TABLE4,
     TIME_TOL_S,
     compare,
+    lift_limited_distance_m,
     sustained_limit_mps2,
 )
 
@@ -71,23 +73,28 @@ def test_every_reachable_row_is_checked_the_locked_wheel_rows_too(results):
     }
 
 
-def test_on_asphalt_the_locked_wheel_brakes_above_the_lift_guard_s_hold_level(results, ecu_cfg):
+def test_on_asphalt_the_locked_wheel_stops_within_a_few_percent_of_the_lift_limited_bound(
+    results, plant_cfg
+):
     """Why SMC-PWM does not beat the locked wheel on asphalt (the xfail below): the locked
-    wheel rides the lift limit (the paper's own row asks for mu = a / g at La / HG), above the
-    deceleration at which the guard stops raising the pressure, which holds the ABS stop below
-    it."""
-    b = load_plant_config().params.bike
+    wheel brakes near the lift limit (the paper's own row asks for mu = a / g at La / HG), so the
+    SMC-PWM row's squeeze leaves an ABS under 1.5 % to gain over it even at the limit itself
+    (the lift-limited bound), and the guard holds 2 % below that limit. The bound is a true
+    lower bound: every ABS row of either surface stops longer than its squeeze's bound."""
+    b = plant_cfg.params.bike
     locked = next(row for row in ROWS if row.table == 4 and row.surface == "asphalt")
     assert locked.lever == "locked"
     front_arm_m = b.wheelbase_m - b.cg_to_rear_m
     assert abs(locked.decel_mps2 / GRAVITY_MPS2 - front_arm_m / b.cg_height_m) < 0.05
-
-    def decel(control, lever):
-        d = _row(results, 4, "asphalt", control, lever, 65.0)["ours"]["distance_m"]
-        return (65.0 / 3.6) ** 2 / (2.0 * d)
-
-    hold = ecu_cfg.flat["lift.hold_decel_mps2"]
-    assert decel("smc_pwm", "moderate") < hold < decel("off", "locked")
+    smc = next(r for r in TABLE4 if r.surface == "asphalt" and r.control == "smc_pwm")
+    bound = lift_limited_distance_m(plant_cfg, smc)
+    ours_locked = _row(results, 4, "asphalt", "off", "locked", 65.0)["ours"]["distance_m"]
+    assert 0.0 < ours_locked / bound - 1.0 < 0.015
+    for row in TABLE4:
+        if row.control != "off":
+            r = _row(results, 4, row.surface, row.control, row.lever, row.v0_kmh)
+            ours = r["ours"]["distance_m"]
+            assert ours > lift_limited_distance_m(plant_cfg, row), row.programme
 
 
 def test_sustained_limit_is_where_the_rear_unloads(plant_cfg):

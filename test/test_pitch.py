@@ -162,36 +162,101 @@ def _params(**changes):
     base = dict(
         enabled=True,
         hold_decel_mps2=11.0,
+        hold_rise_per_m=0.0,
         lift_decel_mps2=9.0,
         rear_margin_mps=0.3,
+        decel_per_pa=2.0e-6,
+        integral_gain_pa_per_mps2s=1.0e7,
+        pressure_gain_per_pa=1.0e-6,
         lead_s=0.0,
-        excess_gain_per_mps2=0.5,
-        release_duty=1.0,
+        windup_pa=5.0e5,
+        lifted_drop_mps2=2.0,
         clear_samples=2,
     )
     base.update(changes)
     return LiftParams(**base)
 
 
-def test_guard_caps_the_law_in_proportion_to_the_excess_deceleration():
+def test_guard_leaves_the_law_alone_until_the_deceleration_passes_its_engage_level():
     g = LiftGuard(_params())
-    g.update(10.0, 15.0, 15.0, 0.01)
-    assert g.limit(1.0, 10.0) == 1.0 and not g.acted  # below the hold level: the law's command
-    g.update(11.0 + 1.0, 15.0, 15.0, 0.01)
-    assert g.limit(1.0, 12.0) == pytest.approx(-0.5) and g.acted
+    g.update(8.9, 15.0, 15.0, 0.01, 6.0e6)
+    assert g.limit(1.0, 8.9) == 1.0 and not g.acted and g.target_pa is None
+
+
+def test_guard_engages_at_the_pressure_of_the_held_deceleration_and_regulates_to_it():
+    """Engaged at 10 m/s^2: the first target is hold / decel_per_pa = 5.5 MPa, and one sample of
+    the integral (1 m/s^2 below the hold for 10 ms: +0.1 MPa); the caliper at 5.0 MPa is 0.6
+    MPa below: the law's full apply is capped at 0.6."""
+    g = LiftGuard(_params())
+    g.update(10.0, 15.0, 15.0, 0.01, 5.0e6)
+    assert g.limit(1.0, 10.0) == pytest.approx(0.6) and g.acted
+    assert g.target_pa == pytest.approx(5.6e6)
+    g.update(12.0, 15.0, 15.0, 0.01, 6.6e6)  # 1 m/s^2 above the hold: the target falls 0.1 MPa
+    assert g.limit(1.0, 12.0) == pytest.approx(-1.0)  # 1.1 MPa above it: full release
+    assert g.target_pa == pytest.approx(5.5e6)
+    g.update(12.0, 15.0, 15.0, 0.01, 5.7e6)
+    assert g.limit(0.5, 12.0) == pytest.approx(-0.3)
     assert g.limit(-0.8, 12.0) == -0.8  # a deeper release of the law stands
+
+
+def test_the_target_does_not_wind_up_while_the_law_asks_for_less():
+    """Braking below the hold the target rises (0.1 MPa a sample at 1 m/s^2 below); while the
+    law's own command is below the guard's cap the target is kept within windup_pa (0.5 MPa)
+    of the caliper, so the guard has no stored pressure to let through when it takes over."""
+    g = LiftGuard(_params())
+    for _ in range(30):
+        g.update(10.0, 15.0, 15.0, 0.01, 4.0e6)
+        assert g.limit(-0.2, 10.0) == -0.2 and not g.acted
+    assert g.target_pa == pytest.approx(4.5e6)
+    free = LiftGuard(_params(windup_pa=2e7))
+    for _ in range(30):
+        free.update(10.0, 15.0, 15.0, 0.01, 4.0e6)
+        free.limit(-0.2, 10.0)
+    assert free.target_pa == pytest.approx(5.5e6 + 30 * 1e5)
+
+
+def test_guard_leads_a_rising_caliper():
+    g = LiftGuard(_params(lead_s=0.005))
+    g.update(10.0, 15.0, 15.0, 0.01, 4.0e6)
+    g.limit(1.0, 10.0)  # engaged: 5.6 MPa
+    g.update(10.0, 15.0, 15.0, 0.01, 5.0e6)  # rising 100 MPa/s: 5.5 MPa judged 5 ms ahead
+    assert g.limit(1.0, 10.0) == pytest.approx(1e-6 * (5.7e6 - 5.5e6))
+    g.update(10.0, 15.0, 15.0, 0.01, 5.3e6)  # rising less: 5.45 MPa judged ahead
+    assert g.limit(1.0, 10.0) == pytest.approx(1e-6 * (5.8e6 - 5.45e6))
+    g.update(10.0, 15.0, 15.0, 0.01, 5.2e6)  # falling: as measured
+    assert g.limit(1.0, 10.0) == pytest.approx(1e-6 * (5.9e6 - 5.2e6))
+
+
+def test_the_held_deceleration_rises_with_speed_squared_and_drops_with_the_rear_up():
+    g = LiftGuard(_params(hold_rise_per_m=0.001))
+    g.update(10.0, 20.0, 20.0, 0.01, 5.0e6)
+    g.limit(1.0, 10.0)
+    assert g.hold_mps2 == pytest.approx(11.0 + 0.001 * 400.0)
+    assert g.target_pa == pytest.approx(11.4 / 2e-6 + 1e7 * 1.4 * 0.01)
+    g.update(11.5, 20.5, 20.0, 0.01, 5.0e6)  # the rear faster than the estimate: lifted
+    assert g.lifted
+    g.limit(1.0, 11.5)
+    assert g.hold_mps2 == pytest.approx(11.4 - 2.0)
 
 
 def test_guard_sees_a_lifted_rear_from_the_rear_wheel_and_clears_on_landing():
     g = LiftGuard(_params())
     g.update(11.5, 15.5, 15.0, 0.01)  # rear faster than the estimate while braking hard
     assert g.lifted
-    assert g.limit(1.0, 11.5) == -1.0
-    assert g.limit(1.0, 8.0) == 0.0  # still up, braking gently: held, not dumped
     g.update(8.0, 15.0, 15.0, 0.01)  # the rear reads the estimate again: one sample
     assert g.lifted
     g.update(8.0, 15.0, 15.0, 0.01)  # two: down
     assert not g.lifted
+
+
+def test_without_a_caliper_reading_the_guard_holds_above_the_hold_and_releases_lifted():
+    g = LiftGuard(_params())
+    g.update(10.0, 15.0, 15.0, 0.01)
+    assert g.limit(1.0, 10.0) == 1.0 and g.target_pa is None  # below the hold: the law
+    g.update(11.5, 15.0, 15.0, 0.01)
+    assert g.limit(1.0, 11.5) == 0.0 and g.limit(-0.4, 11.5) == -0.4  # above: not raised
+    g.update(11.5, 15.5, 15.0, 0.01)
+    assert g.lifted and g.limit(1.0, 11.5) == -1.0  # up: released
 
 
 def test_a_rear_that_reads_high_again_starts_the_landing_count_again():
@@ -207,29 +272,20 @@ def test_a_rear_that_reads_high_again_starts_the_landing_count_again():
     assert not g.lifted
 
 
-def test_a_reset_guard_forgets_a_lift_and_its_rise():
+def test_a_reset_guard_forgets_a_lift_its_target_and_the_caliper_before():
     """Reset (ABS has just become active): a lift seen before is forgotten, so a grounded rear
-    with hard braking leaves the law's command alone at once (no clearing samples), and the next
-    deceleration is no rise over the one before the reset."""
+    leaves the law's command alone at once (no clearing samples); the target is gone, and the
+    next caliper reading is no rise over the one before the reset."""
     g = LiftGuard(_params(clear_samples=3, lead_s=0.02))
-    g.update(11.5, 15.5, 15.0, 0.01)
-    g.update(6.0, 15.5, 15.0, 0.01)  # still up, braking gently: the last deceleration 6 m/s^2
-    assert g.lifted
+    g.update(11.5, 15.5, 15.0, 0.01, 2.0e6)
+    g.limit(1.0, 11.5)
+    assert g.lifted and g.target_pa is not None
     g.reset()
-    assert not g.lifted and not g.acted
-    g.update(10.0, 15.0, 15.0, 0.01)  # grounded, braking hard: not lifted, no rise from 6
-    assert not g.lifted and g.ahead_mps2 == 10.0
-    assert g.limit(0.7, 10.0) == 0.7 and not g.acted
-
-
-def test_guard_leads_a_rising_deceleration():
-    g = LiftGuard(_params(lead_s=0.02))
-    g.update(6.0, 15.0, 15.0, 0.01)
-    g.update(8.0, 15.0, 15.0, 0.01)  # rising fast but far below the lift: as measured
-    assert g.ahead_mps2 == 8.0 and g.limit(1.0, 8.0) == 1.0
-    g.update(10.0, 15.0, 15.0, 0.01)  # rising 200 m/s^3: 14 m/s^2 judged 20 ms ahead
-    assert g.ahead_mps2 == pytest.approx(14.0)
-    assert g.limit(1.0, 10.0) == pytest.approx(-1.0)
+    assert not g.lifted and not g.acted and g.target_pa is None
+    g.update(8.0, 15.0, 15.0, 0.01, 6.0e6)  # grounded, below the engage level
+    assert not g.lifted and g.limit(0.7, 8.0) == 0.7 and not g.acted
+    g.update(10.0, 15.0, 15.0, 0.01, 6.0e6)  # engaged now: no rise from 2 MPa remembered
+    assert g.limit(1.0, 10.0) == pytest.approx(1e-6 * (5.6e6 - 6.0e6))
 
 
 def test_a_disabled_guard_never_acts():

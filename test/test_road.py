@@ -289,15 +289,16 @@ def test_a_stop_from_low_to_high_grip_ends_sooner_than_on_low_grip_alone(plant_c
 @pytest.mark.parametrize("at_m", [3.0, 6.0, 10.0])
 def test_smc_pwm_keeps_the_wheel_out_of_lock_after_a_high_to_low_step(plant_cfg, ecu_cfg, at_m):
     """In the second after the grip steps down, the front wheel is never locked longer than one
-    ABS cycle (the median time between SMC-PWM's releases on asphalt with the same rider and no
-    step: about 50 ms; from 3 m the step comes before the law's third release)."""
+    ABS cycle (the median time between SMC-PWM's releases on the low-grip floor with the same
+    rider and no step: about 75 ms; on asphalt the lift guard holds the caliper without
+    cycling)."""
     from motoabs_ros.sim.metrics import longest_lock_s, release_period_s
 
     lever = "t4_asphalt_65_smc_pwm_moderate"
     cfg = plant_cfg.with_scenario(road=f"asphalt:{at_m},slippery", v0_kmh=65.0, lever=lever)
     run = run_stop(cfg, ecu_cfg.make("smc_pwm"))
     jump = next(e.stamp_s for e in run.events if e.name.startswith("road "))
-    cycle = release_period_s(run_stop(cfg.with_scenario(road="asphalt"), ecu_cfg.make("smc_pwm")))
+    cycle = release_period_s(run_stop(cfg.with_scenario(road="slippery"), ecu_cfg.make("smc_pwm")))
     assert cycle is not None and 0.02 < cycle < 0.2
     assert longest_lock_s(run, jump, jump + 1.0) <= cycle
     # the same check catches a lock: without ABS the locked-wheel row's rider keeps the wheel

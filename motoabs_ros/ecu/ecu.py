@@ -99,6 +99,7 @@ class Ecu:
         self._wheel_accel = 0.0
         self._active = False
         self._last_command = 0.0
+        self._last_decel = 0.0  # the deceleration the lift guard last took, m/s^2
 
     def retune(
         self, p: EcuParams, monitor: MonitorParams | None = None, lift: LiftParams | None = None
@@ -150,8 +151,18 @@ class Ecu:
             self.lift.reset()
         self._active = active
         decel = -(clean.accel_x_mps2 or 0.0)
+        if mon.suspect("ACCEL_IMPLAUSIBLE"):
+            # a deceleration that fell with no cause (a spike): the guard keeps the last one
+            decel = self._last_decel
+        self._last_decel = decel
         rear = clean.rear_wheel_radps if mon.rear_trusted else None
-        self.lift.update(decel, None if rear is None else rear * p.wheel_radius_m, speed, dt)
+        self.lift.update(
+            decel,
+            None if rear is None else rear * p.wheel_radius_m,
+            speed,
+            dt,
+            clean.caliper_pressure_pa,
+        )
         self.lift.acted = False
         if mon.failsafe:
             command = mon.command(s.stamp_s)

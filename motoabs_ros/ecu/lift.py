@@ -1,21 +1,30 @@
-"""Rear lift-off mitigation: the ECU limits front pressure while the rear wheel is in the air.
+"""Rear lift-off mitigation: the ECU holds the deceleration just below the lift limit.
 
 A hard front stop on good grip can pitch the bike over its front wheel (docs/model.md s. 3):
-the deceleration at which the rear unloads is g La / HG, about 11.8 m/s^2 for this bike, below
-what the front tyre can give on dry asphalt. Production motorcycle ABS watches for it from its
-sensors alone, as this guard does:
+the deceleration at which the rear unloads is g La / HG plus the wind's moment, about 11.8
+m/s^2 at rest and 12.3 at 65 km/h for this bike, below what the front tyre can give on dry
+asphalt. There the stopping distance is set by that limit, not by the tyre: the shortest stop
+rides just below it. Production motorcycle ABS watches for it from its sensors alone, as this
+guard does:
 
-- **near the limit** (measured deceleration above ``hold_decel_mps2``, or once above
-  ``lift_decel_mps2`` judged ahead along its rise by ``lead_s``) the pressure is not raised,
-  and is released in proportion to the excess (``excess_gain_per_mps2``): the lever alone can
-  ask for more deceleration than the bike can take without pitching over, and the caliper
-  answers faster than the bike pitches;
+- **engaged** once the measured deceleration passes ``lift_decel_mps2`` (while ABS is active),
+  the guard regulates the caliper pressure (its transmitter) to a target: first the pressure
+  that gives the held deceleration at steady slip (``decel_per_pa``), then corrected by the
+  integral of the deceleration error (``integral_gain_pa_per_mps2s``). The held deceleration
+  is ``hold_decel_mps2`` plus ``hold_rise_per_m`` times the speed estimate squared (the
+  wind's moment pitches the bike back, so the limit rises with v^2). The command is the
+  pressure error times ``pressure_gain_per_pa``, the caliper judged ``lead_s`` ahead along its
+  rise (the cam's first travel does not yet close the valve); it caps the law's command, never
+  raises it. While the law itself asks for less, the target stays within ``windup_pa`` of the
+  caliper (it does not wind up);
 - **lifted** (deceleration above ``lift_decel_mps2`` and the rear wheel running faster than the
   speed estimate by ``rear_margin_mps``: a rear wheel in the air only spins down on its bearings
-  while the bike slows) the pressure is released at ``release_duty`` while the deceleration is
-  above ``lift_decel_mps2``, and held below it, so the rear comes down under gravity without the
-  brake being dumped; the guard stays so until the rear has read the estimate again for
-  ``clear_samples`` samples (it lands at road speed).
+  while the bike slows) the held deceleration is ``lifted_drop_mps2`` lower, so the bike pitches
+  back under gravity without the brake being dumped; the guard stays so until the rear has read
+  the estimate again for ``clear_samples`` samples (it lands at road speed).
+
+Without a caliper reading (rejected by the monitor) the guard cannot regulate: the law may not
+raise the pressure above the held deceleration and releases at full duty while the rear is up.
 """
 
 from __future__ import annotations
@@ -27,30 +36,49 @@ from ..config import param
 
 @dataclass(frozen=True)
 class LiftParams:
-    """When the guard acts and how hard it releases."""
+    """When the guard acts, what it holds, and how hard it regulates."""
 
-    enabled: bool = param("limit front pressure when the rear wheel lifts (false: never)")
+    enabled: bool = param("limit front pressure near the lift limit (false: never)")
     hold_decel_mps2: float = param(
-        "measured deceleration above which the front pressure is not raised", 0.0, 100.0
+        "deceleration held at rest, below the lift limit g La / HG", 0.0, 100.0
+    )
+    hold_rise_per_m: float = param(
+        "rise of the held deceleration per (m/s)^2 of speed (the wind's moment k Hw / (M HG))",
+        0.0,
+        0.1,
     )
     lift_decel_mps2: float = param(
-        "deceleration above which a rear wheel faster than the estimate counts as lifted",
+        "deceleration above which the guard engages, and a rear wheel faster than the estimate "
+        "counts as lifted",
         0.0,
         100.0,
     )
     rear_margin_mps: float = param(
         "rear wheel faster than the speed estimate by this: the rear is in the air", 0.01, 10.0
     )
-    lead_s: float = param(
-        "above lift_decel_mps2 the deceleration is judged this far ahead along its last rise "
-        "(0: as measured)",
+    decel_per_pa: float = param(
+        "steady deceleration per pascal of caliper pressure (brake gain / (mass x wheel radius)): "
+        "the first target",
+        1e-9,
+        1e-3,
+    )
+    integral_gain_pa_per_mps2s: float = param(
+        "target pressure correction per second per m/s^2 of deceleration error", 0.0, 1e9
+    )
+    pressure_gain_per_pa: float = param(
+        "command duty per pascal of caliper pressure below (+) or above (-) the target",
         0.0,
-        0.2,
+        1e-3,
     )
-    excess_gain_per_mps2: float = param(
-        "release duty per m/s^2 of measured deceleration above hold_decel_mps2", 0.0, 10.0
+    lead_s: float = param(
+        "the caliper pressure is judged this far ahead along its rise (0: as measured)", 0.0, 0.2
     )
-    release_duty: float = param("PWM duty of the release while lifted (U0 = -duty)", 0.0, 1.0)
+    windup_pa: float = param(
+        "the target stays within this above the caliper while the law asks for less", 0.0, 2e7
+    )
+    lifted_drop_mps2: float = param(
+        "the held deceleration is this much lower while the rear is in the air", 0.0, 20.0
+    )
     clear_samples: int = param(
         "samples the rear must read the estimate again before the rear counts as down", 1, 100
     )
@@ -63,26 +91,37 @@ class LiftGuard:
         self.p = p
         self.lifted = False
         self.acted = False  # the guard changed this sample's command
+        self.target_pa: float | None = None  # None: not engaged
+        self.hold_mps2 = p.hold_decel_mps2  # the deceleration held at this sample
         self._down = 0
-        self._last_decel: float | None = None
-        self.ahead_mps2 = 0.0  # the deceleration judged ahead by lead_s
+        self._speed_mps = 0.0
+        self._dt_s = 0.0
+        self._caliper_pa: float | None = None
+        self._rise_pa_per_s = 0.0
 
     def reset(self) -> None:
-        """Forget the lift state (ABS became active)."""
+        """Forget the lift state and the target (ABS became active)."""
         self.lifted, self.acted, self._down = False, False, 0
-        self._last_decel = None
+        self.target_pa = None
+        self._caliper_pa, self._rise_pa_per_s = None, 0.0
 
     def update(
-        self, decel_mps2: float, rear_mps: float | None, speed_mps: float, dt_s: float
+        self,
+        decel_mps2: float,
+        rear_mps: float | None,
+        speed_mps: float,
+        dt_s: float,
+        caliper_pa: float | None = None,
     ) -> None:
         """Take one sample: measured deceleration, rear wheel speed (None: not trusted), estimate,
-        time since the last sample."""
+        time since the last sample, caliper pressure (None: no trusted reading)."""
         p = self.p
-        rise = 0.0
-        if self._last_decel is not None and dt_s > 0.0:
-            rise = max(0.0, (decel_mps2 - self._last_decel) / dt_s)
-        self._last_decel = decel_mps2
-        self.ahead_mps2 = decel_mps2 + (p.lead_s * rise if decel_mps2 > p.lift_decel_mps2 else 0.0)
+        self._speed_mps, self._dt_s = speed_mps, dt_s
+        self._rise_pa_per_s = 0.0
+        last = self._caliper_pa
+        if caliper_pa is not None and last is not None and dt_s > 0.0:
+            self._rise_pa_per_s = max(0.0, (caliper_pa - last) / dt_s)
+        self._caliper_pa = caliper_pa
         if not p.enabled or rear_mps is None:
             self.lifted, self._down = False, 0
             return
@@ -97,14 +136,30 @@ class LiftGuard:
             self.lifted = self._down < p.clear_samples
 
     def limit(self, command: float, decel_mps2: float) -> float:
-        """The law's command, capped: released while lifted, never raised near the limit."""
+        """The law's command, capped by the pressure regulator (engaged) or left alone."""
         p = self.p
         out = command
         if p.enabled:
+            hold = p.hold_decel_mps2 + p.hold_rise_per_m * self._speed_mps**2
             if self.lifted:
-                out = min(command, -p.release_duty if decel_mps2 > p.lift_decel_mps2 else 0.0)
-            elif self.ahead_mps2 > p.hold_decel_mps2:
-                excess = self.ahead_mps2 - p.hold_decel_mps2
-                out = min(command, max(-1.0, -p.excess_gain_per_mps2 * excess))
+                hold -= p.lifted_drop_mps2
+            self.hold_mps2 = hold
+            pc = self._caliper_pa
+            if pc is None:
+                cap = -1.0 if self.lifted else (0.0 if decel_mps2 > hold else 1.0)
+                out = min(command, cap)
+            else:
+                if self.target_pa is None and decel_mps2 > p.lift_decel_mps2:
+                    self.target_pa = hold / p.decel_per_pa
+                if self.target_pa is not None:
+                    err = hold - decel_mps2
+                    self.target_pa = max(
+                        0.0, self.target_pa + p.integral_gain_pa_per_mps2s * err * self._dt_s
+                    )
+                    ahead = pc + p.lead_s * self._rise_pa_per_s
+                    cap = max(-1.0, min(1.0, p.pressure_gain_per_pa * (self.target_pa - ahead)))
+                    if command < cap:
+                        self.target_pa = min(self.target_pa, pc + p.windup_pa)
+                    out = min(command, cap)
         self.acted = out != command
         return out

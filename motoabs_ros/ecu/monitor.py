@@ -55,7 +55,7 @@ IMPLICATED = {
 }
 #: The checks that compare the two pressures with each other or with the ECU's cam model: they
 #: judge only a sample whose pressures were both read and accepted (not held).
-_PRESSURE_VERDICTS = ("CALIPER_ABOVE_MASTER", "MODULATOR_NO_RESPONSE")
+_PRESSURE_VERDICTS = ("CALIPER_ABOVE_MASTER", "MODULATOR_NO_RESPONSE", "CALIPER_PRESSURE_FROZEN")
 
 
 @dataclass(frozen=True)
@@ -204,6 +204,18 @@ class MonitorParams:
     )
     modulator_samples: int = param(
         "samples in a row without a response that confirm a modulator fault", 1, 1000
+    )
+    caliper_frozen_samples: int = param(
+        "identical caliper readings in a row, the cam released and the caliper held below the "
+        "master, that mean a frozen transmitter",
+        2,
+        1000,
+    )
+    modulator_min_duty: float = param(
+        "a release commanded at a lower duty starts the judged travel afresh (the orifice "
+        "refills the caliper as fast as a slow bleed lets it down)",
+        0.0,
+        1.0,
     )
     failsafe_return_s: float = param(
         "time the motor is driven home on fail-safe before it is switched off", 0.0, 10.0
@@ -355,6 +367,7 @@ class Monitor:
             p.cam_speed_radps,
             p.cam_travel_rad,
             p.modulator_travel_rad,
+            p.modulator_min_duty,
         )
         self._codes = tuple(
             (
@@ -394,6 +407,11 @@ class Monitor:
             for r in sorted(self.memory.values(), key=lambda r: r.confirmed_s or 0.0)
             if r.confirmed_s is not None
         ]
+
+    def suspect(self, code: str) -> bool:
+        """Check ``code`` failed on the last sample cross-checked (confirmed or not yet): the
+        reading it judges is doubtful there."""
+        return code in self._streak
 
     # --- bookkeeping -----------------------------------------------------------------------
     def _fail(self, code: str, signal: str, stamp_s: float, confirm: int) -> None:
@@ -658,6 +676,7 @@ class Monitor:
             cam_speed,
             travel,
             mod_travel,
+            min_duty,
         ) = self._kc
         t = s.stamp_s
         front, rear, accel = s.front_wheel_radps, s.rear_wheel_radps, s.accel_x_mps2
@@ -753,14 +772,32 @@ class Monitor:
             cam = before - last_command * cam_speed * dt_s
             cam = 0.0 if cam < 0.0 else travel if cam > travel else cam
             self._cam_est = cam
+            # a live transmitter never repeats to the bit while the released cam moves the
+            # caliper (short of full lift, the spool valve closed: the caliper held below the
+            # master); the lift guard regulates on it
+            if (
+                fresh
+                and last_command < 0.0
+                and before < travel
+                and prev is not None
+                and pc == prev.caliper_pressure_pa
+                and p.modulator_response_pa < pc < pm - p.modulator_response_pa
+                and pm < self._saturated_pa
+            ):
+                self._fail(
+                    "CALIPER_PRESSURE_FROZEN", "caliper_pressure", t, p.caliper_frozen_samples
+                )
             # A new reference where the cam model closes or holds part-way, not while it rests at
-            # full lift: there the verdict needs modulator_samples in a row to confirm.
+            # full lift: there the verdict needs modulator_samples in a row to confirm. A slow
+            # bleed (under min_duty: the lift guard holding the caliper against the orifice's
+            # refill) is no test of the motor: it starts afresh too.
             if (
                 cam < before
                 or cam == before
                 and cam < travel
+                or -last_command < min_duty
                 or self._ref_open[1] != self._ref_open[1]
-            ):  # not opening, or no reference (NaN)
+            ):  # not opening, or opening slowly, or no reference (NaN)
                 self._ref_open = (cam, pc)
                 self._open_checks = 0
             elif pc > self._ref_open[1]:

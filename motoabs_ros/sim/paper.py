@@ -94,6 +94,31 @@ def sustained_limit_mps2(bike: BikeParams, v0_kmh: float) -> float:
     )
 
 
+def lift_limited_distance_m(plant: PlantConfig, row: PaperRow, dt_s: float = 1e-4) -> float:
+    """The shortest stop any ABS could make from ``row``'s squeeze with the rear on the road.
+
+    An ABS only takes pressure away from the lever's, and the rear must stay down: at each
+    instant the deceleration is at most the lever's caliper pressure as brake force (the front
+    wheel's own inertia and the hydraulics' lag left out, both of which only lower it) plus the
+    wind and the rear's rolling resistance at the whole weight, and at most the lift limit
+    g La / HG + k v^2 Hw / (M HG) (:func:`sustained_limit_mps2`'s instantaneous form). The
+    integral of that is a lower bound on every ABS stop from the squeeze that keeps the rear
+    down (README, "Pitch and the rear lift")."""
+    b = plant.params.bike
+    lever, tyre = plant.levers[row.programme], plant.surfaces[row.surface]
+    v, t, x = row.v0_kmh / 3.6, 0.0, 0.0
+    while v > 0.0:
+        fw = b.wind_coeff_n_per_m2s2 * v * v
+        rolling = (tyre.c1 + tyre.c2 * v) * GRAVITY_MPS2
+        brake = lever.pressure_pa(t) * b.brake_gain_nm_per_pa / (b.wheel_radius_m * b.mass_kg)
+        limit = (GRAVITY_MPS2 * b.cg_to_front_m + fw * b.wind_height_m / b.mass_kg) / b.cg_height_m
+        a = max(min(brake + fw / b.mass_kg + rolling, limit), 1e-6)
+        x += v * dt_s
+        v -= a * dt_s
+        t += dt_s
+    return x
+
+
 def without_pitch(plant: PlantConfig) -> PlantConfig:
     """The same plant with the body clamped (the front load at most the weight, no rotation)."""
     bike = dataclasses.replace(plant.params.bike, pitch_dof=False)
