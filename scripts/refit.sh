@@ -5,7 +5,8 @@
 # lay the two results together as they were laid: asphalt's tyre and rider inputs from the
 # first, the slippery tyre, its rider inputs and the ECU gains from the second. Prints every
 # value that differs from config/ (none when the run reproduces it); --write lays them into
-# config/ instead. About 12 minutes on two cores (the two surfaces run side by side).
+# config/ instead. 5.5 minutes on two cores when quiet, about 12 shared (the two surfaces run
+# side by side).
 #
 #   bash scripts/refit.sh [--write]
 set -euo pipefail

@@ -29,18 +29,24 @@ from motoabs_ros.model.plant import PLANT_FILE_LAYOUT, PLANT_NODE
 REPLACED = frozenset({"lift.hold_decel_mps2", "lift.excess_gain_per_mps2"})
 
 
-def flat(root: Path) -> dict[str, Any]:
-    """Every value of a tree's config/plant.yaml and config/ecu.yaml, by its flat name."""
+def flat(root: Path, checked: bool = True) -> dict[str, Any]:
+    """Every value of a tree's config/plant.yaml and config/ecu.yaml, by its flat name; checked
+    against this checkout's parameters (the scratch trees hold the older checkout's, which may
+    have names this one has replaced)."""
     return {
-        **load_param_file(root / "config" / "plant.yaml", PLANT_NODE, PLANT_FILE_LAYOUT),
-        **load_param_file(root / "config" / "ecu.yaml", ECU_NODE, ECU_FILE_LAYOUT),
+        **load_param_file(
+            root / "config" / "plant.yaml", PLANT_NODE, PLANT_FILE_LAYOUT if checked else None
+        ),
+        **load_param_file(
+            root / "config" / "ecu.yaml", ECU_NODE, ECU_FILE_LAYOUT if checked else None
+        ),
     }
 
 
 def merged(work: Path) -> dict[str, Any]:
     """The values the calibration moved: asphalt's from the asphalt copy, all others from the
     slippery copy."""
-    base, a, s = flat(work / "base"), flat(work / "asphalt"), flat(work / "slippery")
+    base, a, s = (flat(work / side, checked=False) for side in ("base", "asphalt", "slippery"))
     out = {}
     for k, v in base.items():
         fitted = (a if "asphalt" in k else s)[k]
