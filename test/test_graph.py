@@ -576,3 +576,31 @@ def test_a_lockstep_stop_frozen_whole_gives_the_numbers_of_the_in_process_run(
     assert read_summaries(bag)["ecu_node"].figures["incomplete_ticks"] == 0
     assert abs(summary["distance_m"] - ref.distance_m) / ref.distance_m < 1e-9
     assert abs(summary["time_s"] - ref.time_s) / ref.time_s < 1e-9
+
+
+def test_the_logger_s_drain_knows_which_nodes_reported_and_which_sent_their_summary():
+    """After the stop's report the logger drains until every node whose diagnostics it recorded
+    has sent its summary (a node starved past the drain's quiet time sends it late: the ECU's
+    summary was missing from a clean-clone CI bag of the frozen-graph test above, the machine
+    loaded, 2026-12-22). It reads that from the raw messages: the status names are CDR strings,
+    verbatim in a serialised message."""
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+    from rclpy.serialization import serialize_message
+
+    from motoabs_ros.nodes.logger_node import note_summaries
+
+    def raw(*names: str) -> bytes:
+        return serialize_message(
+            DiagnosticArray(status=[DiagnosticStatus(name=n, message="x") for n in names])
+        )
+
+    reporting: set[bytes] = set()
+    summarised: set[bytes] = set()
+    note_summaries(raw("plant_node: bike", "ecu_node: abs"), reporting, summarised)
+    assert reporting == {b"plant_node: ", b"ecu_node: "} and summarised == set()
+    note_summaries(raw(T.summary_name("plant_node")), reporting, summarised)
+    assert summarised == {b"plant_node: "}  # the ECU's still missing
+    note_summaries(raw("other: summary"), reporting, summarised)  # not a node it waits for
+    assert summarised == {b"plant_node: "} and len(reporting) == 2
+    note_summaries(raw(T.summary_name("ecu_node")), reporting, summarised)
+    assert reporting <= summarised

@@ -38,9 +38,24 @@ LOGGER_NODE = "logger_node"
 _STAMP = struct.Struct("<iI")
 #: On SIGINT/SIGTERM or the stop's report: keep taking queued messages until none came for this
 #: long (at most DRAIN_MAX_S), both on the awake clock: a host that froze the whole graph during
-#: the drain must not end it before the other nodes, frozen too, sent their last messages.
+#: the drain must not end it before the other nodes, frozen too, sent their last messages. After
+#: the stop's report the drain also waits (within DRAIN_MAX_S) for the summary of every node
+#: whose diagnostics it recorded: on a loaded host a node starved for more than DRAIN_QUIET_S
+#: sends its summary later than that.
 DRAIN_QUIET_S = 0.3
 DRAIN_MAX_S = 5.0
+#: The nodes whose end-of-stop summaries the drain waits for, as their status names begin.
+SUMMARISED = tuple((n + ": ").encode() for n in ("plant_node", "ecu_node"))
+
+
+def note_summaries(data: bytes, reporting: set[bytes], summarised: set[bytes]) -> None:
+    """From one raw /diagnostics message: which SUMMARISED nodes reported, and which sent their
+    summary (the status names are CDR strings, verbatim in the serialised message)."""
+    for node in SUMMARISED:
+        if node in data:
+            reporting.add(node)
+            if node + b"summary" in data:
+                summarised.add(node)
 
 
 def qos_dict(q: QoSProfile) -> dict[str, Any]:
@@ -131,6 +146,10 @@ class LoggerNode(Node):
             if n != "*"
         }
         self.clock_name = self.resolve_topic_name(T.CLOCK.ros_name)
+        self.diag_name = self.resolve_topic_name(T.DIAGNOSTICS.ros_name)
+        self.reporting: set[bytes] = set()  # nodes whose diagnostics came (SUMMARISED)
+        self.summarised: set[bytes] = set()  # ... and whose summary came
+        self.reported = False  # the plant reported the stop
         self.command_name = self.resolve_topic_name(T.MOTOR_COMMAND.ros_name)
         self.subs: dict[str, Any] = {}
         self.sim_time = bool(self.get_parameter("use_sim_time").value)
@@ -178,6 +197,8 @@ class LoggerNode(Node):
             name, data, now
         )  # publish time = log time: raw callbacks get no message info
         self.last_rx = self.awake()
+        if name == self.diag_name:
+            note_summaries(data, self.reporting, self.summarised)
         if is_command:
             self.commands += 1
             if self.commands % self.every == 0:
@@ -226,6 +247,7 @@ class LoggerNode(Node):
         if msg.frame_id in T.STOP_MESSAGES:
             self.get_logger().info("the plant reported the stop: closing the bag")
             self.pub_progress.publish(Header(frame_id="closing"))
+            self.reported = True
             self.stop.set = True
 
     def run(self) -> None:
@@ -236,8 +258,15 @@ class LoggerNode(Node):
         while not self.stop.set:
             executor.spin_once(timeout_sec=0.1)
         deadline = self.awake() + DRAIN_MAX_S
-        while self.awake() - self.last_rx < DRAIN_QUIET_S and self.awake() < deadline:
+        while self.awake() < deadline and (
+            self.awake() - self.last_rx < DRAIN_QUIET_S or self.summaries_missing()
+        ):
             executor.spin_once(timeout_sec=0.02)
+
+    def summaries_missing(self) -> bool:
+        """After the stop's report: a node whose diagnostics were recorded has not yet sent its
+        summary."""
+        return self.reported and not self.reporting <= self.summarised
 
     def close(self) -> None:
         """Finish the bag (summary and metadata.yaml)."""
