@@ -751,6 +751,7 @@ def _released(ticks, duty=1.0):
         ("moves", False),  # a bit of change each sample: live
         ("at_master", False),  # within 1 MPa of the master: the spool may be open
         ("applied", False),  # the cam turned to compress: it may have stalled on the load
+        ("held", False),  # the cam still: the caliper may hold to the bit (noise off)
         ("low", False),  # under 1 MPa: a released caliper may read 0 for long
     ],
 )
@@ -761,7 +762,7 @@ def test_a_caliper_that_repeats_while_the_released_cam_moves_it_is_frozen(ecu_cf
     in a row confirm it (30 ms). Each case changes one condition; none of them is a fault."""
     p = ecu_cfg.monitor
     assert p.caliper_frozen_samples == 3
-    duty = -0.3 if case == "applied" else 0.3
+    duty = {"applied": -0.3, "held": 0.0}.get(case, 0.3)
     pm = 5.5e6 if case == "at_master" else 8e6
     base = 0.8e6 if case == "low" else 5e6
     pc = (lambda k: base + k) if case == "moves" else base
