@@ -3,7 +3,9 @@ and the rear lift").
 
 For each row: the stop as configured (pitch on, guard on), with the guard off, and without the
 pitch model; outcome, stopping distance (median over the noise seeds for ABS rows), the largest
-pitch and the time with the rear in the air.
+pitch and the time with the rear in the air. Then, for each asphalt row of Table 4, the
+shortest stop any ABS could make from that row's squeeze with the rear down
+(``lift_limited_distance_m``) beside the stop as configured.
 
     python scripts/pitch_report.py [--seeds 20]
 """
@@ -16,7 +18,9 @@ from motoabs_ros.ecu.ecu import ecu_config_from_params, load_ecu_config
 from motoabs_ros.model.plant import PlantConfig, load_plant_config
 from motoabs_ros.sim.paper import (
     ROWS,
+    TABLE4,
     PaperRow,
+    lift_limited_distance_m,
     row_stops,
     stop_figures,
     sustained_limit_mps2,
@@ -56,6 +60,15 @@ def main() -> None:
         f"d: stopping distance (median over {args.seeds} seeds for ABS rows; TIP: over the front "
         "wheel in every stop), deg: largest pitch, air s: time with the rear lifted"
     )
+    print("\nthe lift limit's bound on an ABS stop from each asphalt Table 4 squeeze (rear down):")
+    for row in TABLE4:
+        if row.surface != "asphalt":
+            continue
+        bound = lift_limited_distance_m(plant, row)
+        f = stop_figures(row_stops(row, plant, ecu, args.seeds))
+        d = f.get("distance_m")
+        ours = f"{d:6.2f} m ({(d / bound - 1.0) * 100:+5.1f} %)" if d else "   TIP"
+        print(f"  {row.programme:32} bound {bound:6.2f} m   as configured {ours}")
 
 
 if __name__ == "__main__":
