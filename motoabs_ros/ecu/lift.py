@@ -23,8 +23,10 @@ guard does:
   back under gravity without the brake being dumped; the guard stays so until the rear has read
   the estimate again for ``clear_samples`` samples (it lands at road speed).
 
-Without a caliper reading (rejected by the monitor) the guard cannot regulate: the law may not
-raise the pressure above the held deceleration and releases at full duty while the rear is up.
+Without a caliper reading (``None``: no trusted one) the guard cannot regulate: the law may not
+raise the pressure while the deceleration is above the held one, and releases at full duty while
+the rear is up. (In the ECU a confirmed caliper fault latches fail-safe, so this is the guard's
+own floor rather than a mode the ECU runs in.)
 """
 
 from __future__ import annotations
