@@ -4,9 +4,9 @@ The values a copy's calibration moved (against the unchanged copy ``base``): asp
 rider inputs from the asphalt copy; the slippery tyre, its rider inputs and every other value
 (the ECU gains) from the slippery copy, as the refit of 2026-12-22 was laid together. Prints
 each that differs from config/ with both figures; ``--write`` lays them into config/ (comments
-kept). Exit 1 when values differ and were not written. The rear-lift guard's two values are
-listed apart and never written: the guard became a pressure regulator after the refit
-(``REPLACED``), and its gains are set in config/ecu.yaml with their reasons.
+kept). Exit 1 when values differ and were not written. The values of the rear-lift guard the
+refit fitted are listed apart and never written: the guard became a pressure regulator after
+the refit (``REPLACED``), and its gains are set in config/ecu.yaml with their reasons.
 
     python scripts/refit_merge.py WORK_DIR [--write]
 """

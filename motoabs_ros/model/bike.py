@@ -49,6 +49,14 @@ class BikeParams:
         """La = L - Lb, the CG's distance behind the front axle."""
         return self.wheelbase_m - self.cg_to_rear_m
 
+    def unload_decel_mps2(self, speed_mps: float) -> float:
+        """The deceleration at which the rear unloads at ``speed_mps``: M a HG = M g La + Fw Hw
+        (moments about the front contact patch), a = g La / HG + k v^2 Hw / (M HG)."""
+        wind_n = self.wind_coeff_n_per_m2s2 * speed_mps * speed_mps
+        return (GRAVITY_MPS2 * self.cg_to_front_m + wind_n * self.wind_height_m / self.mass_kg) / (
+            self.cg_height_m
+        )
+
     @property
     def tip_over_rad(self) -> float:
         """Pitch at which the CG stands over the front contact patch: past it gravity no longer

@@ -44,17 +44,20 @@ _STAMP = struct.Struct("<iI")
 #: sends its summary later than that.
 DRAIN_QUIET_S = 0.3
 DRAIN_MAX_S = 5.0
-#: The nodes whose end-of-stop summaries the drain waits for, as their status names begin.
-SUMMARISED = tuple((n + ": ").encode() for n in ("plant_node", "ecu_node"))
+#: The nodes whose end-of-stop summaries the drain waits for: how their status names begin, and
+#: their summary's status name.
+SUMMARISED = tuple(
+    ((n + ": ").encode(), T.summary_name(n).encode()) for n in ("plant_node", "ecu_node")
+)
 
 
 def note_summaries(data: bytes, reporting: set[bytes], summarised: set[bytes]) -> None:
     """From one raw /diagnostics message: which SUMMARISED nodes reported, and which sent their
     summary (the status names are CDR strings, verbatim in the serialised message)."""
-    for node in SUMMARISED:
+    for node, summary in SUMMARISED:
         if node in data:
             reporting.add(node)
-            if node + b"summary" in data:
+            if summary in data:
                 summarised.add(node)
 
 

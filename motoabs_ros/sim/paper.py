@@ -82,16 +82,12 @@ ROWS = TABLE3 + TABLE4
 def sustained_limit_mps2(bike: BikeParams, v0_kmh: float) -> float:
     """The highest mean deceleration a stop from ``v0_kmh`` can have with the rear on the road.
 
-    The rear unloads when M a HG = M g La + Fw Hw (moments about the front contact patch), so
-    a = g La / HG + k v^2 Hw / (M HG); over a stop at steady deceleration the time-mean of v^2 is
-    v0^2 / 3. A stop whose mean exceeds it must spend time with the rear in the air, and a
+    The rear unloads at g La / HG + k v^2 Hw / (M HG) (``BikeParams.unload_decel_mps2``); over a
+    stop at steady deceleration the time-mean of v^2 is v0^2 / 3, so the mean limit is the one at
+    v0 / sqrt(3). A stop whose mean exceeds it must spend time with the rear in the air, and a
     sustained lift only pitches further (the limit falls with pitch): it ends over the bars.
     """
-    v0 = v0_kmh / 3.6
-    wind = bike.wind_coeff_n_per_m2s2 * v0 * v0 / 3.0 * bike.wind_height_m
-    return GRAVITY_MPS2 * bike.cg_to_front_m / bike.cg_height_m + wind / (
-        bike.mass_kg * bike.cg_height_m
-    )
+    return bike.unload_decel_mps2(v0_kmh / 3.6 / math.sqrt(3.0))
 
 
 def lift_limited_distance_m(plant: PlantConfig, row: PaperRow, dt_s: float = 1e-4) -> float:
@@ -101,18 +97,17 @@ def lift_limited_distance_m(plant: PlantConfig, row: PaperRow, dt_s: float = 1e-
     instant the deceleration is at most the lever's caliper pressure as brake force (the front
     wheel's own inertia and the hydraulics' lag left out, both of which only lower it) plus the
     wind and the rear's rolling resistance at the whole weight, and at most the lift limit
-    g La / HG + k v^2 Hw / (M HG) (:func:`sustained_limit_mps2`'s instantaneous form). The
+    (``BikeParams.unload_decel_mps2``, at the speed of the moment). The
     integral of that is a lower bound on every ABS stop from the squeeze that keeps the rear
     down (README, "Pitch and the rear lift")."""
     b = plant.params.bike
     lever, tyre = plant.levers[row.programme], plant.surfaces[row.surface]
     v, t, x = row.v0_kmh / 3.6, 0.0, 0.0
     while v > 0.0:
-        fw = b.wind_coeff_n_per_m2s2 * v * v
+        wind = b.wind_coeff_n_per_m2s2 * v * v / b.mass_kg
         rolling = (tyre.c1 + tyre.c2 * v) * GRAVITY_MPS2
         brake = lever.pressure_pa(t) * b.brake_gain_nm_per_pa / (b.wheel_radius_m * b.mass_kg)
-        limit = (GRAVITY_MPS2 * b.cg_to_front_m + fw * b.wind_height_m / b.mass_kg) / b.cg_height_m
-        a = max(min(brake + fw / b.mass_kg + rolling, limit), 1e-6)
+        a = max(min(brake + wind + rolling, b.unload_decel_mps2(v)), 1e-6)
         x += v * dt_s
         v -= a * dt_s
         t += dt_s
