@@ -1,8 +1,9 @@
 """The paper's rows with the pitch model and the ECU's rear-lift guard on and off (README, "Pitch
 and the rear lift").
 
-For each row: the stop as configured (pitch on, guard on), with the guard off, and without the
-pitch model; outcome, stopping distance (median over the noise seeds for ABS rows), the largest
+For each row: the stop as configured (pitch on, guard on), with the guard off, without the
+pitch model, and without either (the paper's own model: no pitch, nothing to guard); outcome,
+stopping distance (median over the noise seeds for ABS rows), the largest
 pitch and the time with the rear in the air. Then, for each asphalt row of Table 4, the
 shortest stop any ABS could make from that row's squeeze with the rear down
 (``lift_limited_distance_m``) beside the stop as configured.
@@ -43,17 +44,19 @@ def main() -> None:
     args = ap.parse_args()
     plant, ecu = load_plant_config(), load_ecu_config()
     off = ecu_config_from_params({**ecu.flat, "lift.enabled": False})
+    flat = without_pitch(plant)
     print(
         f"{'row':34} {'limit':>5} | {'pitch + guard':^26} | {'pitch, no guard':^26} | "
-        f"{'no pitch (+ guard)':^26}"
+        f"{'no pitch (+ guard)':^26} | {'no pitch, no guard':^26}"
     )
-    print(f"{'':34} {'m/s2':>5} | " + " | ".join(["  d m   deg   air s         "] * 3))
+    print(f"{'':34} {'m/s2':>5} | " + " | ".join(["  d m   deg   air s         "] * 4))
     for row in ROWS:
         limit = sustained_limit_mps2(plant.params.bike, row.v0_kmh)
         cells = (
             _cell(plant, ecu, row, args.seeds),
             _cell(plant, off, row, args.seeds),
-            _cell(without_pitch(plant), ecu, row, args.seeds),
+            _cell(flat, ecu, row, args.seeds),
+            _cell(flat, off, row, args.seeds),
         )
         print(f"{row.programme:34} {limit:5.2f} | " + " | ".join(cells))
     print(

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import pytest
 
+from motoabs_ros.ecu.ecu import ecu_config_from_params
 from motoabs_ros.model.bike import GRAVITY_MPS2, loads
 from motoabs_ros.model.plant import load_plant_config
 from motoabs_ros.sim.paper import (
@@ -15,7 +16,10 @@ from motoabs_ros.sim.paper import (
     TIME_TOL_S,
     compare,
     lift_limited_distance_m,
+    row_stops,
+    stop_figures,
     sustained_limit_mps2,
+    without_pitch,
 )
 
 
@@ -95,6 +99,27 @@ def test_on_asphalt_the_locked_wheel_stops_within_a_few_percent_of_the_lift_limi
             r = _row(results, 4, row.surface, row.control, row.lever, row.v0_kmh)
             ours = r["ours"]["distance_m"]
             assert ours > lift_limited_distance_m(plant_cfg, row), row.programme
+
+
+def test_in_the_papers_own_model_the_asphalt_ordering_holds_and_with_pitch_the_bounds_reverse_it(
+    plant_cfg, ecu_cfg
+):
+    """The asphalt ordering in the model the paper computed with (no pitch, so nothing for a
+    lift guard to do): SMC-PWM < P1R4 < every Table 4 stop without ABS. With pitch the lift
+    limit decides these stops, and the shortest stop any ABS could make from each row's own
+    squeeze (the lift-limited bound) orders the rows the other way round: the locked-wheel
+    row's quick grab, then P1R4's, then SMC-PWM's (README, "Pitch and the rear lift")."""
+    flat = without_pitch(plant_cfg)
+    unguarded = ecu_config_from_params({**ecu_cfg.flat, "lift.enabled": False})
+    asphalt = {(r.control, r.lever): r for r in TABLE4 if r.surface == "asphalt"}
+    ours = {
+        key: stop_figures(row_stops(row, flat, unguarded, DEFAULT_SEEDS))["distance_m"]
+        for key, row in asphalt.items()
+    }
+    no_abs = min(d for (control, _), d in ours.items() if control == "off")
+    assert ours["smc_pwm", "moderate"] < ours["p1r4", "moderate"] < no_abs
+    bound = {key: lift_limited_distance_m(plant_cfg, row) for key, row in asphalt.items()}
+    assert bound["off", "locked"] < bound["p1r4", "moderate"] < bound["smc_pwm", "moderate"]
 
 
 def test_sustained_limit_is_where_the_rear_unloads(plant_cfg):
