@@ -4,6 +4,7 @@ over noise seeds, the rows beyond the tip-over limit marked from the paper's own
 from __future__ import annotations
 
 import pytest
+from conftest import load_script
 
 from motoabs_ros.ecu.ecu import ecu_config_from_params
 from motoabs_ros.model.bike import GRAVITY_MPS2, loads
@@ -120,6 +121,31 @@ def test_in_the_papers_own_model_the_asphalt_ordering_holds_and_with_pitch_the_b
     assert ours["smc_pwm", "moderate"] < ours["p1r4", "moderate"] < no_abs
     bound = {key: lift_limited_distance_m(plant_cfg, row) for key, row in asphalt.items()}
     assert bound["off", "locked"] < bound["p1r4", "moderate"] < bound["smc_pwm", "moderate"]
+
+
+def test_a_rider_under_a_centimetre_higher_leaves_no_abs_a_stop_shorter_than_the_locked_wheel(
+    results, plant_cfg
+):
+    """The README's robustness figure (scripts/pitch_report.py): the centre-of-mass rise at
+    which the lift-limited bound from an asphalt ABS row's squeeze reaches the locked-wheel
+    stop. An ABS that keeps the rear down for a rider that much higher than Table 1's cannot beat
+    the locked wheel however well it rides its limit."""
+    report = load_script("pitch_report")
+    locked = _row(results, 4, "asphalt", "off", "locked", 65.0)["ours"]["distance_m"]
+    for row in TABLE4:
+        if row.surface != "asphalt" or row.control == "off":
+            continue
+        rise = report.rise_to_reach_m(plant_cfg, row, locked)
+        assert 0.0 < rise < 0.011, row.programme
+        # the bisection's answer: at the rise the bound reaches the stop, 0.2 mm lower it does not
+        assert lift_limited_distance_m(report.higher_rider(plant_cfg, rise), row) >= locked
+        below = report.higher_rider(plant_cfg, rise - 2e-4)
+        assert lift_limited_distance_m(below, row) < locked
+    # a higher rider lowers the lift limit and so lengthens the bound
+    smc = next(r for r in TABLE4 if r.surface == "asphalt" and r.control == "smc_pwm")
+    assert lift_limited_distance_m(report.higher_rider(plant_cfg, 0.01), smc) > (
+        lift_limited_distance_m(plant_cfg, smc)
+    )
 
 
 def test_sustained_limit_is_where_the_rear_unloads(plant_cfg):
