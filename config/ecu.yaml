@@ -26,6 +26,8 @@
       windup_pa: 5.0e5        # while the law asks for less, the target stays within 0.5 MPa of the caliper
       lifted_drop_mps2: 2.0   # the rear up: held 2 m/s^2 lower, so the bike pitches back (0.5 and 1: more quick grabs tipped over)
       clear_samples: 2        # the landed rear reads the estimate again for 20 ms: the rear is down
+      decel_gain_per_mps2: 0.25  # no caliper reading (its transmitter failed): full duty 4 m/s^2 from the held deceleration
+      decel_lead_s: 0.02      # ... judged 20 ms ahead along its change (the tyre's lag; 0.01: 7 of the 144 quick grabs over, 0.03: stops over the bars)
     smc_pwm:
       target_slip: 0.2        # paper: S* = 0.2
       lambda_s: 0.033099800232654804  # fitted with the ABS rows and the slip band: weight of dE/dt on the sliding surface
@@ -80,5 +82,10 @@
       modulator_response_share: 0.3   # and 30 % of it covered: a dead motor covers none; a healthy one at P1R4's slow release duty only 43 % when the model reaches full lift (the loaded cam is slower: robustness grid, asphalt 90 km/h x0.95)
       modulator_samples: 3    # and so for three samples in a row (a pressure glitch is not a dead motor)
       caliper_frozen_samples: 3  # a noisy transmitter never repeats to the bit while the released cam moves a caliper held 1 MPa (modulator_response_pa) below the master
+      caliper_rate_per_duty_pa_per_s: 1.5e8  # the cam moves the caliper at most ~150 MPa/s at full duty (healthy worst: 33 kPa a tick over this, 954 stops)
+      caliper_noise_margin_pa: 2.0e5  # six times that worst; the healthy transmitter's noise is 5 kPa
+      caliper_valve_rad: 1.0  # an apply reopens the spool near home: the caliper jumps to the master (3 MPa in a tick, tried)
+      caliper_noise_hits: 3.0  # three changes beyond the rate, less 0.1 for each within it: a noisy transmitter (0.5 MPa noise breaks it at 8-18 % of the judged samples)
+      caliper_noise_leak: 0.1
       modulator_min_duty: 0.1  # a release under 10 % duty starts afresh: the lift guard holds the caliper against the orifice's refill by bleeding at 2-6 % (a whole travel of it at 120 km/h)
       failsafe_return_s: 0.5  # full travel home takes 0.14 s at no load, longer loaded

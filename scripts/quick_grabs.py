@@ -5,7 +5,11 @@ The paper rows' squeezes with their ramp cut to what a quick hand does (30, 40 a
 lit, and the largest change of the accelerometer reading in one tick while the bike moves (what
 ``monitor.accel_jerk_max_mps3`` must allow). README, "Reproducing the paper".
 
-Usage: python scripts/quick_grabs.py [--plant-config F ...] [--ecu-config F]
+``--faults SPEC`` gives every stop that fault schedule (README, Faults): with
+``caliper_pressure:dropout@0`` the ECU degrades at once and its rear-lift guard regulates
+without a caliper reading (README, "Pitch and the rear lift"); the lamp is then expected.
+
+Usage: python scripts/quick_grabs.py [--plant-config F ...] [--ecu-config F] [--faults SPEC]
 """
 
 from __future__ import annotations
@@ -16,6 +20,8 @@ import dataclasses
 import numpy as np
 
 from motoabs_ros.ecu.ecu import load_ecu_config
+from motoabs_ros.errors import ConfigError
+from motoabs_ros.model.faults import parse_schedule
 from motoabs_ros.model.plant import PlantConfig, load_plant_config
 from motoabs_ros.sim.closedloop import Run, run_stop
 
@@ -56,7 +62,12 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--plant-config", action="append")
     ap.add_argument("--ecu-config")
+    ap.add_argument("--faults", default="", help="a fault schedule for every stop")
     args = ap.parse_args()
+    try:
+        parse_schedule(args.faults)
+    except ConfigError as e:
+        ap.error(f"--faults: {e}")
     plant, ecu = load_plant_config(args.plant_config), load_ecu_config(args.ecu_config)
     stops, over, lamps, worst = 0, [], [], (0.0, "")
     for name in RIDERS:
@@ -66,7 +77,10 @@ def main() -> None:
             for v0 in SPEEDS_KMH:
                 for law in LAWS:
                     run = run_stop(
-                        cfg.with_scenario(surface="asphalt", v0_kmh=v0, lever=name), ecu.make(law)
+                        cfg.with_scenario(
+                            surface="asphalt", v0_kmh=v0, lever=name, faults=args.faults
+                        ),
+                        ecu.make(law),
                     )
                     stops += 1
                     what = f"{name} {ramp * 1e3:.0f} ms {v0:g} km/h {law}"

@@ -773,7 +773,152 @@ def test_a_caliper_that_repeats_while_the_released_cam_moves_it_is_frozen(ecu_cf
     if frozen:
         assert rec.signal == "caliper_pressure"
         assert (rec.detected_s, rec.confirmed_s) == (pytest.approx(0.01), pytest.approx(0.03))
-        assert mon.failsafe
+        # the transmitter alone: the ECU degrades (the helper's own wheels later confirm an
+        # unrelated code that fails safe, at 0.04 s)
+        assert mon.degraded_s == pytest.approx(0.03) and mon.lamp_on_s == pytest.approx(0.03)
+
+
+@pytest.mark.parametrize(
+    ("case", "noisy"),
+    [
+        ("jumps", True),  # 0.7 MPa each sample against a bound of 0.65 MPa at 30 % duty
+        ("within", False),  # 0.6 MPa: the cam can do that at this duty
+        ("faster_cam", False),  # the same jumps with the bound at 200 MPa/s per unit duty
+        ("at_master", False),  # within 1 MPa of the master: the spool may be open
+        ("low", False),  # under 1 MPa: a released caliper
+        ("held", False),  # the cam model at home (no command): not judged
+    ],
+)
+def test_a_caliper_that_changes_faster_than_the_cam_can_move_it_is_noisy(ecu_cfg, case, noisy):
+    """Released at 30 % duty the cam moves the caliper at most 150 MPa/s x 0.3 x 10 ms = 0.45
+    MPa a sample, plus the 0.2 MPa margin: a reading that jumps by more is noise. The count
+    confirms at caliper_noise_hits (3): the first judged change is the second of the release
+    (the cam model must be out of home before and after), so 0.02, 0.03, 0.04 s. Each case
+    changes one condition; none of them is a fault."""
+    p = ecu_cfg.monitor
+    assert (p.caliper_rate_per_duty_pa_per_s, p.caliper_noise_margin_pa) == (1.5e8, 2e5)
+    assert p.caliper_noise_hits == 3.0
+    if case == "faster_cam":
+        p = dataclasses.replace(p, caliper_rate_per_duty_pa_per_s=2e8)
+    step = 0.6e6 if case == "within" else 0.7e6
+    base = 0.2e6 if case == "low" else 5e6
+    pm = 5.5e6 if case == "at_master" else 9e6
+    mon = Monitor(p)
+    commands = [0.0] * 6 if case == "held" else _released(6, 0.3)
+    _modulator_ticks(mon, ecu_cfg, commands, pm=pm, pc=lambda k: base + (k % 2) * step)
+    rec = mon.memory.get("CALIPER_PRESSURE_NOISY")
+    assert (rec is not None) is noisy, mon.memory
+    if noisy:
+        assert rec.signal == "caliper_pressure"
+        assert (rec.detected_s, rec.confirmed_s) == (pytest.approx(0.02), pytest.approx(0.04))
+        # the transmitter alone degrades (the helper's own wheels confirm an unrelated code
+        # that fails safe at the same sample)
+        assert mon.degraded_s == pytest.approx(0.04)
+
+
+def test_a_caliper_jump_while_an_apply_brings_the_cam_model_home_is_not_judged(ecu_cfg):
+    """Near home an apply reopens the spool and the caliper jumps to the master (3 MPa in a
+    tick, measured): with the cam model within caliper_valve_rad (1 rad) of home and an apply
+    among the last three commands, no change is judged; with that distance cut to 0.5 rad the
+    same jumps (the model at 0.6 rad) are."""
+    p = ecu_cfg.monitor
+    out = [-1.0] * 3  # the model 0.68 rad out in three samples at full duty
+    commands = [0.0] + out + [0.05] * 8  # then a slow apply: the model creeps back from 0.66
+    jumps = lambda k: 5e6 + (k % 2) * 1.5e6  # noqa: E731
+    near = Monitor(p)
+    _modulator_ticks(near, ecu_cfg, commands, pm=9e6, pc=jumps)
+    # (during the full-duty release the cam may move 1.7 MPa a sample: 1.5 is within it)
+    assert "CALIPER_PRESSURE_NOISY" not in near.memory, near.memory
+    judged = Monitor(dataclasses.replace(p, caliper_valve_rad=0.5))
+    _modulator_ticks(judged, ecu_cfg, commands, pm=9e6, pc=jumps)
+    rec = judged.memory["CALIPER_PRESSURE_NOISY"]
+    # judged from the third sample of the slow apply (the full-duty commands out of the last
+    # three): 0.06 s on, confirmed at the third
+    assert (rec.detected_s, rec.confirmed_s) == (pytest.approx(0.06), pytest.approx(0.08))
+
+
+def test_the_caliper_rate_bound_takes_the_largest_of_the_last_three_commands(ecu_cfg):
+    """The motor lags its command: after a full-duty release the cam may still move the caliper
+    1.5 MPa a sample (plus the margin) for as long as that command is among the last three. A
+    caliper falling 1.2 MPa a sample is judged against the slow duty (0.35 MPa) only from the
+    third sample of it: detected at 0.06 s, not 0.04."""
+    mon = Monitor(ecu_cfg.monitor)
+    commands = [0.0, -1.0, -1.0, -1.0] + [-0.1] * 4
+    _modulator_ticks(mon, ecu_cfg, commands, pm=16e6, pc=lambda k: 14e6 - 1.2e6 * k)
+    assert mon.memory["CALIPER_PRESSURE_NOISY"].detected_s == pytest.approx(0.06)
+
+
+def test_the_caliper_rate_is_judged_between_fresh_readings_clear_of_the_master(ecu_cfg):
+    """A held reading (missing or rejected this sample) is no evidence, and the change from it is
+    none either: a caliper rising 0.7 MPa a sample under a release, its reading held once at
+    tick 3, is judged at ticks 2, 5, 6 and 7 (confirmed at 0.06 s), not across the gap. And a
+    change from a reading at the master (the spool still open) is not judged."""
+    mon = Monitor(ecu_cfg.monitor)
+    pcs = [3e6 + 0.7e6 * k for k in range(8)]
+    pcs[3] = pcs[2]  # the reading held at tick 3
+    for k, cmd in enumerate(_released(8, 0.3)):
+        mon._fresh_pressures = k != 3  # noqa: SLF001 - as the screen leaves it
+        _wheels(mon, ecu_cfg, k, 80.0, 80.0, -5.0 - 0.001 * k, pm=12e6, pc=pcs[k], cmd=cmd)
+    rec = mon.memory["CALIPER_PRESSURE_NOISY"]
+    assert (rec.detected_s, rec.confirmed_s, rec.count) == (
+        pytest.approx(0.02),
+        pytest.approx(0.06),
+        4,
+    )
+    opening = Monitor(ecu_cfg.monitor)
+    at_master = [8.0e6, 8.0e6, 7.7e6, 6.9e6, 6.8e6]  # within 1 MPa of the master, then 1.1 under
+    _modulator_ticks(opening, ecu_cfg, _released(5, 0.3), pm=8.0e6, pc=lambda k: at_master[k])
+    assert "CALIPER_PRESSURE_NOISY" not in opening.memory, opening.memory
+
+
+def test_the_noise_count_leaks_so_rare_jumps_never_confirm(ecu_cfg):
+    """A step of 0.7 MPa (up, then down again) every 11th sample with ten judged samples within
+    the rate between: the leak (0.1 each) empties the count before the next, so the count never
+    reaches 3 (detected, never confirmed); a step every 5th sample climbs by 0.6 a step and
+    confirms."""
+    p = ecu_cfg.monitor
+
+    def run(every: int) -> Monitor:
+        mon = Monitor(p)
+        ticks = 60
+        pcs = [5e6 - 1e3 * k + 7e5 * ((k // every) % 2) for k in range(ticks)]
+        _modulator_ticks(mon, ecu_cfg, _released(ticks, 0.3), pm=9e6, pc=lambda k: pcs[k])
+        return mon
+
+    rare, often = run(11), run(5)
+    assert rare.memory["CALIPER_PRESSURE_NOISY"].confirmed_s is None
+    assert rare.degraded_s is None
+    assert often.memory["CALIPER_PRESSURE_NOISY"].confirmed_s is not None
+
+
+def test_a_caliper_transmitter_fault_alone_degrades_and_an_ambiguous_one_fails_safe(ecu_cfg):
+    """The caliper transmitter alone (its own codes: timeout, invalid, range, frozen, noisy)
+    degrades: the lamp, ABS on, the rear wheel still trusted, the caliper no longer read. A
+    check that implicates it with another signal (caliper above master) fails safe."""
+    mon = Monitor(ecu_cfg.monitor)
+    mon._fail("CALIPER_PRESSURE_TIMEOUT", "caliper_pressure", 0.2, 1)  # noqa: SLF001
+    assert (mon.lamp_on_s, mon.degraded_s, mon.failsafe_s) == (0.2, 0.2, None)
+    assert mon.rear_trusted and mon.bad_signals == {"caliper_pressure"}
+    later = mon.screen(_moving(30, ecu_cfg))
+    assert later.caliper_pressure_pa is None and later.master_pressure_pa is not None
+    both = Monitor(ecu_cfg.monitor)
+    both._fail("CALIPER_ABOVE_MASTER", "caliper_pressure", 0.4, 1)  # noqa: SLF001
+    assert both.failsafe_s == 0.4 and both.degraded_s is None
+
+
+def test_after_a_caliper_degrade_the_rear_wheel_is_still_checked(ecu_cfg):
+    """Degraded on the caliper transmitter the rear wheel stays trusted and checked: a rear
+    reading 10 % under the estimate with the front agreeing confirms REAR_WHEEL_LOW (which a
+    rear-wheel degrade would stop judging)."""
+    p = ecu_cfg.monitor
+    mon = Monitor(p)
+    mon._fail("CALIPER_PRESSURE_TIMEOUT", "caliper_pressure", 0.0, 1)  # noqa: SLF001
+    assert mon.degraded_s == 0.0
+    est = 20.0 / ecu_cfg.params.wheel_radius_m
+    for k in range(p.mismatch_samples):
+        _wheels(mon, ecu_cfg, k + 1, est, est * 0.9, -2.0 + 0.001 * k, pc=None)
+    assert mon.memory["REAR_WHEEL_LOW"].confirmed_s is not None, mon.memory
+    assert not mon.rear_trusted
 
 
 def test_a_caliper_repeating_with_the_cam_model_at_full_lift_is_not_frozen(ecu_cfg):

@@ -448,18 +448,35 @@ def test_a_spike_is_rejected_without_switching_abs_off(campaign, healthy_spread)
 
 
 def test_what_goes_undetected_leaves_the_stop_as_it_was(campaign):
-    """Every undetected sensor fault is harmless: the stop within 2 % of the healthy ABS stop,
-    but one, the caliper transmitter's noise (0.5 MPa) on asphalt: the rear-lift guard
-    regulates on that reading, and the stop is longer (measured +14.6 %), but on its wheels."""
-    costly = ("asphalt", "caliper_pressure", "noise")
+    """Every undetected sensor fault is harmless: the stop within 2 % of the healthy ABS stop
+    (the caliper transmitter's noise on asphalt, which the rear-lift guard regulates on and
+    which cost 14.6 % undetected, is caught now: the test below)."""
     undetected = [r for r in campaign if not r["detected"] and r["sensor"] != "modulator"]
-    assert costly in {(r["surface"], r["sensor"], r["kind"]) for r in undetected}
+    assert undetected
     for r in undetected:
-        change = r["distance_m"] / r["healthy_m"] - 1.0  # NaN (over the bars) fails both
-        if (r["surface"], r["sensor"], r["kind"]) == costly:
-            assert 0.02 < change < 0.2, r
-        else:
-            assert abs(change) < 0.02, r
+        change = r["distance_m"] / r["healthy_m"] - 1.0  # NaN (over the bars) fails
+        assert abs(change) < 0.02, r
+
+
+def test_a_caliper_transmitter_fault_degrades_and_the_stop_stays_on_its_wheels(campaign):
+    """A fault only the caliper transmitter explains (its timeout, invalid, range, frozen and
+    noisy codes) degrades instead of failing safe: ABS stays on and the rear-lift guard goes on
+    the master and the deceleration. On asphalt, where the no-ABS stop from the same squeeze
+    goes over the bars, each such stop ends at rest within 1 % of the healthy one, the noisy
+    transmitter within 6 % (measured +4.8 %: the 0.47 s until its confirmation the guard
+    regulates on the noise); on the slippery floor within 1 %."""
+    own = [r for r in campaign if (r["code"] or "").startswith("CALIPER_PRESSURE_")]
+    kinds = {(r["surface"], r["kind"]) for r in own}
+    for surface in STOPS:
+        assert {(surface, k) for k in ("dropout", "nan", "out_of_range")} <= kinds
+    assert {("asphalt", "stuck"), ("asphalt", "noise")} <= kinds
+    for r in own:
+        assert r["failsafe_s"] is None and r["lamp_on_s"] is not None, r
+        change = r["distance_m"] / r["healthy_m"] - 1.0  # NaN (over the bars) fails
+        assert abs(change) < (0.06 if r["kind"] == "noise" else 0.01), r
+        assert r["code"] != "CALIPER_PRESSURE_NOISY" or r["kind"] == "noise", r
+    noisy = next(r for r in own if r["kind"] == "noise")
+    assert noisy["code"] == "CALIPER_PRESSURE_NOISY" and noisy["distance_m"] > noisy["healthy_m"]
 
 
 def test_the_healthy_sweep_is_built_as_stated_and_a_slice_of_it_raises_no_alarm(

@@ -166,6 +166,8 @@ def _params(**changes):
         lift_decel_mps2=9.0,
         rear_margin_mps=0.3,
         decel_per_pa=2.0e-6,
+        decel_gain_per_mps2=0.25,
+        decel_lead_s=0.02,
         integral_gain_pa_per_mps2s=1.0e7,
         pressure_gain_per_pa=1.0e-6,
         lead_s=0.0,
@@ -249,14 +251,54 @@ def test_guard_sees_a_lifted_rear_from_the_rear_wheel_and_clears_on_landing():
     assert not g.lifted
 
 
-def test_without_a_caliper_reading_the_guard_holds_above_the_hold_and_releases_lifted():
+def test_without_a_caliper_reading_the_master_stands_in_for_it_until_the_first_release():
+    """The caliper transmitter failed (the ECU degraded): with the valve still open the caliper
+    follows the lever, so the guard regulates the master reading to the first target (11 m/s^2
+    held: 5.5 MPa), engaged when the master judged a tick ahead passes it even below the
+    engage deceleration; there is no integral (no later pressure to correct it on)."""
+    g = LiftGuard(_params(lead_s=0.01))
+    g.update(5.0, 15.0, 15.0, 0.01, None, 4.0e6)
+    assert g.limit(1.0, 5.0) == 1.0 and g.target_pa is None  # 4 MPa, no rise known yet
+    g.update(6.0, 15.0, 15.0, 0.01, None, 5.0e6)  # rising 100 MPa/s: 6 MPa judged ahead
+    assert g.limit(1.0, 6.0) == pytest.approx(1e-6 * (5.5e6 - 6.0e6)) and g.acted
+    assert g.target_pa == pytest.approx(5.5e6)
+    g.update(6.0, 15.0, 15.0, 0.01, None, 5.0e6)
+    # the first release came, the valve closed: the deceleration is regulated now, 5 m/s^2
+    # under the hold (0.25 x 5, at most full duty), the master no longer read
+    assert g.limit(1.0, 6.0) == 1.0 and not g.acted
+    assert g.target_pa == pytest.approx(5.5e6)  # nothing was integrated
+
+
+def test_after_the_first_release_without_a_caliper_the_guard_regulates_the_deceleration():
+    """Valve closed, no caliper reading: the cap is decel_gain (0.25 per m/s^2) times the held
+    deceleration less the measured one judged decel_lead_s (20 ms) ahead along its change; the
+    law's own lower command stands; the rear up holds 2 m/s^2 lower."""
     g = LiftGuard(_params())
-    g.update(10.0, 15.0, 15.0, 0.01)
-    assert g.limit(1.0, 10.0) == 1.0 and g.target_pa is None  # below the hold: the law
-    g.update(11.5, 15.0, 15.0, 0.01)
-    assert g.limit(1.0, 11.5) == 0.0 and g.limit(-0.4, 11.5) == -0.4  # above: not raised
-    g.update(11.5, 15.5, 15.0, 0.01)
-    assert g.lifted and g.limit(1.0, 11.5) == -1.0  # up: released
+    g.update(8.0, 15.0, 15.0, 0.01, None, 3.0e6)
+    assert g.limit(-0.5, 8.0) == -0.5  # not engaged; the law releases: the valve closes
+    g.update(10.0, 15.0, 15.0, 0.01, None, 8.0e6)  # engaged; rising 200 m/s^3: 14 judged ahead
+    assert g.limit(1.0, 10.0) == pytest.approx(0.25 * (11.0 - 14.0))
+    g.update(10.0, 15.0, 15.0, 0.01, None, 8.0e6)  # steady, 1 m/s^2 under the hold
+    assert g.limit(1.0, 10.0) == pytest.approx(0.25) and g.limit(-0.6, 10.0) == -0.6
+    g.update(12.0, 15.0, 15.0, 0.01, None, 8.0e6)  # 16 judged ahead: -1.25, at most full duty
+    assert g.limit(1.0, 12.0) == -1.0
+    g.update(12.0, 15.0, 15.0, 0.01, None, 8.0e6)  # steady, 1 m/s^2 above
+    assert g.limit(1.0, 12.0) == pytest.approx(-0.25)
+    g.update(9.5, 15.0, 15.0, 0.01, None, 8.0e6)  # falling 250 m/s^3: 4.5 judged ahead
+    assert g.limit(1.0, 9.5) == 1.0
+    g.update(10.0, 15.5, 15.0, 0.01, None, 8.0e6)  # the rear up: held at 9; 11 judged ahead
+    assert g.lifted and g.limit(1.0, 10.0) == pytest.approx(0.25 * (9.0 - 11.0))
+
+
+def test_without_either_pressure_the_guard_waits_for_the_engage_deceleration():
+    g = LiftGuard(_params())
+    g.update(8.0, 15.0, 15.0, 0.01)
+    assert g.limit(1.0, 8.0) == 1.0 and not g.acted and g.target_pa is None
+    g.update(10.0, 15.0, 15.0, 0.01)  # engaged: 1 m/s^2 under the hold, rising 200 m/s^3
+    assert g.limit(1.0, 10.0) == pytest.approx(0.25 * (11.0 - 14.0))
+    g.reset()  # ABS active again: the valve is open again, the master stands in once more
+    g.update(5.0, 15.0, 15.0, 0.01, None, 6.0e6)
+    assert g.limit(1.0, 5.0) == pytest.approx(1e-6 * (5.5e6 - 6.0e6))
 
 
 def test_a_rear_that_reads_high_again_starts_the_landing_count_again():

@@ -162,6 +162,7 @@ class Ecu:
             speed,
             dt,
             clean.caliper_pressure_pa,
+            clean.master_pressure_pa,
         )
         self.lift.acted = False
         if mon.failsafe:

@@ -23,10 +23,19 @@ guard does:
   back under gravity without the brake being dumped; the guard stays so until the rear has read
   the estimate again for ``clear_samples`` samples (it lands at road speed).
 
-Without a caliper reading (``None``: no trusted one) the guard cannot regulate: the law may not
-raise the pressure while the deceleration is above the held one, and releases at full duty while
-the rear is up. (In the ECU a confirmed caliper fault latches fail-safe, so this is the guard's
-own floor rather than a mode the ECU runs in.)
+Without a caliper reading (``None``: the ECU confirmed a fault of its transmitter and carries on
+degraded, ecu/monitor.py) the guard regulates on what it still reads:
+
+- until the first release since ABS became active the modulator's valve is open and the caliper
+  follows the lever: the master reading stands in for it, and the guard engages when the master
+  judged ``lead_s`` ahead reaches the first target (or the deceleration passes
+  ``lift_decel_mps2``), capping the law at the pressure error's duty. It must catch the first
+  rise there: later it has no pressure to regulate on (engaged on the deceleration alone, 39 of
+  the 144 quick grabs of ``scripts/quick_grabs.py`` went over the bars, against 2);
+- after it (or with no master reading either) it regulates the deceleration itself: the command
+  is capped at ``decel_gain_per_mps2`` times the held deceleration less the measured one judged
+  ``decel_lead_s`` ahead along its change (the pressure acts on the deceleration through the
+  tyre's lag; without the lead the cap swings).
 """
 
 from __future__ import annotations
@@ -84,6 +93,17 @@ class LiftParams:
     clear_samples: int = param(
         "samples the rear must read the estimate again before the rear counts as down", 1, 100
     )
+    decel_gain_per_mps2: float = param(
+        "without a caliper reading: command duty per m/s^2 of deceleration below (+) or above "
+        "(-) the held one",
+        0.0,
+        10.0,
+    )
+    decel_lead_s: float = param(
+        "without a caliper reading: the deceleration is judged this far ahead along its change",
+        0.0,
+        0.2,
+    )
 
 
 class LiftGuard:
@@ -100,12 +120,20 @@ class LiftGuard:
         self._dt_s = 0.0
         self._caliper_pa: float | None = None
         self._rise_pa_per_s = 0.0
+        self._master_pa: float | None = None
+        self._master_rise_pa_per_s = 0.0
+        self._decel_mps2: float | None = None
+        self._decel_rate_mps3 = 0.0
+        self._released = False  # a release since ABS became active: the valve has closed
 
     def reset(self) -> None:
         """Forget the lift state and the target (ABS became active)."""
         self.lifted, self.acted, self._down = False, False, 0
         self.target_pa = None
         self._caliper_pa, self._rise_pa_per_s = None, 0.0
+        self._master_pa, self._master_rise_pa_per_s = None, 0.0
+        self._decel_mps2, self._decel_rate_mps3 = None, 0.0
+        self._released = False
 
     def update(
         self,
@@ -114,16 +142,18 @@ class LiftGuard:
         speed_mps: float,
         dt_s: float,
         caliper_pa: float | None = None,
+        master_pa: float | None = None,
     ) -> None:
         """Take one sample: measured deceleration, rear wheel speed (None: not trusted), estimate,
-        time since the last sample, caliper pressure (None: no trusted reading)."""
+        time since the last sample, caliper and master pressure (None: no trusted reading)."""
         p = self.p
         self._speed_mps, self._dt_s = speed_mps, dt_s
-        self._rise_pa_per_s = 0.0
-        last = self._caliper_pa
-        if caliper_pa is not None and last is not None and dt_s > 0.0:
-            self._rise_pa_per_s = max(0.0, (caliper_pa - last) / dt_s)
+        self._rise_pa_per_s = _rate(caliper_pa, self._caliper_pa, dt_s, rising=True)
         self._caliper_pa = caliper_pa
+        self._master_rise_pa_per_s = _rate(master_pa, self._master_pa, dt_s, rising=True)
+        self._master_pa = master_pa
+        self._decel_rate_mps3 = _rate(decel_mps2, self._decel_mps2, dt_s, rising=False)
+        self._decel_mps2 = decel_mps2
         if not p.enabled or rear_mps is None:
             self.lifted, self._down = False, 0
             return
@@ -146,22 +176,68 @@ class LiftGuard:
             if self.lifted:
                 hold -= p.lifted_drop_mps2
             self.hold_mps2 = hold
-            pc = self._caliper_pa
-            if pc is None:
-                cap = -1.0 if self.lifted else (0.0 if decel_mps2 > hold else 1.0)
-                out = min(command, cap)
+            pc, pm = self._caliper_pa, self._master_pa
+            if pc is not None:
+                out = self._regulate_caliper(command, decel_mps2, hold, pc)
+            elif pm is not None and not self._released:
+                out = self._follow_master(command, decel_mps2, hold, pm)
             else:
-                if self.target_pa is None and decel_mps2 > p.lift_decel_mps2:
-                    self.target_pa = hold / p.decel_per_pa
-                if self.target_pa is not None:
-                    err = hold - decel_mps2
-                    self.target_pa = max(
-                        0.0, self.target_pa + p.integral_gain_pa_per_mps2s * err * self._dt_s
-                    )
-                    ahead = pc + p.lead_s * self._rise_pa_per_s
-                    cap = max(-1.0, min(1.0, p.pressure_gain_per_pa * (self.target_pa - ahead)))
-                    if command < cap:
-                        self.target_pa = min(self.target_pa, pc + p.windup_pa)
-                    out = min(command, cap)
+                out = self._regulate_decel(command, decel_mps2, hold)
+            if out < 0.0:
+                self._released = True
         self.acted = out != command
         return out
+
+    def _regulate_caliper(
+        self, command: float, decel_mps2: float, hold: float, pc: float
+    ) -> float:
+        """The caliper pressure regulated to the target (the module docstring)."""
+        p = self.p
+        if self.target_pa is None and decel_mps2 > p.lift_decel_mps2:
+            self.target_pa = hold / p.decel_per_pa
+        if self.target_pa is None:
+            return command
+        err = hold - decel_mps2
+        self.target_pa = max(0.0, self.target_pa + p.integral_gain_pa_per_mps2s * err * self._dt_s)
+        ahead = pc + p.lead_s * self._rise_pa_per_s
+        cap = _duty(p.pressure_gain_per_pa * (self.target_pa - ahead))
+        if command < cap:
+            self.target_pa = min(self.target_pa, pc + p.windup_pa)
+        return min(command, cap)
+
+    def _follow_master(self, command: float, decel_mps2: float, hold: float, pm: float) -> float:
+        """No caliper reading, the valve still open: the master stands in for the caliper, the
+        target is the first one (no integral: there is no later pressure to correct it on)."""
+        p = self.p
+        first = hold / p.decel_per_pa
+        ahead = pm + p.lead_s * self._master_rise_pa_per_s
+        if self.target_pa is None and (decel_mps2 > p.lift_decel_mps2 or ahead > first):
+            self.target_pa = first
+        if self.target_pa is None:
+            return command
+        self.target_pa = first
+        return min(command, _duty(p.pressure_gain_per_pa * (first - ahead)))
+
+    def _regulate_decel(self, command: float, decel_mps2: float, hold: float) -> float:
+        """No caliper reading, the valve closed: the deceleration regulated to the held one."""
+        p = self.p
+        if self.target_pa is None and decel_mps2 > p.lift_decel_mps2:
+            self.target_pa = hold / p.decel_per_pa
+        if self.target_pa is None:
+            return command
+        ahead = decel_mps2 + p.decel_lead_s * self._decel_rate_mps3
+        return min(command, _duty(p.decel_gain_per_mps2 * (hold - ahead)))
+
+
+def _duty(x: float) -> float:
+    """A motor command: ``x`` within [-1, 1]."""
+    return -1.0 if x < -1.0 else 1.0 if x > 1.0 else x
+
+
+def _rate(now: float | None, last: float | None, dt_s: float, rising: bool) -> float:
+    """Change per second from ``last`` to ``now`` (0 without both or without time); ``rising``:
+    only a rise counts (a pressure judged ahead along its rise, never along its fall)."""
+    if now is None or last is None or dt_s <= 0.0:
+        return 0.0
+    r = (now - last) / dt_s
+    return max(0.0, r) if rising else r

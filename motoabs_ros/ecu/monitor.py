@@ -9,9 +9,12 @@ fault: it is written to the fault memory with its first-detection time, the lamp
 and stays lit to the end of the run (no recovery within one ignition cycle), and
 
 - a fault of the rear wheel speed that no other signal can explain *degrades* the ECU: ABS stays
-on with the speed
-  estimate resting on the accelerometer alone (as it already does while the rear wheel
-  is lifted); the rear reading only ever corrected that estimate;
+  on with the speed estimate resting on the accelerometer alone (as it already does while the
+  rear wheel is lifted); the rear reading only ever corrected that estimate;
+- so does a fault of the caliper transmitter that no other signal can explain: ABS stays on (no
+  control law reads the caliper), the rear-lift guard regulates on the master pressure and the
+  deceleration instead (ecu/lift.py); the checks of the modulator against the caliper stop
+  with it, so a later modulator fault goes unseen (a second fault);
 - any other confirmed fault latches *fail-safe*: ABS off, the motor driven home
   (compress) for ``failsafe_return_s`` so that the cam is at idle and the spool connects
   the lever to the caliper, then the motor off: conventional braking. A modulator fault
@@ -53,6 +56,8 @@ IMPLICATED = {
     "MODULATOR_NO_RESPONSE": ("modulator", "caliper_pressure"),
     "ECU_OVERRUN": ("ecu",),
 }
+#: Signals whose fault alone (no other signal implicated) degrades instead of failing safe.
+_DEGRADING = ("rear_wheel", "caliper_pressure")
 #: The checks that compare the two pressures with each other or with the ECU's cam model: they
 #: judge only a sample whose pressures were both read and accepted (not held).
 _PRESSURE_VERDICTS = ("CALIPER_ABOVE_MASTER", "MODULATOR_NO_RESPONSE", "CALIPER_PRESSURE_FROZEN")
@@ -217,6 +222,32 @@ class MonitorParams:
         0.0,
         1.0,
     )
+    caliper_rate_per_duty_pa_per_s: float = param(
+        "the fastest the cam moves the caliper per unit of duty (the largest of the last three "
+        "commands): a reading that changes faster is noise",
+        0.0,
+        1e10,
+    )
+    caliper_noise_margin_pa: float = param(
+        "a caliper reading may change this much beyond that rate (the transmitter's own noise)",
+        0.0,
+        1e7,
+    )
+    caliper_valve_rad: float = param(
+        "the rate is not judged while an apply has the cam model this near home (the spool may "
+        "reconnect the master: the loaded cam lags the model)",
+        0.0,
+        10.0,
+    )
+    caliper_noise_hits: float = param(
+        "changes beyond the rate, less caliper_noise_leak for each judged change within it, "
+        "that confirm a noisy transmitter",
+        1.0,
+        1000.0,
+    )
+    caliper_noise_leak: float = param(
+        "what each judged change within the rate takes off that count", 0.0, 1.0
+    )
     failsafe_return_s: float = param(
         "time the motor is driven home on fail-safe before it is switched off", 0.0, 10.0
     )
@@ -258,6 +289,10 @@ class Monitor:
         "failsafe_s",
         "degraded_s",
         "modulator_fault",
+        "_cmd_hist",
+        "_cam_hist",
+        "_pc_fresh",
+        "_noisy",
         "_bad",
         "_any_bad",
         "_held",
@@ -309,6 +344,12 @@ class Monitor:
         self._ref_open = (0.0, math.nan)  # (cam estimate, caliper) where the last decompress began
         self._home = 0  # samples the cam model has been home
         self._open_checks = 0  # samples judged since the cam model opened enough
+        # the caliper's rate check: the commands and cam model of the two samples before, the
+        # fresh caliper reading before (None: none), and the count of changes beyond the rate
+        self._cmd_hist = (0.0, 0.0)
+        self._cam_hist = (0.0, 0.0)
+        self._pc_fresh: float | None = None
+        self._noisy = 0.0
         self._last_pressures: tuple[float, float] | None = None
         # both pressures of the last screened sample were read and accepted then (not held):
         # the checks that compare them with each other and with the cam judge only such samples
@@ -398,7 +439,7 @@ class Monitor:
     @property
     def rear_trusted(self) -> bool:
         """False once a rear-wheel fault is confirmed (the estimator then ignores it)."""
-        return self.degraded_s is None
+        return not self._bad[REAR]
 
     def active_codes(self) -> list[str]:
         """Confirmed codes, in the order they were confirmed."""
@@ -433,13 +474,14 @@ class Monitor:
         self._failed_now.clear()
 
     def _confirm(self, signal: str, stamp_s: float, ambiguous: bool = False) -> None:
-        """Light the lamp; degrade (a rear-wheel fault only it can explain) or latch fail-safe."""
+        """Light the lamp; degrade (a fault of the rear wheel or the caliper transmitter that
+        only it can explain) or latch fail-safe."""
         if signal in SIGNALS:
             self._bad[_NAMES.index(signal)] = True
             self._any_bad = True
         if self.lamp_on_s is None:
             self.lamp_on_s = stamp_s
-        if signal == "rear_wheel" and not ambiguous:
+        if signal in _DEGRADING and not ambiguous:
             if self.degraded_s is None:
                 self.degraded_s = stamp_s
             return
@@ -683,7 +725,7 @@ class Monitor:
         pm, pc = s.master_pressure_pa, s.caliper_pressure_pa
         prev, self._prev = self._prev, s
         moving = speed_mps > abs_min_speed_mps
-        trusted = self.degraded_s is None
+        trusted = not self._bad[REAR]
         if accel is not None and -accel >= lift:
             self._hard_braking_s = t
         grounded = accel is not None and (
@@ -787,6 +829,7 @@ class Monitor:
                 self._fail(
                     "CALIPER_PRESSURE_FROZEN", "caliper_pressure", t, p.caliper_frozen_samples
                 )
+            self._caliper_rate_check(t, pm, pc, fresh, last_command, before, cam, dt_s)
             # A new reference where the cam model closes or holds part-way, not while it rests at
             # full lift: there the verdict needs modulator_samples in a row to confirm. A slow
             # bleed (under min_duty: the lift guard holding the caliper against the orifice's
@@ -821,6 +864,51 @@ class Monitor:
                 self._modulator_check(t, pm, pc)
         if self._streak:
             self._end_sample()
+
+    def _caliper_rate_check(
+        self,
+        t: float,
+        pm: float,
+        pc: float,
+        fresh: bool,
+        command: float,
+        cam_before: float,
+        cam: float,
+        dt_s: float,
+    ) -> None:
+        """A caliper reading must change no faster than the cam can move it: at most
+        ``caliper_rate_per_duty_pa_per_s`` times the largest of the last three commands (the
+        motor lags its command) plus the margin, judged while the cam model stays within its
+        travel and the caliper 1 MPa (``modulator_response_pa``) clear of 0 and the master (the
+        spool valve closed) at both samples and no apply has the cam model near home; only
+        between two fresh readings (a held one is no evidence). A noisy transmitter
+        breaks it at random samples, not in a row: a count with a leak confirms it."""
+        p = self._p
+        (c1, c2), (k1, k2) = self._cmd_hist, self._cam_hist
+        last, self._pc_fresh = self._pc_fresh, pc if fresh else None
+        self._cmd_hist, self._cam_hist = (command, c1), (cam_before, k1)
+        d = p.modulator_response_pa
+        travel = p.cam_travel_rad
+        if (
+            last is None
+            or not fresh
+            or dt_s <= 0.0
+            or not (0.0 < cam_before < travel and 0.0 < cam < travel)
+            or not (d < last < pm - d and d < pc < pm - d)
+            or max(command, c1, c2) > 0.0
+            and min(cam_before, cam, k1, k2) < p.caliper_valve_rad
+        ):
+            return
+        duty = max(abs(command), abs(c1), abs(c2))
+        if (
+            abs(pc - last)
+            > p.caliper_rate_per_duty_pa_per_s * duty * dt_s + p.caliper_noise_margin_pa
+        ):
+            self._noisy += 1.0
+            confirm = 1 if self._noisy >= p.caliper_noise_hits else 2**31
+            self._fail("CALIPER_PRESSURE_NOISY", "caliper_pressure", t, confirm)
+        else:
+            self._noisy = max(0.0, self._noisy - p.caliper_noise_leak)
 
     def _modulator_check(self, t: float, pm: float, pc: float) -> None:
         """The caliper must follow the cam the ECU commanded (its own model of the cam at no-load
