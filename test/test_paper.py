@@ -194,8 +194,9 @@ def test_no_paper_row_tips_the_bike_over(results):
             65.0,
             marks=pytest.mark.xfail(
                 strict=True,
-                reason="the locked wheel brakes at the lift limit itself (14.09 m); this ABS, "
-                "whose guard keeps the rear down below the limit, does not beat it (README)",
+                reason="the locked wheel brakes at the lift limit itself (14.09 m): no ABS that "
+                "keeps the rear down for a rider 7.6 mm higher can beat it; without pitch the "
+                "ordering holds (README)",
             ),
         ),
         ("slippery", 45.0),
