@@ -26,6 +26,10 @@ motoabs_ros.ecu.controllers.xǁP1R4ǁcommand__mutmut_12: >-
   'releasing = False' to 'None': the flag is only read as a truth value.
 motoabs_ros.ecu.controllers.xǁOffǁ__init____mutmut_1: >-
   the passive law's gains to None: it has none and never reads them.
+motoabs_ros.ecu.lift.x__duty__mutmut_5: >-
+  '< -1.0' to '<= -1.0' in the duty's clamp: at exactly -1 both branches give -1.0.
+motoabs_ros.ecu.lift.x__duty__mutmut_11: >-
+  '> 1.0' to '>= 1.0': at exactly 1 both branches give 1.0.
 motoabs_ros.ecu.lift.xǁLiftGuardǁlimit__mutmut_11: >-
   '> lift_decel' to '>=': the measured deceleration exactly at the threshold only.
 motoabs_ros.ecu.lift.xǁLiftGuardǁlimit__mutmut_13: >-

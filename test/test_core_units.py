@@ -871,6 +871,21 @@ def test_the_caliper_rate_is_judged_between_fresh_readings_clear_of_the_master(e
     assert "CALIPER_PRESSURE_NOISY" not in opening.memory, opening.memory
 
 
+def test_the_caliper_rate_is_not_judged_without_time_between_the_readings(ecu_cfg):
+    """A repeated stamp (no time since the last sample) allows the cam no movement at all, so a
+    change then says nothing of the transmitter: not judged. The same 0.3 MPa change over a
+    tick at 30 % duty is within the rate (0.65 MPa)."""
+    r = ecu_cfg.params.wheel_radius_m
+    mon = Monitor(ecu_cfg.monitor)
+    _modulator_ticks(mon, ecu_cfg, _released(4, 0.3), pm=9e6, pc=5e6)
+    again = SensorSample(0.03, 80.0, 80.0, -5.0, 9e6, 5.3e6)  # the stamp of tick 3 again
+    mon.cross_check(again, 20.0, 0.0, r, 5.0 / 3.6, -0.3, 0.0)
+    assert "CALIPER_PRESSURE_NOISY" not in mon.memory, mon.memory
+    later = SensorSample(0.04, 80.0, 80.0, -5.0, 9e6, 5.0e6)
+    mon.cross_check(later, 20.0, 0.0, r, 5.0 / 3.6, -0.3, 0.01)
+    assert "CALIPER_PRESSURE_NOISY" not in mon.memory, mon.memory
+
+
 def test_the_noise_count_leaks_so_rare_jumps_never_confirm(ecu_cfg):
     """A step of 0.7 MPa (up, then down again) every 11th sample with ten judged samples within
     the rate between: the leak (0.1 each) empties the count before the next, so the count never

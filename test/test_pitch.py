@@ -301,6 +301,61 @@ def test_without_either_pressure_the_guard_waits_for_the_engage_deceleration():
     assert g.limit(1.0, 5.0) == pytest.approx(1e-6 * (5.5e6 - 6.0e6))
 
 
+@pytest.mark.parametrize("mode", ["caliper", "master", "deceleration"])
+def test_each_mode_engages_strictly_above_its_levels(mode):
+    """At exactly the engage deceleration (9 m/s^2), and with the master at exactly the first
+    target, no mode engages; just above, each does."""
+    first = 11.0 / 2.0e-6
+    for decel, engaged in ((9.0, False), (9.0 + 1e-9, True)):
+        g = LiftGuard(_params())
+        if mode == "caliper":
+            g.update(decel, 15.0, 15.0, 0.01, 4.0e6)
+        elif mode == "master":
+            g.update(decel, 15.0, 15.0, 0.01, None, 4.0e6)
+        else:
+            g.update(5.0, 15.0, 15.0, 0.01, None, 3.0e6)
+            g.limit(-0.5, 5.0)  # released: the valve closed
+            g.update(decel, 15.0, 15.0, 0.01, None, 3.0e6)
+        g.limit(1.0, decel)
+        assert (g.target_pa is not None) is engaged, (mode, decel)
+    for pm, engaged in ((first, False), (first * (1.0 + 1e-9), True)):
+        g = LiftGuard(_params())
+        g.update(5.0, 15.0, 15.0, 0.01, None, pm)  # the first reading: no rise to judge ahead
+        g.limit(1.0, 5.0)
+        assert (g.target_pa is not None) is engaged, pm
+
+
+def test_the_target_never_goes_below_zero_and_the_deceleration_mode_names_the_first():
+    """A deceleration far above the hold drives the integral's target down to 0 Pa exactly, not
+    below; the deceleration mode, engaged, keeps the first target as the pressure it holds to
+    (what the diagnostics show)."""
+    g = LiftGuard(_params())
+    g.update(10.0, 15.0, 15.0, 0.01, 5.0e6)
+    g.limit(1.0, 10.0)
+    for _ in range(5):
+        g.update(60.0, 15.0, 15.0, 0.01, 5.0e6)  # 49 m/s^2 over: -4.9 MPa a sample
+        g.limit(1.0, 60.0)
+    assert g.target_pa == 0.0
+    d = LiftGuard(_params())
+    d.update(10.0, 15.0, 15.0, 0.01)
+    d.limit(1.0, 10.0)
+    assert d.target_pa == pytest.approx(11.0 / 2.0e-6)
+
+
+def test_rates_are_zero_without_two_readings_or_time_and_a_pressure_counts_only_its_rise():
+    """The first reading after a reset, or a sample with no time since the last (a repeated
+    stamp), gives no rate (and no division by zero); a falling caliper or master no rise, while
+    the deceleration's rate keeps its sign."""
+    g = LiftGuard(_params())
+    g.update(10.0, 15.0, 15.0, 0.01, 5.0e6, 6.0e6)
+    assert (g._rise_pa_per_s, g._master_rise_pa_per_s, g._decel_rate_mps3) == (0.0, 0.0, 0.0)  # noqa: SLF001
+    g.update(11.0, 15.0, 15.0, 0.0, 5.5e6, 6.5e6)  # no time: no rate
+    assert (g._rise_pa_per_s, g._master_rise_pa_per_s, g._decel_rate_mps3) == (0.0, 0.0, 0.0)  # noqa: SLF001
+    g.update(10.0, 15.0, 15.0, 0.01, 5.0e6, 6.0e6)  # all three falling
+    assert (g._rise_pa_per_s, g._master_rise_pa_per_s) == (0.0, 0.0)  # noqa: SLF001
+    assert g._decel_rate_mps3 == pytest.approx(-100.0)  # noqa: SLF001
+
+
 def test_a_rear_that_reads_high_again_starts_the_landing_count_again():
     """Lifted, one sample at the estimate, then high again (a bounce): the count of samples at the
     estimate starts from nothing, so the guard clears only after clear_samples (2) more."""
