@@ -886,6 +886,55 @@ def test_the_caliper_rate_is_not_judged_without_time_between_the_readings(ecu_cf
     assert "CALIPER_PRESSURE_NOISY" not in mon.memory, mon.memory
 
 
+@pytest.mark.parametrize(
+    ("last", "now"),
+    [
+        (1.0e6, 1.7e6),  # the reading before exactly 1 MPa (modulator_response_pa) above 0
+        (8.0e6, 7.3e6),  # ... exactly 1 MPa under the master (9 MPa)
+        (1.7e6, 1.0e6),  # the reading now exactly 1 MPa above 0
+        (7.3e6, 8.0e6),  # ... exactly 1 MPa under the master
+        (7.3e6, 8.5e6),  # ... within 1 MPa of the master (the spool may be open)
+    ],
+)
+def test_the_caliper_rate_is_judged_strictly_clear_of_zero_and_the_master(ecu_cfg, last, now):
+    """Both readings must lie strictly between 1 MPa and the master less 1 MPa: at either edge,
+    or past it, a change beyond the rate (here 0.7 MPa or more at 30 % duty, bound 0.65) is not
+    judged."""
+    mon = Monitor(ecu_cfg.monitor)
+    pcs = [last, last, last, now]
+    _modulator_ticks(mon, ecu_cfg, _released(4, 0.3), pm=9e6, pc=lambda k: pcs[k])
+    assert "CALIPER_PRESSURE_NOISY" not in mon.memory, mon.memory
+
+
+def test_the_caliper_rate_is_judged_only_with_the_cam_model_strictly_inside_its_travel(ecu_cfg):
+    """Released at full duty the cam model reaches full lift (its clamp) at tick 14, and an
+    apply at tick 16 takes it off again: a 2 MPa change (beyond even full duty's 1.7) as it
+    arrives there, or as it leaves, is not judged; nor one whose apply brings the model home
+    exactly (with caliper_valve_rad 0, so that only the travel condition stands)."""
+    p = ecu_cfg.monitor
+    mon = Monitor(p)
+    commands = [0.0] + [-1.0] * 15 + [0.1] * 2
+    pcs = [5e6] * 14 + [7e6, 7e6] + [5e6] * 2
+    _modulator_ticks(mon, ecu_cfg, commands, pm=12e6, pc=lambda k: pcs[k])
+    assert "CALIPER_PRESSURE_NOISY" not in mon.memory, mon.memory
+    home = Monitor(dataclasses.replace(p, caliper_valve_rad=0.0))
+    _modulator_ticks(home, ecu_cfg, [0.0, -0.3, 1.0], pm=12e6, pc=lambda k: (5e6, 5e6, 7e6)[k])
+    assert "CALIPER_PRESSURE_NOISY" not in home.memory, home.memory
+
+
+def test_an_apply_in_any_of_the_last_three_commands_keeps_a_change_near_home_unjudged(ecu_cfg):
+    """Released at 30 % duty with one apply at tick 5 (the cam model 0.2-0.4 rad out, within
+    caliper_valve_rad of home): the 0.7 MPa jumps at ticks 5, 6 and 7 have that apply as the
+    latest command, the one before, and the one before that, and are not judged; the jump at
+    tick 8 is the first judged (one detection, at 0.08 s)."""
+    mon = Monitor(ecu_cfg.monitor)
+    commands = [0.0, -0.3, -0.3, -0.3, -0.3, 0.3, -0.3, -0.3, -0.3, -0.3]
+    pcs = [5e6 - 1e3 * k + (7e5 if k in (5, 7) else 0.0) for k in range(10)]
+    _modulator_ticks(mon, ecu_cfg, commands, pm=9e6, pc=lambda k: pcs[k])
+    rec = mon.memory["CALIPER_PRESSURE_NOISY"]
+    assert (rec.detected_s, rec.count) == (pytest.approx(0.08), 1)
+
+
 def test_the_noise_count_leaks_so_rare_jumps_never_confirm(ecu_cfg):
     """A step of 0.7 MPa (up, then down again) every 11th sample with ten judged samples within
     the rate between: the leak (0.1 each) empties the count before the next, so the count never
