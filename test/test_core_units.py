@@ -935,6 +935,29 @@ def test_an_apply_in_any_of_the_last_three_commands_keeps_a_change_near_home_unj
     assert (rec.detected_s, rec.count) == (pytest.approx(0.08), 1)
 
 
+@pytest.mark.parametrize(
+    ("below", "commands"),
+    [
+        # out 1.13 rad after five samples at full duty, then:
+        ("now", [0.0] + [-1.0] * 6 + [1.0, 1.0]),  # 1.13 -> 0.90 rad in this sample's apply
+        ("before", [0.0] + [-1.0] * 5 + [-0.3, 1.0, -1.0]),  # 0.97 rad before this sample only
+        ("one_back", [0.0] + [-1.0] * 5 + [1.0, -1.0, -1.0]),  # 0.90 rad one sample back only
+        ("two_back", [0.0] + [-1.0] * 4 + [-0.3, -1.0, -1.0, 0.3]),  # 0.97 rad two back only
+    ],
+)
+def test_an_apply_near_home_at_any_of_the_last_samples_keeps_a_change_unjudged(
+    ecu_cfg, below, commands
+):
+    """With an apply among the last three commands, the cam model within caliper_valve_rad (1
+    rad) of home at any of the samples they span excludes the change: here the model is under 1
+    rad at one of them only (the others 1.1-1.4 rad), and a 2 MPa jump (beyond even full duty's
+    1.7) in the last sample is not judged."""
+    n = len(commands)
+    mon = Monitor(ecu_cfg.monitor)
+    _modulator_ticks(mon, ecu_cfg, commands, pm=12e6, pc=lambda k: 7e6 if k == n - 1 else 5e6)
+    assert "CALIPER_PRESSURE_NOISY" not in mon.memory, (below, mon.memory)
+
+
 def test_the_noise_count_leaks_so_rare_jumps_never_confirm(ecu_cfg):
     """A step of 0.7 MPa (up, then down again) every 11th sample with ten judged samples within
     the rate between: the leak (0.1 each) empties the count before the next, so the count never
