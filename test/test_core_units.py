@@ -958,6 +958,39 @@ def test_an_apply_near_home_at_any_of_the_last_samples_keeps_a_change_unjudged(
     assert "CALIPER_PRESSURE_NOISY" not in mon.memory, (below, mon.memory)
 
 
+@pytest.mark.parametrize("where", [-1, -2])
+def test_a_full_duty_command_just_given_or_one_before_allows_the_cam_its_full_rate(ecu_cfg, where):
+    """Released at 10 % duty (0.35 MPa a sample with the margin) with one full-duty command as
+    the latest or the one before: a 1.2 MPa change in the last sample is within full duty's
+    1.7 MPa and is not judged a fault; the same change after three slow commands is."""
+    mon = Monitor(ecu_cfg.monitor)
+    commands = [0.0] + [-0.1] * 6
+    commands[where] = -1.0
+    n = len(commands)
+    pcs = lambda k: 5e6 - (1.2e6 if k == n - 1 else 0.0)  # noqa: E731
+    _modulator_ticks(mon, ecu_cfg, commands, pm=9e6, pc=pcs)
+    assert "CALIPER_PRESSURE_NOISY" not in mon.memory, mon.memory
+    slow = Monitor(ecu_cfg.monitor)
+    _modulator_ticks(slow, ecu_cfg, [0.0] + [-0.1] * 6, pm=9e6, pc=pcs)
+    assert slow.memory["CALIPER_PRESSURE_NOISY"].count == 1
+
+
+def test_the_cam_model_exactly_at_caliper_valve_rad_is_not_near_home(ecu_cfg):
+    """The exclusion is strict: with caliper_valve_rad set to exactly the least of the model's
+    positions the last three commands span (six full-duty releases, then a full-duty apply), a
+    2 MPa jump then is judged."""
+    p = ecu_cfg.monitor
+    commands = [0.0] + [-1.0] * 6 + [1.0]
+    cams = [0.0]
+    for u in commands[1:]:  # the monitor's own arithmetic
+        cam = cams[-1] - u * p.cam_speed_radps * 0.01
+        cams.append(0.0 if cam < 0.0 else p.cam_travel_rad if cam > p.cam_travel_rad else cam)
+    mon = Monitor(dataclasses.replace(p, caliper_valve_rad=min(cams[-4:])))
+    n = len(commands)
+    _modulator_ticks(mon, ecu_cfg, commands, pm=12e6, pc=lambda k: 7e6 if k == n - 1 else 5e6)
+    assert mon.memory["CALIPER_PRESSURE_NOISY"].count == 1
+
+
 def test_the_noise_count_leaks_so_rare_jumps_never_confirm(ecu_cfg):
     """A step of 0.7 MPa (up, then down again) every 11th sample with ten judged samples within
     the rate between: the leak (0.1 each) empties the count before the next, so the count never
