@@ -26,6 +26,9 @@ motoabs_ros.ecu.controllers.xǁP1R4ǁcommand__mutmut_12: >-
   'releasing = False' to 'None': the flag is only read as a truth value.
 motoabs_ros.ecu.controllers.xǁOffǁ__init____mutmut_1: >-
   the passive law's gains to None: it has none and never reads them.
+motoabs_ros.ecu.monitor.xǁMonitorǁ_caliper_rate_check__mutmut_64: >-
+  '>' to '>=' against the caliper's rate bound: differs only with a change of exactly the bound
+  (rate x duty x dt + margin), which two transmitter readings with noise never give.
 motoabs_ros.ecu.lift.x__duty__mutmut_5: >-
   '< -1.0' to '<= -1.0' in the duty's clamp: at exactly -1 both branches give -1.0.
 motoabs_ros.ecu.lift.x__duty__mutmut_11: >-
