@@ -455,8 +455,9 @@ class Monitor:
         return code in self._streak
 
     # --- bookkeeping -----------------------------------------------------------------------
-    def _fail(self, code: str, signal: str, stamp_s: float, confirm: int) -> None:
-        """One failing sample of check ``code``; confirms it after ``confirm`` in a row."""
+    def _fail(self, code: str, signal: str, stamp_s: float, confirm: float) -> None:
+        """One failing sample of check ``code``; confirms it after ``confirm`` in a row
+        (``math.inf``: recorded, never confirmed by the streak)."""
         rec = self.memory.get(code)
         if rec is None:
             rec = self.memory[code] = FaultRecord(code, signal, stamp_s)
@@ -905,7 +906,7 @@ class Monitor:
             > p.caliper_rate_per_duty_pa_per_s * duty * dt_s + p.caliper_noise_margin_pa
         ):
             self._noisy += 1.0
-            confirm = 1 if self._noisy >= p.caliper_noise_hits else 2**31
+            confirm = 1 if self._noisy >= p.caliper_noise_hits else math.inf
             self._fail("CALIPER_PRESSURE_NOISY", "caliper_pressure", t, confirm)
         else:
             self._noisy = max(0.0, self._noisy - p.caliper_noise_leak)
