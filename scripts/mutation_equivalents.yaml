@@ -29,6 +29,16 @@ motoabs_ros.ecu.controllers.xǁOffǁ__init____mutmut_1: >-
 motoabs_ros.ecu.monitor.xǁMonitorǁ_caliper_rate_check__mutmut_64: >-
   '>' to '>=' against the caliper's rate bound: differs only with a change of exactly the bound
   (rate x duty x dt + margin), which two transmitter readings with noise never give.
+motoabs_ros.ecu.lift.xǁLiftGuardǁreset__mutmut_4: >-
+  the landing count reset to 1 instead of 0: reset also clears the lift, and update sets the count
+  to 0 on every sample while the rear is not lifted, before it is read.
+motoabs_ros.ecu.lift.xǁLiftGuardǁreset__mutmut_7: >-
+  the caliper's rise reset to 1 Pa/s instead of 0: update computes it afresh on every sample
+  before limit reads it (the ECU calls update, then limit).
+motoabs_ros.ecu.lift.xǁLiftGuardǁreset__mutmut_9: >-
+  the master's rise reset to 1 Pa/s: as reset__mutmut_7.
+motoabs_ros.ecu.lift.xǁLiftGuardǁreset__mutmut_11: >-
+  the deceleration's rate reset to 1 m/s^3: as reset__mutmut_7.
 motoabs_ros.ecu.lift.x__duty__mutmut_5: >-
   '< -1.0' to '<= -1.0' in the duty's clamp: at exactly -1 both branches give -1.0.
 motoabs_ros.ecu.lift.x__duty__mutmut_11: >-
