@@ -327,8 +327,8 @@ def test_each_mode_engages_strictly_above_its_levels(mode):
 
 def test_the_target_never_goes_below_zero_and_the_deceleration_mode_names_the_first():
     """A deceleration far above the hold drives the integral's target down to 0 Pa exactly, not
-    below; the deceleration mode, engaged, keeps the first target as the pressure it holds to
-    (what the diagnostics show)."""
+    below; the deceleration mode, engaged, marks it with the first target (the pressure the held
+    deceleration needs at steady slip)."""
     g = LiftGuard(_params())
     g.update(10.0, 15.0, 15.0, 0.01, 5.0e6)
     g.limit(1.0, 10.0)
