@@ -27,7 +27,7 @@
       lifted_drop_mps2: 2.0   # the rear up: held 2 m/s^2 lower, so the bike pitches back (0.5 and 1: more quick grabs tipped over)
       clear_samples: 2        # the landed rear reads the estimate again for 20 ms: the rear is down
       decel_gain_per_mps2: 0.25  # no caliper reading (its transmitter failed): full duty 4 m/s^2 from the held deceleration
-      decel_lead_s: 0.02      # ... judged 20 ms ahead along its change (the tyre's lag; 0.01: 7 of the 144 quick grabs over, 0.03: stops over the bars)
+      decel_lead_s: 0.02      # ... judged 20 ms ahead along its change (the tyre's lag): 2 of the 144 quick grabs over (scripts/quick_grabs.py --faults caliper_pressure:dropout@0), 10 at 0.01, 6 at 0.03
     smc_pwm:
       target_slip: 0.2        # paper: S* = 0.2
       lambda_s: 0.033099800232654804  # fitted with the ABS rows and the slip band: weight of dE/dt on the sliding surface

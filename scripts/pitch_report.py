@@ -17,7 +17,6 @@ higher can then not beat the locked wheel, however well it rides its limit).
 from __future__ import annotations
 
 import argparse
-import dataclasses
 
 from motoabs_ros.ecu.ecu import ecu_config_from_params, load_ecu_config
 from motoabs_ros.model.plant import PlantConfig, load_plant_config
@@ -42,10 +41,7 @@ def _cell(plant: PlantConfig, ecu, row: PaperRow, seeds: int) -> str:
 
 def higher_rider(plant: PlantConfig, rise_m: float) -> PlantConfig:
     """The plant with the centre of mass ``rise_m`` higher (a rider sitting up)."""
-    bike = dataclasses.replace(
-        plant.params.bike, cg_height_m=plant.params.bike.cg_height_m + rise_m
-    )
-    return dataclasses.replace(plant, params=dataclasses.replace(plant.params, bike=bike))
+    return plant.with_bike(cg_height_m=plant.params.bike.cg_height_m + rise_m)
 
 
 def rise_to_reach_m(plant: PlantConfig, row: PaperRow, distance_m: float) -> float:

@@ -56,8 +56,7 @@ def variant(cfg: PlantConfig, name: str) -> PlantConfig:
         mod = dataclasses.replace(p.modulator, cam_law="harmonic")
         return dataclasses.replace(cfg, params=dataclasses.replace(p, modulator=mod))
     if name == "no_pitch":
-        bike = dataclasses.replace(p.bike, pitch_dof=False)
-        return dataclasses.replace(cfg, params=dataclasses.replace(p, bike=bike))
+        return cfg.with_bike(pitch_dof=False)
     levers = dict(cfg.levers)
     levers["pulse"] = LeverProgramme(9e6, 0.03, 0.0, 9e6, 0.0, 0.6, 0.2)
     levers["ease"] = LeverProgramme(1.2e7, 0.05, 0.4, 5e6, 0.1, 0.0, 0.0)

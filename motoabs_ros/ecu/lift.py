@@ -30,8 +30,8 @@ degraded, ecu/monitor.py) the guard regulates on what it still reads:
   follows the lever: the master reading stands in for it, and the guard engages when the master
   judged ``lead_s`` ahead reaches the first target (or the deceleration passes
   ``lift_decel_mps2``), capping the law at the pressure error's duty. It must catch the first
-  rise there: later it has no pressure to regulate on (engaged on the deceleration alone, 39 of
-  the 144 quick grabs of ``scripts/quick_grabs.py`` went over the bars, against 2);
+  rise there: later it has no pressure to regulate on (a prototype engaged on the deceleration
+  alone let many more of the quick grabs of ``scripts/quick_grabs.py`` over the bars);
 - after it (or with no master reading either) it regulates the deceleration itself: the command
   is capped at ``decel_gain_per_mps2`` times the held deceleration less the measured one judged
   ``decel_lead_s`` ahead along its change (the pressure acts on the deceleration through the

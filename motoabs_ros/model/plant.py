@@ -168,6 +168,12 @@ class PlantConfig:
         integ = dataclasses.replace(p.integration, step_s=step_s)
         return dataclasses.replace(self, params=dataclasses.replace(p, integration=integ))
 
+    def with_bike(self, **changes: Any) -> PlantConfig:
+        """A copy with bike parameters replaced (the pitch model off, a rider sitting higher)."""
+        p = self.params
+        bike = dataclasses.replace(p.bike, **changes)
+        return dataclasses.replace(self, params=dataclasses.replace(p, bike=bike))
+
     def check_scenario(self) -> None:
         """Surface and lever must name configured entries."""
         choose("surface", self.scenario.surface, self.surfaces)

@@ -9,7 +9,6 @@ seeds: a threshold law switches on ticks that the encoder's quantisation decides
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import statistics
 from collections.abc import Callable
@@ -116,8 +115,7 @@ def lift_limited_distance_m(plant: PlantConfig, row: PaperRow, dt_s: float = 1e-
 
 def without_pitch(plant: PlantConfig) -> PlantConfig:
     """The same plant with the body clamped (the front load at most the weight, no rotation)."""
-    bike = dataclasses.replace(plant.params.bike, pitch_dof=False)
-    return dataclasses.replace(plant, params=dataclasses.replace(plant.params, bike=bike))
+    return plant.with_bike(pitch_dof=False)
 
 
 def row_seeds(row: PaperRow, seeds: int) -> range:
