@@ -2387,7 +2387,9 @@ def test_the_kernel_wrapper_compiles_with_a_cache_when_on_and_leaves_the_functio
     assert isinstance(compiled, numba.core.registry.CPUDispatcher)
     assert compiled.py_func is twice and jit.python_of(compiled) is twice
     assert compiled.targetoptions.get("nopython") is True
-    assert type(compiled._cache).__name__ == "FunctionCache"  # cache=True (else NullCache)
+    # cached on disk under a key over the whole package's source (not numba's own file stamp)
+    assert isinstance(compiled._cache, numba.core.caching.FunctionCache)
+    assert compiled._cache._impl.locator.get_source_stamp() == jit.source_stamp()
 
 
 def test_a_slot_reads_and_writes_one_entry_of_its_owners_vector():

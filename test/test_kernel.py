@@ -11,6 +11,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -116,3 +117,58 @@ def test_load_kernel_leaves_the_plant_compiled_and_ready() -> None:
     plant = plant_module.Plant(cfg)
     plant.advance(1.0)
     assert plant.tick == 1 and plant.distance_m > 0.0
+
+
+_CACHED_STOP = (
+    "import json; from motoabs_ros.model import plant; "
+    "from motoabs_ros.ecu.ecu import load_ecu_config; "
+    "from motoabs_ros.sim.closedloop import run_stop; "
+    "r = run_stop(plant.load_plant_config(), load_ecu_config().make('smc_pwm')); "
+    "s = plant.substeps.stats; "
+    "print(json.dumps([r.distance_m, len(s.cache_hits), len(s.cache_misses)]))"
+)
+
+
+def _cached_stop(root: Path) -> tuple[float, bool]:
+    """The default stop's distance in a fresh process on the package copy under ``root``, and
+    whether its sub-step came from the on-disk cache."""
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("NUMBA_", "MOTOABS_"))}
+    env["PYTHONPATH"] = str(root)
+    res = subprocess.run(
+        [sys.executable, "-c", _CACHED_STOP],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=root,
+        timeout=300,
+    )
+    assert res.returncode == 0, res.stderr[-800:]
+    distance, hits, misses = json.loads(res.stdout.strip().splitlines()[-1])
+    return distance, hits > 0 and misses == 0
+
+
+def test_an_edit_to_a_module_the_kernel_calls_reaches_the_next_compiled_run(tmp_path: Path):
+    """numba alone invalidates a cached function only when its own file changes; the sub-step in
+    ``plant.py`` inlines ``bike.py``'s loads. The cache here is stamped with the whole package's
+    source: flipping the wind term's sign in ``bike.py`` (not ``plant.py``) changes the next run,
+    and undoing the edit gives the first figure back; a warm cache is used where nothing moved."""
+
+    shutil.copytree(
+        REPO / "motoabs_ros",
+        tmp_path / "motoabs_ros",
+        ignore=shutil.ignore_patterns("__pycache__"),
+    )
+    shutil.copytree(REPO / "config", tmp_path / "config")
+    bike_py = tmp_path / "motoabs_ros" / "model" / "bike.py"
+    clean = bike_py.read_text()
+    line = "    n0 = (m * g * p.cg_to_rear_m - fw * p.wind_height_m) / big_l\n"
+    assert clean.count(line) == 1
+    first, cached = _cached_stop(tmp_path)
+    assert not cached  # a fresh copy compiles
+    assert _cached_stop(tmp_path) == (first, True)  # the next process loads the cache
+    bike_py.write_text(clean.replace(line, line.replace("- fw", "+ fw")))
+    edited, cached = _cached_stop(tmp_path)
+    assert not cached and edited != first  # the edit recompiled and changed the stop
+    assert _cached_stop(tmp_path) == (edited, True)
+    bike_py.write_text(clean)
+    assert _cached_stop(tmp_path) == (first, False)  # undone: compiled again, the first figure

@@ -4,8 +4,16 @@ The tyre, load, pitch, modulator and lever equations are plain functions over fl
 (no objects), so numba compiles the very source the rest of the package reads: one copy of each
 equation, interpreted or compiled. :func:`kernel` wraps such a function, by assignment
 (``f = kernel(f)``) rather than as a decorator: mutmut leaves decorated functions out of mutation
-testing. It is compiled on first use and cached beside the source (``__pycache__``), so a process
-after the first loads it in a fraction of a second.
+testing. It is compiled on first use and cached beside the source (``__pycache__``, or under
+``NUMBA_CACHE_DIR``), so a process after the first loads it in a fraction of a second.
+
+The cache is keyed to the package's whole source, not to one file: numba on its own invalidates a
+cached function only when the file that defines it changes, while a kernel function inlines
+callees and constants from other modules (the sub-step in ``plant.py`` calls ``bike.py``,
+``tyre.py`` and ``hydraulics.py``). Here every cached function carries one stamp, a SHA-256 over
+the contents of every ``.py`` file of the package (:func:`source_stamp`); an edit anywhere, or its
+undoing, makes every cached entry stale, and the next run compiles the source as it now is. A user
+who edits the physics needs to know nothing: the first run after the edit compiles again.
 
 Compiled and interpreted runs give the same numbers (IEEE doubles either way, no fast-math, the
 same C library for ``sin`` and friends; the suite checks it stop by stop with
@@ -16,10 +24,13 @@ figures in the README are compiled), never different.
 
 from __future__ import annotations
 
+import functools
+import hashlib
 import os
 import sys
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
+from pathlib import Path
 from typing import Any, TypeVar, cast
 
 import numpy as np
@@ -36,12 +47,54 @@ except ImportError:  # pragma: no cover - the venv and CI install it
 ENABLED = numba is not None and os.environ.get("MOTOABS_JIT", "1") != "0"
 
 
+#: The package's source folder, whose ``.py`` files the cache stamp covers.
+PACKAGE_DIR = Path(__file__).resolve().parent.parent
+
+
+@functools.lru_cache(maxsize=1)
+def source_stamp() -> str:
+    """SHA-256 over the package's ``.py`` files (relative path and contents, in path order): the
+    freshness stamp of every cached kernel function, computed once a process."""
+    digest = hashlib.sha256()
+    for path in sorted(PACKAGE_DIR.rglob("*.py")):
+        digest.update(path.relative_to(PACKAGE_DIR).as_posix().encode() + b"\0")
+        digest.update(path.read_bytes() + b"\0")
+    return digest.hexdigest()
+
+
+def _keyed_cache_class() -> Any:
+    """numba's function cache with each of its locators stamped by :func:`source_stamp` instead
+    of the defining file's own hash (numba compares the stamp stored in a cache index with the
+    locator's and drops the index's entries when they differ)."""
+    caching = numba.core.caching
+
+    class PackageStamp:
+        def get_source_stamp(self) -> str:
+            return source_stamp()
+
+    locators = [
+        type(f"Package{cls.__name__}", (PackageStamp, cls), {})
+        for cls in caching.CompileResultCacheImpl._locator_classes
+    ]
+    impl = type(
+        "PackageCacheImpl", (caching.CompileResultCacheImpl,), {"_locator_classes": locators}
+    )
+    return type("PackageFunctionCache", (caching.FunctionCache,), {"_impl_class": impl})
+
+
+_CACHE: Any = _keyed_cache_class() if ENABLED else None
+
+
 def kernel(fn: F) -> F:
-    """Compile ``fn`` with numba (nopython, cached; Python's error model, so a division by zero
-    raises as it does interpreted), or leave it as it is when the kernel is off."""
+    """Compile ``fn`` with numba (nopython; Python's error model, so a division by zero raises as
+    it does interpreted; cached under the package's source stamp), or leave it as it is when the
+    kernel is off."""
     if not ENABLED:
         return fn
-    return cast(F, numba.njit(cache=True)(fn))
+    dispatcher = numba.njit(fn)
+    if isinstance(dispatcher, numba.core.registry.CPUDispatcher):  # not under NUMBA_DISABLE_JIT
+        dispatcher._cache = _CACHE(fn)  # what cache=True sets, with the package-wide stamp
+    return cast(F, dispatcher)
 
 
 def state(n: int) -> Any:
