@@ -71,16 +71,67 @@ def test_peak_adhesion_falls_with_speed(plant_cfg):
     assert all(a > b for a, b in zip(peaks, peaks[1:]))
 
 
+#: How far numpy's array branch may sit from ``math``'s scalar branch, in units in the last place
+#: of D, C, B and SH, and of 1.0 for E (a quotient of two differences, which the ulps of its own
+#: small value overstate). numpy validates its SIMD transcendentals (SVML on AVX-512) to 2 ulp and
+#: glibc's are within 1-2, so asin, log1p, tan and atan may differ by about 4 ulp between the
+#: two; nudging each of them by up to 4 ulp at random in the scalar branch moves D by 0, C, B and
+#: SH by at most 6 and E by at most 54 over these speeds. D takes no transcendental: exact.
+COEFFICIENT_ULPS = (0, 16, 16, 128, 16)
+
+
 @pytest.mark.parametrize("surface", ["asphalt", "slippery"])
-def test_a_float_speed_gets_the_array_branch_s_coefficients_bit_for_bit(plant_cfg, surface):
+def test_a_float_speed_gets_the_array_branch_s_coefficients_within_a_few_ulps(plant_cfg, surface):
     """The kernel's float branch (math's functions, which numba compiles) and the array branch
     (numpy's, for figures and identification) are one formula: at 12002 speeds from 0 to 60 m/s,
-    all five coefficients agree exactly. A float in gives floats out (not numpy scalars, whose
-    repr would leak into messages and reports)."""
+    all five coefficients agree to :data:`COEFFICIENT_ULPS` (bit for bit on a CPU whose numpy
+    dispatches no SIMD transcendentals; no library promises that in general). A float in gives
+    floats out (not numpy scalars, whose repr would leak into messages and reports)."""
     p = plant_cfg.surfaces[surface]
     speeds = np.linspace(0.0, 60.0, 12002)
     vector = coefficients(p, speeds)
-    for i in range(speeds.size):
-        scalar = coefficients(p, float(speeds[i]))
-        assert all(type(c) is float for c in scalar)
-        assert [float(c[i]) for c in vector] == list(scalar), speeds[i]
+    scalars = [coefficients(p, float(v)) for v in speeds]
+    assert all(type(c) is float for scalar in scalars for c in scalar)
+    for k, ulps in enumerate(COEFFICIENT_ULPS):
+        scalar = np.array([s[k] for s in scalars])
+        unit = np.spacing(1.0) if k == 3 else np.spacing(np.abs(scalar))
+        worst = float(np.max(np.abs(vector[k] - scalar) / unit))
+        assert worst <= ulps, ("DCBE"[k] if k < 4 else "SH", worst)
+
+
+def test_the_ulp_bounds_cover_transcendentals_a_few_ulps_apart(plant_cfg, monkeypatch):
+    """The evidence for :data:`COEFFICIENT_ULPS`: the scalar branch with each of asin, log1p,
+    tan and atan nudged at random by up to 4 ulp (two libraries each within 2 ulp of the true
+    value) stays within the bounds of the unnudged one, at 2001 speeds on both surfaces."""
+    import math
+    import random
+    import types
+
+    from motoabs_ros.model import tyre as tyre_module
+
+    rng = random.Random(7)
+
+    def nudged(fn):
+        def call(x):
+            y, n = fn(x), rng.randint(-4, 4)
+            for _ in range(abs(n)):
+                y = math.nextafter(y, math.copysign(math.inf, n))
+            return y
+
+        return call
+
+    fake = types.SimpleNamespace(**{k: getattr(math, k) for k in ("pi", "inf")})
+    for name in ("asin", "log1p", "tan", "atan"):
+        setattr(fake, name, nudged(getattr(math, name)))
+    speeds = [float(v) for v in np.linspace(0.0, 60.0, 2001)]
+    for surface in ("asphalt", "slippery"):
+        p = plant_cfg.surfaces[surface]
+        exact = np.array([coefficients(p, v) for v in speeds])
+        monkeypatch.setattr(tyre_module, "math", fake)
+        moved = np.array([coefficients(p, v) for v in speeds for _ in range(3)])
+        monkeypatch.setattr(tyre_module, "math", math)
+        exact = np.repeat(exact, 3, axis=0)
+        assert np.any(moved != exact)  # the nudges reached the result
+        for k, ulps in enumerate(COEFFICIENT_ULPS):
+            unit = np.spacing(1.0) if k == 3 else np.spacing(np.abs(exact[:, k]))
+            assert float(np.max(np.abs(moved[:, k] - exact[:, k]) / unit)) <= ulps
