@@ -262,6 +262,37 @@ def test_lockstep_is_deterministic_payload_for_payload(lockstep_runs):
     assert set(per_source(a[T.DIAGNOSTICS.name])) == {T.PLANT_STATUS, T.ECU_STATUS, T.EVENT_STATUS}
 
 
+def test_each_message_s_log_time_is_the_clock_it_was_recorded_under(lockstep_runs, lockstep_bags):
+    """In lockstep the logger's clock is ``/clock``: a ``/clock`` message is logged at its own
+    time, every other message at a ``/clock`` value the bag holds (the last one the logger had
+    seen, so 0 before the first), and a stamped message within one tick of its stamp (its
+    ``/clock`` may come just before or after it; the estimate and the diagnostics are published
+    after the tick's sample, sometimes once the clock has moved on)."""
+    clock_ns: list[int] = []
+    logged: list[tuple[str, int, int | None]] = []
+    with AnyReader([lockstep_bags[0]]) as reader:
+        for conn, log_ns, raw in reader.messages():
+            msg = reader.deserialize(raw, conn.msgtype)
+            stamp = msg.clock if conn.topic == T.CLOCK.name else getattr(msg, "header", None)
+            stamp = getattr(stamp, "stamp", stamp)
+            ns = None if stamp is None else stamp.sec * 10**9 + stamp.nanosec
+            if conn.topic == T.CLOCK.name:
+                assert log_ns == ns, "a /clock message logged at another time than its own"
+                clock_ns.append(ns)
+            else:
+                logged.append((conn.topic, log_ns, ns))
+    tick_ns = min(b - a for a, b in zip(clock_ns, clock_ns[1:]))
+    assert tick_ns == 10_000_000
+    known = {0, *clock_ns}
+    stamped: Counter[str] = Counter()
+    for topic, log_ns, ns in logged:
+        assert log_ns in known, (topic, log_ns)
+        if ns is not None:
+            assert abs(log_ns - ns) <= tick_ns, (topic, log_ns, ns)
+            stamped[topic] += 1
+    assert all(stamped[name] > 100 for name in STAMPED_PER_TICK)
+
+
 def realtime_books(bag: Path, topics: dict[str, list]) -> tuple[int, int]:
     """Check the books of a run's answers; returns (ticks the ECU answered from its own count,
     samples that came for such a tick, after its answer).
