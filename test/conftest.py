@@ -29,10 +29,19 @@ def ecu_cfg() -> EcuConfig:
     return load_ecu_config()
 
 
+#: The tiers a test can be in besides the quick one (``pytest -m quick``: every test marked
+#: none of these, the edit-test loop's run).
+SLOW_MARKERS = {
+    "sweep": "repeats many stops along covered paths; runs with coverage paused",
+    "graph": "runs ROS 2 nodes over DDS, the launcher or colcon",
+    "slow": "takes seconds on its own (a tool run, many stops, a compile)",
+}
+
+
 def pytest_configure(config: pytest.Config) -> None:
-    config.addinivalue_line(
-        "markers", "sweep: repeats many stops along covered paths; runs with coverage paused"
-    )
+    for name, what in SLOW_MARKERS.items():
+        config.addinivalue_line("markers", f"{name}: {what}")
+    config.addinivalue_line("markers", "quick: none of " + ", ".join(SLOW_MARKERS) + " (given)")
 
 
 @pytest.hookimpl(hookwrapper=True)
@@ -61,6 +70,12 @@ LEFT_OUT_UNDER_A_MUTANT = (
     "test/test_road.py::test_the_integration_step_still_converges_across_a_jump[",
     "test/test_campaign.py::test_the_command_writes_the_same_table_whatever_the_workers",
 )
+
+
+def pytest_itemcollected(item: pytest.Item) -> None:
+    """A test that carries none of :data:`SLOW_MARKERS` is ``quick``."""
+    if not any(item.get_closest_marker(name) for name in SLOW_MARKERS):
+        item.add_marker(pytest.mark.quick)
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
@@ -135,15 +150,58 @@ def load_script(name: str) -> ModuleType:
     return module
 
 
-_DOMAINS = iter(range(1000))
+def _worker() -> tuple[int, int]:
+    """(index, count) of this pytest-xdist worker; (0, 1) in a run without workers."""
+    import os
+
+    name = os.environ.get("PYTEST_XDIST_WORKER", "")
+    if not name.startswith("gw"):
+        return 0, 1
+    return int(name[2:]), max(1, int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1")))
+
+
+def _domain_block() -> range:
+    """The ROS_DOMAIN_IDs this process may use: 2-101 (0-101 is the safe range on Linux; 0 and
+    1 are left to users), split into one block per xdist worker so that workers never share a
+    domain; a run without workers takes the whole range."""
+    index, count = _worker()
+    if count > 50:
+        raise pytest.UsageError(
+            f"{count} xdist workers: ROS has 100 free domain ids, two a worker at the least; "
+            "run with -n 50 or fewer"
+        )
+    size = 100 // count
+    return range(2 + index * size, 2 + (index + 1) * size)
+
+
+_BLOCK = _domain_block()
+_DOMAINS = iter(range(10**9))
+
+
+def _default_domain() -> None:
+    """Under xdist, this worker's first id is ROS_DOMAIN_ID for every process a test starts
+    without naming a domain (the graph would take domain 0, which the other worker shares);
+    :func:`next_domain_id` hands out the rest of the block."""
+    import os
+
+    if _worker()[1] > 1:
+        os.environ["ROS_DOMAIN_ID"] = str(_BLOCK[0])
+
+
+_default_domain()
 
 
 def next_domain_id() -> int:
-    """A ROS_DOMAIN_ID no other test of this run uses (0-101 is the safe range on Linux; 0 and 1
-    are left to users; the process id spreads parallel runs apart)."""
+    """A ROS_DOMAIN_ID no other test of this run uses at the same time: the next of this
+    worker's block (after its default), cycling; without workers, the process id spreads
+    parallel runs apart."""
     import os
 
-    return 2 + (os.getpid() * 13 + next(_DOMAINS)) % 99
+    index, count = _worker()
+    if count == 1:
+        return 2 + (os.getpid() * 13 + next(_DOMAINS)) % 99
+    rest = _BLOCK[1:]
+    return rest[next(_DOMAINS) % len(rest)]
 
 
 @pytest.fixture
@@ -159,13 +217,19 @@ CORE_COVERAGE_TARGET = 95.0
 _core_coverage: dict[str, float] = {}
 
 
-def pytest_sessionfinish(session, exitstatus) -> None:  # type: ignore[no-untyped-def]
-    """Line coverage of each core package, read from the data pytest-cov has just saved; below
-    the target, a run of the whole suite fails."""
+@pytest.hookimpl(hookwrapper=True)
+def pytest_sessionfinish(session, exitstatus) -> Iterator[None]:  # type: ignore[no-untyped-def]
+    """Line coverage of each core package, read once pytest-cov has saved (and, under xdist,
+    combined the workers') data; below the target, a run of the whole suite fails. (This
+    wrapper is registered after pytest-cov's, so it wraps it: the code after ``yield`` runs
+    after pytest-cov's own.) Workers leave it to the controller."""
     import io
 
     from coverage.exceptions import NoDataError
 
+    yield
+    if hasattr(session.config, "workerinput"):  # an xdist worker: its data is not the suite's
+        return
     plugin = session.config.pluginmanager.getplugin("_cov")
     controller = getattr(plugin, "cov_controller", None)
     cov = getattr(controller, "cov", None)

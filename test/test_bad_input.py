@@ -8,6 +8,8 @@ and exactly one line on stderr holding the expected words, no traceback.
 
 from __future__ import annotations
 
+import copy
+import functools
 import math
 import re
 import tempfile
@@ -149,9 +151,21 @@ def test_a_bad_command_line_is_one_line_and_exit_2(
 _DELETE = object()
 
 
+def _dump(d: dict) -> str:
+    """YAML text of ``d``, by libyaml's emitter where PyYAML has it (the corpus writes over a
+    thousand files at import: the pure-Python emitter took 20 s of every collection)."""
+    return yaml.dump(d, Dumper=getattr(yaml, "CSafeDumper", yaml.SafeDumper))
+
+
+@functools.cache
+def _parsed(text: str) -> dict:
+    """A shipped parameter file's text, parsed once (the corpus edits copies of it)."""
+    return dict(yaml.safe_load(text))
+
+
 def _edited(text: str, node: str, key: str, value: Any = _DELETE) -> dict:
     """The parameter file ``text`` with ``key`` set to ``value`` (or removed)."""
-    d = yaml.safe_load(text)
+    d = copy.deepcopy(_parsed(text))
     sect = d[node]["ros__parameters"]
     *path, leaf = key.split(".")
     for p in path:
@@ -175,14 +189,12 @@ def _file_cases(node: str, name: str, layout: Any) -> list[tuple[str, str, str]]
         if spec is None:
             continue
         typ, meta = spec
-        cases.append(
-            (f"{name} {key} missing", yaml.safe_dump(_edited(text, node, key)), f"{key}: missing")
-        )
+        cases.append((f"{name} {key} missing", _dump(_edited(text, node, key)), f"{key}: missing"))
         wrong: Any = "fast" if typ is not str else 3
         cases.append(
             (
                 f"{name} {key} wrong type",
-                yaml.safe_dump(_edited(text, node, key, wrong)),
+                _dump(_edited(text, node, key, wrong)),
                 f"{key}: expected",
             )
         )
@@ -191,7 +203,7 @@ def _file_cases(node: str, name: str, layout: Any) -> list[tuple[str, str, str]]
             cases.append(
                 (
                     f"{name} {key} too big",
-                    yaml.safe_dump(_edited(text, node, key, big)),
+                    _dump(_edited(text, node, key, big)),
                     f"{key}: {big!r} is out of range",
                 )
             )
@@ -201,7 +213,7 @@ def _file_cases(node: str, name: str, layout: Any) -> list[tuple[str, str, str]]
         cases.append(
             (
                 f"{name} {key} typo",
-                yaml.safe_dump(d),
+                _dump(d),
                 f"{typo}: unknown parameter; did you mean {key!r}?",
             )
         )
@@ -225,6 +237,7 @@ FILE_CORPUS = [
 ] + [("ecu", *c) for c in _file_cases("/**/ecu_node", "ecu.yaml", ECU_FILE_LAYOUT)]
 
 
+@pytest.mark.slow  # conftest: not in the quick tier
 @pytest.mark.parametrize("which,case,text,words", FILE_CORPUS, ids=[c[1] for c in FILE_CORPUS])
 def test_a_broken_parameter_file_is_one_line_and_exit_2(
     which: str,
@@ -337,6 +350,7 @@ SCALARS = st.one_of(
 )
 
 
+@pytest.mark.slow  # conftest: not in the quick tier
 @settings(max_examples=60, deadline=None)
 @given(index=st.integers(0, 10**6), value=SCALARS)
 def test_fuzzed_parameter_files_load_or_raise_one_config_error(index: int, value: Any) -> None:
@@ -345,7 +359,7 @@ def test_fuzzed_parameter_files_load_or_raise_one_config_error(index: int, value
     key = list(flat)[index % len(flat)]
     with tempfile.TemporaryDirectory() as tmp:
         f = Path(tmp) / "plant.yaml"
-        f.write_text(yaml.safe_dump(_edited(text, "/**/plant_node", key, value)))
+        f.write_text(_dump(_edited(text, "/**/plant_node", key, value)))
         try:
             load_plant_config(f)
         except ConfigError as exc:

@@ -159,6 +159,7 @@ def test_a_scenario_the_configs_refuse_is_one_line(tmp_path, plant_cfg, ecu_cfg,
     assert message in str(err.value) and "\n" not in str(err.value)
 
 
+@pytest.mark.slow  # conftest: not in the quick tier
 def test_pool_dask_and_serial_give_the_same_table(tmp_path, plant_cfg, ecu_cfg):
     from distributed import Client, LocalCluster
 
@@ -179,6 +180,7 @@ def test_pool_dask_and_serial_give_the_same_table(tmp_path, plant_cfg, ecu_cfg):
     assert len({r["distance_m"] for r in serial}) == len(stops)  # the draws did vary the stops
 
 
+@pytest.mark.slow  # conftest: not in the quick tier
 def test_the_command_writes_the_same_table_whatever_the_workers(tmp_path):
     path = write(tmp_path, RANDOM)
     one = motoabs("campaign", str(path), "--workers", "1", "--out", str(tmp_path / "one"))
@@ -259,6 +261,7 @@ def test_a_stop_that_fails_is_a_row_with_its_error_and_the_campaign_goes_on(tmp_
     assert f"{len(failed)} of 8 stops failed" in res.stderr
 
 
+@pytest.mark.slow  # conftest: not in the quick tier
 @pytest.mark.parametrize(
     ("text", "extra", "message"),
     [
@@ -357,6 +360,7 @@ scenario:
 """
 
 
+@pytest.mark.graph  # conftest: not in the quick tier
 def test_a_scenario_file_runs_the_same_stop_in_process_and_through_the_graph(tmp_path):
     """The rider input and the gains of a scenario reach the nodes as parameter overrides; the
     road's segment change is in the bag."""

@@ -39,6 +39,7 @@ def motoabs_here(*args: str) -> subprocess.CompletedProcess:
     return subprocess.CompletedProcess(list(args), status, out.getvalue(), err.getvalue())
 
 
+@pytest.mark.slow  # conftest: not in the quick tier
 def test_simulate_prints_the_summary_and_json():
     res = motoabs(
         "simulate",
@@ -132,6 +133,7 @@ def test_paper_table_prints_the_road_test_and_the_no_pitch_figure():
     assert "13.27" in res.stdout  # Table 4's SMC-PWM road test on asphalt
 
 
+@pytest.mark.slow  # conftest: not in the quick tier
 @pytest.mark.parametrize("seeds", ["0", "1001", "-3"])
 def test_paper_refuses_a_seed_count_out_of_range(seeds):
     res = motoabs("paper", "--seeds", seeds)

@@ -21,6 +21,8 @@ from motoabs_ros.nodes import topics as T
 from motoabs_ros.nodes.convert import NS, SampleEncoder, command_value, time_msg
 from motoabs_ros.sim.closedloop import run_stop
 
+pytestmark = pytest.mark.graph  # every test here runs ROS 2 nodes or tools (conftest)
+
 REPO = Path(__file__).resolve().parent.parent
 SWAP_AT = 60  # sample index at which the controller is changed
 RETUNE_AT = 90  # sample index at which a gain of the active controller is changed

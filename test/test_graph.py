@@ -194,6 +194,7 @@ def test_lockstep_graph_gives_the_numbers_of_the_in_process_run(lockstep_runs, p
     assert last.twist.twist.linear.x == 0.0
 
 
+@pytest.mark.graph  # conftest: not in the quick tier
 def test_a_lift_off_and_its_touch_down_are_events_and_warn_in_the_bag(
     tmp_path, plant_cfg, ecu_cfg
 ):
@@ -317,6 +318,7 @@ def realtime_books(bag: Path, topics: dict[str, list]) -> tuple[int, int]:
     return len(own), len(unanswered)
 
 
+@pytest.mark.graph  # conftest: not in the quick tier
 def test_a_realtime_run_brakes_the_in_process_bike_and_answers_each_tick_once(
     tmp_path: Path, domain_id: int, plant_cfg, ecu_cfg
 ):
@@ -348,6 +350,7 @@ def test_a_realtime_run_brakes_the_in_process_bike_and_answers_each_tick_once(
     assert 0.0 <= lag["p50_ms"] < 20.0, lag
 
 
+@pytest.mark.graph  # conftest: not in the quick tier
 def test_a_single_realtime_run_ends_on_the_plant_s_report(tmp_path: Path, domain_id: int):
     """The launcher follows the run on bike/run_state, not on output or on an exit alone: each of
     two realtime runs (where a stop is short against discovery) hands it the report, then the
@@ -392,6 +395,7 @@ def test_the_graph_gets_the_discovery_profile_unless_the_user_names_one(monkeypa
         monkeypatch.delenv(var)
 
 
+@pytest.mark.graph  # conftest: not in the quick tier
 def test_a_node_that_fails_stops_the_run_and_is_named(tmp_path: Path, domain_id: int):
     bad = tmp_path / "ecu.yaml"
     import re
@@ -455,6 +459,7 @@ def test_a_node_that_fails_stops_the_run_and_is_named(tmp_path: Path, domain_id:
         assert reader.message_count == meta["rosbag2_bagfile_information"]["message_count"]
 
 
+@pytest.mark.graph  # conftest: not in the quick tier
 def test_ctrl_c_ends_everything_and_finishes_the_bag(tmp_path: Path, domain_id: int):
     bag = tmp_path / "bag"
     proc = start_run(bag, domain_id, "--controller", "off", "--lever", "low")
@@ -570,6 +575,7 @@ def _signal(pids: list[int], sig: int) -> None:
             os.kill(pid, sig)
 
 
+@pytest.mark.graph  # conftest: not in the quick tier
 def test_a_lockstep_stop_frozen_whole_gives_the_numbers_of_the_in_process_run(
     tmp_path, plant_cfg, ecu_cfg
 ):

@@ -24,6 +24,8 @@ from motoabs_ros.sim.closedloop import run_stop
 from motoabs_ros.sim.faultcampaign import NO_ABS_BOUND
 from motoabs_ros.sim.metrics import summarise
 
+pytestmark = pytest.mark.graph  # every test here runs ROS 2 nodes or tools (conftest)
+
 DEGRADED = 3
 
 

@@ -143,6 +143,7 @@ def test_the_four_shape_values_are_measured_from_the_points(plant_cfg):
     assert shape.c3 == pytest.approx(tyre.c3, abs=0.003)
 
 
+@pytest.mark.slow  # conftest: not in the quick tier
 @pytest.mark.parametrize("surface", ["asphalt", "slippery"])
 def test_both_fits_find_a_known_curve_again(plant_cfg, small_ga, surface):
     tyre = plant_cfg.surfaces[surface]
@@ -157,6 +158,7 @@ def test_both_fits_find_a_known_curve_again(plant_cfg, small_ga, surface):
         assert 0.004 < fit.rms < 0.008, fit.rms  # near the 0.005 of noise put on the points
 
 
+@pytest.mark.slow  # conftest: not in the quick tier
 def test_the_same_seed_gives_the_same_tyre_and_another_a_different_search(plant_cfg, small_ga):
     pts = known_points(plant_cfg.surfaces["slippery"], n=600)
     short = dataclasses.replace(small_ga, ga=dataclasses.replace(small_ga.ga, generations=50))
@@ -239,6 +241,7 @@ def test_too_few_points_are_refused_with_the_minimum(tmp_path, capsys, plant_cfg
     assert status == 2 and f"at least {icfg.points.min_points}" in err and not out.exists()
 
 
+@pytest.mark.slow  # conftest: not in the quick tier
 def test_points_from_a_csv_give_a_tyre_file_the_plant_can_brake_on(tmp_path, capsys, plant_cfg):
     pts = known_points(plant_cfg.surfaces["slippery"])
     f = write_points_csv(pts, tmp_path / "p.csv")

@@ -15,6 +15,8 @@ from motoabs_ros.bag.reader import read_messages
 from motoabs_ros.bag.writer import BagWriter
 from motoabs_ros.nodes import topics as T
 
+pytestmark = pytest.mark.graph  # every test here runs ROS 2 nodes or tools (conftest)
+
 REPO = Path(__file__).resolve().parent.parent
 
 

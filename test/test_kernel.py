@@ -147,6 +147,7 @@ def _cached_stop(root: Path) -> tuple[float, bool]:
     return distance, hits > 0 and misses == 0
 
 
+@pytest.mark.slow  # conftest: not in the quick tier
 def test_an_edit_to_a_module_the_kernel_calls_reaches_the_next_compiled_run(tmp_path: Path):
     """numba alone invalidates a cached function only when its own file changes; the sub-step in
     ``plant.py`` inlines ``bike.py``'s loads. The cache here is stamped with the whole package's

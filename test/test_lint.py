@@ -8,6 +8,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 REPO = Path(__file__).resolve().parent.parent
 #: The pure core: model, ECU logic, simulation, bags, configuration.
 STRICT = [
@@ -39,6 +41,7 @@ def test_ruff_finds_nothing_and_the_code_is_formatted() -> None:
     assert res.returncode == 0, res.stdout + res.stderr
 
 
+@pytest.mark.slow  # conftest: not in the quick tier
 def test_mypy_strict_on_the_core_and_clean_on_the_rest() -> None:
     res = run(tool("mypy"), "--strict", *STRICT)
     assert res.returncode == 0, res.stdout + res.stderr

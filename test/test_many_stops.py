@@ -17,6 +17,8 @@ from motoabs_ros.launcher import GraphRun, run_graph
 from motoabs_ros.nodes import topics as T
 from motoabs_ros.sim.closedloop import run_stop
 
+pytestmark = pytest.mark.graph  # every test here runs ROS 2 nodes or tools (conftest)
+
 STOPS = [
     ("asphalt", 65.0, "t4_asphalt_65_smc_pwm_moderate", "smc_pwm", 1),
     ("slippery", 45.0, "t4_slippery_45_p1r4_moderate", "p1r4", 2),

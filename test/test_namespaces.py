@@ -22,6 +22,8 @@ from motoabs_ros.model.plant import load_plant_config
 from motoabs_ros.nodes import topics as T
 from motoabs_ros.sim.closedloop import run_stop
 
+pytestmark = pytest.mark.graph  # every test here runs ROS 2 nodes or tools (conftest)
+
 
 def recorded(bag: Path) -> set[str]:
     return {t["topic_metadata"]["name"] for t in read_metadata(bag)["topics_with_message_count"]}

@@ -10,6 +10,8 @@ from pathlib import Path
 
 import pytest
 
+pytestmark = pytest.mark.graph  # every test here runs ROS 2 nodes or tools (conftest)
+
 
 def _node(module: str, domain_id: int, *params: str) -> subprocess.CompletedProcess[str]:
     args = [sys.executable, "-m", f"motoabs_ros.nodes.{module}", "--ros-args"]

@@ -11,6 +11,8 @@ from pathlib import Path
 
 import pytest
 
+pytestmark = pytest.mark.graph  # every test here runs ROS 2 nodes or tools (conftest)
+
 REPO = Path(__file__).resolve().parent.parent
 EXECUTABLES = ("plant_node", "ecu_node", "logger_node", "player_node", "motoabs")
 
