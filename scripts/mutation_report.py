@@ -175,6 +175,11 @@ def main() -> int:
         for name, why in sorted(counted.items()):
             lines.append(f"- `{name}`: {why}")
     out.write_text("\n".join(lines) + "\n")
+    if out == OUT:  # the page keeps the compiled path's section (scripts/mutation_compiled.py)
+        sys.path.insert(0, str(REPO / "scripts"))
+        import mutation_compiled
+
+        mutation_compiled.write_section(out)
     for pkg, score in sorted(scores.items()):
         c = counts[pkg]
         lo, hi = wilson(c["killed"], c["killed"] + c["survived"])
