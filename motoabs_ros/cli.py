@@ -254,8 +254,8 @@ def _paper_graph(plant: PlantConfig, args: argparse.Namespace) -> tuple[Any, str
         clock="lockstep",
         bag=bag,
         domain_id=domain_id,
-        plant_config=[Path(f) for f in args.plant_config] if args.plant_config else None,
-        ecu_config=args.ecu_config and Path(args.ecu_config),
+        plant_config=_files(args.plant_config),
+        ecu_config=_files(args.ecu_config),
         timeout_s=args.timeout,
         next_stops=params[1:],
     )
@@ -365,8 +365,8 @@ def graph_stop(
         clock=args.clock,
         bag=bag,
         domain_id=domain_id,
-        plant_config=[Path(f) for f in args.plant_config] if args.plant_config else None,
-        ecu_config=args.ecu_config and Path(args.ecu_config),
+        plant_config=_files(args.plant_config),
+        ecu_config=_files(args.ecu_config),
         timeout_s=args.timeout,
         namespace=check_namespace(getattr(args, "namespace", None)),
         remaps=check_remaps(getattr(args, "remap", None)),
@@ -424,8 +424,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     from .launcher import check_param_files
 
     check_param_files(
-        [Path(f) for f in args.plant_config] if args.plant_config else None,
-        args.ecu_config and Path(args.ecu_config),
+        _files(args.plant_config),
+        _files(args.ecu_config),
         None,
         namespace,
     )
@@ -631,6 +631,12 @@ class _Parser(argparse.ArgumentParser):
         sys.exit(2)
 
 
+def _files(given: list[str] | None) -> list[Path] | None:
+    """The parameter files a repeated ``--plant-config`` / ``--ecu-config`` named (None: the
+    shipped one)."""
+    return [Path(f) for f in given] if given else None
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The ``motoabs`` argument parser."""
     parser = _Parser(prog="motoabs", description=__doc__.splitlines()[0])
@@ -642,7 +648,13 @@ def build_parser() -> argparse.ArgumentParser:
         "over the first, e.g. an identified tyre: --plant-config config/plant.yaml "
         "--plant-config tyre.yaml",
     )
-    parser.add_argument("--ecu-config", help="ECU parameter file (default: config/ecu.yaml)")
+    parser.add_argument(
+        "--ecu-config",
+        action="append",
+        metavar="FILE",
+        help="ECU parameter file (default: config/ecu.yaml); repeat it to lay further files "
+        "over the first, e.g. other gains: --ecu-config config/ecu.yaml --ecu-config gains.yaml",
+    )
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("simulate", help="one stop in-process")
     _add_scenario(p)

@@ -16,7 +16,7 @@ import functools
 import math
 import re
 import typing
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import field
 from pathlib import Path
 from typing import Any, TypeVar, cast
@@ -85,6 +85,17 @@ def config_dir() -> Path:
         return Path(get_package_share_directory("motoabs_ros")) / "config"
     except Exception:  # noqa: BLE001 - ament index absent or package not indexed
         return CONFIG_DIR
+
+
+def param_files(path: str | Path | Sequence[str | Path] | None, default: str) -> list[Path]:
+    """The parameter files a loader reads, in order: ``path`` (one file, or several, each laid
+    over the ones before it as ROS 2 reads several ``--params-file``), or the shipped
+    ``config/<default>`` when none is given."""
+    if path is None:
+        return [config_dir() / default]
+    if isinstance(path, (str, Path)):
+        return [Path(path)]
+    return [Path(p) for p in path] or [config_dir() / default]
 
 
 def flatten(tree: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:

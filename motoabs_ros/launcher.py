@@ -337,7 +337,7 @@ def _conduct(
 
 def check_param_files(
     plant_config: Sequence[Path] | None,
-    ecu_config: Path | None,
+    ecu_config: Sequence[Path] | None,
     logger_config: Path | None,
     namespace: str,
 ) -> None:
@@ -345,7 +345,7 @@ def check_param_files(
     cfg = config_dir()
     for path, node in (
         *((f, "plant_node") for f in plant_config or [cfg / "plant.yaml"]),
-        (ecu_config or cfg / "ecu.yaml", "ecu_node"),
+        *((f, "ecu_node") for f in ecu_config or [cfg / "ecu.yaml"]),
         (logger_config or cfg / "logger.yaml", "logger_node"),
     ):
         check_file_applies(path, node, namespace)
@@ -359,7 +359,7 @@ def run_graph(
     bag: Path,
     domain_id: int,
     plant_config: list[Path] | None = None,
-    ecu_config: Path | None = None,
+    ecu_config: list[Path] | None = None,
     logger_config: Path | None = None,
     timeout_s: float = 120.0,
     namespace: str = "",
@@ -412,7 +412,7 @@ def run_graph(
             _start(
                 "ecu_node",
                 "motoabs_ros.nodes.ecu_node",
-                ecu_config or cfg / "ecu.yaml",
+                ecu_config or [cfg / "ecu.yaml"],
                 {**sim, **ecu_overrides},
                 logs,
                 env,

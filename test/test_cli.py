@@ -9,6 +9,8 @@ from pathlib import Path
 
 import pytest
 
+from motoabs_ros.errors import ConfigError
+
 REPO = Path(__file__).resolve().parent.parent
 
 
@@ -93,6 +95,36 @@ def test_bad_input_is_one_line_exit_2_no_traceback(args, words):
     assert words in res.stderr
     assert len(res.stderr.strip().splitlines()) == 1
     assert "Traceback" not in res.stderr
+
+
+def test_a_repeated_ecu_config_lays_the_later_file_over_the_first(tmp_path):
+    """``--ecu-config`` layers as ``--plant-config`` does: other gains over the shipped file
+    change the stop; a bad value in the overlay names the overlay."""
+    over = tmp_path / "gains.yaml"
+    over.write_text("ecu_node:\n  ros__parameters:\n    smc_pwm:\n      target_slip: 0.1\n")
+    shipped = str(REPO / "config" / "ecu.yaml")
+    base = motoabs_here("simulate", "--json")
+    laid = motoabs_here("--ecu-config", shipped, "--ecu-config", str(over), "simulate", "--json")
+    assert base.returncode == laid.returncode == 0, base.stderr + laid.stderr
+    assert json.loads(laid.stdout)["distance_m"] != json.loads(base.stdout)["distance_m"]
+    over.write_text("ecu_node:\n  ros__parameters:\n    smc_pwm:\n      target_slip: 7.0\n")
+    bad = motoabs_here("--ecu-config", shipped, "--ecu-config", str(over), "simulate")
+    assert bad.returncode == 2
+    assert "smc_pwm.target_slip: 7.0 is out of range" in bad.stderr and str(over) in bad.stderr
+    assert len(bad.stderr.strip().splitlines()) == 1
+
+
+def test_every_ecu_file_laid_over_another_is_checked_for_the_bike_s_namespace(tmp_path):
+    """The graph gets each ``--ecu-config`` file as a ``--params-file`` of the ECU node: one
+    that would not apply in the bike's namespace is refused before anything starts, by name."""
+    from motoabs_ros.launcher import check_param_files
+
+    over = tmp_path / "gains.yaml"
+    over.write_text("ecu_node:\n  ros__parameters:\n    smc_pwm:\n      target_slip: 0.1\n")
+    files = [REPO / "config" / "ecu.yaml", over]
+    check_param_files(None, files, None, "")
+    with pytest.raises(ConfigError, match=f"{over}: its sections .ecu_node. do not apply"):
+        check_param_files(None, files, None, "/bike2")
 
 
 @pytest.mark.parametrize(

@@ -2227,6 +2227,24 @@ def test_a_scenario_changed_on_top_keeps_where_the_configuration_came_from(tmp_p
     assert moved.scenario.v0_kmh == 40.0
 
 
+def test_an_ecu_config_from_several_files_names_them_all_and_takes_the_last_value(tmp_path):
+    """As the plant's: the first file whole, each further one laid over it."""
+    from motoabs_ros.ecu.ecu import load_ecu_config
+
+    over = tmp_path / "gains.yaml"
+    over.write_text("ecu_node:\n  ros__parameters:\n    smc_pwm:\n      target_slip: 0.15\n")
+    base = config_dir() / "ecu.yaml"
+    cfg = load_ecu_config([base, over])
+    assert cfg.source == f"{base} + {over}"
+    assert cfg.flat["smc_pwm.target_slip"] == 0.15
+    assert load_ecu_config().flat["smc_pwm.target_slip"] == 0.2
+    assert {k for k, v in cfg.flat.items() if v != load_ecu_config().flat[k]} == {
+        "smc_pwm.target_slip"
+    }
+    with pytest.raises(ConfigError, match="missing"):  # an overlay alone is no whole file
+        load_ecu_config([over])
+
+
 def test_the_summary_carries_the_ecu_s_detections_in_the_order_they_came(plant_cfg, ecu_cfg):
     from motoabs_ros.sim.closedloop import run_stop
     from motoabs_ros.sim.metrics import summarise

@@ -8,12 +8,12 @@ swapped between samples (:meth:`Ecu.select`); the estimator carries on untouched
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ..config import Layout, build, check_value, choose, config_dir, load_param_file, param
+from ..config import Layout, build, check_value, choose, load_param_file, param, param_files
 from ..errors import ConfigError
 from ..signals import EcuOutput, SensorSample
 from .controllers import (
@@ -284,11 +284,15 @@ def ecu_config_from_params(flat: Mapping[str, Any], source: str = "") -> EcuConf
     return cfg
 
 
-def load_ecu_config(path: str | Path | None = None) -> EcuConfig:
-    """Read ``config/ecu.yaml`` (or ``path``) into a checked EcuConfig."""
-    path = Path(path) if path is not None else config_dir() / "ecu.yaml"
-    flat = load_param_file(path, ECU_NODE, ECU_FILE_LAYOUT)
-    build(
-        EcuNodeParams, flat, "node.", f"{path}: "
-    )  # the node's part too: a file is checked whole
-    return ecu_config_from_params(flat, str(path))
+def load_ecu_config(path: str | Path | Sequence[str | Path] | None = None) -> EcuConfig:
+    """Read ``config/ecu.yaml`` (or ``path``) into a checked EcuConfig.
+
+    Several files: the first is a whole ECU config, each further one is laid over it (as ROS 2
+    reads several ``--params-file``), e.g. other gains over the shipped file."""
+    paths = param_files(path, "ecu.yaml")
+    flat: dict[str, Any] = {}
+    for p in paths:
+        flat.update(load_param_file(p, ECU_NODE, ECU_FILE_LAYOUT))
+    source = " + ".join(str(p) for p in paths)
+    build(EcuNodeParams, flat, "node.", f"{source}: ")  # the node's part too: checked whole
+    return ecu_config_from_params(flat, source)

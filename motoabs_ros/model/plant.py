@@ -23,7 +23,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..config import Layout, build, build_map, choose, config_dir, load_param_file, param
+from ..config import (
+    Layout,
+    build,
+    build_map,
+    choose,
+    load_param_file,
+    param,
+    param_files,
+)
 from ..errors import ConfigError
 from ..signals import SensorSample, Truth
 from . import bike as bike_model
@@ -264,12 +272,7 @@ def load_plant_config(path: str | Path | Sequence[str | Path] | None = None) -> 
 
     Several files: the first is a whole plant config, each further one is laid over it (as ROS 2
     reads several ``--params-file``), e.g. an identified tyre section over the shipped file."""
-    if path is None:
-        paths = [config_dir() / "plant.yaml"]
-    elif isinstance(path, (str, Path)):
-        paths = [Path(path)]
-    else:
-        paths = [Path(p) for p in path] or [config_dir() / "plant.yaml"]
+    paths = param_files(path, "plant.yaml")
     flat: dict[str, Any] = {}
     for p in paths:
         flat.update(load_param_file(p, PLANT_NODE, PLANT_FILE_LAYOUT))
