@@ -90,7 +90,10 @@ def cmd_campaign(args: argparse.Namespace) -> int:
         "stops_per_s": len(rows) / wall_s if wall_s > 0 else None,
     }
     (out / "campaign.yaml").write_text(Path(args.file).read_text(encoding="utf-8"))
-    figures = [report.plot_histograms(rows, camp.bins, out / "histogram_distance.png", camp.name)]
+    width = camp.bin_width_m if args.bins is None else None  # --bins overrides the file's
+    figures = [
+        report.plot_histograms(rows, camp.bins, out / "histogram_distance.png", camp.name, width)
+    ]
     for fig in ("distance_m", "slip_in_band_share"):
         path = report.plot_heatmaps(camp, rows, fig, out / f"heatmap_{fig}.png")
         if path is not None:

@@ -217,6 +217,43 @@ def test_the_summary_is_the_table_s_statistics_per_group(tmp_path, plant_cfg, ec
             assert fig["sd"] == pytest.approx(abs(d[0] - d[1]) / math.sqrt(2), rel=1e-9)
 
 
+def test_a_histogram_counts_each_stop_once_in_bins_on_multiples_of_the_width():
+    from motoabs_ros.sim.campaign_report import histogram
+
+    h = histogram([13.49, 13.5, 13.99, 14.0, 15.2, math.nan, None], 0.5)  # type: ignore[list-item]
+    assert h["edges_m"] == [13.0, 13.5, 14.0, 14.5, 15.0, 15.5]
+    assert h["counts"] == [1, 2, 1, 0, 1]  # on an edge: the bin above; NaN and None left out
+    assert histogram([], 0.5)["counts"] == []
+
+
+def test_the_repeatability_summary_prints_each_surface_s_histogram_in_half_metres(tmp_path):
+    """The shipped repeatability campaign (the paper's 50 repeated stops a surface, start speed
+    and squeeze varied): its summary counts every stop of a surface once, in 0.5 m bins, and
+    prints the bins beside the spread."""
+    import json
+
+    from motoabs_ros.config import config_dir
+
+    out = tmp_path / "o"
+    res = motoabs_here(
+        "campaign", str(config_dir() / "campaigns" / "repeatability.yaml"), "--out", str(out)
+    )
+    assert res.returncode == 0, res.stderr
+    groups = json.loads((out / "summary.json").read_text())["groups"]
+    rows = list(csv.DictReader((out / "stops.csv").open()))
+    assert [g["group"]["road"] for g in groups] == ["asphalt", "slippery"]
+    for g in groups:
+        h = g["distance_histogram"]
+        assert h["bin_width_m"] == 0.5 and sum(h["counts"]) == g["stops"] == 50
+        got = sorted(float(r["distance_m"]) for r in rows if r["road"] == g["group"]["road"])
+        assert h["edges_m"][0] <= got[0] < h["edges_m"][0] + 0.5
+        assert h["edges_m"][-1] - 0.5 <= got[-1] < h["edges_m"][-1]
+        road = g["group"]["road"]
+        assert f"{road}: stopping distance in 0.5 m bins (sd " in res.stdout
+        for lo, n in zip(h["edges_m"], h["counts"], strict=False):
+            assert f"{lo:7.2f}-{lo + 0.5:<7.2f} {n:4d} {'#' * n}" in res.stdout
+
+
 def test_a_two_variable_grid_draws_heatmaps_and_a_histogram(tmp_path):
     text = GRID.replace("road: [asphalt, ", "mu_scale: [0.6, 1.0]\n    road: [")
     res = motoabs_here(
@@ -316,6 +353,8 @@ def test_a_stop_that_fails_is_a_row_with_its_error_and_the_campaign_goes_on(tmp_
         ),
         ("random: {v0_kmh: {dist: normal, mean: 1.5, min: 1.0, max: 2.0}}", (), "needs sd"),
         ("summary: {bins: 0}", (), "bins: 0 is out of range; give 1 to 200 bins"),
+        ("summary: {bin_width_m: 0.0}", (), "summary.bin_width_m: 0.0 is out of range"),
+        ("summary: {bin_width_m: 1}", (), "summary.bin_width_m: expected a double"),
         ("summary: {bins: many}", (), "bins: 'many' is neither a count nor edges"),
         ("summary: {bins: {a: 1}}", (), "is neither a count nor edges"),
         ("name: bad name", (), "name: 'bad name'; give letters, digits"),

@@ -27,4 +27,4 @@ campaign:
     rider_programme.ramp_s: {dist: normal, mean: 1.0, sd: 0.2, min: 0.6, max: 1.5, op: scale}
   summary:
     group_by: [road]
-    bins: 12
+    bin_width_m: 0.5          # the summary prints each surface's stopping-distance histogram in 0.5 m bins (and draws it)

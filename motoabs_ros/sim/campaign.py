@@ -134,6 +134,8 @@ class Campaign:
     group_by: tuple[str, ...]
     bins: int | tuple[float, ...]
     source: str = ""
+    #: The summary's stopping-distance histogram, m a bin (None: no histogram in the summary).
+    bin_width_m: float | None = None
 
     @property
     def size(self) -> int:
@@ -303,8 +305,10 @@ def parse_campaign(doc: Mapping[str, Any], ecu: EcuConfig, source: str = "") -> 
     repeat = check_value(f"{where}repeat", doc.get("repeat", 1), int, {"lo": 1, "hi": MAX_STOPS})
     seed = check_value(f"{where}seed", doc.get("seed", 0), int, {"lo": 0, "hi": 2**31 - 1})
     summary = doc.get("summary", {})
-    if not isinstance(summary, Mapping) or set(summary) - {"group_by", "bins"}:
-        raise ConfigError(f"{where}summary: expected {{group_by: [keys], bins: N or [edges]}}")
+    if not isinstance(summary, Mapping) or set(summary) - {"group_by", "bins", "bin_width_m"}:
+        raise ConfigError(
+            f"{where}summary: expected {{group_by: [keys], bins: N or [edges], bin_width_m: W}}"
+        )
     group_by = summary.get("group_by", ["road", "controller"])
     if not isinstance(group_by, list) or not all(isinstance(g, str) for g in group_by):
         raise ConfigError(f"{where}summary.group_by: expected a list of scenario keys")
@@ -317,6 +321,9 @@ def parse_campaign(doc: Mapping[str, Any], ecu: EcuConfig, source: str = "") -> 
                 f"{', '.join(sorted(named))}"
             )
     bins = _bins(summary.get("bins", 20), f"{where}summary.")
+    width = summary.get("bin_width_m")
+    if width is not None:
+        width = check_value(f"{where}summary.bin_width_m", width, float, {"lo": 0.01, "hi": 50.0})
     return Campaign(
         name,
         description,
@@ -329,6 +336,7 @@ def parse_campaign(doc: Mapping[str, Any], ecu: EcuConfig, source: str = "") -> 
         tuple(group_by),
         bins,
         source,
+        width,
     )
 
 

@@ -76,6 +76,28 @@ def _stats(values: list[float]) -> dict[str, float | int | None]:
     return out
 
 
+def width_edges(values: Sequence[float], width_m: float) -> list[float]:
+    """Histogram edges ``width_m`` apart on multiples of it, spanning the finite ``values``."""
+    x = [v for v in values if v is not None and math.isfinite(v)]
+    if not x:
+        return []
+    lo, hi = math.floor(min(x) / width_m), math.floor(max(x) / width_m) + 1
+    return [round(k * width_m, 9) for k in range(lo, hi + 1)]
+
+
+def histogram(values: Sequence[float], width_m: float) -> dict[str, Any]:
+    """Counts of the finite ``values`` in bins ``width_m`` wide (a value on an edge counts in
+    the bin above it)."""
+    x = [v for v in values if v is not None and math.isfinite(v)]
+    edges = width_edges(x, width_m)
+    counts = [0] * max(len(edges) - 1, 0)
+    if x:
+        first = math.floor(min(x) / width_m)
+        for v in x:
+            counts[math.floor(v / width_m) - first] += 1
+    return {"bin_width_m": width_m, "edges_m": edges, "counts": counts}
+
+
 def summary(campaign: Campaign, rows: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
     """The campaign's summary: counts, outcomes, and the statistics of each figure per group."""
     groups: dict[tuple[Any, ...], list[Mapping[str, Any]]] = {}
@@ -95,6 +117,10 @@ def summary(campaign: Campaign, rows: Sequence[Mapping[str, Any]]) -> dict[str, 
                 "figures": {f: _stats([r[f] for r in members]) for f in FIGURES},
             }
         )
+        if campaign.bin_width_m is not None:
+            out_groups[-1]["distance_histogram"] = histogram(
+                [r["distance_m"] for r in members], campaign.bin_width_m
+            )
     failed = [r for r in rows if r["error"]]
     return {
         "campaign": campaign.name,
@@ -131,13 +157,31 @@ def summary_lines(s: Mapping[str, Any]) -> list[str]:
             f"{num(d['sd'])} {num(d.get('p5'))} {num(d.get('p50'))} {num(d.get('p95'))} | "
             f"{num(band['mean'], 100.0, 8)}"
         )
+    for g in s["groups"]:
+        h = g.get("distance_histogram")
+        if not h or not h["counts"]:
+            continue
+        name = ", ".join(str(g["group"][k]) for k in keys)
+        d = g["figures"]["distance_m"]
+        lines.append(
+            f"{name}: stopping distance in {h['bin_width_m']:g} m bins (sd {d['sd']:.2f} m, "
+            f"range {d['min']:.2f}-{d['max']:.2f} m)"
+        )
+        edges = h["edges_m"]
+        for lo, hi, n in zip(edges, edges[1:], h["counts"], strict=False):
+            lines.append(f"  {lo:7.2f}-{hi:<7.2f} {n:4d} {'#' * n}")
     return lines
 
 
 def plot_histograms(
-    rows: Sequence[Mapping[str, Any]], bins: int | tuple[float, ...], path: Path, title: str
+    rows: Sequence[Mapping[str, Any]],
+    bins: int | tuple[float, ...],
+    path: Path,
+    title: str,
+    width_m: float | None = None,
 ) -> Path:
-    """Stopping distance per road (one panel each), one histogram per controller."""
+    """Stopping distance per road (one panel each), one histogram per controller; with
+    ``width_m``, in bins that wide on each panel's own span (as the summary counts them)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -147,6 +191,8 @@ def plot_histograms(
     fig, axes = plt.subplots(len(roads), 1, figsize=(7, 2.6 * len(roads)), squeeze=False)
     for ax, road in zip(axes[:, 0], roads, strict=True):
         here = [r for r in rows if r["road"] == road]
+        if width_m is not None:
+            bins = tuple(width_edges([r["distance_m"] for r in here], width_m)) or bins
         for ctrl in dict.fromkeys(r["controller"] for r in here):
             d = [r["distance_m"] for r in here if r["controller"] == ctrl and r["distance_m"]]
             if d:
