@@ -9,7 +9,6 @@ lit or the modulator driver's watchdog switched the motor off.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import os
 import re
@@ -23,6 +22,7 @@ from .ecu.ecu import EcuConfig, load_ecu_config
 from .errors import ConfigError, IdentifyError, MotoabsError
 from .model.faults import check_times, parse_fault, schedule_text
 from .model.plant import PlantConfig, load_plant_config
+from .output import json_text
 from .sim.closedloop import MAX_DURATION_S
 
 if TYPE_CHECKING:
@@ -40,6 +40,11 @@ def _configs(args: argparse.Namespace) -> tuple[PlantConfig, EcuConfig]:
         plant, ecu = configure(plant, ecu, values, f"{args.scenario}: ")
     keys = ("surface", "road", "mu_scale", "v0_kmh", "lever", "seed")
     changes = {k: getattr(args, k, None) for k in keys}
+    if changes["road"] is not None and not changes["road"].strip():
+        raise ConfigError(
+            "--road: empty; give segments such as asphalt:8,slippery, or leave --road out "
+            "for the surface alone"
+        )
     if changes["surface"] is not None and changes["road"] is not None:
         raise ConfigError(
             "--surface and --road: give one (--road SURFACE is the surface for the whole stop)"
@@ -79,11 +84,39 @@ def _writable_file(option: str, value: str, suffix: str) -> Path:
     return path
 
 
-def _writable_folder(option: str, value: str) -> Path:
+def check_name_length(option: str, value: str, longest_suffix: str = "") -> None:
+    """Every part of the path ``value`` (its last with ``longest_suffix``, a sibling file the
+    command also writes) within the file system's name limit, or one line naming it."""
+    path = Path(os.path.abspath(value))
+    probe = path  # the nearest part that exists: its file system's limit applies
+    while probe != probe.parent:
+        try:
+            if probe.exists():
+                break
+        except OSError:  # a name too long to look up
+            pass
+        probe = probe.parent
+    try:
+        name_max = os.pathconf(probe, "PC_NAME_MAX")
+    except (OSError, ValueError):
+        name_max = 255
+    for i, part in enumerate(path.parts[1:], start=2):
+        size = len(os.fsencode(part))
+        beside = longest_suffix if i == len(path.parts) else ""
+        if size + len(os.fsencode(beside)) > name_max:
+            also = f" ({size + len(beside)} for the {beside} beside it)" if beside else ""
+            raise ConfigError(
+                f"{option}: the name {part[:40]!r}... is {size} bytes{also}; this file system "
+                f"takes {name_max} at most a name; pick a shorter one"
+            )
+
+
+def _writable_folder(option: str, value: str, longest_suffix: str = "") -> Path:
     """A folder a command will write into: made now, or refused in one line."""
     path = Path(value)
     if not value:
         raise ConfigError(f"{option}: empty; give a folder")
+    check_name_length(option, value, longest_suffix)
     if path.exists() and not path.is_dir():
         raise ConfigError(f"{option}: {value!r} exists and is not a folder; pick a new folder")
     try:
@@ -170,7 +203,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
             "controller": args.controller or ecu_cfg.controller,
             **s.as_dict(),
         }
-        print(json.dumps(out))
+        print(json_text(out))
         return degraded_status(s.as_dict())
     print(
         f"{plant.road.text()}, {sc.v0_kmh:.1f} km/h, {sc.lever} lever, controller "
@@ -197,8 +230,7 @@ def cmd_paper(args: argparse.Namespace) -> int:
     """Tables 3 and 4: the paper's rows beside ours."""
     from .sim.paper import DISTANCE_TOL, TIME_TOL_S, compare, format_table
 
-    if not 1 <= args.seeds <= 1000:
-        raise ConfigError(f"--seeds: {args.seeds} is out of range; give 1 to 1000")
+    check_seeds(args.seeds)
     plant = load_plant_config(args.plant_config)
     ecu = load_ecu_config(args.ecu_config)
     graph_note = ""
@@ -208,7 +240,7 @@ def cmd_paper(args: argparse.Namespace) -> int:
     else:
         results = compare(plant, ecu, seeds=args.seeds)
     if args.json:
-        print(json.dumps(results, indent=1))
+        print(json_text(results, indent=1))
     else:
         print(format_table(results))
     bad = [r for r in results if not r["within_bounds"] and not r["beyond_tip_over"]]
@@ -388,7 +420,23 @@ def check_namespace(value: str | None) -> str:
             f"--namespace: {value!r} is not a ROS 2 namespace; use letters, digits and '_' "
             "in tokens separated by '/', not starting with a digit (e.g. /bike2)"
         )
-    return value if value.startswith("/") else f"/{value}"
+    ns = value if value.startswith("/") else f"/{value}"
+    from rclpy.exceptions import InvalidNamespaceException, InvalidTopicNameException
+    from rclpy.validate_full_topic_name import validate_full_topic_name
+    from rclpy.validate_namespace import validate_namespace
+
+    from .nodes import topics as T
+
+    longest = max((t.ros_name for t in T.BY_NAME.values() if not t.global_name), key=len)
+    try:
+        validate_namespace(ns)
+        validate_full_topic_name(f"{ns}/{longest}")
+    except (InvalidNamespaceException, InvalidTopicNameException):
+        raise ConfigError(
+            f"--namespace: {len(ns)} characters is too long: ROS 2 refuses its topic names "
+            f"(e.g. {ns[:20]}.../{longest}); pick a shorter namespace"
+        ) from None
+    return ns
 
 
 def check_remaps(values: list[str] | None) -> list[str]:
@@ -399,6 +447,13 @@ def check_remaps(values: list[str] | None) -> list[str]:
                 f"--remap: {v!r} is not FROM:=TO with two topic names; e.g. bike/imu:=bike/imu_raw"
             )
     return list(values or [])
+
+
+def check_seeds(value: int) -> int:
+    """--seeds: 1 to 1000 noise seeds (a median over none is no figure)."""
+    if not 1 <= value <= 1000:
+        raise ConfigError(f"--seeds: {value} is out of range; give 1 to 1000")
+    return value
 
 
 def check_timeout(value: float) -> float:
@@ -436,6 +491,7 @@ def cmd_run(args: argparse.Namespace) -> int:
             raise ConfigError(
                 "--bag: empty; give a new folder, or leave --bag out for one under bags/"
             )
+        check_name_length("--bag", args.bag, ".logs")  # beside it: <bag>.logs, .json, .png
         if bag.exists() and not bag.is_dir():
             raise ConfigError(f"--bag: {args.bag!r} exists and is not a folder; pick a new folder")
         if bag.is_dir() and any(bag.iterdir()):
@@ -445,7 +501,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     else:
         bag = default_bag(re.sub(r"[^A-Za-z0-9_.]+", "-", plant.road.text()), controller)
     _writable_folder(
-        "--bag", str(bag)
+        "--bag", str(bag), ".logs"
     )  # made now (empty), so that a place it cannot be is one line
     title = (
         f"{plant.road.text()}, {sc.v0_kmh:.1f} km/h, {sc.lever} lever, controller {controller}, "
@@ -500,13 +556,13 @@ def cmd_run(args: argparse.Namespace) -> int:
         "timing": graph.timing(),
         "stamp_lag_ms": lag,
     }
-    bag.with_name(bag.name + ".json").write_text(json.dumps(out, indent=1))
+    bag.with_name(bag.name + ".json").write_text(json_text(out, indent=1))
     if not args.no_plot:
         from .sim.plots import plot_run
 
         print(f"  figure {plot_run(recorded.run, bag.with_name(bag.name + '.png'), title)}")
     if args.json:
-        print(json.dumps(out))
+        print(json_text(out))
     return degraded_status(s)
 
 
@@ -520,6 +576,7 @@ def cmd_faults(args: argparse.Namespace) -> int:
         run_campaign,
     )
 
+    check_seeds(args.seeds)
     plant = load_plant_config(args.plant_config)
     ecu = load_ecu_config(args.ecu_config)
     surfaces = (args.surface,) if args.surface else tuple(STOPS)
@@ -527,17 +584,13 @@ def cmd_faults(args: argparse.Namespace) -> int:
         if s not in STOPS:
             raise ConfigError(f"--surface: unknown value {s!r}; accepted: {', '.join(STOPS)}")
     rows = run_campaign(plant, ecu, surfaces)
-    stops = (
-        [st for st in healthy_stops(args.seeds) if st["surface"] in surfaces]
-        if args.seeds > 0
-        else []
-    )
+    stops = [st for st in healthy_stops(args.seeds) if st["surface"] in surfaces]
     tipped: list[dict[str, Any]] = []
     alarms = false_alarms(plant, ecu, stops, tipped)
     lamps = [a for a in alarms if a["lamp_on_s"] is not None or a["failsafe_s"] is not None]
     if args.json:
         print(
-            json.dumps(
+            json_text(
                 {
                     "rows": rows,
                     "healthy_stops": len(stops),
@@ -745,7 +798,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--seeds",
         type=int,
         default=100,
-        help="noise seeds a surface and law in the healthy sweep (0: skip it; default 100)",
+        help="noise seeds a surface and law in the healthy sweep (1-1000; default 100)",
     )
     p.add_argument("--json", action="store_true", help="print the rows and the sweep as JSON")
     p.set_defaults(func=cmd_faults)

@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
 import sys
 import time
 from pathlib import Path
 from typing import Any
 
 from .errors import ConfigError
+from .output import json_text
 
 #: Where a campaign writes when no --out is given (under the working directory; git-ignored).
 DEFAULT_ROOT = Path("campaigns")
@@ -61,8 +61,14 @@ def cmd_campaign(args: argparse.Namespace) -> int:
             f"{args.file}: {camp.size} stops is more than {MAX_STOPS}; pass --yes to run them "
             "all, or shrink the grid or repeat"
         )
+    existed = args.out is not None and Path(args.out).exists()
     out = _out_folder(args.out, camp.name)
-    client = connect(args.scheduler) if args.scheduler is not None else None
+    try:
+        client = connect(args.scheduler) if args.scheduler is not None else None
+    except ConfigError:  # refused before anything ran: leave no folder of ours behind
+        if not existed:
+            out.rmdir()
+        raise
     workers = args.workers if args.workers is not None else default_workers()
     stops = camp.stops(plant, ecu)
     bar: Any = None
@@ -99,9 +105,9 @@ def cmd_campaign(args: argparse.Namespace) -> int:
         if path is not None:
             figures.append(path)
     s["run"]["figures"] = [str(p) for p in figures]
-    (out / "summary.json").write_text(json.dumps(s, indent=1))
+    (out / "summary.json").write_text(json_text(s, indent=1))
     if args.json:
-        print(json.dumps(s))
+        print(json_text(s))
     else:
         print(
             f"motoabs campaign {camp.name}: {len(rows)} stops in {wall_s:.1f} s "

@@ -4,13 +4,13 @@ and identify the tyre from them (README, "Identifying a tyre")."""
 from __future__ import annotations
 
 import argparse
-import json
 import signal
 import sys
 from pathlib import Path
 from typing import Any
 
 from .errors import ConfigError, IdentifyError
+from .output import json_text
 
 
 def _add_graph_options(p: argparse.ArgumentParser) -> None:
@@ -136,7 +136,7 @@ def cmd_identify_test(args: argparse.Namespace) -> int:
         f"--surface-name {args.surface} --out tyre_{args.surface}.yaml"
     )
     if args.json:
-        print(json.dumps({"surface": args.surface, "bags": recorded, "v0_kmh": speeds}))
+        print(json_text({"surface": args.surface, "bags": recorded, "v0_kmh": speeds}))
     return 0
 
 
@@ -206,7 +206,7 @@ def cmd_identify(args: argparse.Namespace) -> int:
         ]
     result = clean(result)
     if args.json:
-        print(json.dumps(result))
+        print(json_text(result))
     else:
         print("\n".join(summary_lines(result, out)))
     return 0

@@ -301,7 +301,7 @@ def _conduct(
                             f"plant_node ended, but its stop report never reached the launcher "
                             f"({what}); check that nothing remaps or blocks bike/run_state"
                         )
-                    raise LaunchError(f"no progress within {timeout_s:.0f} s {what}")
+                    raise LaunchError(f"no progress within {timeout_s:g} s {what}")
                 executor.spin_once(timeout_sec=0.05)
 
         def call(client: Any, request: Any, what: str) -> Any:

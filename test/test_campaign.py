@@ -374,7 +374,7 @@ def test_bad_campaign_input_is_one_line_and_exit_2(tmp_path, text, extra, messag
     assert res.returncode == 2, res.stdout + res.stderr
     assert message in res.stderr
     assert len(res.stderr.strip().splitlines()) == 1
-    assert not (tmp_path / "o" / "stops.csv").exists()
+    assert not (tmp_path / "o").exists()  # a refusal leaves nothing behind, not even --out
 
 
 def test_the_shipped_campaigns_load_and_say_what_they_run(plant_cfg, ecu_cfg):

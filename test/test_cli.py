@@ -127,6 +127,28 @@ def test_every_ecu_file_laid_over_another_is_checked_for_the_bike_s_namespace(tm
         check_param_files(None, files, None, "/bike2")
 
 
+def test_a_stop_without_abs_has_no_slip_band_and_says_so_in_standard_json():
+    """ABS never acted: the slip statistics are undefined, printed as such and written as
+    JSON null (Python's bare NaN is no JSON: jq and most readers refuse it)."""
+
+    def strict(text: str) -> dict:
+        def refuse(word: str) -> None:
+            raise ValueError(f"not JSON: {word}")
+
+        return json.loads(text, parse_constant=refuse)
+
+    slippery = ("--surface", "slippery", "--v0-kmh", "45")  # a stop on its wheels, lamp off
+    res = motoabs_here("simulate", *slippery, "--controller", "none", "--json")
+    assert res.returncode == 0, res.stderr
+    out = strict(res.stdout)
+    assert out["slip_in_band_share"] is None and out["slip_mean_abs"] is None
+    assert out["abs_active_share"] == 0.0
+    text = motoabs_here("simulate", *slippery, "--controller", "none").stdout
+    assert "  slip in 0.08-0.30         - (ABS never acted)" in text.splitlines()
+    abs_on = strict(motoabs_here("simulate", "--json").stdout)
+    assert 0.5 < abs_on["slip_in_band_share"] <= 1.0
+
+
 @pytest.mark.parametrize(
     "old,new,words",
     [

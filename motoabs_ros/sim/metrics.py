@@ -175,6 +175,13 @@ def _at(t: float | None) -> str:
     return "off" if t is None else f"at {t:.2f} s"
 
 
+def _band_line(share: float | None) -> str:
+    """The slip-band line; a stop in which ABS never acted has no ABS phase to share."""
+    if share is None or not math.isfinite(share):
+        return "  slip in 0.08-0.30         - (ABS never acted)"
+    return f"  slip in 0.08-0.30  {100 * share:8.1f} % of the ABS phase"
+
+
 def summary_lines(s: dict[str, Any], misses: int | None = None) -> list[str]:
     """The summary a stop prints (``simulate`` and ``run``): figures, then faults, lamp and
     watchdog."""
@@ -191,7 +198,7 @@ def summary_lines(s: dict[str, Any], misses: int | None = None) -> list[str]:
         ]
     lines += [
         f"  ABS active         {100 * s['abs_active_share']:8.1f} % of the stop",
-        f"  slip in 0.08-0.30  {100 * s['slip_in_band_share']:8.1f} % of the ABS phase",
+        _band_line(s["slip_in_band_share"]),
         f"  rear lift-offs     {s['lift_off_events']:8d}, in the air {s['rear_lifted_s']:.3f} s, "
         f"pitch at most {s['pitch_max_deg']:.1f} deg",
     ]
