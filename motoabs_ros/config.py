@@ -15,6 +15,7 @@ import difflib
 import functools
 import math
 import re
+import stat
 import typing
 from collections.abc import Mapping, Sequence
 from dataclasses import field
@@ -45,13 +46,25 @@ def param(
 _SafeLoader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
+#: The largest parameter or campaign file read (the shipped ones are a few KB): a device or a
+#: runaway file is refused, not read into memory.
+MAX_FILE_BYTES = 1 << 20
+
+
 class _ParamLoader(_SafeLoader):  # type: ignore[misc, valid-type]
-    """YAML loader that reads ``1.0e7`` as a double, as the ROS 2 parameter parser does, and
-    refuses a key given twice in one mapping (YAML would silently keep the last)."""
+    """YAML loader that types scalars as the ROS 2 parameter parser does (``1.0e7`` a double;
+    ``1_60.0`` or ``34:08``, which YAML 1.1 reads as numbers, stay text, as rcl reads them), and
+    refuses a key given twice in one mapping (YAML would silently keep the last) and a key that
+    is not a name (``? [a, b]``)."""
 
     def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
         seen: set[Any] = set()
         for key_node, _ in node.value:
+            if not isinstance(key_node, yaml.ScalarNode):
+                raise yaml.constructor.ConstructorError(
+                    None, None, "a key that is not a name (a list or mapping); write a name",
+                    key_node.start_mark,
+                )  # fmt: skip
             key = self.construct_object(key_node, deep=deep)
             if key in seen:
                 raise yaml.constructor.ConstructorError(
@@ -61,12 +74,21 @@ class _ParamLoader(_SafeLoader):  # type: ignore[misc, valid-type]
         return dict(super().construct_mapping(node, deep=deep))
 
 
+# rcl types a scalar by what strtol and strtod read whole: YAML 1.1's other number forms
+# (underscores, base 60, 0o/0b) are text there, so they are text here; ints and doubles as rcl.
+_ParamLoader.yaml_implicit_resolvers = {
+    first: [(tag, rx) for tag, rx in resolvers if tag not in (
+        "tag:yaml.org,2002:int", "tag:yaml.org,2002:float")]
+    for first, resolvers in _SafeLoader.yaml_implicit_resolvers.items()
+}  # fmt: skip
+_ParamLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:int", re.compile(r"^[-+]?[0-9]+$"), list("-+0123456789")
+)
 _ParamLoader.add_implicit_resolver(
     "tag:yaml.org,2002:float",
     re.compile(
-        r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
-    |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
-    |\.[0-9_]+(?:[eE][-+][0-9]+)?
+        r"""^(?:[-+]?(?:[0-9]+\.[0-9]*|\.[0-9]+)(?:[eE][-+]?[0-9]+)?
+    |[-+]?[0-9]+[eE][-+]?[0-9]+
     |[-+]?\.(?:inf|Inf|INF)
     |\.(?:nan|NaN|NAN))$""",
         re.X,
@@ -98,15 +120,18 @@ def param_files(path: str | Path | Sequence[str | Path] | None, default: str) ->
     return [Path(p) for p in path] or [config_dir() / default]
 
 
-def flatten(tree: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
-    """Nested mapping -> {'a.b.c': value}, the way ROS 2 names nested parameters."""
+def flatten(tree: Mapping[str, Any], prefix: str = "", where: str = "") -> dict[str, Any]:
+    """Nested mapping -> {'a.b.c': value}, the way ROS 2 names nested parameters; a name given
+    twice in two spellings (``bike.mass_kg:`` beside ``bike: {mass_kg: ...}``) is refused, as
+    in one spelling (YAML would keep whichever came last)."""
     out: dict[str, Any] = {}
     for key, value in tree.items():
         name = f"{prefix}{key}"
-        if isinstance(value, Mapping):
-            out.update(flatten(value, name + "."))
-        else:
-            out[name] = value
+        inner = flatten(value, name + ".", where) if isinstance(value, Mapping) else {name: value}
+        for k, v in inner.items():
+            if k in out:
+                raise ConfigError(f"{where}{k}: given twice (once dotted, once nested); keep one")
+            out[k] = v
     return out
 
 
@@ -118,6 +143,18 @@ def read_yaml_file(path: Path, kind: str, missing_fix: str) -> Any:
     """The YAML document in ``path`` (a ``kind``: "parameter file", "campaign file"), or a
     one-line ConfigError naming what is wrong with it and the fix."""
     try:
+        info = path.stat()
+        if stat.S_ISDIR(info.st_mode):
+            raise IsADirectoryError
+        if not stat.S_ISREG(info.st_mode):
+            raise ConfigError(
+                f"{path}: not a regular file (a device, pipe or socket); pass a {kind} (YAML)"
+            )
+        if info.st_size > MAX_FILE_BYTES:
+            raise ConfigError(
+                f"{path}: {info.st_size} bytes; a {kind} is a few KB "
+                f"({MAX_FILE_BYTES >> 20} MiB at most): pass the right file"
+            )
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise ConfigError(f"{path}: no such {kind}; {missing_fix}") from None
@@ -130,12 +167,18 @@ def read_yaml_file(path: Path, kind: str, missing_fix: str) -> Any:
             f"{path}: cannot be read ({exc.strerror}); check the path and its permissions"
         ) from None
     try:
+        for event in yaml.parse(text, Loader=_SafeLoader):  # before anything is built
+            if isinstance(event, yaml.AliasEvent) or getattr(event, "anchor", None):
+                raise ConfigError(
+                    f"{path} (line {event.start_mark.line + 1}): an anchor or alias ('&name', "
+                    "'*name'), which ROS 2's parameter parser does not read; write the value out"
+                )
         return yaml.load(text, Loader=_ParamLoader)  # noqa: S506 - safe loader subclass
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" (line {mark.line + 1})" if mark is not None else ""
         problem = getattr(exc, "problem", None) or "not valid YAML"
-        fix = "" if "duplicate key" in str(problem) else "; fix the syntax"
+        fix = "" if "; " in str(problem) else "; fix the syntax"  # ours name their own fix
         raise ConfigError(f"{path}{where}: {problem}{fix}") from None
 
 
@@ -155,7 +198,7 @@ def load_param_file(path: str | Path, node: str, layout: Layout | None = None) -
         raise ConfigError(
             f"{path}: no '{node}: ros__parameters:' section (or '/**/{node}:'); add it"
         )
-    flat = flatten(section["ros__parameters"])
+    flat = flatten(section["ros__parameters"], where=f"{path}: ")
     if layout is not None:
         check_known(flat, layout, f"{path}: ")
     return flat

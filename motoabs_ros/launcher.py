@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, Any
 
-from .config import config_dir
+from .config import config_dir, read_yaml_file
 from .errors import ConfigError, MotoabsError
 from .nodes.stamps import AwakeClock
 
@@ -210,12 +210,7 @@ def check_file_applies(path: Path, node: str, namespace: str) -> None:
     """A parameter file ROS 2 would skip in ``namespace`` is refused in one line: rcl applies a
     section to a node only by its full name or a wildcard, so ``plant_node:`` alone does not
     reach ``/bike2/plant_node``."""
-    import yaml
-
-    try:
-        doc = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, yaml.YAMLError):
-        return  # the node reads the file itself and says what is wrong with it
+    doc = read_yaml_file(path, "parameter file", "pass an existing --params-file")
     if not isinstance(doc, dict):
         return
     keys = {f"/**/{node}", "/**", f"{namespace}/{node}", f"{namespace.lstrip('/')}/{node}"}

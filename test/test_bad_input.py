@@ -239,8 +239,44 @@ def _file_cases(node: str, name: str, layout: Any) -> list[tuple[str, str, str]]
         ),
         (f"{name} bad yaml", f"{node}:\n  ros__parameters: [unclosed\n", "line"),
         (f"{name} tab", f"{node}:\n\tros__parameters: 1\n", "line"),
+        # YAML that PyYAML reads one way and ROS 2's parameter parser (rcl) another
+        (
+            f"{name} complex key",
+            f"{node}:\n  ros__parameters:\n    ? [a, b]\n    : 1\n",
+            "a key that is not a name (a list or mapping); write a name",
+        ),
+        (
+            f"{name} alias",
+            text.replace("ros__parameters:", "ros__parameters: &all", 1),
+            "an anchor or alias ('&name', '*name'), which ROS 2's parameter parser does not read",
+        ),
+        (
+            f"{name} alias bomb",
+            f"{node}:\n  ros__parameters:\n    a: &a [x, x, x, x, x, x, x, x, x]\n"
+            + "".join(
+                f"    {c}: &{c} [*{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}]\n"
+                for p, c in zip("abcdefgh", "bcdefghi")
+            )
+            + "    z: *i\n",
+            "an anchor or alias",
+        ),  # fmt: skip
+        (
+            f"{name} two spellings",
+            _dump(_two_spellings(_parsed(text), node)),
+            "given twice (once dotted, once nested); keep one",
+        ),
     ]
     return cases
+
+
+def _two_spellings(doc: dict, node: str) -> dict:
+    """``doc`` with its first nested parameter also given dotted beside its section."""
+    d = copy.deepcopy(doc)
+    params = d[node]["ros__parameters"]
+    section = next(k for k, v in params.items() if isinstance(v, dict))
+    leaf = next(iter(params[section]))
+    params[f"{section}.{leaf}"] = params[section][leaf]
+    return d
 
 
 FILE_CORPUS = [
@@ -280,6 +316,52 @@ def test_a_parameter_file_that_is_not_utf8_or_has_a_repeated_key_is_refused(
     assert_one_line(
         *run_main(["--plant-config", str(f), "simulate"], capsys), "duplicate key 'mass_kg'"
     )
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "words"),
+    [
+        ("mass_kg: 160.0", "mass_kg: 1_60.0", "bike.mass_kg: expected a double, got str '1_60.0'"),
+        ("v0_kmh: 65.0", "v0_kmh: 1:05", "scenario.v0_kmh: expected a double, got str '1:05'"),
+        ("seed: 1 ", "seed: 0o17 ", "scenario.seed: expected an integer, got str '0o17'"),
+        ("mass_kg: 160.0", "mass_kg: 1.6e2", None),  # rcl's doubles are doubles here too
+        ("mass_kg: 160.0", "mass_kg: 16e1", None),
+    ],
+)
+def test_numbers_are_typed_as_ros_2_types_them(
+    old: str, new: str, words: str | None, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """YAML 1.1 reads ``1_60.0`` as 160.0 and ``1:05`` as 65 (base 60); rcl, which the nodes
+    read their files with, takes both as text, and so does every command here: what
+    ``simulate`` accepts, the graph accepts."""
+    from motoabs_ros.model.plant import load_plant_config
+
+    text = (config_dir() / "plant.yaml").read_text()
+    assert old in text
+    f = tmp_path / "p.yaml"
+    f.write_text(text.replace(old, new, 1))
+    if words is None:
+        assert load_plant_config(f).params.bike.mass_kg == 160.0
+    else:
+        assert_one_line(*run_main(["--plant-config", str(f), "simulate"], capsys), words)
+
+
+def test_only_a_regular_file_of_sane_size_is_read(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A device (endless), a pipe (blocks) or a huge file is refused before it is read."""
+    import os
+
+    fifo = tmp_path / "fifo.yaml"
+    os.mkfifo(fifo)
+    big = tmp_path / "big.yaml"
+    big.write_text((config_dir() / "plant.yaml").read_text() + "#" * (2 << 20))
+    for path, words in [
+        ("/dev/zero", "/dev/zero: not a regular file (a device, pipe or socket)"),
+        (str(fifo), "fifo.yaml: not a regular file"),
+        (str(big), "a parameter file is a few KB (1 MiB at most)"),
+    ]:
+        assert_one_line(*run_main(["--plant-config", path, "simulate"], capsys), words)
 
 
 def test_the_corpus_is_large_and_counted() -> None:
