@@ -354,6 +354,11 @@ def test_a_stop_that_fails_is_a_row_with_its_error_and_the_campaign_goes_on(tmp_
         ("random: {v0_kmh: {dist: normal, mean: 1.5, min: 1.0, max: 2.0}}", (), "needs sd"),
         ("summary: {bins: 0}", (), "bins: 0 is out of range; give 1 to 200 bins"),
         ("summary: {bin_width_m: 0.0}", (), "summary.bin_width_m: 0.0 is out of range"),
+        (
+            'grid: {faults: ["front_wheel:zero@99", ""]}',
+            (),
+            "time 99.0 s is outside the run (0 to 30.0 s)",
+        ),
         ("summary: {bin_width_m: 1}", (), "summary.bin_width_m: expected a double"),
         ("summary: {bins: many}", (), "bins: 'many' is neither a count nor edges"),
         ("summary: {bins: {a: 1}}", (), "is neither a count nor edges"),

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 from pathlib import Path
 
 import pytest
@@ -2225,6 +2226,33 @@ def test_a_scenario_changed_on_top_keeps_where_the_configuration_came_from(tmp_p
     moved = cfg.with_scenario(v0_kmh=40.0)
     assert moved.source == cfg.source == f"{config_dir() / 'plant.yaml'} + {over}"
     assert moved.scenario.v0_kmh == 40.0
+
+
+def test_a_fault_after_the_longest_stop_is_refused_wherever_it_is_written(tmp_path, ecu_cfg):
+    """The command line refused ``front_wheel:zero@99``; a plant file, a scenario file and the
+    node's parameters (the flat set its parameter service checks) took it, and the stop ran
+    healthy under the fault's name. Each now refuses it in one line."""
+    from motoabs_ros.config import load_param_file
+    from motoabs_ros.model.plant import MAX_STOP_S, PLANT_NODE, plant_config_from_params
+    from motoabs_ros.sim.scenario import configure, load_scenario
+
+    words = "time 99.0 s is outside the run (0 to 30.0 s); pick an earlier time"
+    plant = tmp_path / "plant.yaml"
+    plant.write_text(
+        (config_dir() / "plant.yaml").read_text().replace('faults: ""', 'faults: "accel:zero@99"')
+    )
+    with pytest.raises(ConfigError, match=re.escape(words)):
+        load_plant_config(plant)
+    flat = load_param_file(config_dir() / "plant.yaml", PLANT_NODE)
+    flat["scenario.faults"] = "front_wheel:zero@99"
+    with pytest.raises(ConfigError, match=re.escape(words)):
+        plant_config_from_params(flat)
+    scenario = tmp_path / "s.yaml"
+    scenario.write_text('scenario:\n  faults: "front_wheel:zero@99"\n')
+    with pytest.raises(ConfigError, match=re.escape(words)):
+        configure(load_plant_config(), ecu_cfg, load_scenario(scenario, ecu_cfg))
+    early = f"front_wheel:zero@{MAX_STOP_S - 0.5}"
+    assert load_plant_config().with_scenario(faults=early).scenario.fault_specs()
 
 
 def test_an_ecu_config_from_several_files_names_them_all_and_takes_the_last_value(tmp_path):

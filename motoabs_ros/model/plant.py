@@ -54,6 +54,9 @@ from .sensors import SensorParams, SensorSuite
 from .tyre import TyreK, TyreParams, adhesion_and_slope, coefficients_k
 
 PLANT_NODE = "plant_node"
+#: The longest stop: the in-process loop cuts an unfinished one off there, and a fault in any
+#: scenario (command line, plant or scenario file, campaign, parameter service) must act before.
+MAX_STOP_S = 30.0
 #: Share of the weight the rear must carry again before a lift-off counts as over (no pitch).
 TOUCH_DOWN_SHARE = 0.02
 #: With pitch: the rear wheel must rise this far before a lift-off is reported (it lands at 0), so
@@ -136,8 +139,9 @@ class Scenario:
     )
 
     def fault_specs(self) -> tuple[FaultSpec, ...]:
-        """The fault schedule, parsed (ConfigError if malformed)."""
-        return parse_schedule(self.faults)
+        """The fault schedule, parsed (ConfigError if malformed, or if a fault comes after the
+        longest stop, where it could never act)."""
+        return parse_schedule(self.faults, MAX_STOP_S)
 
     def road_of(self, surfaces: Mapping[str, Any]) -> Road:
         """The road of this scenario (``surface`` alone when ``road`` is empty), checked."""

@@ -9,11 +9,11 @@ import numpy as np
 from ..ecu.ecu import Ecu
 from ..ecu.monitor import FaultRecord
 from ..model.faults import FaultSpec
-from ..model.plant import Event, Plant, PlantConfig
+from ..model.plant import MAX_STOP_S, Event, Plant, PlantConfig
 from ..signals import EcuOutput, SensorSample, Truth
 
 #: A stop that has not ended after this long is cut off (a bike rolling with no brake).
-MAX_DURATION_S = 30.0
+MAX_DURATION_S = MAX_STOP_S
 
 
 @dataclass
