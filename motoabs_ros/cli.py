@@ -626,7 +626,8 @@ def cmd_bag(args: argparse.Namespace) -> int:
     """Bag tools: ``check`` verifies a bag (exit 1, a line per problem), ``recover`` makes the bag
     of
     a killed logger (or a damaged one) readable again."""
-    from .bag.reader import check, recover
+    from .bag.reader import recover
+    from .bag.run import check_bag
 
     path = Path(args.path)
     if not path.is_dir():  # bad input: one line, exit 2
@@ -637,15 +638,20 @@ def cmd_bag(args: argparse.Namespace) -> int:
         )
         raise ConfigError(f"bag {args.action} {args.path}: {what}")
     if args.action == "check":
-        report, problems = check(args.path)
+        report, problems, compared = check_bag(args.path)
         for line in problems:
             print(f"{args.path}: {line}", file=sys.stderr)
         if problems:
             return 1
         print(
             f"{args.path}: ok, {report.messages} messages in {report.chunks} chunks, every CRC "
-            "and the footer "
-            "verified, metadata.yaml agrees"
+            "and the footer verified, metadata.yaml agrees, "
+            + (
+                f"every topic holds what {' and '.join(compared)} "
+                f"{'says it' if len(compared) == 1 else 'say they'} published"
+                if compared
+                else "no node's account in the bag to check the topics' counts against"
+            )
         )
         return 0
     r = recover(args.path)

@@ -292,3 +292,64 @@ def test_a_damaged_bag_is_never_read_as_a_run_and_never_silently(
     if damage != "random bytes":
         r = recover(bag)
         assert r.kept == n and _rosbags_count(bag) == n and check(bag)[1] == []
+
+
+def _summary_cdr(node: str, published: dict[str, int]) -> bytes:
+    """A node's summary on /diagnostics (``topics.summary_values``), by rosbags' own encoder."""
+    from motoabs_ros.nodes import topics as T
+
+    t = TYPES.types
+    status = t["diagnostic_msgs/msg/DiagnosticStatus"](
+        level=0,
+        name=T.summary_name(node),
+        message="summary",
+        hardware_id="",
+        values=[
+            t["diagnostic_msgs/msg/KeyValue"](key=k, value=v)
+            for k, v in T.summary_values(published, {}).items()
+        ],
+    )
+    stamp = t["builtin_interfaces/msg/Time"](sec=9, nanosec=0)
+    msg = t["diagnostic_msgs/msg/DiagnosticArray"](
+        header=t["std_msgs/msg/Header"](stamp=stamp, frame_id=""), status=[status]
+    )
+    return bytes(TYPES.serialize_cdr(msg, "diagnostic_msgs/msg/DiagnosticArray"))
+
+
+@pytest.mark.parametrize("held", [0, 4, 5])
+def test_a_topic_short_of_what_its_node_published_is_a_named_problem(tmp_path: Path, held):
+    """The plant's own summary in the bag says 5 wheel-speed samples went out: a bag holding
+    none of them (the whole topic missing) or 4 fails ``bag check`` by name, though every CRC,
+    the footer and metadata.yaml agree; holding all 5 passes, and says whose counts it checked."""
+    from motoabs_ros.bag.run import check_bag
+
+    bag = tmp_path / "bag"
+    with BagWriter(bag) as w:
+        w.add_topic("/bike/wheel_speeds", "sensor_msgs/msg/JointState", QOS)
+        w.add_topic("/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", QOS)
+        for i in range(held):
+            w.write("/bike/wheel_speeds", joint_state_cdr(i), i * 10_000_000)
+        w.write("/diagnostics", _summary_cdr("plant_node", {"/bike/wheel_speeds": 5}), 9 * 10**9)
+    report, problems = check(bag)
+    assert problems == [] and report.topics.get("/bike/wheel_speeds", 0) == held
+    _, problems, compared = check_bag(bag)
+    assert compared == ["plant_node"]
+    from test_cli import motoabs_here
+
+    res = motoabs_here("bag", "check", str(bag))
+    if held == 5:
+        assert problems == [] and res.returncode == 0
+        assert "every topic holds what plant_node says it published" in res.stdout
+    else:
+        assert res.returncode == 1 and "plant_node says it published 5" in res.stderr
+        what = "none of them" if held == 0 else str(held)
+        assert problems == [
+            f"/bike/wheel_speeds: plant_node says it published 5 messages, the bag holds {what}"
+        ]
+
+
+def test_a_bag_without_any_node_s_account_checks_its_file_alone(tmp_path: Path):
+    from motoabs_ros.bag.run import check_bag
+
+    _, problems, compared = check_bag(_bag_with(tmp_path, 12))
+    assert problems == [] and compared == []

@@ -65,6 +65,7 @@ class ScanReport:
     stopped_at: int | None = None  # byte offset where a torn or corrupt record ended the read
     error: str = ""  # what ended it
     file_bytes: int = 0
+    topics: dict[str, int] = field(default_factory=dict)  # readable messages a topic (check)
 
     @property
     def intact(self) -> bool:
@@ -327,6 +328,7 @@ def check(bag: str | Path) -> tuple[ScanReport, list[str]]:
     counts: dict[str, int] = {}
     for _, ch, _ in scan(path, report):
         counts[ch.topic] = counts.get(ch.topic, 0) + 1
+    report.topics = counts
     problems = report.problems()
     if report.messages == 0 and report.stopped_at is not None and report.stopped_at <= 8:
         return report, [f"{path.name}: not an MCAP file ({report.error})"]

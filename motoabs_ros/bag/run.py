@@ -34,7 +34,7 @@ from ..nodes.convert import (
 )
 from ..signals import SensorSample
 from ..sim.closedloop import Run
-from .reader import ScanReport, read_messages
+from .reader import ScanReport, check, read_messages
 
 PLANT_STATUS, ECU_STATUS = T.PLANT_STATUS, T.ECU_STATUS
 
@@ -344,3 +344,37 @@ def read_summaries(bag: str | Path) -> dict[str, NodeSummary]:
                 )
                 out[status.name[: -len(T.SUMMARY_SUFFIX)]] = NodeSummary(published, figures)
     return out
+
+
+def published_problems(bag: str | Path, counts: Mapping[str, int]) -> tuple[list[str], list[str]]:
+    """Each topic a node's own summary in the bag says it published, against the messages the
+    bag holds of it (``counts``, by recorded name): one line per topic short of it, a topic
+    missing whole among them; and the nodes whose summaries were compared. A bag without
+    summaries (its logger killed before the nodes' last account) has nothing to compare."""
+    problems = []
+    summaries = read_summaries(bag)
+    for node, summary in sorted(summaries.items()):
+        for topic, n in sorted(summary.published.items()):
+            held = counts.get(topic, 0)
+            if held < n:
+                what = "none of them" if held == 0 else f"{held}"
+                problems.append(
+                    f"{topic}: {node} says it published {n} messages, the bag holds {what}"
+                )
+    return problems, sorted(summaries)
+
+
+def check_bag(bag: str | Path) -> tuple[ScanReport, list[str], list[str]]:
+    """``motoabs bag check``'s verdict: the file sound (:func:`reader.check`: every chunk's
+    CRC, the footer, metadata.yaml) and every topic holding what its node says it published
+    (:func:`published_problems`). Returns the scan, one line per problem, and the nodes whose
+    published counts were compared."""
+    report, problems = check(bag)
+    compared: list[str] = []
+    try:
+        short, compared = published_problems(bag, report.topics)
+        problems += short
+    except BagError:  # unreadable where the summaries are: the file's problems say so already
+        if not problems:
+            raise
+    return report, problems, compared
