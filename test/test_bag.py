@@ -353,3 +353,34 @@ def test_a_bag_without_any_node_s_account_checks_its_file_alone(tmp_path: Path):
 
     _, problems, compared = check_bag(_bag_with(tmp_path, 12))
     assert problems == [] and compared == []
+
+
+@pytest.mark.parametrize("damage", ["summary pointer", "summary byte", "appended bytes"])
+def test_a_bag_another_reader_cannot_read_is_never_called_sound_and_recover_mends_it(
+    tmp_path: Path, damage: str
+):
+    """Damage a sequential scan reads past (every chunk and its CRC intact, the footer there)
+    but that the mcap library and rosbags, which go through the file's summary and index, do
+    not: ``bag check`` names each reader that fails (a damaged summary record or bytes after
+    the footer: the scan itself refuses the file), and ``recover`` rewrites the file (the
+    original kept) instead of calling it intact; then every reader reads every message."""
+    bag = _bag_with(tmp_path, 3000)
+    mcap = next(bag.glob("*.mcap"))
+    data = bytearray(mcap.read_bytes())
+    footer = len(data) - 8 - 4 - 8 - 8  # footer: summary start, summary offset start, CRC; magic
+    if damage == "summary pointer":
+        data[footer] ^= 0x40
+    elif damage == "summary byte":
+        start = int.from_bytes(data[footer : footer + 8], "little")
+        data[start + 3] ^= 0xFF  # inside the summary's first record
+    else:
+        data += b"\x00trailing bytes after the footer"
+    mcap.write_bytes(bytes(data))
+    report, problems = check(bag)
+    assert problems  # never "ok"
+    if damage == "summary pointer":  # the scan reads the file whole: the other readers say it
+        assert all("cannot read it" in p or "reads" in p for p in problems), problems
+        assert any(p.startswith("the mcap library") for p in problems)
+    r = recover(bag)
+    assert r.rewritten and r.kept == 3000 and r.original is not None and r.original.exists()
+    assert check(bag)[1] == [] and _rosbags_count(bag) == 3000

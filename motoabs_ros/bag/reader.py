@@ -253,6 +253,35 @@ def _metadata_from(path: Path) -> dict[str, Any]:
     return build_metadata(path.name, topics, first, last)
 
 
+def other_readers(path: Path, expected: int) -> list[str]:
+    """What two other readers make of the file: the mcap library's, through the file's summary
+    and index as rosbag2's storage plugin reads it, and rosbags' (bag folder, metadata.yaml
+    included). One line for each that fails or reads another number of messages than
+    ``expected``; none when both read them all, so that a verdict here never contradicts
+    another reader."""
+    from mcap.reader import make_reader
+    from rosbags.rosbag2 import Reader
+
+    out = []
+    try:
+        with open(path, "rb") as f:
+            n = sum(1 for _ in make_reader(f).iter_messages())
+        if n != expected:
+            out.append(
+                f"the mcap library reads {n} messages through the file's index, not {expected}"
+            )
+    except Exception as exc:  # noqa: BLE001 - any failure of another reader is the finding
+        out.append(f"the mcap library cannot read it ({type(exc).__name__}: {exc})")
+    try:
+        with Reader(path.parent) as reader:
+            n = sum(1 for _ in reader.messages())
+        if n != expected:
+            out.append(f"rosbags reads {n} messages, not {expected}")
+    except Exception as exc:  # noqa: BLE001
+        out.append(f"rosbags cannot read it ({type(exc).__name__}: {exc})")
+    return out
+
+
 @dataclass(frozen=True)
 class Recovery:
     """What :func:`recover` did."""
@@ -287,7 +316,10 @@ def recover(bag: str | Path) -> Recovery:
     if report.intact:
         meta = _metadata_from(path)
         write_metadata(bag, meta)
-        return Recovery(report.messages, 0, 0, 0, False, None, meta["rosbag2_bagfile_information"])
+        if not other_readers(path, report.messages):  # intact to every reader, not only ours
+            return Recovery(
+                report.messages, 0, 0, 0, False, None, meta["rosbag2_bagfile_information"]
+            )
     tmp = path.with_name(path.name + ".recovering")
     with open(tmp, "wb") as out:
         w = Writer(out, chunk_size=CHUNK_SIZE_BYTES, compression=CompressionType.NONE)
@@ -350,4 +382,6 @@ def check(bag: str | Path) -> tuple[ScanReport, list[str]]:
         problems.append(
             f"metadata.yaml lists {meta.get('relative_file_paths')}, the folder holds {path.name}"
         )
+    if not problems:  # sound to this scan: sound to the other readers too, or said
+        problems += other_readers(path, report.messages)
     return report, problems
