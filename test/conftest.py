@@ -160,6 +160,18 @@ def _worker() -> tuple[int, int]:
     return int(name[2:]), max(1, int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1")))
 
 
+#: The most workers ``-n auto`` starts: ROS has 100 free domain ids here, and a graph test
+#: wants a few of its own (more workers than this share the machine's DDS traffic to no gain).
+MAX_AUTO_WORKERS = 16
+
+
+def pytest_xdist_auto_num_workers(config: pytest.Config) -> int:
+    """``-n auto``: one worker a core, at most :data:`MAX_AUTO_WORKERS`."""
+    import os
+
+    return max(1, min(os.cpu_count() or 1, MAX_AUTO_WORKERS))
+
+
 def _domain_block() -> range:
     """The ROS_DOMAIN_IDs this process may use: 2-101 (0-101 is the safe range on Linux; 0 and
     1 are left to users), split into one block per xdist worker so that workers never share a

@@ -101,19 +101,34 @@ def lockstep_bags() -> list[Path]:
     return []
 
 
+def _lockstep_run(
+    i: int, lockstep_bags: list[Path], tmp_path_factory: pytest.TempPathFactory
+) -> tuple[dict, dict[str, list]]:
+    """The default scenario through the launcher, its summary and its bag read back."""
+    bag = tmp_path_factory.mktemp(f"lockstep{i}") / "bag"
+    res = launch(bag, next_domain_id())
+    assert res.returncode == 0, res.stderr + res.stdout
+    lockstep_bags.append(bag)
+    return json.loads(res.stdout.strip().splitlines()[-1]), read_bag(bag)
+
+
 @pytest.fixture(scope="module")
 def lockstep_runs(
     lockstep_bags: list[Path], tmp_path_factory: pytest.TempPathFactory
 ) -> list[tuple[dict, dict[str, list]]]:
-    """The default scenario through the launcher, twice (same seed), with its bags read back."""
-    runs = []
-    for i in range(2):
-        bag = tmp_path_factory.mktemp(f"lockstep{i}") / "bag"
-        res = launch(bag, next_domain_id())
-        assert res.returncode == 0, res.stderr + res.stdout
-        runs.append((json.loads(res.stdout.strip().splitlines()[-1]), read_bag(bag)))
-        lockstep_bags.append(bag)
-    return runs
+    """The default scenario through the launcher, with its bag read back (the quick tier's one
+    stop through the graph)."""
+    return [_lockstep_run(0, lockstep_bags, tmp_path_factory)]
+
+
+@pytest.fixture(scope="module")
+def lockstep_repeat(
+    lockstep_runs: list[tuple[dict, dict[str, list]]],
+    lockstep_bags: list[Path],
+    tmp_path_factory: pytest.TempPathFactory,
+) -> tuple[dict, dict[str, list]]:
+    """The same stop again (same seed), in a bag of its own."""
+    return _lockstep_run(1, lockstep_bags, tmp_path_factory)
 
 
 def test_every_design_topic_is_recorded_with_its_type_and_every_message_deserialises(
@@ -242,8 +257,9 @@ def test_a_lift_off_and_its_touch_down_are_events_and_warn_in_the_bag(
         assert down <= (last + 1) * tick <= down + tick + 1e-9  # OK from the touch-down's tick
 
 
-def test_lockstep_is_deterministic_payload_for_payload(lockstep_runs):
-    (_, a), (_, b) = lockstep_runs
+@pytest.mark.graph  # conftest: not in the quick tier (a second stop through the graph)
+def test_lockstep_is_deterministic_payload_for_payload(lockstep_runs, lockstep_repeat):
+    (_, a), (_, b) = lockstep_runs[0], lockstep_repeat
     assert a.keys() == b.keys()
     for name in a:
         if name == T.DIAGNOSTICS.name:
