@@ -1,5 +1,8 @@
-"""Shared fixtures: the shipped parameter files, loaded once.
+"""Shared fixtures and the suite's machinery: the shipped parameter files, loaded once; the
+tiers; ROS domain ids per pytest-xdist worker; the core-coverage check.
 
+Tiers: a test is marked ``graph`` (ROS 2 nodes over DDS, the launcher, colcon), ``sweep`` or
+``slow``, or else it is ``quick`` (``pytest -m quick --no-cov``: the edit-test loop's run).
 Sweeps (a test that repeats many stops along paths other tests cover) are marked
 ``@pytest.mark.sweep`` and run with coverage paused: the coverage tracer slows the stop loop
 about 3.7x (one false-alarm sweep: 60 s traced, 16 s not), and coverage is counted by every
@@ -41,7 +44,9 @@ SLOW_MARKERS = {
 def pytest_configure(config: pytest.Config) -> None:
     for name, what in SLOW_MARKERS.items():
         config.addinivalue_line("markers", f"{name}: {what}")
-    config.addinivalue_line("markers", "quick: none of " + ", ".join(SLOW_MARKERS) + " (given)")
+    config.addinivalue_line(
+        "markers", "quick: marked none of " + ", ".join(SLOW_MARKERS) + " (set by conftest)"
+    )
 
 
 @pytest.hookimpl(hookwrapper=True)
