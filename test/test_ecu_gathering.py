@@ -127,3 +127,45 @@ def test_no_tick_is_answered_from_the_count_before_the_stop_s_second_sample(ecu,
     wall.s += 0.016  # once the ticks run, silence is answered
     node._watch()
     assert stamps == [T0, T0 + 40 * MS, T0 + 50 * MS] and node.own_count_ticks == 1
+
+
+def test_the_console_is_told_once_a_stop_when_the_lamp_lights_and_when_abs_goes_off(ecu):
+    """/diagnostics says it every tick; the node's console says it once: the lamp (degraded)
+    with its codes, then the fail-safe; a new stop's ECU is told of afresh."""
+    from types import SimpleNamespace
+
+    node, _, _ = ecu
+    said: list[tuple[str, str]] = []
+    logger = SimpleNamespace(
+        warning=lambda m: said.append(("warning", m)), error=lambda m: said.append(("error", m))
+    )
+    node.get_logger = lambda: logger  # type: ignore[method-assign]
+
+    def monitor(lamp_s, failsafe_s, codes):  # type: ignore[no-untyped-def]
+        return SimpleNamespace(
+            lamp=lamp_s is not None, lamp_on_s=lamp_s, failsafe=failsafe_s is not None,
+            failsafe_s=failsafe_s, active_codes=lambda: codes,
+        )  # fmt: skip
+
+    healthy = monitor(None, None, [])
+    node._say_lamp(healthy)
+    assert said == []
+    degraded = monitor(0.31, None, ["CALIPER_PRESSURE_RANGE"])
+    for _ in range(3):
+        node._say_lamp(degraded)
+    assert said == [
+        ("warning", "warning lamp on at 0.31 s: ABS degraded (CALIPER_PRESSURE_RANGE)")
+    ]
+    degraded.failsafe, degraded.failsafe_s = True, 0.5
+    degraded.active_codes = lambda: ["CALIPER_PRESSURE_RANGE", "FRONT_WHEEL_TIMEOUT"]
+    node._say_lamp(degraded)
+    node._say_lamp(degraded)
+    assert said[1:] == [
+        (
+            "error",
+            "fail-safe at 0.50 s: ABS off, warning lamp on "
+            "(CALIPER_PRESSURE_RANGE, FRONT_WHEEL_TIMEOUT)",
+        )
+    ]
+    node._say_lamp(monitor(0.2, 0.2, ["ACCEL_TIMEOUT"]))  # the next stop's ECU, off at once
+    assert said[2:] == [("error", "fail-safe at 0.20 s: ABS off, warning lamp on (ACCEL_TIMEOUT)")]

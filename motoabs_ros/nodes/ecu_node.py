@@ -94,6 +94,9 @@ class EcuNode(Node):
         self.answered = 0
         self.incomplete = 0  # ticks answered by the timeout, with messages missing
         self.late = 0  # messages of ticks already answered
+        # the monitors whose lamp and fail-safe the console has been told of (one ECU a stop)
+        self.said_lamp: object | None = None
+        self.said_failsafe: object | None = None
         self.own_count_ticks = 0  # ticks answered from the ECU's own count, no message come
         self.last_answered: int | None = None  # stamp, ns
         # the newest tick answered with a sample's stamp, ns: stamps strictly increase and all
@@ -323,12 +326,29 @@ class EcuNode(Node):
         self.answered += 1
         self.publish_diagnostics(out, stamp)
 
+    def _say_lamp(self, mon: Any) -> None:
+        """Tell the console once a stop when the warning lamp lights and when ABS goes off, with
+        the codes that did it (sensor timeouts among them): /diagnostics says it every tick,
+        but a user watching the node's output saw nothing."""
+        codes = ", ".join(mon.active_codes()) or "an unconfirmed fault"
+        if mon.failsafe and self.said_failsafe is not mon:
+            self.said_failsafe = self.said_lamp = mon
+            self.get_logger().error(
+                f"fail-safe at {mon.failsafe_s:.2f} s: ABS off, warning lamp on ({codes})"
+            )
+        elif mon.lamp and self.said_lamp is not mon:
+            self.said_lamp = mon
+            self.get_logger().warning(
+                f"warning lamp on at {mon.lamp_on_s:.2f} s: ABS degraded ({codes})"
+            )
+
     def publish_diagnostics(self, out: EcuOutput, stamp: Any) -> None:
         """The ABS status every tick, as a workshop tester reads it: level, lamp, ABS state, the
         fault
         memory (code -> signal, first detection, confirmation, count). OK, WARN (degraded, or a
         detection not confirmed), ERROR (fail-safe)."""
         mon = self.ecu.monitor
+        self._say_lamp(mon)
         if mon.failsafe:
             level, message = (
                 DiagnosticStatus.ERROR,
