@@ -317,20 +317,31 @@ def test_the_nodes_started_alone_end_with_the_stop_and_the_bag_is_closed(
     tmp_path: Path, domain_id: int
 ) -> None:
     """Without the launcher (as with ros2 run): the plant ends after the stop, the logger closes
-    its bag on the plant's stop report; only the ECU is left to be ended."""
+    its bag on the plant's stop report; only the ECU is left to be ended. Lockstep (every node on
+    the plant's /clock), so that a loaded host cannot make the stop one the ECU gave up on: in
+    realtime under the parallel suite the ECU's sensor timeouts once switched ABS off and the
+    default squeeze tipped the bike over at 0.5 s, a bag of 456 messages."""
     from motoabs_ros.bag.reader import check
 
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id))
     bag = tmp_path / "bag"
     start = [sys.executable, "-m"]
     ecu = subprocess.Popen(
-        [*start, "motoabs_ros.nodes.ecu_node"],
+        [*start, "motoabs_ros.nodes.ecu_node", "--ros-args", "-p", "use_sim_time:=true"],
         env=env,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )
     logger = subprocess.Popen(
-        [*start, "motoabs_ros.nodes.logger_node", "--ros-args", "-p", f"bag_path:={bag}"],
+        [
+            *start,
+            "motoabs_ros.nodes.logger_node",
+            "--ros-args",
+            "-p",
+            f"bag_path:={bag}",
+            "-p",
+            "use_sim_time:=true",
+        ],
         env=env,
         stdout=subprocess.PIPE,
         stderr=subprocess.STDOUT,
@@ -342,7 +353,7 @@ def test_the_nodes_started_alone_end_with_the_stop_and_the_bag_is_closed(
             "motoabs_ros.nodes.plant_node",
             "--ros-args",
             "-p",
-            "run.clock:=realtime",
+            "run.clock:=lockstep",
             "-p",
             "run.wait_for_logger:=true",
         ],
